@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Runs every test suite emoface has: lint, types, unit tests (vitest), browser tests (Playwright via
+# playwright-core and Debian's chromium), and the Python analysis tests when analysis/ exists.
+# Prints one closing line "tests: N passed, N failed" over all suites.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+mkdir -p .cache
+fail=0
+passed=0
+failed=0
+
+count() { # $1 = vitest JSON report
+  [ -f "$1" ] || return 0
+  local p f
+  p=$(node -e "const r=require('./$1');console.log(r.numPassedTests??0)" 2>/dev/null || echo 0)
+  f=$(node -e "const r=require('./$1');console.log((r.numFailedTests??0))" 2>/dev/null || echo 0)
+  passed=$((passed + p)); failed=$((failed + f))
+}
+
+step() { echo; echo "== $*"; }
+
+step "lint (eslint + prettier)"
+npx eslint . || fail=1
+npx prettier --check . >/dev/null || { npx prettier --check . ; fail=1; }
+
+step "typecheck (tsc --noEmit)"
+npx tsc --noEmit || fail=1
+
+step "unit tests (vitest)"
+rm -f .cache/vitest-unit.json
+npx vitest run --reporter=default --reporter=json --outputFile.json=.cache/vitest-unit.json || fail=1
+count .cache/vitest-unit.json
+
+if compgen -G "tests/e2e/*.test.ts" >/dev/null; then
+  step "browser tests (playwright-core + chromium)"
+  bash scripts/ensure-chromium.sh || exit 1
+  rm -f .cache/vitest-e2e.json
+  npx vitest run --config vitest.e2e.config.ts --reporter=default --reporter=json --outputFile.json=.cache/vitest-e2e.json || fail=1
+  count .cache/vitest-e2e.json
+fi
+
+if [ -f analysis/pyproject.toml ]; then
+  step "analysis tests (pytest)"
+  bash analysis/run-tests.sh || fail=1
+  if [ -f .cache/pytest-counts.txt ]; then
+    read -r p f < .cache/pytest-counts.txt
+    passed=$((passed + p)); failed=$((failed + f))
+  fi
+fi
+
+echo
+if [ "$fail" -ne 0 ] && [ "$failed" -eq 0 ]; then failed=1; fi
+echo "tests: $passed passed, $failed failed"
+exit "$fail"

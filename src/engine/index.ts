@@ -1,0 +1,67 @@
+/**
+ * emoface engine: the method of Broekens, Qu & Brinkman, "Dynamic Facial Expression of Emotion Made Easy",
+ * as pure TypeScript. Data, math and state only; the caller owns time and randomness.
+ * @packageDocumentation
+ */
+export { EmofaceError } from './errors.js';
+export {
+  FEATURES,
+  FEATURE_COUNT,
+  FIELD_LENGTH,
+  TABLE1_FRAME,
+  createField,
+  featureIndex,
+  fieldToRecord,
+  isFeatureName,
+  toRendererFrame,
+  type FeatureField,
+  type FeatureName,
+  type Vec3,
+} from './features.js';
+export { TABLE1, TABLE1_PROTOTYPES, table1Field, type Table1Prototype } from './prototypes.js';
+export {
+  BASIC_EXPRESSIONS,
+  BASIC_TO_TABLE1,
+  BLENDED_EXPRESSIONS,
+  BLEND_WEIGHTS,
+  EXPRESSION_ALIASES,
+  EXPRESSION_IDS,
+  ExpressionSet,
+  createExpressionSet,
+  defaultExpressions,
+  expressionVectors,
+  normaliseExpressionId,
+  type BasicExpressionId,
+  type ExpressionDefinition,
+  type ExpressionId,
+} from './expressions.js';
+export { addScaled, blend, zeroJaw, type BlendOptions, type Intensities } from './blend.js';
+export {
+  PAPER_TIMING,
+  breakpoints,
+  envelope,
+  resolveTiming,
+  totalDuration,
+  type Timing,
+} from './envelope.js';
+export {
+  PAD_PROTOTYPES,
+  createPadMapping,
+  padToIntensities,
+  requirePAD,
+  type PAD,
+  type PadMapping,
+  type PadMappingOptions,
+} from './pad.js';
+export { EmotionModel, type EmotionModelEvent, type EmotionModelOptions } from './emotion-model.js';
+export { createRng, hashSeed, type Rng } from './rng.js';
+export {
+  IDLE_REST,
+  createIdle,
+  type BlinkOptions,
+  type GazeOptions,
+  type HeadOptions,
+  type Idle,
+  type IdleOptions,
+  type IdleState,
+} from './idle.js';
