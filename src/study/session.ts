@@ -1,0 +1,180 @@
+import { hashSeed } from '../engine/index.js';
+import { labelOrder, trialOrder, type PlannedTrial } from './order.js';
+import { findCondition, type Protocol } from './protocol.js';
+
+/** The results schema version this runner writes. */
+export const RESULTS_SCHEMA_VERSION = 'emoface-results/1';
+
+/** What a participant told us, plus URL parameters. */
+export interface Participant {
+  id: string;
+  age?: number | null;
+  gender?: string | null;
+  culture?: string | null;
+  urlParams?: Record<string, string>;
+}
+
+/** One show of a stimulus (first show or replay), as recorded. */
+export interface ShowRecord {
+  startedAt: string;
+  startMs?: number;
+  trigger?: 'auto' | 'replay';
+  onsetMs?: number | null;
+  holdMs?: number | null;
+  decayMs?: number | null;
+  totalMs?: number | null;
+  frames?: number;
+  droppedFrames?: number;
+  refreshHz?: number | null;
+  timingOk?: boolean;
+  interrupted?: boolean;
+}
+
+/** One rated trial, as in schemas/results.schema.json `$defs/trial`. */
+export interface TrialRecord {
+  index: number;
+  practice: boolean;
+  conditionId: number;
+  condition: { head: string; distance: number; view: 'frontal' | 'lateral'; intensity: number };
+  expression: string;
+  ratings: Record<string, number>;
+  naturalness: number;
+  nrShows: number;
+  shows: ShowRecord[];
+  responseTimeMs: number;
+  labelOrder?: string[];
+  savedAt?: string;
+}
+
+/** A results document (schemas/results.schema.json). */
+export interface ResultsDocument {
+  schemaVersion: typeof RESULTS_SCHEMA_VERSION;
+  emofaceVersion: string;
+  protocol: Protocol;
+  participant: Participant;
+  session: {
+    id: string;
+    seed: number;
+    pilot?: boolean;
+    labelOrder: string[];
+    trialOrder: PlannedTrial[];
+    blockOrder?: number[];
+    startedAt: string;
+    completedAt: string | null;
+    userAgent?: string;
+    viewport?: { width: number; height: number };
+    devicePixelRatio?: number;
+    webglRenderer?: string;
+  };
+  trials: TrialRecord[];
+}
+
+/** A trial to run: its position, whether it is practice, and what to show. */
+export interface TrialPlan {
+  readonly index: number;
+  readonly practice: boolean;
+  readonly conditionId: number;
+  readonly expression: string;
+}
+
+/** emoface's version, recorded in every result. */
+export const EMOFACE_VERSION = '0.1.0';
+
+/** Options of {@link createResults}. */
+export interface CreateResultsOptions {
+  readonly protocol: Protocol;
+  readonly participant: Participant;
+  /** 32-bit seed of both orders; default hashSeed(participant id). */
+  readonly seed?: number;
+  readonly sessionId: string;
+  /** ISO time the session started. */
+  readonly startedAt: string;
+  readonly pilot?: boolean;
+  readonly environment?: Pick<
+    ResultsDocument['session'],
+    'userAgent' | 'viewport' | 'devicePixelRatio' | 'webglRenderer'
+  >;
+}
+
+/** A new results document with the participant's seeded label and trial orders and no trials yet. */
+export function createResults(o: CreateResultsOptions): ResultsDocument {
+  const seed = (o.seed ?? hashSeed(o.participant.id)) >>> 0;
+  const p = o.protocol;
+  const labels = labelOrder(
+    p.labels.map((l) => l.id),
+    seed,
+    p.order.labels,
+  );
+  const order = trialOrder(
+    p.conditions.map((c) => c.id),
+    p.expressions,
+    seed,
+    p.order.trials,
+  );
+  return {
+    schemaVersion: RESULTS_SCHEMA_VERSION,
+    emofaceVersion: EMOFACE_VERSION,
+    protocol: p,
+    participant: o.participant,
+    session: {
+      id: o.sessionId,
+      seed,
+      ...(o.pilot ? { pilot: true } : {}),
+      labelOrder: labels,
+      trialOrder: order.trials,
+      ...(order.blockOrder ? { blockOrder: order.blockOrder } : {}),
+      startedAt: o.startedAt,
+      completedAt: null,
+      ...o.environment,
+    },
+    trials: [],
+  };
+}
+
+/** Every trial of the session in order: practice first, then the planned real trials. */
+export function planTrials(doc: ResultsDocument): TrialPlan[] {
+  const practice = doc.protocol.practice.map((t, i) => ({
+    index: i,
+    practice: true,
+    conditionId: t.conditionId,
+    expression: t.expression,
+  }));
+  const real = doc.session.trialOrder.map((t, i) => ({ index: practice.length + i, practice: false, ...t }));
+  return [...practice, ...real];
+}
+
+/** The next trial to run, or null when all are done. Resumes after a reload: it is the first not yet recorded. */
+export function nextTrial(doc: ResultsDocument): TrialPlan | null {
+  return planTrials(doc)[doc.trials.length] ?? null;
+}
+
+/** The condition of a planned trial as recorded in the data. */
+export function trialCondition(doc: ResultsDocument, conditionId: number): TrialRecord['condition'] {
+  const c = findCondition(doc.protocol, conditionId);
+  return { head: c.head, distance: c.distance, view: c.view, intensity: doc.protocol.gains[c.gain]! };
+}
+
+/**
+ * Appends a rated trial. It must be the next one planned; re-recording an index already stored is a
+ * no-op when identical and an error otherwise, so nothing is duplicated or lost on a reload.
+ */
+export function recordTrial(doc: ResultsDocument, trial: TrialRecord): ResultsDocument {
+  const existing = doc.trials[trial.index];
+  if (existing) {
+    if (JSON.stringify(existing) === JSON.stringify(trial)) return doc;
+    throw new Error(`trial ${trial.index} is already recorded with different data`);
+  }
+  const plan = nextTrial(doc);
+  if (!plan) throw new Error('all trials are already recorded');
+  if (
+    plan.index !== trial.index ||
+    plan.conditionId !== trial.conditionId ||
+    plan.expression !== trial.expression ||
+    plan.practice !== trial.practice
+  ) {
+    throw new Error(
+      `trial ${trial.index} (${trial.conditionId}/${trial.expression}) is not the next planned trial (${plan.index}: ${plan.conditionId}/${plan.expression})`,
+    );
+  }
+  return { ...doc, trials: [...doc.trials, trial] };
+}
