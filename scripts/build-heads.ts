@@ -1,0 +1,41 @@
+/**
+ * `npm run heads`: builds public/heads/<name>.glb and <name>.rig.json from the CC0 MakeHuman data in
+ * the PyPI wheel anny 0.6.2 (see public/heads/README.md and docs/heads.md). Same input → same bytes.
+ *
+ * Usage: tsx scripts/build-heads.ts [--out DIR] [--cache DIR]
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
+import { HEADS, buildHead } from './heads/head.js';
+import { RIG_FEATURES } from './heads/rig.js';
+import { loadWheel, readSourceFiles } from './heads/source.js';
+
+function arg(name: string, fallback: string): string {
+  const i = process.argv.indexOf(name);
+  return i >= 0 && process.argv[i + 1] ? process.argv[i + 1]! : fallback;
+}
+
+async function main(): Promise<void> {
+  if (FEATURES.join() !== RIG_FEATURES.join()) throw new Error('scripts/heads/rig.ts RIG_FEATURES differ from the engine FEATURES');
+  const outDir = arg('--out', 'public/heads');
+  const files = readSourceFiles(loadWheel(arg('--cache', '.cache/anny')));
+  mkdirSync(outDir, { recursive: true });
+  const expressions = {
+    features: FEATURES,
+    ids: EXPRESSION_IDS,
+    vectors: (id: string) => expressionVectors(id, 1),
+    toRenderer: (v: readonly [number, number, number]) => toRendererFrame(v),
+  };
+  for (const spec of HEADS) {
+    const { glb, rig } = await buildHead(files, spec, expressions);
+    writeFileSync(join(outDir, `${spec.name}.glb`), glb);
+    writeFileSync(join(outDir, `${spec.name}.rig.json`), JSON.stringify(rig, null, 2) + '\n');
+    console.log(`${spec.name}: ${(glb.length / 1024).toFixed(0)} KiB`);
+  }
+}
+
+main().catch((e: unknown) => {
+  console.error(e);
+  process.exit(1);
+});

@@ -1,0 +1,230 @@
+/** Builds one head (glb bytes and rig JSON) from the CC0 data and a head specification. */
+import { buildHeadBase, NECK_CUT_Y, type MacroTarget } from './base.js';
+import { buildEye, srgbToLinear, type Rgb } from './eyes.js';
+import { vertexNormals } from './geometry.js';
+import { writeHeadGlb, type FacePrimitive, type MaterialSpec } from './gltf.js';
+import { buildHair } from './hair.js';
+import { REGION_PARAMS, WEIGHT_EPSILON, buildRig } from './rig.js';
+import { FILES_USED, WHEEL, type SourceFiles } from './source.js';
+import { AXES, basisTargets, blinkTargets, expressionTargets, mouthParts, type ExpressionSource, type TargetSet } from './targets.js';
+
+/** What distinguishes one head from another. */
+export interface HeadSpec {
+  readonly name: string;
+  readonly description: string;
+  readonly macroTargets: readonly MacroTarget[];
+  /** sRGB colours. */
+  readonly skin: Rgb;
+  readonly lips: Rgb;
+  readonly brow: Rgb;
+  readonly iris: Rgb;
+  readonly irisInner: Rgb;
+  readonly hairSeed: number;
+  readonly browHairs: number;
+  readonly browLength: number;
+}
+
+/** The heads `npm run heads` builds. */
+export const HEADS: readonly HeadSpec[] = [
+  {
+    name: 'male',
+    description: 'MakeHuman hm08, caucasian-male-young macro target at weight 1',
+    macroTargets: [{ file: 'targets/macrodetails/caucasian-male-young.target.gz', weight: 1 }],
+    skin: [0.8, 0.64, 0.56],
+    lips: [0.7, 0.44, 0.42],
+    brow: [0.16, 0.11, 0.08],
+    iris: [0.33, 0.42, 0.5],
+    irisInner: [0.42, 0.38, 0.24],
+    hairSeed: 1,
+    browHairs: 300,
+    browLength: 1.1,
+  },
+  {
+    name: 'female',
+    description: 'MakeHuman hm08, caucasian-female-young macro target at weight 1',
+    macroTargets: [{ file: 'targets/macrodetails/caucasian-female-young.target.gz', weight: 1 }],
+    skin: [0.88, 0.73, 0.66],
+    lips: [0.76, 0.42, 0.44],
+    brow: [0.22, 0.14, 0.09],
+    iris: [0.36, 0.24, 0.13],
+    irisInner: [0.45, 0.32, 0.15],
+    hairSeed: 2,
+    browHairs: 240,
+    browLength: 0.9,
+  },
+];
+
+const f32 = (a: Float64Array) => Float32Array.from(a);
+const lerp = (a: Rgb, b: Rgb, t: number): Rgb => [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t];
+const smoothstep = (a: number, b: number, x: number) => {
+  const t = Math.min(1, Math.max(0, (x - a) / (b - a)));
+  return t * t * (3 - 2 * t);
+};
+const round = (v: readonly number[], digits = 6) => v.map((x) => Number(x.toFixed(digits)));
+
+/** Builds the glb bytes and the rig JSON object of one head. */
+export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions: ExpressionSource): Promise<{ glb: Uint8Array; rig: object }> {
+  const head = buildHeadBase(files, spec.macroTargets);
+  const rig = buildRig(head);
+  const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
+    browHairs: spec.browHairs,
+    lashes: 70,
+    seed: spec.hairSeed,
+    browLength: spec.browLength,
+  });
+
+  // Skin colour: base tone, lips and mouth interior from the CC0 masks, brow shadow under the hairs.
+  const nSkin = head.skin.source.length;
+  const browShade = new Float64Array(nSkin);
+  const browEnd = hair.bindVertices.length / 3;
+  for (let v = 0; v < browEnd; v++) {
+    if (head.skin.positions[3 * hair.bindVertices[3 * v]! + 1]! < 0.012) continue; // lashes
+    for (let k = 0; k < 3; k++) browShade[hair.bindVertices[3 * v + k]!]! += 0.012 * hair.bindWeights[3 * v + k]!;
+  }
+  const skinLin = srgbToLinear(spec.skin), lipsLin = srgbToLinear(spec.lips), browLin = srgbToLinear(spec.brow);
+  const mouthLin = srgbToLinear([0.42, 0.16, 0.16]);
+  const skinColors = new Float32Array(3 * nSkin);
+  for (let v = 0; v < nSkin; v++) {
+    let c = lerp(skinLin, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
+    c = lerp(c, mouthLin, smoothstep(0.2, 0.8, head.skinData.insideMouth[v]!));
+    c = lerp(c, browLin, Math.min(0.35, browShade[v]!));
+    skinColors.set(c, 3 * v);
+  }
+
+  // Mouth primitive: upper teeth, lower teeth, tongue.
+  const parts = mouthParts(head);
+  const mouthCount = parts.reduce((s, p) => s + p.source.length, 0);
+  const mouthPos = new Float32Array(3 * mouthCount), mouthNrm = new Float32Array(3 * mouthCount), mouthCol = new Float32Array(3 * mouthCount);
+  const mouthIdx: number[] = [];
+  let offset = 0;
+  parts.forEach((p, i) => {
+    mouthPos.set(p.positions, 3 * offset);
+    mouthNrm.set(vertexNormals(p.positions, p.indices), 3 * offset);
+    const col = srgbToLinear(i < 2 ? [0.9, 0.87, 0.8] : [0.72, 0.36, 0.36]);
+    for (let v = 0; v < p.source.length; v++) mouthCol.set(col, 3 * (offset + v));
+    p.indices.forEach((k) => mouthIdx.push(k + offset));
+    offset += p.source.length;
+  });
+
+  const basis = basisTargets(head, rig, hair);
+  const expr = expressionTargets(basis, expressions);
+  const blink = blinkTargets(head, rig, hair);
+  const all: TargetSet = new Map([...basis, ...expr, ...blink.set]);
+  const targetNames = [...all.keys()];
+  const pick = (part: 'skin' | 'hair' | 'mouth') => new Map([...all].map(([k, v]) => [k, v[part]]));
+
+  const skinMat: MaterialSpec = { name: 'Skin', baseColor: [1, 1, 1, 1], roughness: 0.55 };
+  const hairLin = srgbToLinear(spec.brow);
+  const primitives: FacePrimitive[] = [
+    {
+      name: 'skin',
+      positions: f32(head.skin.positions),
+      normals: f32(vertexNormals(head.skin.positions, head.skin.indices)),
+      colors: skinColors,
+      indices: Uint16Array.from(head.skin.indices),
+      material: skinMat,
+      targets: pick('skin'),
+    },
+    {
+      name: 'hair',
+      positions: f32(hair.positions),
+      normals: f32(hair.normals),
+      colors: null,
+      indices: Uint16Array.from(hair.indices),
+      material: { name: 'Hair', baseColor: [hairLin[0], hairLin[1], hairLin[2], 1], roughness: 0.65, doubleSided: true },
+      targets: pick('hair'),
+    },
+    {
+      name: 'mouth',
+      positions: mouthPos,
+      normals: mouthNrm,
+      colors: mouthCol,
+      indices: Uint16Array.from(mouthIdx),
+      material: { name: 'Mouth', baseColor: [1, 1, 1, 1], roughness: 0.5 },
+      targets: pick('mouth'),
+    },
+  ];
+  const eyeStyle = {
+    radius: head.eyeRadius,
+    corneaRadius: head.corneaRadius,
+    irisRadius: 0.0058,
+    pupilRadius: 0.0018,
+    iris: srgbToLinear(spec.iris),
+    irisInner: srgbToLinear(spec.irisInner),
+    sclera: srgbToLinear([0.9, 0.87, 0.85]),
+  };
+  const eyeMesh = buildEye(eyeStyle);
+  const pivots = {
+    origin: 'midpoint between the two eyeball centres',
+    neck: round(head.neckPivot),
+    eyeLeft: round(head.eyeCentres.left),
+    eyeRight: round(head.eyeCentres.right),
+  };
+  const glb = await writeHeadGlb({
+    primitives,
+    targetNames,
+    eyes: head.eyeCentres,
+    eyeMeshes: { left: eyeMesh, right: eyeMesh },
+    eyeMaterial: { name: 'Eye', baseColor: [1, 1, 1, 1], roughness: 0.08 },
+    extras: { units: 'm', frame: 'renderer: +z front, +y up, +x character left', pivots, eyeRadius: Number(head.corneaRadius.toFixed(6)) },
+    generator: 'emoface scripts/build-heads.ts',
+  });
+
+  const rigJson = {
+    $schema: '../../schemas/rig.schema.json',
+    head: spec.name,
+    description: spec.description,
+    units: 'm',
+    frame: 'renderer: head looking along +z, +y up, +x the character\'s left; origin midway between the eyeball centres',
+    glb: `${spec.name}.glb`,
+    pivots,
+    eyeRadius: Number(head.eyeRadius.toFixed(6)),
+    corneaRadius: Number(head.corneaRadius.toFixed(6)),
+    neckCutY: NECK_CUT_Y,
+    source: {
+      wheel: WHEEL.name,
+      version: WHEEL.version,
+      sha256: WHEEL.sha256,
+      licence: 'CC0-1.0',
+      files: [...FILES_USED],
+      macroTargets: spec.macroTargets.map((t) => ({ file: t.file, weight: t.weight })),
+    },
+    method:
+      'Geodesic falloff regions (weight = peak·(1−(d/R)²)², d = distance along the skin) confined to the upper or lower face by the CC0 jaw-hierarchy skin weights; eyelids from the CC0 orbicularis03/04 weights made disjoint; jaw from the CC0 jaw-hierarchy weights. See docs/heads.md.',
+    weightEpsilon: WEIGHT_EPSILON,
+    anchors: rig.anchors.map((a) => {
+      let moved = 0, maxDist = 0;
+      const P = head.skin.positions;
+      a.skinWeights.forEach((w, v) => {
+        if (w === 0) return;
+        moved++;
+        maxDist = Math.max(maxDist, Math.hypot(P[3 * v]! - a.position[0], P[3 * v + 1]! - a.position[1], P[3 * v + 2]! - a.position[2]));
+      });
+      const p = REGION_PARAMS[a.feature];
+      return {
+        feature: a.feature,
+        position: round(a.position),
+        skinVertex: a.skinVertex,
+        hm08Vertex: a.hm08Vertex,
+        region: {
+          kind: p.kind,
+          peak: p.peak,
+          ...(p.radius !== undefined ? { radius: p.radius } : {}),
+          ...(p.side !== undefined ? { side: p.side } : {}),
+          ...(p.avoidLids !== undefined ? { avoidLids: p.avoidLids } : {}),
+          skinVertexCount: moved,
+          extent: Number(maxDist.toFixed(6)),
+        },
+        targets: AXES.map((x) => `${a.feature}.${x}`),
+      };
+    }),
+    expressions: [...expressions.ids],
+    blink: {
+      targets: ['Blink.Left', 'Blink.Right'],
+      left: { upperAngle: Number(blink.info.left.upperAngle.toFixed(6)), lowerAngle: Number(blink.info.left.lowerAngle.toFixed(6)) },
+      right: { upperAngle: Number(blink.info.right.upperAngle.toFixed(6)), lowerAngle: Number(blink.info.right.lowerAngle.toFixed(6)) },
+    },
+    targetNames,
+  };
+  return { glb, rig: rigJson };
+}

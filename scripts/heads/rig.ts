@@ -1,0 +1,234 @@
+/**
+ * Step 1 of the paper, "feature instrumentation": 18 anchors on the neutral skin, each with a
+ * weighted vertex region (weights in [0, 1], smooth falloff).
+ *
+ * Method (see docs/heads.md):
+ * - Geodesic regions: weight = peak × (1 − (d/R)²)² where d is the distance along the skin from the
+ *   anchor vertex (Dijkstra over mesh edges) and R the region radius. The walk is confined to one side
+ *   of the mouth for the lip anchors: "lower face" is where the CC0 skin weights of the `jaw` bone and
+ *   its descendants sum to ≥ 0.5, so upper- and lower-lip regions cannot overlap.
+ * - Brows, cheeks, nostrils and lip corners fade to 0 over the eyelids (their weight is multiplied by
+ *   1 − smoothstep(0, 0.5, lid weight)), so they never push the lid margins into the eyeballs.
+ * - Eyelids use the CC0 orbicularis03 (upper) and orbicularis04 (lower) weights made disjoint:
+ *   upper = max(0, w03 − w04) / max, lower = max(0, w04 − w03) / max.
+ * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
+ */
+import { adjacency, castFromFront, surfaceDistance, type Adjacency } from './geometry.js';
+import type { HeadBase, Part } from './base.js';
+
+/** Feature names in Table 1 order (mirrors src/engine FEATURES; the build checks they agree). */
+export const RIG_FEATURES = [
+  'Jaw', 'Nostrils', 'LipLowerLeft', 'LipLowerRight', 'LipUpperLeft', 'LipUpperRight',
+  'LipCornerLeft', 'LipCornerRight', 'CheekLeft', 'CheekRight', 'LidLowerLeft', 'LidLowerRight',
+  'LidUpperLeft', 'LidUpperRight', 'BrowInnerLeft', 'BrowInnerRight', 'BrowOuterLeft', 'BrowOuterRight',
+] as const;
+export type RigFeature = (typeof RIG_FEATURES)[number];
+
+/** How an anchor's region weights were made. */
+export type RegionKind = 'geodesic' | 'jaw-bones' | 'lid-bones';
+
+/** Tunable region parameters of one anchor. */
+export interface RegionParams {
+  readonly kind: RegionKind;
+  /** Region radius R along the skin (m), geodesic regions only. */
+  readonly radius?: number;
+  /** Weight at the anchor (0…1]. */
+  readonly peak: number;
+  /** Which side of the mouth the walk may use. */
+  readonly side?: 'upper' | 'lower' | 'both';
+  /** Fade the weight to 0 over the eyelids. */
+  readonly avoidLids?: boolean;
+}
+
+/** The region parameters every head uses (the same "vertex weights" for every morphology). */
+export const REGION_PARAMS: Readonly<Record<RigFeature, RegionParams>> = {
+  Jaw: { kind: 'jaw-bones', peak: 1 },
+  Nostrils: { kind: 'geodesic', radius: 0.022, peak: 0.45, side: 'upper', avoidLids: true },
+  LipLowerLeft: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'lower', avoidLids: true },
+  LipLowerRight: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'lower', avoidLids: true },
+  LipUpperLeft: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'upper', avoidLids: true },
+  LipUpperRight: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'upper', avoidLids: true },
+  LipCornerLeft: { kind: 'geodesic', radius: 0.032, peak: 0.85, side: 'both', avoidLids: true },
+  LipCornerRight: { kind: 'geodesic', radius: 0.032, peak: 0.85, side: 'both', avoidLids: true },
+  CheekLeft: { kind: 'geodesic', radius: 0.04, peak: 0.5, side: 'upper', avoidLids: true },
+  CheekRight: { kind: 'geodesic', radius: 0.04, peak: 0.5, side: 'upper', avoidLids: true },
+  LidLowerLeft: { kind: 'lid-bones', peak: 1 },
+  LidLowerRight: { kind: 'lid-bones', peak: 1 },
+  LidUpperLeft: { kind: 'lid-bones', peak: 1 },
+  LidUpperRight: { kind: 'lid-bones', peak: 1 },
+  BrowInnerLeft: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
+  BrowInnerRight: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
+  BrowOuterLeft: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
+  BrowOuterRight: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
+};
+
+/** Weights below this are stored as 0, so the morph targets stay sparse. */
+export const WEIGHT_EPSILON = 1e-3;
+
+/** One placed anchor. */
+export interface Anchor {
+  readonly feature: RigFeature;
+  /** Skin vertex the anchor sits on (index in the skin primitive). */
+  readonly skinVertex: number;
+  /** hm08 vertex index of that vertex. */
+  readonly hm08Vertex: number;
+  /** Anchor position on the neutral mesh (m, head frame). */
+  readonly position: readonly [number, number, number];
+  readonly params: RegionParams;
+  /** Weight per skin vertex. */
+  readonly skinWeights: Float32Array;
+  /** Weight per lower-teeth and tongue vertex (Jaw only; zero elsewhere). */
+  readonly lowerTeethWeights: Float32Array;
+  readonly tongueWeights: Float32Array;
+}
+
+/** The rig of one head. */
+export interface Rig {
+  readonly anchors: readonly Anchor[];
+  /** Disjoint eyelid weights per skin vertex, per eye (used by the anchors and the blink targets). */
+  readonly lids: {
+    readonly upper: { readonly left: Float32Array; readonly right: Float32Array };
+    readonly lower: { readonly left: Float32Array; readonly right: Float32Array };
+  };
+  readonly adjacency: Adjacency;
+}
+
+const smoothstep = (a: number, b: number, x: number) => {
+  const t = Math.min(1, Math.max(0, (x - a) / (b - a)));
+  return t * t * (3 - 2 * t);
+};
+
+/** Rounds a weight to float32 and drops it below {@link WEIGHT_EPSILON}. */
+function clean(w: number): number {
+  const c = Math.min(1, Math.max(0, w));
+  return c < WEIGHT_EPSILON ? 0 : c;
+}
+
+function argBest(n: number, score: (v: number) => number): number {
+  let best = -1, bestScore = -Infinity;
+  for (let v = 0; v < n; v++) {
+    const s = score(v);
+    if (s > bestScore) {
+      bestScore = s;
+      best = v;
+    }
+  }
+  if (best < 0 || !Number.isFinite(bestScore)) throw new Error('landmark search found no vertex');
+  return best;
+}
+
+/** Skin vertex nearest to where a ray from the front at (x, y) meets the skin. */
+function frontVertex(skin: Part, x: number, y: number): number {
+  const hit = castFromFront(skin.positions, skin.indices, x, y);
+  if (!hit) throw new Error(`no skin in front at x=${x.toFixed(4)} y=${y.toFixed(4)} m`);
+  const corners = [0, 1, 2].map((k) => skin.indices[3 * hit.triangle + k]!);
+  const b = hit.bary;
+  return corners[b[0] >= b[1] && b[0] >= b[2] ? 0 : b[1] >= b[2] ? 1 : 2]!;
+}
+
+/** Places the 18 anchors and computes their regions on the neutral head. */
+export function buildRig(head: HeadBase): Rig {
+  const { skin, skinData } = head;
+  const P = skin.positions;
+  const n = skin.source.length;
+  const adj = adjacency(n, skin.indices);
+  const x = (v: number) => P[3 * v]!, y = (v: number) => P[3 * v + 1]!, z = (v: number) => P[3 * v + 2]!;
+  const upperFace = (v: number) => skinData.jawInfluence[v]! < 0.5;
+  const lipsMask = (v: number) => skinData.lips[v]! > 0.5;
+
+  // Eyelids: disjoint, normalised CC0 weights, split per eye by the sign of x.
+  const lidMax = (arr: Float64Array) => arr.reduce((m, w) => Math.max(m, w), 0);
+  const upMax = lidMax(skinData.upperLid), loMax = lidMax(skinData.lowerLid);
+  const lidWeights = (upper: boolean, side: 1 | -1) =>
+    Float32Array.from({ length: n }, (_, v) => {
+      if (Math.sign(x(v)) !== side) return 0;
+      const u = skinData.upperLid[v]!, l = skinData.lowerLid[v]!;
+      return clean(upper ? (u - l) / upMax : (l - u) / loMax);
+    });
+  const lids = {
+    upper: { left: lidWeights(true, 1), right: lidWeights(true, -1) },
+    lower: { left: lidWeights(false, 1), right: lidWeights(false, -1) },
+  };
+  const lidFade = (v: number) => 1 - smoothstep(0, 0.5, skinData.upperLid[v]! + skinData.lowerLid[v]!);
+
+  // Landmarks.
+  const cornerL = argBest(n, (v) => (lipsMask(v) ? x(v) : -Infinity));
+  const cornerR = argBest(n, (v) => (lipsMask(v) ? -x(v) : -Infinity));
+  const mouthY = (y(cornerL) + y(cornerR)) / 2;
+  const lipVertex = (side: 1 | -1, upper: boolean) => {
+    const cx = side > 0 ? x(cornerL) : x(cornerR);
+    return argBest(n, (v) =>
+      lipsMask(v) && upperFace(v) === upper && x(v) * side >= Math.abs(cx) * 0.35 && x(v) * side <= Math.abs(cx) * 0.65 ? z(v) : -Infinity,
+    );
+  };
+  const midline = (v: number) => Math.abs(x(v)) < 1e-4;
+  const chin = argBest(n, (v) => (midline(v) && !upperFace(v) && y(v) < mouthY - 0.025 ? z(v) : -Infinity));
+  const noseTip = argBest(n, (v) => (midline(v) && y(v) > mouthY ? z(v) : -Infinity));
+  const subnasale = argBest(n, (v) => (midline(v) && upperFace(v) && y(v) < y(noseTip) - 0.005 && y(v) > mouthY && !lipsMask(v) ? -z(v) : -Infinity));
+  const eye = (side: 1 | -1) => (side > 0 ? head.eyeCentres.left : head.eyeCentres.right);
+  const lidAnchor = (w: Float32Array) => argBest(n, (v) => (w[v]! > 0.999 ? z(v) : w[v]! - 1));
+  const cheek = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.006, eye(side)[1] - 0.032);
+  const browInner = (side: 1 | -1) => frontVertex(skin, eye(side)[0] - side * 0.013, eye(side)[1] + 0.021);
+  const browOuter = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.017, eye(side)[1] + 0.021);
+
+  const anchorVertex: Record<RigFeature, number> = {
+    Jaw: chin,
+    Nostrils: subnasale,
+    LipLowerLeft: lipVertex(1, false),
+    LipLowerRight: lipVertex(-1, false),
+    LipUpperLeft: lipVertex(1, true),
+    LipUpperRight: lipVertex(-1, true),
+    LipCornerLeft: cornerL,
+    LipCornerRight: cornerR,
+    CheekLeft: cheek(1),
+    CheekRight: cheek(-1),
+    LidLowerLeft: lidAnchor(lids.lower.left),
+    LidLowerRight: lidAnchor(lids.lower.right),
+    LidUpperLeft: lidAnchor(lids.upper.left),
+    LidUpperRight: lidAnchor(lids.upper.right),
+    BrowInnerLeft: browInner(1),
+    BrowInnerRight: browInner(-1),
+    BrowOuterLeft: browOuter(1),
+    BrowOuterRight: browOuter(-1),
+  };
+
+  const zeros = (k: number) => new Float32Array(k);
+  const anchors = RIG_FEATURES.map((feature): Anchor => {
+    const params = REGION_PARAMS[feature];
+    const a = anchorVertex[feature];
+    let skinWeights: Float32Array;
+    let lowerTeethWeights = zeros(head.lowerTeeth.source.length);
+    let tongueWeights = zeros(head.tongue.source.length);
+    if (params.kind === 'jaw-bones') {
+      skinWeights = Float32Array.from(skinData.jawInfluence, (w) => clean((params.peak * w) / 0.75));
+      lowerTeethWeights = lowerTeethWeights.fill(params.peak);
+      tongueWeights = tongueWeights.fill(params.peak);
+    } else if (params.kind === 'lid-bones') {
+      const side = feature.endsWith('Left') ? 'left' : 'right';
+      const src = feature.startsWith('LidUpper') ? lids.upper[side] : lids.lower[side];
+      skinWeights = Float32Array.from(src, (w) => clean(params.peak * w));
+    } else {
+      const R = params.radius!;
+      const allowed =
+        params.side === 'upper' ? upperFace : params.side === 'lower' ? (v: number) => !upperFace(v) : () => true;
+      const d = surfaceDistance(P, adj, [a], allowed, R);
+      skinWeights = Float32Array.from(d, (dist, v) => {
+        if (!(dist < R)) return 0;
+        const t = dist / R;
+        const fade = params.avoidLids ? lidFade(v) : 1;
+        return clean(params.peak * (1 - t * t) ** 2 * fade);
+      });
+    }
+    return {
+      feature,
+      skinVertex: a,
+      hm08Vertex: skin.source[a]!,
+      position: [x(a), y(a), z(a)],
+      params,
+      skinWeights,
+      lowerTeethWeights,
+      tongueWeights,
+    };
+  });
+  return { anchors, lids, adjacency: adj };
+}

@@ -1,0 +1,65 @@
+/**
+ * Screenshots of the heads for looking at them: serves scripts/snap/snap.html with Vite, drives
+ * Debian's Chromium (SwiftShader WebGL) with playwright-core, writes PNGs.
+ *
+ * Usage: tsx scripts/snap-head.ts [--out DIR] [--chromium PATH] [--size PX] [--zoom F] SHOT...
+ *   SHOT = head[:expression[:intensity[:view[:distance[:blink]]]]], e.g. male:joy:2.4:frontal:1
+ *   Defaults: neutral, intensity 1, frontal, 1 m, eyes open.
+ */
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+import { createServer } from 'vite';
+
+function option(name: string, fallback: string): string {
+  const i = process.argv.indexOf(name);
+  return i >= 0 && process.argv[i + 1] ? process.argv[i + 1]! : fallback;
+}
+
+async function main(): Promise<void> {
+  const out = option('--out', '.cache/snaps');
+  const size = Number(option('--size', '640'));
+  const zoom = Number(option('--zoom', '1'));
+  const shots = process.argv.slice(2).filter((a, i, all) => !a.startsWith('--') && !all[i - 1]?.startsWith('--'));
+  if (shots.length === 0) shots.push('male', 'female');
+  mkdirSync(out, { recursive: true });
+  const server = await createServer({ root: process.cwd(), logLevel: 'error', server: { port: 0, host: '127.0.0.1' } });
+  await server.listen();
+  const address = server.httpServer?.address();
+  const port = typeof address === 'object' && address ? address.port : 5173;
+  const browser = await chromium.launch({
+    executablePath: option('--chromium', '/usr/bin/chromium'),
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: size, height: size } });
+    page.on('console', (m) => {
+      if (m.type() === 'error' || m.type() === 'warning') console.log(`[page] ${m.text()}`);
+    });
+    await page.goto(`http://127.0.0.1:${port}/scripts/snap/snap.html`);
+    await page.waitForFunction(() => (window as unknown as { snapReady?: boolean }).snapReady === true);
+    await page.evaluate((s) => (window as unknown as { snapSize: (s: number) => void }).snapSize(s), size);
+    for (const shot of shots) {
+      const [head = 'male', expression = '', intensity = '1', view = 'frontal', distance = '1', blink = '0'] = shot.split(':');
+      const yaw = view === 'frontal' || view === 'lateral' ? undefined : (Number(view) * Math.PI) / 180;
+      await page.evaluate(
+        async (o) => {
+          const w = window as unknown as { snap: (o: unknown) => Promise<void> };
+          await w.snap(o);
+        },
+        { head, expression: expression || undefined, intensity: Number(intensity), distance: Number(distance) / zoom, ...(yaw === undefined ? { view } : { yaw }), blink: Number(blink) },
+      );
+      const file = join(out, `${shot.replaceAll(':', '_')}.png`);
+      await page.locator('#c').screenshot({ path: file });
+      console.log(file);
+    }
+  } finally {
+    await browser.close();
+    await server.close();
+  }
+}
+
+main().catch((e: unknown) => {
+  console.error(e);
+  process.exit(1);
+});

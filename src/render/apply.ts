@@ -1,0 +1,74 @@
+/**
+ * Writing engine output into a {@link HeadRig}: feature displacements → basis influences, idle → blink,
+ * gaze and head pose. Hot path: no allocation.
+ */
+import type { FeatureField } from '../engine/index.js';
+import type { HeadRig } from './head.js';
+
+/**
+ * Writes the 54 basis influences from a field of feature displacements.
+ *
+ * `field` is the engine's packed {@link FeatureField}: 18 features × `[z, x, y]` in Table 1's frame
+ * (metres; +z front, +x the character's left, +y down). Each is converted as `toRendererFrame` does,
+ * `(x, −y, z)`, inlined here so nothing is allocated; the basis targets are 1 m moves, so the influence
+ * is the displacement in metres.
+ */
+export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | ArrayLike<number>): void {
+  const inf = head.influences;
+  const idx = head.basisIndex;
+  for (let f = 0; f < 18; f++) {
+    const z = field[3 * f] ?? 0, x = field[3 * f + 1] ?? 0, y = field[3 * f + 2] ?? 0;
+    inf[idx[3 * f]!] = x;
+    inf[idx[3 * f + 1]!] = -y;
+    inf[idx[3 * f + 2]!] = z;
+  }
+}
+
+/**
+ * Sets the baked expression targets (intensity-1 shapes) directly, e.g. `{ joy: 2.4 }`.
+ * An alternative to {@link applyFeatureDisplacements} for simple viewers; do not use both at once
+ * (they add up). Ids not given are set to 0.
+ * @throws Error naming an unknown expression id
+ */
+export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<string, number>>): void {
+  for (const [, i] of head.expressionIndex) head.influences[i] = 0;
+  for (const id in weights) {
+    const i = head.expressionIndex.get(id);
+    if (i === undefined) throw new Error(`unknown expression "${id}"; known: ${[...head.expressionIndex.keys()].join(', ')}`);
+    head.influences[i] = weights[id]!;
+  }
+}
+
+/** Idle state as plain numbers (radians, renderer frame), matching the engine's `IdleState`. */
+export interface IdleInput {
+  /** Eyelid closure, 0 open … 1 closed (both eyes). */
+  readonly blink: number;
+  /** Eye rotation about +y; > 0 looks to the character's left. */
+  readonly eyeYaw: number;
+  /** Eye rotation about +x; > 0 looks down. */
+  readonly eyePitch: number;
+  /** Head rotation about +y at the neck pivot; > 0 turns to the character's left. */
+  readonly headYaw: number;
+  /** Head rotation about +z; > 0 tilts the top of the head to the character's right. */
+  readonly headRoll: number;
+  /** Head rotation about +x; > 0 nods down. */
+  readonly headPitch: number;
+}
+
+/** Applies blink (clamped to 0…1), gaze (both eyes) and head pose (Euler order YXZ: yaw, then pitch, then roll). */
+export function applyIdle(head: HeadRig, idle: IdleInput): void {
+  const b = Math.min(1, Math.max(0, idle.blink));
+  head.influences[head.blinkIndex.left] = b;
+  head.influences[head.blinkIndex.right] = b;
+  head.eyes.left.rotation.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ');
+  head.eyes.right.rotation.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ');
+  head.root.rotation.set(idle.headPitch, idle.headYaw, idle.headRoll, 'YXZ');
+}
+
+/** Sets every influence to 0 and the eyes and head to rest. */
+export function resetHead(head: HeadRig): void {
+  head.influences.fill(0);
+  head.eyes.left.rotation.set(0, 0, 0);
+  head.eyes.right.rotation.set(0, 0, 0);
+  head.root.rotation.set(0, 0, 0);
+}

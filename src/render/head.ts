@@ -1,0 +1,133 @@
+/**
+ * Loading a head glb into a {@link HeadRig}: morph target names are resolved once, here.
+ */
+import { Group, Mesh, Object3D, Vector3 } from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
+
+/** Pivots stored in the glb (`Head` node extras), metres, head frame. */
+export interface HeadPivots {
+  /** Head rotation pivot at the top of the neck. */
+  readonly neck: Vector3;
+  readonly eyeLeft: Vector3;
+  readonly eyeRight: Vector3;
+}
+
+/**
+ * A loaded, bound head. Add {@link HeadRig.root} to a scene; drive it with
+ * `applyFeatureDisplacements`, `applyExpressionWeights` and `applyIdle`.
+ */
+export interface HeadRig {
+  /** Group to add to the scene; rotating it turns the head about the neck pivot. Positioned at the neck pivot. */
+  readonly root: Group;
+  /** Every primitive of the `Face` mesh (skin, hair, mouth…); they share one influence array. */
+  readonly faceMeshes: readonly Mesh[];
+  /** The influence array shared by all face primitives (index = target index). */
+  readonly influences: number[];
+  /** Target index of each basis target, `3 * featureIndex + axis` (axis 0 x, 1 y, 2 z). */
+  readonly basisIndex: Int32Array;
+  /** Target index per expression id. */
+  readonly expressionIndex: ReadonlyMap<string, number>;
+  /** Target indices of Blink.Left and Blink.Right. */
+  readonly blinkIndex: { readonly left: number; readonly right: number };
+  /** Eyeball nodes; their origin is the eyeball centre, rotating them is gaze. */
+  readonly eyes: { readonly left: Object3D; readonly right: Object3D };
+  readonly pivots: HeadPivots;
+  /** All target names in file order. */
+  readonly targetNames: readonly string[];
+}
+
+/** Thrown when a head file is malformed or lacks a required target. */
+export class HeadFormatError extends Error {
+  constructor(message: string) {
+    super(message);
+    this.name = 'HeadFormatError';
+  }
+}
+
+function vec(value: unknown, what: string): Vector3 {
+  if (!Array.isArray(value) || value.length !== 3 || !value.every((x) => typeof x === 'number' && Number.isFinite(x))) {
+    throw new HeadFormatError(`head file: ${what} must be [x, y, z] in metres, got ${JSON.stringify(value)}`);
+  }
+  return new Vector3(value[0] as number, value[1] as number, value[2] as number);
+}
+
+/**
+ * Loads and binds a head.
+ * @param source URL of a `.glb`, or its bytes
+ * @throws {HeadFormatError} naming the missing node or target, or when the file cannot be parsed
+ */
+export async function loadHead(source: string | ArrayBuffer): Promise<HeadRig> {
+  const loader = new GLTFLoader();
+  let gltf;
+  try {
+    gltf = typeof source === 'string' ? await loader.loadAsync(source) : await loader.parseAsync(source, '');
+  } catch (e) {
+    const where = typeof source === 'string' ? source : `${source.byteLength}-byte buffer`;
+    throw new HeadFormatError(`cannot read head ${where}: ${e instanceof Error ? e.message : String(e)}`);
+  }
+  return bindHead(gltf.scene);
+}
+
+/**
+ * Binds an already-parsed glTF scene (as from GLTFLoader) into a {@link HeadRig}.
+ * @throws {HeadFormatError} naming what is missing
+ */
+export function bindHead(scene: Object3D): HeadRig {
+  const need = <T extends Object3D>(name: string): T => {
+    const o = scene.getObjectByName(name);
+    if (!o) throw new HeadFormatError(`head file has no node "${name}"`);
+    return o as T;
+  };
+  const headNode = need<Object3D>(NODE_NAMES.head);
+  const faceNode = need<Object3D>(NODE_NAMES.face);
+  const eyes = { left: need<Object3D>(NODE_NAMES.eyeLeft), right: need<Object3D>(NODE_NAMES.eyeRight) };
+  const faceMeshes: Mesh[] = [];
+  faceNode.traverse((o) => {
+    if ((o as Mesh).isMesh) faceMeshes.push(o as Mesh);
+  });
+  if (faceMeshes.length === 0) throw new HeadFormatError(`head file: node "${NODE_NAMES.face}" has no mesh`);
+
+  const first = faceMeshes[0]!;
+  const dict = first.morphTargetDictionary;
+  if (!dict || !first.morphTargetInfluences) throw new HeadFormatError('head file: Face has no named morph targets (mesh.extras.targetNames)');
+  const missing = REQUIRED_TARGETS.filter((n) => dict[n] === undefined);
+  if (missing.length > 0) throw new HeadFormatError(`head file lacks morph target(s): ${missing.join(', ')}`);
+  const targetNames = Object.keys(dict).sort((a, b) => dict[a]! - dict[b]!);
+  const influences = first.morphTargetInfluences;
+  for (const m of faceMeshes) {
+    const d = m.morphTargetDictionary;
+    const same = d !== undefined && Object.keys(d).length === targetNames.length && targetNames.every((n, i) => d[n] === i);
+    if (!same) throw new HeadFormatError(`head file: primitive "${m.name}" of Face has different morph targets from the first`);
+    m.morphTargetInfluences = influences; // one array for all primitives: one write per frame
+  }
+  influences.fill(0);
+
+  const extras = (headNode.userData as { emoface?: { pivots?: Record<string, unknown> } }).emoface;
+  if (!extras?.pivots) throw new HeadFormatError('head file: node "Head" has no extras.emoface.pivots');
+  const pivots: HeadPivots = {
+    neck: vec(extras.pivots['neck'], 'pivots.neck'),
+    eyeLeft: vec(extras.pivots['eyeLeft'], 'pivots.eyeLeft'),
+    eyeRight: vec(extras.pivots['eyeRight'], 'pivots.eyeRight'),
+  };
+
+  // root (at the neck pivot, rotates) → head node (offset back by the pivot).
+  const root = new Group();
+  root.name = 'HeadPivot';
+  root.position.copy(pivots.neck);
+  headNode.removeFromParent();
+  headNode.position.sub(pivots.neck);
+  root.add(headNode);
+
+  return {
+    root,
+    faceMeshes,
+    influences,
+    basisIndex: Int32Array.from(BASIS_TARGETS, (n) => dict[n]!),
+    expressionIndex: new Map(EXPRESSION_TARGETS.map((n) => [n, dict[n]!])),
+    blinkIndex: { left: dict[BLINK_TARGETS.left]!, right: dict[BLINK_TARGETS.right]! },
+    eyes,
+    pivots,
+    targetNames,
+  };
+}

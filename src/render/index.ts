@@ -1,0 +1,11 @@
+/**
+ * emoface render core: the only code that imports three.js. Load a head, write engine output into it,
+ * draw it. See docs/render.md.
+ * @packageDocumentation
+ */
+export { BASIS_AXES, BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
+export { HeadFormatError, bindHead, loadHead, type HeadPivots, type HeadRig } from './head.js';
+export { applyExpressionWeights, applyFeatureDisplacements, applyIdle, resetHead, type IdleInput } from './apply.js';
+export { FIELD_OF_VIEW_DEG, PAPER_DISTANCES, VIEW_TARGET, VIEW_YAW, placeCamera, type ViewName, type ViewSpec } from './view.js';
+export { createDefaultLights } from './lights.js';
+export { createFaceRenderer, type FaceRenderer, type FaceRendererOptions } from './renderer.js';
