@@ -1,0 +1,110 @@
+import { readdirSync, readFileSync } from 'node:fs';
+import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
+import { handleApi, type ApiContext } from './api.js';
+import type { SessionTokens } from './auth.js';
+import { HttpError, SECURITY_HEADERS, sendError, sendJson } from './http.js';
+import { RateLimiter } from './ratelimit.js';
+import { serveStatic } from './static.js';
+import type { ResultsStore } from './store.js';
+import { createValidators } from './validate.js';
+
+/** Options of {@link createApp}. */
+export interface AppOptions {
+  readonly store: ResultsStore;
+  readonly tokens: SessionTokens;
+  readonly adminToken: string;
+  /** Built app served outside /api/ (vite's dist/). */
+  readonly distDir: string;
+  /** Requests per minute per client IP on /api/; 0 disables. */
+  readonly rateLimitPerMinute: number;
+  readonly trustProxy?: boolean;
+  /** Origins allowed to call the participant routes cross-origin; empty = CORS off. */
+  readonly corsOrigins?: readonly string[];
+  /** Server clock (default the system's). */
+  readonly now?: () => Date;
+  /** Where unexpected errors are logged (default console.error). Clients never see them. */
+  readonly log?: (message: string) => void;
+}
+
+const SCHEMA_DIR = new URL('../../schemas/', import.meta.url);
+
+function clientIp(req: IncomingMessage, trustProxy: boolean): string {
+  if (trustProxy) {
+    const fwd = req.headers['x-forwarded-for'];
+    const last = (Array.isArray(fwd) ? fwd.join(',') : (fwd ?? '')).split(',').pop()?.trim();
+    if (last) return last;
+  }
+  return req.socket.remoteAddress ?? 'unknown';
+}
+
+/** The HTTP server: the API under /api/, the built app everywhere else. Not yet listening. */
+export function createApp(o: AppOptions): Server {
+  const now = o.now ?? (() => new Date());
+  const log = o.log ?? ((m: string) => console.error(m));
+  const schemas = new Map<string, string>();
+  for (const f of readdirSync(SCHEMA_DIR))
+    if (f.endsWith('.json')) schemas.set(f, readFileSync(new URL(f, SCHEMA_DIR), 'utf8'));
+  const ctx: ApiContext = {
+    store: o.store,
+    tokens: o.tokens,
+    adminToken: o.adminToken,
+    validators: createValidators(),
+    openapi: readFileSync(new URL('./openapi.json', import.meta.url), 'utf8'),
+    schemas,
+    now,
+  };
+  const limiter = new RateLimiter(o.rateLimitPerMinute);
+  const cors = new Set(o.corsOrigins ?? []);
+
+  async function handle(req: IncomingMessage, res: ServerResponse): Promise<void> {
+    for (const [k, v] of Object.entries(SECURITY_HEADERS)) res.setHeader(k, v);
+    const path = (req.url ?? '/').split('?')[0]!;
+    if (!path.startsWith('/api/')) {
+      if (req.method !== 'GET' && req.method !== 'HEAD')
+        throw new HttpError(405, 'method_not_allowed', `${req.method} is not allowed on ${path}`, [], {
+          Allow: 'GET, HEAD',
+        });
+      if (!serveStatic(o.distDir, req, res, path)) throw new HttpError(404, 'not_found', `no page ${path}`);
+      return;
+    }
+    const wait = limiter.take(clientIp(req, o.trustProxy ?? false));
+    if (wait > 0)
+      throw new HttpError(429, 'rate_limited', `too many requests; retry in ${wait} s`, [], {
+        'Retry-After': String(wait),
+      });
+    const origin = req.headers.origin;
+    if (origin !== undefined && cors.has(origin) && path.startsWith('/api/sessions')) {
+      res.setHeader('Access-Control-Allow-Origin', origin);
+      res.setHeader('Vary', 'Origin');
+      if (req.method === 'OPTIONS') {
+        res.writeHead(204, {
+          'Access-Control-Allow-Methods': 'POST, PUT',
+          'Access-Control-Allow-Headers': 'Content-Type, Authorization, Idempotency-Key',
+          'Access-Control-Max-Age': '600',
+        });
+        res.end();
+        return;
+      }
+    }
+    await handleApi(ctx, req, res, path);
+  }
+
+  const server = createServer((req, res) => {
+    handle(req, res).catch((err: unknown) => {
+      if (res.headersSent) {
+        log(`error after response started: ${(err as Error).stack ?? String(err)}`);
+        res.destroy();
+        return;
+      }
+      if (err instanceof HttpError) {
+        sendError(res, err);
+        return;
+      }
+      log(`${req.method} ${req.url}: ${(err as Error).stack ?? String(err)}`);
+      sendJson(res, 500, { error: 'internal', message: 'internal server error' });
+    });
+  });
+  server.requestTimeout = 30_000;
+  server.headersTimeout = 15_000;
+  return server;
+}

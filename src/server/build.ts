@@ -1,0 +1,49 @@
+import { spawnSync } from 'node:child_process';
+import { readdirSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+
+/** What the viewer and study are built from, relative to the repo root (src/server and tests are not). */
+const SOURCES = ['index.html', 'study.html', 'vite.config.ts', 'package.json', 'src', 'public', 'schemas'];
+const SKIP = new Set(['server', 'node_modules', '.git']);
+
+function newestMtime(path: string): number {
+  let st;
+  try {
+    st = statSync(path);
+  } catch {
+    return 0;
+  }
+  if (!st.isDirectory()) return st.mtimeMs;
+  let newest = 0;
+  for (const e of readdirSync(path, { withFileTypes: true })) {
+    if (SKIP.has(e.name)) continue;
+    newest = Math.max(newest, newestMtime(join(path, e.name)));
+  }
+  return newest;
+}
+
+/** Root-level *.html pages (vite's entry points). */
+function rootPages(root: string): string[] {
+  return readdirSync(root).filter((f) => f.endsWith('.html'));
+}
+
+/**
+ * Why the app needs building, or undefined when dist/ is up to date: dist/index.html is missing or
+ * older than the newest file among the pages, src/ (without src/server), public/, schemas/ and the
+ * vite config.
+ */
+export function buildReason(root: string, distDir: string): string | undefined {
+  const built = newestMtime(join(distDir, 'index.html'));
+  if (built === 0) return `${distDir} has no build yet`;
+  const sources = [...new Set([...SOURCES, ...rootPages(root)])];
+  const newest = Math.max(...sources.map((s) => newestMtime(join(root, s))));
+  return newest > built ? 'sources changed since the last build' : undefined;
+}
+
+/** Runs `vite build` in `root` (output inherited); throws when it fails. */
+export function runBuild(root: string): void {
+  const vite = join(root, 'node_modules', '.bin', 'vite');
+  const r = spawnSync(vite, ['build'], { cwd: root, stdio: 'inherit' });
+  if (r.error) throw new Error(`could not run ${vite}: ${r.error.message} (did you run npm install?)`);
+  if (r.status !== 0) throw new Error(`vite build failed (exit ${r.status ?? r.signal})`);
+}

@@ -1,0 +1,53 @@
+import { resolve } from 'node:path';
+
+/** Everything the server reads from its environment, resolved once at start. */
+export interface ServerConfig {
+  /** TCP port; 0 picks a free one (tests). Env PORT, default 8080. */
+  readonly port: number;
+  /** Interface to listen on. Env HOST, default 0.0.0.0 (all interfaces: participants reach it). */
+  readonly host: string;
+  /** Directory of the database, the server secret and the generated admin token. Env EMOFACE_DATA, default ./data. */
+  readonly dataDir: string;
+  /** Built app to serve (vite's outDir). Default ./dist. */
+  readonly distDir: string;
+  /** Admin token from EMOFACE_ADMIN_TOKEN; when absent one is generated into the data directory. */
+  readonly adminToken: string | undefined;
+  /** Requests per minute per client IP (token bucket, burst of the same size). Env EMOFACE_RATE_LIMIT, default 600; 0 disables. */
+  readonly rateLimitPerMinute: number;
+  /** Take the client IP from X-Forwarded-For (behind a reverse proxy only). Env EMOFACE_TRUST_PROXY=1. */
+  readonly trustProxy: boolean;
+  /** Origins allowed to call the participant API cross-origin. Env EMOFACE_CORS_ORIGINS (comma-separated); default none (CORS off). */
+  readonly corsOrigins: readonly string[];
+  /** Skip the build-if-needed step. Env EMOFACE_NO_BUILD=1 (tests, or a deploy that ships dist/). */
+  readonly noBuild: boolean;
+}
+
+function intVar(env: NodeJS.ProcessEnv, name: string, fallback: number, min: number, max: number): number {
+  const raw = env[name];
+  if (raw === undefined || raw === '') return fallback;
+  const n = Number(raw);
+  if (!Number.isInteger(n) || n < min || n > max)
+    throw new Error(`${name}=${JSON.stringify(raw)} is not an integer in [${min}, ${max}]`);
+  return n;
+}
+
+/** Reads the configuration from `env` (default process.env), relative paths against `cwd`. Throws naming a bad variable. */
+export function loadConfig(env: NodeJS.ProcessEnv = process.env, cwd: string = process.cwd()): ServerConfig {
+  const adminToken = env.EMOFACE_ADMIN_TOKEN;
+  if (adminToken !== undefined && adminToken !== '' && adminToken.length < 16)
+    throw new Error('EMOFACE_ADMIN_TOKEN must be at least 16 characters long');
+  return {
+    port: intVar(env, 'PORT', 8080, 0, 65535),
+    host: env.HOST || '0.0.0.0',
+    dataDir: resolve(cwd, env.EMOFACE_DATA || 'data'),
+    distDir: resolve(cwd, 'dist'),
+    adminToken: adminToken || undefined,
+    rateLimitPerMinute: intVar(env, 'EMOFACE_RATE_LIMIT', 600, 0, 10_000_000),
+    trustProxy: env.EMOFACE_TRUST_PROXY === '1',
+    corsOrigins: (env.EMOFACE_CORS_ORIGINS ?? '')
+      .split(',')
+      .map((s) => s.trim())
+      .filter((s) => s !== ''),
+    noBuild: env.EMOFACE_NO_BUILD === '1',
+  };
+}

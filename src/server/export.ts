@@ -1,0 +1,126 @@
+import type { ServerResponse } from 'node:http';
+import type { ResultsStore } from './store.js';
+
+/** Columns of the tidy CSV export, in order: one row per trial × rated label. */
+export const CSV_COLUMNS = [
+  'server_session_id',
+  'session_id',
+  'participant_id',
+  'protocol_id',
+  'protocol_version',
+  'started_at',
+  'completed_at',
+  'trial_index',
+  'practice',
+  'condition_id',
+  'head',
+  'distance_m',
+  'view',
+  'intensity',
+  'expression',
+  'label',
+  'label_position',
+  'rating',
+  'scale_points',
+  'naturalness',
+  'nr_shows',
+  'response_time_ms',
+] as const;
+
+/**
+ * One CSV cell (RFC 4180). Text that a spreadsheet would run as a formula (starting with = + - @,
+ * tab or CR) is prefixed with a single quote; numbers are written as they are.
+ */
+export function csvCell(value: unknown): string {
+  if (value === null || value === undefined) return '';
+  if (typeof value === 'number' || typeof value === 'boolean') return String(value);
+  let s = String(value);
+  if (/^[=+\-@\t\r]/.test(s)) s = `'${s}`;
+  return /[",\r\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+}
+
+interface ExportTrial {
+  index: number;
+  practice: boolean;
+  conditionId: number;
+  condition: { head: string; distance: number; view: string; intensity: number };
+  expression: string;
+  ratings: Record<string, number>;
+  naturalness: number;
+  nrShows: number;
+  responseTimeMs: number;
+}
+interface ExportDoc {
+  protocol: { id: string; version: string; scale?: { points?: number } };
+  participant: { id: string };
+  session: { id: string; labelOrder: string[]; startedAt: string; completedAt: string | null };
+  trials: ExportTrial[];
+}
+
+/** Streams the JSON export (schemas/results-export.schema.json), one document at a time. */
+export function writeJsonExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
+  res.writeHead(200, {
+    'Content-Type': 'application/json; charset=utf-8',
+    'Cache-Control': 'no-store',
+    'Content-Disposition': `attachment; filename="emoface-results-${exportedAt.slice(0, 10)}.json"`,
+  });
+  res.write(
+    `{"schemaVersion":"emoface-results-export/1","exportedAt":${JSON.stringify(exportedAt)},"results":[`,
+  );
+  let first = true;
+  for (const { doc } of store.documents()) {
+    res.write((first ? '' : ',') + JSON.stringify(doc));
+    first = false;
+  }
+  res.end(']}');
+}
+
+/** Streams the tidy CSV export: a header row, then one row per trial × label, sessions oldest first. */
+export function writeCsvExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
+  res.writeHead(200, {
+    'Content-Type': 'text/csv; charset=utf-8',
+    'Cache-Control': 'no-store',
+    'Content-Disposition': `attachment; filename="emoface-results-${exportedAt.slice(0, 10)}.csv"`,
+  });
+  res.write(CSV_COLUMNS.join(',') + '\r\n');
+  for (const { sessionId, doc } of store.documents()) {
+    const d = doc as unknown as ExportDoc;
+    const lines: string[] = [];
+    for (const t of d.trials) {
+      const labels = [
+        ...d.session.labelOrder.filter((l) => l in t.ratings),
+        ...Object.keys(t.ratings).filter((l) => !d.session.labelOrder.includes(l)),
+      ];
+      for (const label of labels) {
+        const pos = d.session.labelOrder.indexOf(label);
+        const row = [
+          sessionId,
+          d.session.id,
+          d.participant.id,
+          d.protocol.id,
+          d.protocol.version,
+          d.session.startedAt,
+          d.session.completedAt,
+          t.index,
+          t.practice,
+          t.conditionId,
+          t.condition.head,
+          t.condition.distance,
+          t.condition.view,
+          t.condition.intensity,
+          t.expression,
+          label,
+          pos >= 0 ? pos + 1 : null,
+          t.ratings[label],
+          d.protocol.scale?.points,
+          t.naturalness,
+          t.nrShows,
+          t.responseTimeMs,
+        ];
+        lines.push(row.map(csvCell).join(','));
+      }
+    }
+    if (lines.length > 0) res.write(lines.join('\r\n') + '\r\n');
+  }
+  res.end();
+}
