@@ -1,5 +1,5 @@
 /** Writes one head as a glb with glTF Transform: `Face` (all morph targets), `EyeLeft`, `EyeRight`. */
-import { Document, NodeIO, type Material, type Primitive } from '@gltf-transform/core';
+import { Document, Logger, NodeIO, type Material, type Primitive } from '@gltf-transform/core';
 import type { EyeMesh } from './eyes.js';
 
 /** One primitive of the Face mesh. */
@@ -36,6 +36,54 @@ export interface HeadFile {
   readonly generator: string;
 }
 
+/** Quantisation step of the morph targets (m): normalised int16 over ±1 m (KHR_mesh_quantization). */
+export const TARGET_STEP = 1 / 32767;
+const QUANTIZED = 'emoface:q';
+
+/** Float → normalised int (round to nearest), as KHR_mesh_quantization stores it. */
+function quantize(values: Float32Array, max: number, Out: Int16ArrayConstructor | Int8ArrayConstructor): Int16Array | Int8Array {
+  const out = new Out(values.length);
+  for (let i = 0; i < values.length; i++) out[i] = Math.round(Math.min(1, Math.max(-1, values[i]!)) * max);
+  return out;
+}
+
+/**
+ * glTF Transform writes sparse values of normalised accessors wrongly, so quantised accessors are
+ * written as plain integers and marked normalised here, in the glb's JSON chunk (min/max rescaled).
+ */
+function markNormalized(glb: Uint8Array): Uint8Array {
+  const view = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
+  const jsonLength = view.getUint32(12, true);
+  const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLength))) as {
+    accessors: { name?: string; componentType: number; normalized?: boolean; min?: number[]; max?: number[] }[];
+    extensionsUsed?: string[];
+    extensionsRequired?: string[];
+  };
+  for (const a of json.accessors) {
+    if (a.name !== QUANTIZED) continue;
+    delete a.name;
+    a.normalized = true;
+    const scale = a.componentType === 5122 ? 32767 : 127;
+    if (a.min) a.min = a.min.map((x) => Math.max(-1, x / scale));
+    if (a.max) a.max = a.max.map((x) => Math.max(-1, x / scale));
+  }
+  json.extensionsUsed = [...(json.extensionsUsed ?? []), 'KHR_mesh_quantization'];
+  json.extensionsRequired = [...(json.extensionsRequired ?? []), 'KHR_mesh_quantization'];
+  let text = JSON.stringify(json);
+  while (text.length % 4 !== 0) text += ' ';
+  const jsonBytes = new TextEncoder().encode(text);
+  const rest = glb.subarray(20 + jsonLength);
+  const out = new Uint8Array(20 + jsonBytes.length + rest.length);
+  const o = new DataView(out.buffer);
+  out.set(glb.subarray(0, 12));
+  o.setUint32(8, out.length, true);
+  o.setUint32(12, jsonBytes.length, true);
+  o.setUint32(16, 0x4e4f534a, true);
+  out.set(jsonBytes, 20);
+  out.set(rest, 20 + jsonBytes.length);
+  return out;
+}
+
 function toBytes(colors: Float32Array): Uint8Array {
   return Uint8Array.from(colors, (c) => Math.round(Math.min(1, Math.max(0, c)) * 255));
 }
@@ -69,7 +117,7 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     const prim = doc
       .createPrimitive()
       .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setArray(positions).setBuffer(buffer))
-      .setAttribute('NORMAL', doc.createAccessor().setType('VEC3').setArray(normals).setBuffer(buffer))
+      .setAttribute('NORMAL', doc.createAccessor(QUANTIZED).setType('VEC3').setArray(quantize(normals, 127, Int8Array)).setBuffer(buffer))
       .setIndices(doc.createAccessor().setType('SCALAR').setArray(indices).setBuffer(buffer))
       .setMaterial(material(mat));
     if (colors) {
@@ -87,7 +135,7 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     for (const name of head.targetNames) {
       const d = p.targets.get(name);
       if (!d) throw new Error(`primitive ${p.name} lacks target ${name}`);
-      const acc = doc.createAccessor().setType('VEC3').setArray(d).setSparse(true).setBuffer(buffer);
+      const acc = doc.createAccessor(QUANTIZED).setType('VEC3').setArray(quantize(d, 32767, Int16Array)).setSparse(true).setBuffer(buffer);
       prim.addTarget(doc.createPrimitiveTarget(name).setAttribute('POSITION', acc));
     }
     mesh.addPrimitive(prim);
@@ -110,5 +158,5 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     );
   }
   doc.createScene('HeadScene').addChild(root);
-  return new NodeIO().writeBinary(doc);
+  return markNormalized(await new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR)).writeBinary(doc));
 }

@@ -54,12 +54,16 @@ class StripBuilder {
    * Adds one hair: a strip along `points` (root first) with half-widths `widths`, facing `normal`.
    */
   add(root: Root, points: readonly V3[], widths: readonly number[]): void {
+    // Two vertices per point, except a zero-width tip, which is one.
     const base = this.pos.length / 3;
+    const last = points.length - 1;
+    const pointed = widths[last] === 0;
     for (let i = 0; i < points.length; i++) {
       const p = points[i]!;
-      const along = norm(sub(points[Math.min(i + 1, points.length - 1)]!, points[Math.max(i - 1, 0)]!));
+      const along = norm(sub(points[Math.min(i + 1, last)]!, points[Math.max(i - 1, 0)]!));
       const side = norm(cross(root.normal, along));
-      for (const s of [-1, 1]) {
+      const sides = pointed && i === last ? [0] : [-1, 1];
+      for (const s of sides) {
         const w = s * widths[i]!;
         this.pos.push(p[0] + side[0] * w, p[1] + side[1] * w, p[2] + side[2] * w);
         this.nrm.push(...root.normal);
@@ -68,7 +72,8 @@ class StripBuilder {
       }
       if (i > 0) {
         const a = base + 2 * (i - 1);
-        this.idx.push(a, a + 1, a + 2, a + 1, a + 3, a + 2);
+        if (pointed && i === last) this.idx.push(a, a + 1, a + 2);
+        else this.idx.push(a, a + 1, a + 2, a + 1, a + 3, a + 2);
       }
     }
   }
@@ -79,6 +84,7 @@ class StripBuilder {
       normals: Float64Array.from(this.nrm),
       indices: Uint32Array.from(this.idx),
       source: new Int32Array(n).fill(-1),
+      dataSource: new Int32Array(n).fill(-1),
       bindVertices: Uint32Array.from(this.bindV),
       bindWeights: Float32Array.from(this.bindW),
     };
@@ -146,7 +152,7 @@ export function buildHair(
       const t = norm(sub(dir2, root.normal.map((q) => q * dot(dir2, root.normal)) as V3));
       const len = options.browLength * (0.0075 - 0.003 * sc) * (0.75 + 0.5 * rand());
       const lift = 0.00025;
-      const pts: V3[] = [0, 0.5, 1].map((f) => {
+      const pts: V3[] = [0, 1].map((f) => {
         const curl = -0.12 * f * f * len;
         return [
           root.point[0] + root.normal[0] * (lift + 0.0006 * f) + t[0] * f * len + root.normal[0] * curl,
@@ -154,7 +160,7 @@ export function buildHair(
           root.point[2] + root.normal[2] * (lift + 0.0006 * f) + t[2] * f * len + root.normal[2] * curl,
         ];
       });
-      out.add(root, pts, [0.00022, 0.00016, 0.00003]);
+      out.add(root, pts, [0.00026, 0]);
     }
     // Upper lashes along the lid margin: scan up from the eye centre until the ray meets skin in
     // front of the cornea; that first skin point is the margin.
@@ -175,18 +181,18 @@ export function buildHair(
       }
       if (!root) continue;
       const edge = 1 - Math.abs(2 * s - 1);
-      const len = (0.0045 + 0.0055 * Math.sqrt(edge)) * (0.85 + 0.3 * rand());
+      const len = (0.0035 + 0.004 * Math.sqrt(edge)) * (0.85 + 0.3 * rand());
       const out3 = norm(sub(root.point, c));
       const fwd = norm([out3[0] * 0.6 + side * 0.15 * (s - 0.4), 0.1, 1]);
-      const pts: V3[] = [0, 0.4, 0.75, 1].map((f) => {
-        const up = (0.15 + 0.85 * f * f) * len * 0.9;
+      const pts: V3[] = [0, 0.5, 1].map((f) => {
+        const up = (0.1 + 0.9 * f * f) * len * 0.8;
         return [
           root!.point[0] + fwd[0] * f * len * 0.8,
           root!.point[1] + up - 0.0003 + 0.0003 * (1 - f),
           root!.point[2] + 0.0002 + fwd[2] * f * len * 0.65,
         ];
       });
-      out.add(root, pts, [0.00016, 0.00013, 0.00008, 0.00002]);
+      out.add(root, pts, [0.00022, 0.00015, 0]);
     }
   }
   return out.build();

@@ -32,11 +32,11 @@ export const HEADS: readonly HeadSpec[] = [
     macroTargets: [{ file: 'targets/macrodetails/caucasian-male-young.target.gz', weight: 1 }],
     skin: [0.8, 0.64, 0.56],
     lips: [0.7, 0.44, 0.42],
-    brow: [0.16, 0.11, 0.08],
+    brow: [0.27, 0.19, 0.13],
     iris: [0.33, 0.42, 0.5],
     irisInner: [0.42, 0.38, 0.24],
     hairSeed: 1,
-    browHairs: 300,
+    browHairs: 200,
     browLength: 1.1,
   },
   {
@@ -45,11 +45,11 @@ export const HEADS: readonly HeadSpec[] = [
     macroTargets: [{ file: 'targets/macrodetails/caucasian-female-young.target.gz', weight: 1 }],
     skin: [0.88, 0.73, 0.66],
     lips: [0.76, 0.42, 0.44],
-    brow: [0.22, 0.14, 0.09],
+    brow: [0.33, 0.22, 0.15],
     iris: [0.36, 0.24, 0.13],
     irisInner: [0.45, 0.32, 0.15],
     hairSeed: 2,
-    browHairs: 240,
+    browHairs: 170,
     browLength: 0.9,
   },
 ];
@@ -68,18 +68,18 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   const rig = buildRig(head);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: spec.browHairs,
-    lashes: 70,
+    lashes: 55,
     seed: spec.hairSeed,
     browLength: spec.browLength,
   });
 
   // Skin colour: base tone, lips and mouth interior from the CC0 masks, brow shadow under the hairs.
   const nSkin = head.skin.source.length;
+  // Hair roots darken the skin under them: brows a little per hair, lash roots into a lash line.
   const browShade = new Float64Array(nSkin);
-  const browEnd = hair.bindVertices.length / 3;
-  for (let v = 0; v < browEnd; v++) {
-    if (head.skin.positions[3 * hair.bindVertices[3 * v]! + 1]! < 0.012) continue; // lashes
-    for (let k = 0; k < 3; k++) browShade[hair.bindVertices[3 * v + k]!]! += 0.012 * hair.bindWeights[3 * v + k]!;
+  for (let v = 0; v < hair.bindVertices.length / 3; v++) {
+    const lash = head.skin.positions[3 * hair.bindVertices[3 * v]! + 1]! < 0.012;
+    for (let k = 0; k < 3; k++) browShade[hair.bindVertices[3 * v + k]!]! += (lash ? 0.03 : 0.015) * hair.bindWeights[3 * v + k]!;
   }
   const skinLin = srgbToLinear(spec.skin), lipsLin = srgbToLinear(spec.lips), browLin = srgbToLinear(spec.brow);
   const mouthLin = srgbToLinear([0.42, 0.16, 0.16]);
@@ -87,7 +87,7 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   for (let v = 0; v < nSkin; v++) {
     let c = lerp(skinLin, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
     c = lerp(c, mouthLin, smoothstep(0.2, 0.8, head.skinData.insideMouth[v]!));
-    c = lerp(c, browLin, Math.min(0.35, browShade[v]!));
+    c = lerp(c, browLin, Math.min(0.45, browShade[v]!));
     skinColors.set(c, 3 * v);
   }
 
@@ -100,7 +100,7 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   parts.forEach((p, i) => {
     mouthPos.set(p.positions, 3 * offset);
     mouthNrm.set(vertexNormals(p.positions, p.indices), 3 * offset);
-    const col = srgbToLinear(i < 2 ? [0.9, 0.87, 0.8] : [0.72, 0.36, 0.36]);
+    const col = srgbToLinear(i < 2 ? [0.88, 0.85, 0.78] : [0.62, 0.32, 0.32]);
     for (let v = 0; v < p.source.length; v++) mouthCol.set(col, 3 * (offset + v));
     p.indices.forEach((k) => mouthIdx.push(k + offset));
     offset += p.source.length;

@@ -164,9 +164,15 @@ export function buildRig(head: HeadBase): Rig {
   const midline = (v: number) => Math.abs(x(v)) < 1e-4;
   const chin = argBest(n, (v) => (midline(v) && !upperFace(v) && y(v) < mouthY - 0.025 ? z(v) : -Infinity));
   const noseTip = argBest(n, (v) => (midline(v) && y(v) > mouthY ? z(v) : -Infinity));
-  const subnasale = argBest(n, (v) => (midline(v) && upperFace(v) && y(v) < y(noseTip) - 0.005 && y(v) > mouthY && !lipsMask(v) ? -z(v) : -Infinity));
+  // Subnasale: the deepest point of the front midline profile between the nose tip and the upper lip.
+  const subnasale = argBest(n, (v) =>
+    midline(v) && upperFace(v) && y(v) < y(noseTip) - 0.005 && y(v) > mouthY && !lipsMask(v) && z(v) > z(noseTip) - 0.02 ? -z(v) : -Infinity,
+  );
   const eye = (side: 1 | -1) => (side > 0 ? head.eyeCentres.left : head.eyeCentres.right);
-  const lidAnchor = (w: Float32Array) => argBest(n, (v) => (w[v]! > 0.999 ? z(v) : w[v]! - 1));
+  // Lid anchors: the front lid-margin vertex nearest the eye's vertical midline among the strongly
+  // weighted (≥ 0.8) lid vertices.
+  const lidAnchor = (w: Float32Array, side: 1 | -1) =>
+    argBest(n, (v) => (w[v]! >= 0.8 && z(v) > eye(side)[2] + 0.01 ? -Math.abs(x(v) - eye(side)[0]) : -Infinity));
   const cheek = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.006, eye(side)[1] - 0.032);
   const browInner = (side: 1 | -1) => frontVertex(skin, eye(side)[0] - side * 0.013, eye(side)[1] + 0.021);
   const browOuter = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.017, eye(side)[1] + 0.021);
@@ -182,10 +188,10 @@ export function buildRig(head: HeadBase): Rig {
     LipCornerRight: cornerR,
     CheekLeft: cheek(1),
     CheekRight: cheek(-1),
-    LidLowerLeft: lidAnchor(lids.lower.left),
-    LidLowerRight: lidAnchor(lids.lower.right),
-    LidUpperLeft: lidAnchor(lids.upper.left),
-    LidUpperRight: lidAnchor(lids.upper.right),
+    LidLowerLeft: lidAnchor(lids.lower.left, 1),
+    LidLowerRight: lidAnchor(lids.lower.right, -1),
+    LidUpperLeft: lidAnchor(lids.upper.left, 1),
+    LidUpperRight: lidAnchor(lids.upper.right, -1),
     BrowInnerLeft: browInner(1),
     BrowInnerRight: browInner(-1),
     BrowOuterLeft: browOuter(1),

@@ -112,17 +112,15 @@ export function blinkTargets(head: HeadBase, rig: Rig, hair: HairPart, info: { l
     const c = head.eyeCentres[side];
     const up = rig.lids.upper[side], lo = rig.lids.lower[side];
     const elevation = (v: number) => Math.atan2(P[3 * v + 1]! - c[1], P[3 * v + 2]! - c[2]);
-    // Margin elevations: the front-most fully weighted vertex of each lid.
-    const margin = (w: Float32Array) => {
-      let best = -1;
-      for (let v = 0; v < n; v++) if (w[v]! > 0.999 && (best < 0 || P[3 * v + 2]! > P[3 * best + 2]!)) best = v;
-      if (best < 0) throw new Error(`no ${side} lid margin`);
-      return elevation(best);
-    };
-    const gap = margin(up) - margin(lo);
+    // Margin elevations at the lid anchors (mid-lid margin vertices); the angles are for weight 1.
+    const Side = side === 'left' ? 'Left' : 'Right';
+    const anchor = (f: string) => rig.anchors.find((a) => a.feature === f)!;
+    const upA = anchor(`LidUpper${Side}`), loA = anchor(`LidLower${Side}`);
+    const gap = elevation(upA.skinVertex) - elevation(loA.skinVertex);
+    // The margins meet a fifth of the way down from the upper one, overlapping by 0.03 rad each.
     const given = info[side];
-    const upperAngle = given?.upperAngle ?? 0.8 * gap + 0.03;
-    const lowerAngle = given?.lowerAngle ?? -(0.2 * gap + 0.03);
+    const upperAngle = given?.upperAngle ?? (0.8 * gap + 0.03) / up[upA.skinVertex]!;
+    const lowerAngle = given?.lowerAngle ?? -(0.2 * gap + 0.03) / lo[loA.skinVertex]!;
     result[side] = { upperAngle, lowerAngle };
     const clear = head.corneaRadius + 0.0004;
     const skin = new Float32Array(3 * n);

@@ -1,0 +1,258 @@
+/**
+ * The committed heads (public/heads/*.glb + *.rig.json): morph-target contract, rig regions, baked
+ * expressions and blinks. Reads the glb with glTF Transform; numbers are asserted, so these fail when
+ * the rig is wrong.
+ */
+import { readFileSync } from 'node:fs';
+import { Document, NodeIO, type Primitive } from '@gltf-transform/core';
+import { KHRMeshQuantization } from '@gltf-transform/extensions';
+import Ajv2020 from 'ajv/dist/2020.js';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
+import { BASIS_AXES, REQUIRED_TARGETS } from '../src/render/names.js';
+
+/** Morph targets are normalised int16 over ±1 m (KHR_mesh_quantization). */
+const STEP = 1 / 32767;
+const HEADS = ['male', 'female'] as const;
+
+interface RigJson {
+  pivots: { neck: number[]; eyeLeft: number[]; eyeRight: number[] };
+  eyeRadius: number;
+  corneaRadius: number;
+  anchors: {
+    feature: string;
+    position: number[];
+    skinVertex: number;
+    region: { kind: string; peak: number; radius?: number; skinVertexCount: number; extent: number };
+  }[];
+  targetNames: string[];
+}
+
+interface Loaded {
+  doc: Document;
+  rig: RigJson;
+  names: string[];
+  /** Primitive name → target name → decoded xyz per vertex (m). */
+  targets: Map<string, Map<string, Float64Array>>;
+  /** Primitive name → neutral positions. */
+  positions: Map<string, Float64Array>;
+}
+
+const PRIMS = ['skin', 'hair', 'mouth'] as const;
+
+function decode(prim: Primitive, names: string[]): Map<string, Float64Array> {
+  const out = new Map<string, Float64Array>();
+  prim.listTargets().forEach((t, i) => {
+    const acc = t.getAttribute('POSITION')!;
+    const arr = new Float64Array(acc.getCount() * 3);
+    const el: number[] = [];
+    for (let v = 0; v < acc.getCount(); v++) arr.set(acc.getElement(v, el), 3 * v);
+    out.set(names[i]!, arr);
+  });
+  return out;
+}
+
+async function load(name: string): Promise<Loaded> {
+  const io = new NodeIO().registerExtensions([KHRMeshQuantization]);
+  const doc = await io.read(`public/heads/${name}.glb`);
+  const rig = JSON.parse(readFileSync(`public/heads/${name}.rig.json`, 'utf8')) as RigJson;
+  const face = doc.getRoot().listMeshes().find((m) => m.getName() === 'Face')!;
+  const names = (face.getExtras() as { targetNames: string[] }).targetNames;
+  const targets = new Map<string, Map<string, Float64Array>>();
+  const positions = new Map<string, Float64Array>();
+  face.listPrimitives().forEach((p, i) => {
+    const key = PRIMS[i]!;
+    targets.set(key, decode(p, names));
+    positions.set(key, Float64Array.from(p.getAttribute('POSITION')!.getArray()!));
+  });
+  return { doc, rig, names, targets, positions };
+}
+
+/** Per-vertex weight of a feature (its .x target's x component). */
+function weights(h: Loaded, prim: string, feature: string): Float64Array {
+  const d = h.targets.get(prim)!.get(`${feature}.x`)!;
+  return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v]!);
+}
+const support = (w: Float64Array) => new Set([...w.keys()].filter((v) => w[v]! > 0));
+
+describe.each(HEADS)('%s head', (name) => {
+  let h: Loaded;
+  beforeAll(async () => {
+    h = await load(name);
+  });
+
+  it('has Face, EyeLeft and EyeRight nodes; every Face primitive carries all targets in order', () => {
+    const nodes = h.doc.getRoot().listNodes().map((n) => n.getName());
+    expect(nodes).toEqual(expect.arrayContaining(['Head', 'Face', 'EyeLeft', 'EyeRight']));
+    expect(h.names.slice(0, REQUIRED_TARGETS.length)).toEqual([...REQUIRED_TARGETS]);
+    expect(h.names).toEqual(h.rig.targetNames);
+    const face = h.doc.getRoot().listMeshes().find((m) => m.getName() === 'Face')!;
+    expect(face.listPrimitives()).toHaveLength(3);
+    for (const p of face.listPrimitives()) {
+      expect(p.listTargets().map((t) => t.getName())).toEqual(h.names);
+    }
+  });
+
+  it('eyeballs are separate, never deformed, centred on the rig pivots, left at +x', () => {
+    const root = h.doc.getRoot();
+    for (const [node, pivot] of [['EyeLeft', h.rig.pivots.eyeLeft], ['EyeRight', h.rig.pivots.eyeRight]] as const) {
+      const n = root.listNodes().find((x) => x.getName() === node)!;
+      expect(n.getTranslation()[0]).toBeCloseTo(pivot[0]!, 5);
+      expect(n.getTranslation()[1]).toBeCloseTo(pivot[1]!, 5);
+      for (const p of n.getMesh()!.listPrimitives()) expect(p.listTargets()).toHaveLength(0);
+    }
+    expect(h.rig.pivots.eyeLeft[0]).toBeGreaterThan(0.02);
+    expect(h.rig.pivots.eyeRight[0]).toBeLessThan(-0.02);
+  });
+
+  it('basis targets are weight × unit axis with weights in [0, 1]', () => {
+    let outside = 0, offAxis = 0, axisMismatch = 0, nonZero = 0;
+    for (const prim of PRIMS) {
+      for (const f of FEATURES) {
+        const w = weights(h, prim, f);
+        BASIS_AXES.forEach((axis, a) => {
+          const d = h.targets.get(prim)!.get(`${f}.${axis}`)!;
+          for (let v = 0; v < w.length; v++) {
+            for (let c = 0; c < 3; c++) {
+              const value = d[3 * v + c]!;
+              if (c !== a) {
+                if (value !== 0) offAxis++;
+                continue;
+              }
+              if (value < 0 || value > 1) outside++;
+              if (Math.abs(value - w[v]!) > STEP) axisMismatch++;
+              if (value > 0) nonZero++;
+            }
+          }
+        });
+      }
+    }
+    expect({ outside, offAxis, axisMismatch }).toEqual({ outside: 0, offAxis: 0, axisMismatch: 0 });
+    expect(nonZero).toBeGreaterThan(1000);
+  });
+
+  it('upper and lower lips never share a vertex, and the mouth is closed in neutral', () => {
+    const upper = new Set([...support(weights(h, 'skin', 'LipUpperLeft')), ...support(weights(h, 'skin', 'LipUpperRight'))]);
+    const lower = new Set([...support(weights(h, 'skin', 'LipLowerLeft')), ...support(weights(h, 'skin', 'LipLowerRight'))]);
+    expect(upper.size).toBeGreaterThan(50);
+    expect(lower.size).toBeGreaterThan(50);
+    expect([...upper].filter((v) => lower.has(v))).toEqual([]);
+    // Closed mouth: the two lip regions come within 1 mm of each other.
+    const P = h.positions.get('skin')!;
+    let closest = Infinity;
+    for (const u of upper) for (const l of lower) closest = Math.min(closest, Math.hypot(P[3 * u]! - P[3 * l]!, P[3 * u + 1]! - P[3 * l + 1]!, P[3 * u + 2]! - P[3 * l + 2]!));
+    expect(closest).toBeLessThan(0.001);
+  });
+
+  it('upper and lower eyelids never share a vertex', () => {
+    for (const side of ['Left', 'Right']) {
+      const up = support(weights(h, 'skin', `LidUpper${side}`));
+      const lo = support(weights(h, 'skin', `LidLower${side}`));
+      expect(up.size).toBeGreaterThan(20);
+      expect(lo.size).toBeGreaterThan(20);
+      expect([...up].filter((v) => lo.has(v))).toEqual([]);
+    }
+  });
+
+  it('each anchor moves only its own region, on its own side, as the rig JSON describes', () => {
+    const P = h.positions.get('skin')!;
+    for (const a of h.rig.anchors) {
+      const w = weights(h, 'skin', a.feature);
+      const moved = [...support(w)];
+      expect(moved.length, a.feature).toBe(a.region.skinVertexCount);
+      // The anchor sits on its vertex and is (nearly) the most weighted point.
+      expect(P[3 * a.skinVertex]!).toBeCloseTo(a.position[0]!, 5);
+      expect(w[a.skinVertex]!, a.feature).toBeGreaterThan(0.8 * a.region.peak);
+      let maxW = 0, cx = 0, sw = 0;
+      for (const v of moved) {
+        const d = Math.hypot(P[3 * v]! - a.position[0]!, P[3 * v + 1]! - a.position[1]!, P[3 * v + 2]! - a.position[2]!);
+        if (a.region.radius !== undefined) expect(d, `${a.feature} vertex ${v}`).toBeLessThanOrEqual(a.region.radius + 1e-6);
+        expect(d).toBeLessThanOrEqual(a.region.extent + 1e-6);
+        maxW = Math.max(maxW, w[v]!);
+        cx += w[v]! * P[3 * v]!;
+        sw += w[v]!;
+      }
+      expect(maxW).toBeLessThanOrEqual(a.region.peak + STEP);
+      if (a.feature.endsWith('Left')) expect(cx / sw, a.feature).toBeGreaterThan(0.005);
+      if (a.feature.endsWith('Right')) expect(cx / sw, a.feature).toBeLessThan(-0.005);
+      if (a.feature === 'Jaw' || a.feature === 'Nostrils') expect(Math.abs(cx / sw)).toBeLessThan(0.001);
+    }
+  });
+
+  it('the jaw moves the lower teeth and tongue rigidly and leaves the upper teeth', () => {
+    const w = weights(h, 'mouth', 'Jaw');
+    const ones = [...w].filter((x) => x === 1).length;
+    const zeros = [...w].filter((x) => x === 0).length;
+    expect(ones + zeros).toBe(w.length);
+    expect(zeros).toBeGreaterThan(20); // upper teeth
+    expect(ones).toBeGreaterThan(w.length / 2); // lower teeth + tongue
+    for (const f of FEATURES) if (f !== 'Jaw') expect(support(weights(h, 'mouth', f)).size, f).toBe(0);
+  });
+
+  it.each(EXPRESSION_IDS)('baked expression %s equals the basis weighted by the engine vectors', (id) => {
+    const vectors = expressionVectors(id, 1);
+    for (const prim of PRIMS) {
+      const t = h.targets.get(prim)!;
+      const baked = t.get(id)!;
+      const sum = new Float64Array(baked.length);
+      let gain = 0;
+      for (const f of FEATURES) {
+        const r = toRendererFrame(vectors[f]);
+        BASIS_AXES.forEach((axis, a) => {
+          const b = t.get(`${f}.${axis}`)!;
+          gain += Math.abs(r[a]!);
+          for (let i = 0; i < b.length; i++) sum[i]! += r[a]! * b[i]!;
+        });
+      }
+      const tolerance = STEP * (0.5 + 0.5 * gain) + 1e-9;
+      let worst = 0, largest = 0;
+      for (let i = 0; i < sum.length; i++) {
+        worst = Math.max(worst, Math.abs(sum[i]! - baked[i]!));
+        largest = Math.max(largest, Math.abs(baked[i]!));
+      }
+      expect(worst, `${prim} ${id}`).toBeLessThanOrEqual(tolerance);
+      if (prim === 'skin') expect(largest, id).toBeGreaterThan(0.003);
+    }
+  });
+
+  it.each(['Left', 'Right'])('Blink.%s closes that eye: the lids meet and stay outside the cornea', (side) => {
+    const blink = h.targets.get('skin')!.get(`Blink.${side}`)!;
+    const P = h.positions.get('skin')!;
+    const c = side === 'Left' ? h.rig.pivots.eyeLeft : h.rig.pivots.eyeRight;
+    const sign = side === 'Left' ? 1 : -1;
+    for (let v = 0; v < P.length / 3; v++) {
+      if (blink[3 * v] || blink[3 * v + 1] || blink[3 * v + 2]) expect(Math.sign(P[3 * v]!), `vertex ${v}`).toBe(sign);
+    }
+    const up = h.rig.anchors.find((a) => a.feature === `LidUpper${side}`)!.skinVertex;
+    const lo = h.rig.anchors.find((a) => a.feature === `LidLower${side}`)!.skinVertex;
+    const at = (v: number, t: number) => [0, 1, 2].map((d) => P[3 * v + d]! + t * blink[3 * v + d]! - c[d]!);
+    expect(at(up, 1)[1]! - at(up, 0)[1]!).toBeLessThan(-0.005); // upper margin comes down > 5 mm
+    expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(0.0015); // and meets the lower one
+    for (let v = 0; v < P.length / 3; v++) {
+      if (!(blink[3 * v + 1] || blink[3 * v + 2])) continue;
+      const p0 = at(v, 0);
+      if (p0[2]! <= 0 || Math.hypot(...p0) < h.rig.corneaRadius) continue;
+      for (const t of [0.25, 0.5, 0.75, 1]) {
+        expect(Math.hypot(...at(v, t)), `vertex ${v} at ${t}`).toBeGreaterThan(h.rig.corneaRadius - 0.0002);
+      }
+    }
+  });
+});
+
+describe('rig JSON', () => {
+  const ajv = new Ajv2020({ allErrors: true, strict: true });
+  const validate = ajv.compile(JSON.parse(readFileSync('schemas/rig.schema.json', 'utf8')) as object);
+
+  it.each(HEADS)('%s.rig.json validates against schemas/rig.schema.json', (name) => {
+    const rig = JSON.parse(readFileSync(`public/heads/${name}.rig.json`, 'utf8')) as unknown;
+    expect(validate(rig), JSON.stringify(validate.errors)).toBe(true);
+  });
+
+  it('rejects a rig with a missing anchor or a weight peak above 1', () => {
+    const rig = JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')) as RigJson;
+    expect(validate({ ...rig, anchors: rig.anchors.slice(1) })).toBe(false);
+    const bad = structuredClone(rig);
+    bad.anchors[0]!.region.peak = 1.5;
+    expect(validate(bad)).toBe(false);
+  });
+});
