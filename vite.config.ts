@@ -1,7 +1,15 @@
+import { resolve } from 'node:path';
 import { defineConfig } from 'vite';
 
+const page = (name: string) => resolve(import.meta.dirname, name);
+
 export default defineConfig({
-  build: { target: 'es2022', outDir: 'dist', sourcemap: true },
+  build: {
+    target: 'es2022',
+    outDir: 'dist',
+    sourcemap: true,
+    rollupOptions: { input: { index: page('index.html'), study: page('study.html') } },
+  },
   server: { port: Number(process.env.PORT ?? 5173) },
   preview: { port: Number(process.env.PORT ?? 8080), strictPort: true },
 });

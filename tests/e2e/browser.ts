@@ -1,0 +1,64 @@
+/**
+ * Shared setup of the browser tests: one production build, served by `vite preview` on a free loopback
+ * port, and Debian's chromium driven by playwright-core (nothing is downloaded).
+ */
+import { execFileSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { chromium, type Browser, type ConsoleMessage, type Page } from 'playwright-core';
+import { preview, type PreviewServer } from 'vite';
+
+export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+export const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+];
+
+const root = new URL('../..', import.meta.url).pathname;
+let built = false;
+
+/** Builds the app once per test process (`vite build`). */
+export function buildOnce(): void {
+  if (built) return;
+  execFileSync(process.execPath, [`${root}node_modules/vite/bin/vite.js`, 'build', '--logLevel', 'warn'], {
+    cwd: root,
+    stdio: 'inherit',
+  });
+  built = true;
+}
+
+/** Serves dist/ on 127.0.0.1 at a free port. */
+export async function serveDist(): Promise<{ url: string; close: () => Promise<void> }> {
+  buildOnce();
+  const server: PreviewServer = await preview({
+    root,
+    logLevel: 'warn',
+    preview: { port: 0, host: '127.0.0.1', strictPort: false },
+  });
+  const url = server.resolvedUrls?.local[0];
+  if (!url) throw new Error('vite preview did not report a URL');
+  return { url: url.replace(/\/$/, ''), close: () => server.close() };
+}
+
+/** Launches chromium headless. */
+export async function launch(): Promise<Browser> {
+  if (!existsSync(CHROMIUM))
+    throw new Error(
+      `Chromium not found at ${CHROMIUM}: install the Debian package 'chromium' or set CHROMIUM_PATH`,
+    );
+  return chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+}
+
+/** Collects console errors and page errors of a page (GPU driver performance warnings are not errors). */
+export function collectErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (m: ConsoleMessage) => {
+    if (m.type() === 'error') errors.push(`console: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  return errors;
+}
