@@ -74,10 +74,7 @@ def _pe(cells: pd.DataFrame, conds, cols) -> pd.DataFrame:
 
 
 def _n_note(ax, n: int, extra: str = "") -> None:
-    ax.text(
-        1.0, 1.01, f"n = {n} participants; error bars: 95% CI{extra}", transform=ax.transAxes,
-        ha="right", va="bottom", fontsize=8, color="#555555",
-    )
+    ax.set_title(f"n = {n} participants; error bars: 95% CI{extra}", loc="right", fontsize=8, color="#555555")
 
 
 def _bars(ax, groups: list[str], series: dict[str, tuple[list[float], list[float]]], colors: dict[str, str]) -> None:
@@ -97,7 +94,7 @@ def fig2_distance_intensity(cells: pd.DataFrame, ax=None, label: str = "sad"):
 
     Participant means over the ten expressions in conditions 1, 2 (high) and 4, 5 (low).
     """
-    ax = _ax(ax, (5.0, 4.0))
+    ax = _ax(ax, (6.5, 4.2))
     cond = {("1 m", "low"): 4, ("1 m", "high"): 1, ("3 m", "low"): 5, ("3 m", "high"): 2}
     xs = {"low": 0, "high": 1}
     n = 0
@@ -115,7 +112,7 @@ def fig2_distance_intensity(cells: pd.DataFrame, ax=None, label: str = "sad"):
     ax.set_xlim(-0.4, 1.4)
     ax.set_xlabel("intensity (gain)")
     ax.set_ylabel(f"perceived '{label}' (0–1), mean over expressions")
-    ax.set_title(f"Fig. 2  Distance × intensity: '{label}' in all expressions", loc="left", fontsize=10)
+    ax.set_title(f"Fig. 2  Distance × intensity on '{label}'", loc="left", fontsize=10)
     ax.legend(frameon=False)
     ax.spines[["top", "right"]].set_visible(False)
     _n_note(ax, n)
@@ -192,7 +189,7 @@ def fig7_profile(cells: pd.DataFrame, expression: str, ax=None):
     The target label (the expression's own) is drawn in red.
     """
     ax = _ax(ax, (5.0, 3.2))
-    labels = _labels(cells)
+    labels = sorted(_labels(cells))
     pe = _pe(cells, PROFILE_CONDITIONS, labels)
     pe = pe[pe["expression"] == expression]
     mh = [mean_ci(pe[lab]) for lab in labels]
@@ -262,10 +259,12 @@ def fig10_evil(cells: pd.DataFrame, ax=None):
 
 def fig9_nrshows(cells: pd.DataFrame, ax=None):
     """Fig. 9: nrShows (first show + replays) per expression, conditions 1–3."""
-    ax = _single(cells, "nrShows", ax, "Fig. 9  Objective difficulty: number of shows (nrShows)",
+    ax = _single(cells, "nrShows", ax, "Fig. 9  Difficulty: nrShows",
                  "nrShows (first show + replays)", color="#8e6c8a", ylim=None)
     ax.set_ylim(bottom=0)
     ax.axhline(1, color="#555555", lw=0.8, ls=":")
+    ax.annotate("1 = seen once, no replay", (ax.get_xlim()[1], 1), xytext=(-4, 3), textcoords="offset points",
+                ha="right", va="bottom", fontsize=8, color="#555555")
     return ax
 
 

@@ -50,8 +50,8 @@ def paired_t_n(d: float, alpha: float = 0.05, power: float = 0.8) -> int:
     _check(alpha, power)
     if d == 0:
         raise ValueError("d must not be 0: no sample size detects a zero effect")
-    n = int(math.ceil(pg.power_ttest(d=abs(d), power=power, alpha=alpha, contrast="paired")))
-    n = max(n, 2)
+    guess = pg.power_ttest(d=abs(d), power=power, alpha=alpha, contrast="paired")
+    n = max(int(math.ceil(guess)), 2) if np.isfinite(guess) else 2
     # pingouin solves for a real n; make sure the whole number reaches the power
     while paired_t_power(d, n, alpha) < power:
         n += 1

@@ -1,0 +1,45 @@
+"""Outcomes per trial: rescaling, mean and target intensity, the long CSV."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from emoface_analysis.io import validate_document
+from emoface_analysis.simulate import simulate_study
+from emoface_analysis.tidy import long_frame, trials_frame
+
+
+def test_rescaling_and_derived_outcomes():
+    doc = simulate_study(1, seed=4)[0]
+    t = next(t for t in doc["trials"] if not t["practice"])
+    t["ratings"] = {lab: 1 for lab in t["ratings"]}
+    t["ratings"][t["expression"]] = 5
+    t["ratings"]["evil" if t["expression"] != "evil" else "joy"] = 3
+    t["naturalness"] = 4
+    trials, design = trials_frame([validate_document(doc, "d.json")])
+    row = trials[trials["trial"] == t["index"]].iloc[0]
+    assert row[t["expression"]] == 1.0  # (5 - 1) / 4
+    assert row["target_intensity"] == 1.0
+    assert row["naturalness"] == 0.75  # (4 - 1) / 4
+    assert row["mean_intensity"] == pytest.approx((1.0 + 0.5) / 10)
+    assert row["nrShows"] == t["nrShows"]
+    assert design.mv_outcomes == design.labels + ["naturalness", "nrShows", "target_intensity"]
+    assert len(design.outcomes) == 14
+
+
+def test_fixture_trials(fixture_trials):
+    trials, design = fixture_trials
+    assert len(trials) == 19 * 60
+    assert trials.groupby("participant").size().eq(60).all()
+    lab = trials[design.labels].to_numpy()
+    assert lab.min() >= 0 and lab.max() <= 1
+    np.testing.assert_allclose(trials["mean_intensity"], lab.mean(axis=1))
+
+
+def test_long_frame(fixture_trials):
+    trials, design = fixture_trials
+    long = long_frame(trials, design)
+    assert len(long) == len(trials) * 14
+    assert list(long.columns[-2:]) == ["outcome", "value"]
+    assert set(long["outcome"]) == set(design.outcomes)
