@@ -1,9 +1,9 @@
-// Start page until the viewer lands: lists the ten expressions and their Table 1 vectors at intensity 2.4.
-import { EXPRESSION_IDS, expressionVectors } from '../engine/index.js';
+import { startViewer } from './viewer.js';
+import './viewer.css';
 
-const out = document.getElementById('out');
-if (out) {
-  out.textContent = EXPRESSION_IDS.map(
-    (id) => `${id}: ${JSON.stringify(expressionVectors(id, 2.4).LipCornerLeft)}`,
-  ).join('\n');
-}
+startViewer().catch((err: unknown) => {
+  console.error(err);
+  const status = document.getElementById('status');
+  if (status)
+    status.textContent = `Could not start the viewer: ${err instanceof Error ? err.message : String(err)}`;
+});

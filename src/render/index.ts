@@ -9,3 +9,4 @@ export { applyExpressionWeights, applyFeatureDisplacements, applyIdle, resetHead
 export { FIELD_OF_VIEW_DEG, PAPER_DISTANCES, VIEW_TARGET, VIEW_YAW, placeCamera, type ViewName, type ViewSpec } from './view.js';
 export { createDefaultLights } from './lights.js';
 export { createFaceRenderer, type FaceRenderer, type FaceRendererOptions } from './renderer.js';
+export { createAnchorOverlay, type AnchorOverlay } from './overlay.js';

@@ -62,3 +62,39 @@ export function collectErrors(page: Page): string[] {
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
   return errors;
 }
+
+/** Mean absolute RGB difference (0–255) of two PNG screenshots inside a box given as fractions of the image. */
+export async function regionDiff(
+  page: Page,
+  a: Buffer,
+  b: Buffer,
+  box: { x0: number; y0: number; x1: number; y1: number },
+): Promise<number> {
+  return page.evaluate(
+    async ({ a, b, box }) => {
+      const decode = async (b64: string) => {
+        const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
+        const bmp = await createImageBitmap(blob);
+        const c = new OffscreenCanvas(bmp.width, bmp.height);
+        const ctx = c.getContext('2d')!;
+        ctx.drawImage(bmp, 0, 0);
+        return ctx.getImageData(0, 0, bmp.width, bmp.height);
+      };
+      const [ia, ib] = await Promise.all([decode(a), decode(b)]);
+      const x0 = Math.floor(box.x0 * ia.width),
+        x1 = Math.ceil(box.x1 * ia.width);
+      const y0 = Math.floor(box.y0 * ia.height),
+        y1 = Math.ceil(box.y1 * ia.height);
+      let sum = 0;
+      let n = 0;
+      for (let y = y0; y < y1; y++)
+        for (let x = x0; x < x1; x++) {
+          const i = 4 * (y * ia.width + x);
+          for (let k = 0; k < 3; k++) sum += Math.abs(ia.data[i + k]! - ib.data[i + k]!);
+          n += 3;
+        }
+      return sum / n;
+    },
+    { a: a.toString('base64'), b: b.toString('base64'), box },
+  );
+}

@@ -1,0 +1,193 @@
+/**
+ * The viewer (index.html): pick a head, drive it with expression sliders, PAD sliders and timed events,
+ * watch the emotion model's intensities and mood, toggle idle motion, switch camera presets, show the
+ * anchors, take a screenshot.
+ */
+import {
+  BASIC_EXPRESSIONS,
+  BLENDED_EXPRESSIONS,
+  EmotionModel,
+  addScaled,
+  blend,
+  createField,
+  createIdle,
+  IDLE_REST,
+} from '../engine/index.js';
+import {
+  applyFeatureDisplacements,
+  applyIdle,
+  createAnchorOverlay,
+  createFaceRenderer,
+  loadHead,
+  type AnchorOverlay,
+  type HeadRig,
+} from '../render/index.js';
+import { EXPRESSION_COLOURS, createIntensityPlot } from './plot.js';
+
+const IDS = [...BASIC_EXPRESSIONS, ...BLENDED_EXPRESSIONS];
+
+interface RigJson {
+  anchors: { feature: string; position: [number, number, number] }[];
+}
+
+const el = <T extends HTMLElement>(sel: string) => document.querySelector<T>(sel)!;
+
+/** Starts the viewer in the page. */
+export async function startViewer(): Promise<void> {
+  const canvas = el<HTMLCanvasElement>('#face');
+  const face = createFaceRenderer(canvas, { background: 0x808080 });
+  const model = new EmotionModel({ mood: { gain: 5 } });
+  const idle = createIdle({ seed: 1 });
+  const sliders = new Map<string, number>();
+  const plot = createIntensityPlot(el<HTMLCanvasElement>('#plot'), IDS);
+  const field = createField();
+  const scratch = createField();
+  const cache = new Map<string, Promise<{ head: HeadRig; anchors: [number, number, number][] }>>();
+  let current: { head: HeadRig; overlay: AnchorOverlay } | null = null;
+  let idleOn = true;
+  let overlayOn = false;
+  let gain = 2.4;
+
+  const status = el('#status');
+  const load = (name: string) => {
+    let p = cache.get(name);
+    if (!p) {
+      p = Promise.all([
+        loadHead(`heads/${name}.glb`),
+        fetch(`heads/${name}.rig.json`).then((r) => {
+          if (!r.ok) throw new Error(`heads/${name}.rig.json: HTTP ${r.status}`);
+          return r.json() as Promise<RigJson>;
+        }),
+      ]).then(([head, rig]) => ({ head, anchors: rig.anchors.map((a) => a.position) }));
+      cache.set(name, p);
+    }
+    return p;
+  };
+  const setHead = async (name: string) => {
+    status.textContent = `Loading ${name} head…`;
+    const { head, anchors } = await load(name);
+    current?.overlay.dispose();
+    const overlay = createAnchorOverlay(head, anchors);
+    overlay.setVisible(overlayOn);
+    current = { head, overlay };
+    face.setHead(head);
+    status.textContent = '';
+    document.body.dataset.head = name;
+  };
+
+  // Controls.
+  el<HTMLSelectElement>('#head').addEventListener(
+    'change',
+    (e) => void setHead((e.target as HTMLSelectElement).value),
+  );
+  const sliderBox = el('#sliders');
+  for (const id of IDS) {
+    const row = document.createElement('label');
+    row.className = 'slider';
+    row.innerHTML = `<span class="swatch" style="background:${EXPRESSION_COLOURS[id]}"></span><span class="name">${id}</span><input type="range" min="0" max="1" step="0.01" value="0" aria-label="${id}"><output>0.00</output>`;
+    const input = row.querySelector('input')!;
+    const out = row.querySelector('output')!;
+    input.addEventListener('input', () => {
+      sliders.set(id, Number(input.value));
+      out.textContent = Number(input.value).toFixed(2);
+    });
+    sliderBox.append(row);
+  }
+  const gainInput = el<HTMLInputElement>('#gain');
+  gainInput.addEventListener('input', () => {
+    gain = Number(gainInput.value);
+    el('#gain-out').textContent = gain.toFixed(1);
+  });
+  el('#reset').addEventListener('click', () => {
+    sliderBox.querySelectorAll('input').forEach((i) => {
+      i.value = '0';
+      i.dispatchEvent(new Event('input'));
+    });
+  });
+  const pad = [0, 0, 0];
+  (['p', 'a', 'd'] as const).forEach((k, i) => {
+    const input = el<HTMLInputElement>(`#pad-${k}`);
+    input.addEventListener('input', () => {
+      pad[i] = Number(input.value);
+      el(`#pad-${k}-out`).textContent = pad[i]!.toFixed(2);
+      model.setPAD(pad[0]!, pad[1]!, pad[2]!);
+    });
+  });
+  const events = el('#events');
+  for (const id of IDS) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.textContent = `${id} 0.3`;
+    b.style.borderColor = EXPRESSION_COLOURS[id]!;
+    b.addEventListener('click', () =>
+      model.trigger(id, Number(el<HTMLInputElement>('#event-intensity').value)),
+    );
+    events.append(b);
+  }
+  el<HTMLInputElement>('#event-intensity').addEventListener('input', (e) => {
+    const v = Number((e.target as HTMLInputElement).value).toFixed(1);
+    events.querySelectorAll('button').forEach((b, i) => (b.textContent = `${IDS[i]} ${v}`));
+  });
+  el<HTMLInputElement>('#idle').addEventListener(
+    'change',
+    (e) => (idleOn = (e.target as HTMLInputElement).checked),
+  );
+  el<HTMLInputElement>('#overlay').addEventListener('change', (e) => {
+    overlayOn = (e.target as HTMLInputElement).checked;
+    current?.overlay.setVisible(overlayOn);
+  });
+  document.querySelectorAll<HTMLButtonElement>('[data-view]').forEach((b) =>
+    b.addEventListener('click', () => {
+      const [distance, view] = b.dataset.view!.split(':');
+      face.setView({ distance: Number(distance), view: view as 'frontal' | 'lateral' });
+      document
+        .querySelectorAll('[data-view]')
+        .forEach((x) => x.setAttribute('aria-pressed', String(x === b)));
+    }),
+  );
+  el('#screenshot').addEventListener('click', () => {
+    face.render();
+    const a = document.createElement('a');
+    a.href = canvas.toDataURL('image/png');
+    a.download = `emoface-${document.body.dataset.head}.png`;
+    a.click();
+  });
+
+  const resize = () => {
+    const r = canvas.getBoundingClientRect();
+    face.setSize(Math.max(1, Math.round(r.width)), Math.max(1, Math.round(r.height)));
+  };
+  new ResizeObserver(resize).observe(canvas);
+  resize();
+
+  await setHead('male');
+
+  // The loop: the caller (this page) owns time.
+  let last: number | null = null;
+  let start: number | null = null;
+  let plotClock = 0;
+  const frame = (ts: number) => {
+    requestAnimationFrame(frame);
+    start ??= ts;
+    const dt = last === null ? 0 : Math.min(0.1, (ts - last) / 1000);
+    last = ts;
+    model.update(dt);
+    model.field(field);
+    blend(Object.fromEntries(sliders), { out: scratch });
+    addScaled(field, scratch, gain);
+    if (current) {
+      applyFeatureDisplacements(current.head, field);
+      applyIdle(current.head, idleOn ? idle.sample((ts - start) / 1000) : IDLE_REST);
+      current.overlay.update(field);
+    }
+    face.render();
+    plotClock += dt;
+    if (plotClock >= 1 / 30) {
+      plotClock = 0;
+      plot.push(model.time, model.emotions(), model.mood());
+      plot.draw();
+    }
+  };
+  requestAnimationFrame(frame);
+  document.body.dataset.ready = 'true';
+}
