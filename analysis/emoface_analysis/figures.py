@@ -260,11 +260,8 @@ def fig10_evil(cells: pd.DataFrame, ax=None):
 def fig9_nrshows(cells: pd.DataFrame, ax=None):
     """Fig. 9: nrShows (first show + replays) per expression, conditions 1–3."""
     ax = _single(cells, "nrShows", ax, "Fig. 9  Difficulty: nrShows",
-                 "nrShows (first show + replays)", color="#8e6c8a", ylim=None)
+                 "nrShows (1 = seen once, no replay)", color="#8e6c8a", ylim=None)
     ax.set_ylim(bottom=0)
-    ax.axhline(1, color="#555555", lw=0.8, ls=":")
-    ax.annotate("1 = seen once, no replay", (ax.get_xlim()[1], 1), xytext=(-4, 3), textcoords="offset points",
-                ha="right", va="bottom", fontsize=8, color="#555555")
     return ax
 
 

@@ -17,8 +17,8 @@ __all__ = ["Results", "run_all", "paper_values", "with_paper_values"]
 
 
 def paper_values() -> dict[str, Any]:
-    """The published values (``data/paper_values.json``), typed from the paper."""
-    with resources.files("emoface_analysis").joinpath("data/paper_values.json").open(encoding="utf-8") as f:
+    """The published values (``resources/paper_values.json``), typed from the paper."""
+    with resources.files("emoface_analysis").joinpath("resources/paper_values.json").open(encoding="utf-8") as f:
         return json.load(f)
 
 

@@ -51,7 +51,10 @@ def _display(df: pd.DataFrame, cols: Sequence[str] | None = None, rename: dict[s
     for c in d.columns:
         s = d[c]
         is_p = c == "p" or c.startswith("p_") or c == "paper_p" or c == "max_p"
-        if is_p:
+        if c.startswith("paper_") and not is_p:
+            # the paper's values as typed from the paper, not re-rounded
+            out[c] = s.map(lambda v: "" if v is None or (isinstance(v, float) and not np.isfinite(v)) else (f"{v:g}" if isinstance(v, (int, float)) else str(v)))
+        elif is_p:
             out[c] = s.map(_fmt_p)
         elif c in ("n", "df", "df1", "df2") and pd.api.types.is_integer_dtype(s):
             out[c] = s.astype(str)
@@ -82,7 +85,7 @@ class _Doc:
         self.html.append(f"<p>{html.escape(text)}</p>")
 
     def table(self, df: pd.DataFrame):
-        self.md.append(df.to_markdown(index=False) + "\n")
+        self.md.append(df.to_markdown(index=False, disable_numparse=True) + "\n")
         self.html.append(df.to_html(index=False, escape=True, border=0, classes="t"))
 
     def fig(self, file: str, caption: str):
@@ -177,7 +180,7 @@ def write_report(
         d.h(3, f"{f}: a = {fa.a}, b = {fa.b}")
         d.table(_display(t["main_effects"][t["main_effects"]["effect"] == f],
                          ["outcome", "mean_a", "mean_b", "F", "df1", "df2", "p", "paper_mean_a", "paper_mean_b", "paper_F", "paper_p"],
-                         {"mean_a": f"mean {fa.a}", "mean_b": f"mean {fa.b}"}))
+                         {"mean_a": f"mean {fa.a}", "mean_b": f"mean {fa.b}", "paper_mean_a": f"paper_mean {fa.a}", "paper_mean_b": f"paper_mean {fa.b}"}))
 
     d.h(2, "3. Distance × intensity (conditions 1, 2, 4, 5), univariate", "factorial")
     for eff in ("distance", "intensity", "distance:intensity"):
