@@ -84,7 +84,9 @@ export async function startViewer(): Promise<void> {
   for (const id of IDS) {
     const row = document.createElement('label');
     row.className = 'slider';
-    row.innerHTML = `<span class="swatch" style="background:${EXPRESSION_COLOURS[id]}"></span><span class="name">${id}</span><input type="range" min="0" max="1" step="0.01" value="0" aria-label="${id}"><output>0.00</output>`;
+    row.innerHTML = `<span class="swatch"></span><span class="name">${id}</span><input type="range" min="0" max="1" step="0.01" value="0" aria-label="${id}"><output>0.00</output>`;
+    // Set through the CSSOM: the server's CSP (style-src 'self') blocks style="" attributes.
+    row.querySelector<HTMLElement>('.swatch')!.style.background = EXPRESSION_COLOURS[id] ?? '';
     const input = row.querySelector('input')!;
     const out = row.querySelector('output')!;
     input.addEventListener('input', () => {
