@@ -4,6 +4,7 @@
  *
  * Usage: tsx scripts/snap-head.ts [--out DIR] [--chromium PATH] [--size PX] [--zoom F] SHOT...
  *   SHOT = head[:expression[:intensity[:view[:distance[:blink]]]]], e.g. male:joy:2.4:frontal:1
+ *   --lift M shifts the camera down by M metres (close-ups: 0.045 frames the mouth).
  *   Defaults: neutral, intensity 1, frontal, 1 m, eyes open.
  */
 import { mkdirSync } from 'node:fs';
@@ -20,6 +21,7 @@ async function main(): Promise<void> {
   const out = option('--out', '.cache/snaps');
   const size = Number(option('--size', '640'));
   const zoom = Number(option('--zoom', '1'));
+  const lift = Number(option('--lift', '0'));
   const shots = process.argv.slice(2).filter((a, i, all) => !a.startsWith('--') && !all[i - 1]?.startsWith('--'));
   if (shots.length === 0) shots.push('male', 'female');
   mkdirSync(out, { recursive: true });
@@ -47,7 +49,7 @@ async function main(): Promise<void> {
           const w = window as unknown as { snap: (o: unknown) => Promise<void> };
           await w.snap(o);
         },
-        { head, expression: expression || undefined, intensity: Number(intensity), distance: Number(distance) / zoom, ...(yaw === undefined ? { view } : { yaw }), blink: Number(blink) },
+        { head, expression: expression || undefined, intensity: Number(intensity), distance: Number(distance) / zoom, ...(yaw === undefined ? { view } : { yaw }), blink: Number(blink), targetY: lift },
       );
       const file = join(out, `${shot.replaceAll(':', '_')}.png`);
       await page.locator('#c').screenshot({ path: file });

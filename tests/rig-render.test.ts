@@ -15,7 +15,7 @@ function bytes(name: string): ArrayBuffer {
 describe.each(['male', 'female'])('loadHead(%s)', (name) => {
   it('binds every required target once, shared by all Face primitives', async () => {
     const head = await loadHead(bytes(name));
-    expect(head.faceMeshes).toHaveLength(3);
+    expect(head.faceMeshes).toHaveLength(4);
     for (const m of head.faceMeshes) expect(m.morphTargetInfluences).toBe(head.influences);
     for (const t of REQUIRED_TARGETS) expect(head.targetNames).toContain(t);
     expect(head.basisIndex).toHaveLength(54);

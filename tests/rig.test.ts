@@ -38,7 +38,7 @@ interface Loaded {
   positions: Map<string, Float64Array>;
 }
 
-const PRIMS = ['skin', 'hair', 'mouth'] as const;
+const PRIMS = ['skin', 'hair', 'mouth', 'cavity'] as const;
 
 function decode(prim: Primitive, names: string[]): Map<string, Float64Array> {
   const out = new Map<string, Float64Array>();
@@ -87,7 +87,7 @@ describe.each(HEADS)('%s head', (name) => {
     expect(h.names.slice(0, REQUIRED_TARGETS.length)).toEqual([...REQUIRED_TARGETS]);
     expect(h.names).toEqual(h.rig.targetNames);
     const face = h.doc.getRoot().listMeshes().find((m) => m.getName() === 'Face')!;
-    expect(face.listPrimitives()).toHaveLength(3);
+    expect(face.listPrimitives()).toHaveLength(4);
     for (const p of face.listPrimitives()) {
       expect(p.listTargets().map((t) => t.getName())).toEqual(h.names);
     }

@@ -11,6 +11,8 @@ import { sourceText, type SourceFiles } from './source.js';
 const DM_TO_M = 0.1;
 /** The skin is clipped by the plane y = NECK_CUT_Y (m, relative to the eyes) and the hole capped. */
 export const NECK_CUT_Y = -0.165;
+/** How far the teeth are moved back (m) so they do not show between the closed lips. */
+export const TEETH_SETBACK = 0.003;
 /** hm08 has 13380 body vertices (0…13379); helpers and joint cubes follow. */
 const BODY_VERTEX_COUNT = 13380;
 
@@ -253,6 +255,8 @@ export function buildHeadBase(files: SourceFiles, targets: readonly MacroTarget[
   const all = () => true;
   const upperTeeth = extractPart(obj, p, new Set(['helper-upper-teeth']), all);
   const lowerTeeth = extractPart(obj, p, new Set(['helper-lower-teeth']), all);
+  // The hm08 teeth touch the inside of the closed lips and show through as a white line; set them back.
+  for (const t of [upperTeeth, lowerTeeth]) for (let i = 2; i < t.positions.length; i += 3) t.positions[i]! -= TEETH_SETBACK;
   const tongue = extractPart(obj, p, new Set(['helper-tongue']), all);
 
   // Per-vertex CC0 data for the skin.

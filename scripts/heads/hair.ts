@@ -14,6 +14,8 @@ export interface HairPart extends Part {
   /** Per vertex: three skin vertex indices and their barycentric weights. */
   readonly bindVertices: Uint32Array;
   readonly bindWeights: Float32Array;
+  /** Per vertex: 0 eyebrow, 1 eyelash. */
+  readonly kind: Uint8Array;
 }
 
 type V3 = [number, number, number];
@@ -50,6 +52,9 @@ class StripBuilder {
   readonly idx: number[] = [];
   readonly bindV: number[] = [];
   readonly bindW: number[] = [];
+  readonly kind: number[] = [];
+  /** Kind of the hairs added next (0 brow, 1 lash). */
+  current = 0;
   /**
    * Adds one hair: a strip along `points` (root first) with half-widths `widths`, facing `normal`.
    */
@@ -69,6 +74,7 @@ class StripBuilder {
         this.nrm.push(...root.normal);
         this.bindV.push(...root.tri);
         this.bindW.push(...root.bary);
+        this.kind.push(this.current);
       }
       if (i > 0) {
         const a = base + 2 * (i - 1);
@@ -87,6 +93,7 @@ class StripBuilder {
       dataSource: new Int32Array(n).fill(-1),
       bindVertices: Uint32Array.from(this.bindV),
       bindWeights: Float32Array.from(this.bindW),
+      kind: Uint8Array.from(this.kind),
     };
   }
 }
@@ -137,6 +144,7 @@ export function buildHair(
   const out = new StripBuilder();
   for (const side of [1, -1] as const) {
     const c = side > 0 ? eyeCentres.left : eyeCentres.right;
+    out.current = 0;
     // Eyebrow: roots scattered in the brow shape, hairs lying flat, pointing up at the inner end and
     // sweeping outwards along the brow.
     for (let h = 0; h < options.browHairs; h++) {
@@ -164,6 +172,7 @@ export function buildHair(
     }
     // Upper lashes along the lid margin: scan up from the eye centre until the ray meets skin in
     // front of the cornea; that first skin point is the margin.
+    out.current = 1;
     const lashCount = options.lashes;
     for (let h = 0; h < lashCount; h++) {
       const s = (h + 0.5 + (rand() - 0.5) * 0.6) / lashCount;

@@ -36,7 +36,7 @@ export const HEADS: readonly HeadSpec[] = [
     iris: [0.33, 0.42, 0.5],
     irisInner: [0.42, 0.38, 0.24],
     hairSeed: 1,
-    browHairs: 200,
+    browHairs: 170,
     browLength: 1.1,
   },
   {
@@ -49,7 +49,7 @@ export const HEADS: readonly HeadSpec[] = [
     iris: [0.36, 0.24, 0.13],
     irisInner: [0.45, 0.32, 0.15],
     hairSeed: 2,
-    browHairs: 170,
+    browHairs: 150,
     browLength: 0.9,
   },
 ];
@@ -68,7 +68,7 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   const rig = buildRig(head);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: spec.browHairs,
-    lashes: 55,
+    lashes: 48,
     seed: spec.hairSeed,
     browLength: spec.browLength,
   });
@@ -78,15 +78,29 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   // Hair roots darken the skin under them: brows a little per hair, lash roots into a lash line.
   const browShade = new Float64Array(nSkin);
   for (let v = 0; v < hair.bindVertices.length / 3; v++) {
-    const lash = head.skin.positions[3 * hair.bindVertices[3 * v]! + 1]! < 0.012;
+    const lash = hair.kind[v] === 1;
     for (let k = 0; k < 3; k++) browShade[hair.bindVertices[3 * v + k]!]! += (lash ? 0.03 : 0.015) * hair.bindWeights[3 * v + k]!;
   }
   const skinLin = srgbToLinear(spec.skin), lipsLin = srgbToLinear(spec.lips), browLin = srgbToLinear(spec.brow);
-  const mouthLin = srgbToLinear([0.42, 0.16, 0.16]);
+  const mouthLin = srgbToLinear([0.3, 0.1, 0.1]);
+  const throatLin = srgbToLinear([0.08, 0.025, 0.025]);
+  // The mouth interior: the CC0 mask, plus any non-lip vertex behind the mouth corners and between
+  // them (the mask misses parts of the mouth bag); darker the deeper it is.
+  const corners = [rig.anchors.find((a) => a.feature === 'LipCornerLeft')!, rig.anchors.find((a) => a.feature === 'LipCornerRight')!];
+  const mouthY = (corners[0]!.position[1] + corners[1]!.position[1]) / 2;
+  const cornerZ = (corners[0]!.position[2] + corners[1]!.position[2]) / 2;
+  const cornerX = corners[0]!.position[0];
+  const P = head.skin.positions;
+  const interior = (v: number) => {
+    const x = P[3 * v]!, y = P[3 * v + 1]!, z = P[3 * v + 2]!;
+    const inside = Math.abs(x) < cornerX && Math.abs(y - mouthY) < 0.03 && z < cornerZ - 0.003 && head.skinData.lips[v]! < 0.3;
+    return Math.max(head.skinData.insideMouth[v]!, inside ? 1 : 0);
+  };
   const skinColors = new Float32Array(3 * nSkin);
   for (let v = 0; v < nSkin; v++) {
     let c = lerp(skinLin, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
-    c = lerp(c, mouthLin, smoothstep(0.2, 0.8, head.skinData.insideMouth[v]!));
+    const depth = smoothstep(0, 0.04, cornerZ - P[3 * v + 2]!);
+    c = lerp(c, lerp(mouthLin, throatLin, depth), smoothstep(0.2, 0.8, interior(v)));
     c = lerp(c, browLin, Math.min(0.45, browShade[v]!));
     skinColors.set(c, 3 * v);
   }
@@ -100,8 +114,14 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   parts.forEach((p, i) => {
     mouthPos.set(p.positions, 3 * offset);
     mouthNrm.set(vertexNormals(p.positions, p.indices), 3 * offset);
-    const col = srgbToLinear(i < 2 ? [0.88, 0.85, 0.78] : [0.62, 0.32, 0.32]);
-    for (let v = 0; v < p.source.length; v++) mouthCol.set(col, 3 * (offset + v));
+    // Teeth: ivory crowns within 9 mm of the biting edge, gum pink beyond; tongue red.
+    const ivory = srgbToLinear([0.86, 0.83, 0.76]), gum = srgbToLinear([0.62, 0.3, 0.3]), tongue = srgbToLinear([0.55, 0.22, 0.24]);
+    const ys = Array.from({ length: p.source.length }, (_, v) => p.positions[3 * v + 1]!);
+    const edge = i === 0 ? Math.min(...ys) : Math.max(...ys);
+    for (let v = 0; v < p.source.length; v++) {
+      const crown = Math.abs(ys[v]! - edge) < 0.009;
+      mouthCol.set(i === 2 ? tongue : crown ? ivory : gum, 3 * (offset + v));
+    }
     p.indices.forEach((k) => mouthIdx.push(k + offset));
     offset += p.source.length;
   });
@@ -115,23 +135,50 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
 
   const skinMat: MaterialSpec = { name: 'Skin', baseColor: [1, 1, 1, 1], roughness: 0.55 };
   const hairLin = srgbToLinear(spec.brow);
+  const lashLin = srgbToLinear([0.05, 0.04, 0.035]);
+  // The mouth interior gets its own primitive with a matt material: without shadows, the skin's sheen
+  // would light it up. Its vertices are copies of skin vertices (same targets), so the skin keeps its
+  // vertex numbering (the rig's skinVertex indices).
+  const skinIdx: number[] = [], cavityTris: number[] = [];
+  for (let t = 0; t < head.skin.indices.length; t += 3) {
+    const tri = [0, 1, 2].map((k) => head.skin.indices[t + k]!);
+    (tri.every((v) => interior(v) > 0.5) ? cavityTris : skinIdx).push(...tri);
+  }
+  // Each primitive keeps only the vertices its triangles use (vertices on the lip rim are in both).
+  const subset = (tris: number[]) => {
+    const verts = [...new Set(tris)].sort((a, b) => a - b);
+    const local = new Map(verts.map((v, i) => [v, i]));
+    const gather = (src: ArrayLike<number>) => {
+      const out = new Float32Array(3 * verts.length);
+      verts.forEach((v, i) => {
+        for (let d = 0; d < 3; d++) out[3 * i + d] = src[3 * v + d]!;
+      });
+      return out;
+    };
+    return { verts, local, gather, indices: Uint16Array.from(tris, (v) => local.get(v)!) };
+  };
+  const outer = subset(skinIdx), cavity = subset(cavityTris);
+  const skinNormals = f32(vertexNormals(head.skin.positions, head.skin.indices));
+  const skinTargets = pick('skin');
   const primitives: FacePrimitive[] = [
     {
       name: 'skin',
-      positions: f32(head.skin.positions),
-      normals: f32(vertexNormals(head.skin.positions, head.skin.indices)),
-      colors: skinColors,
-      indices: Uint16Array.from(head.skin.indices),
+      positions: outer.gather(head.skin.positions),
+      normals: outer.gather(skinNormals),
+      colors: outer.gather(skinColors),
+      indices: outer.indices,
       material: skinMat,
-      targets: pick('skin'),
+      targets: new Map([...skinTargets].map(([k, d]) => [k, outer.gather(d)])),
     },
     {
       name: 'hair',
       positions: f32(hair.positions),
       normals: f32(hair.normals),
-      colors: null,
+      colors: Float32Array.from({ length: hair.positions.length }, (_, i) =>
+        hair.kind[Math.floor(i / 3)] === 1 ? lashLin[i % 3]! : hairLin[i % 3]!,
+      ),
       indices: Uint16Array.from(hair.indices),
-      material: { name: 'Hair', baseColor: [hairLin[0], hairLin[1], hairLin[2], 1], roughness: 0.65, doubleSided: true },
+      material: { name: 'Hair', baseColor: [1, 1, 1, 1], roughness: 0.8, doubleSided: true },
       targets: pick('hair'),
     },
     {
@@ -140,8 +187,17 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
       normals: mouthNrm,
       colors: mouthCol,
       indices: Uint16Array.from(mouthIdx),
-      material: { name: 'Mouth', baseColor: [1, 1, 1, 1], roughness: 0.5 },
+      material: { name: 'Mouth', baseColor: [1, 1, 1, 1], roughness: 0.75 },
       targets: pick('mouth'),
+    },
+    {
+      name: 'cavity',
+      positions: cavity.gather(head.skin.positions),
+      normals: cavity.gather(skinNormals),
+      colors: cavity.gather(skinColors),
+      indices: cavity.indices,
+      material: { name: 'MouthInterior', baseColor: [1, 1, 1, 1], roughness: 1 },
+      targets: new Map([...skinTargets].map(([k, d]) => [k, cavity.gather(d)])),
     },
   ];
   const eyeStyle = {
@@ -170,6 +226,11 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
     generator: 'emoface scripts/build-heads.ts',
   });
 
+  const anchorVertex = (v: number) => {
+    const k = outer.local.get(v);
+    if (k === undefined) throw new Error(`${spec.name}: anchor vertex ${v} is not on the outer skin`);
+    return k;
+  };
   const rigJson = {
     $schema: '../../schemas/rig.schema.json',
     head: spec.name,
@@ -196,7 +257,7 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
       let moved = 0, maxDist = 0;
       const P = head.skin.positions;
       a.skinWeights.forEach((w, v) => {
-        if (w === 0) return;
+        if (w === 0 || !outer.local.has(v)) return;
         moved++;
         maxDist = Math.max(maxDist, Math.hypot(P[3 * v]! - a.position[0], P[3 * v + 1]! - a.position[1], P[3 * v + 2]! - a.position[2]));
       });
@@ -204,7 +265,7 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
       return {
         feature: a.feature,
         position: round(a.position),
-        skinVertex: a.skinVertex,
+        skinVertex: anchorVertex(a.skinVertex),
         hm08Vertex: a.hm08Vertex,
         region: {
           kind: p.kind,

@@ -63,7 +63,7 @@ export const REGION_PARAMS: Readonly<Record<RigFeature, RegionParams>> = {
 };
 
 /** Weights below this are stored as 0, so the morph targets stay sparse. */
-export const WEIGHT_EPSILON = 1e-3;
+export const WEIGHT_EPSILON = 0.005;
 
 /** One placed anchor. */
 export interface Anchor {

@@ -16,6 +16,8 @@ export interface SnapOptions {
   readonly blink?: number;
   readonly eyeYaw?: number;
   readonly eyePitch?: number;
+  /** Shifts the camera down by this much (m) so a close-up can frame the mouth. */
+  readonly targetY?: number;
 }
 
 const canvas = document.getElementById('c') as HTMLCanvasElement;
@@ -38,6 +40,7 @@ async function snap(o: SnapOptions): Promise<void> {
   applyIdle(head, { blink: o.blink ?? 0, eyeYaw: o.eyeYaw ?? 0, eyePitch: o.eyePitch ?? 0, headYaw: 0, headPitch: 0, headRoll: 0 });
   fr.setHead(head);
   fr.setView(o.yaw !== undefined ? { distance: o.distance ?? 1, yaw: o.yaw } : { distance: o.distance ?? 1, view: o.view ?? 'frontal' });
+  fr.camera.position.y -= o.targetY ?? 0; // parallel shift: frame a lower part of the face
   fr.render();
 }
 
