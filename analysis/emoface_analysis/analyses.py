@@ -106,9 +106,7 @@ def cell_means(trials: pd.DataFrame, design: Design) -> pd.DataFrame:
     With the paper's protocol each cell holds exactly one trial; repeated trials are averaged.
     """
     return (
-        trials.groupby(["participant", "condition_id", "expression"], sort=True)[design.outcomes]
-        .mean()
-        .reset_index()
+        trials.groupby(["participant", "condition_id", "expression"], sort=True)[design.outcomes].mean().reset_index()
     )
 
 
@@ -295,7 +293,11 @@ def factorial_effects(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
             "intensity": ((m[4][o] + m[5][o]) / 2, (m[1][o] + m[2][o]) / 2),
             "distance:intensity": (m[4][o] - m[1][o], m[5][o] - m[2][o]),
         }
-        for eff, src in (("distance", "distance"), ("intensity", "intensity"), ("distance:intensity", "distance * intensity")):
+        for eff, src in (
+            ("distance", "distance"),
+            ("intensity", "intensity"),
+            ("distance:intensity", "distance * intensity"),
+        ):
             r = aov.loc[src]
             ma, mb = means[eff]
             rows.append(
@@ -412,7 +414,9 @@ def table2(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
             continue
         lo, hi = a.xs(e, level="expression")["target_intensity"], b.xs(e, level="expression")["target_intensity"]
         r = _paired(lo, hi)
-        rows.append(dict(expression=e, low=float(lo.mean()), high=float(hi.mean()), t=r["t"], df=r["df"], p=r["p"], n=len(lo)))
+        rows.append(
+            dict(expression=e, low=float(lo.mean()), high=float(hi.mean()), t=r["t"], df=r["df"], p=r["p"], n=len(lo))
+        )
     return pd.DataFrame(rows)
 
 

@@ -53,8 +53,13 @@ def _cmd_simulate(a) -> int:
     from .simulate import Effects, simulate_study, write_study
 
     say = _progress(a.quiet)
-    eff = Effects(intensity=a.intensity, morphology=a.morphology, view=a.view, distance=a.distance,
-                  trait_correlation=a.trait_correlation)
+    eff = Effects(
+        intensity=a.intensity,
+        morphology=a.morphology,
+        view=a.view,
+        distance=a.distance,
+        trait_correlation=a.trait_correlation,
+    )
     docs = simulate_study(a.n, eff, seed=a.seed, detail=not a.compact)
     paths = write_study(docs, a.out, export=a.export)
     say(f"wrote {a.n} simulated participant(s) ({eff}) to {a.out}")
@@ -76,9 +81,23 @@ def _cmd_power(a) -> int:
         obs = P.observed_effects(run_all(trials, design, progress=say).tables)
         rows = []
         for eff, D2 in obs["multivariate_D2"].items():
-            rows.append({"test": "hotelling", "effect": eff, "D2": D2, "n": P.hotelling_n(D2, 13, a.alpha, a.power) if D2 > 0 else None})
+            rows.append(
+                {
+                    "test": "hotelling",
+                    "effect": eff,
+                    "D2": D2,
+                    "n": P.hotelling_n(D2, 13, a.alpha, a.power) if D2 > 0 else None,
+                }
+            )
         for e, dz in obs["table2_dz"].items():
-            rows.append({"test": "paired-t", "effect": f"table2 {e}", "d": dz, "n": P.paired_t_n(dz, a.alpha, a.power) if dz != 0 else None})
+            rows.append(
+                {
+                    "test": "paired-t",
+                    "effect": f"table2 {e}",
+                    "d": dz,
+                    "n": P.paired_t_n(dz, a.alpha, a.power) if dz != 0 else None,
+                }
+            )
         out = {"alpha": a.alpha, "power": a.power, "method": "noncentral t / F", "observed": rows}
         if a.json:
             print(json.dumps(out, indent=1))
@@ -112,7 +131,9 @@ def _cmd_power(a) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="emoface-analysis", description="The paper's statistics, tables and figures from emoface results JSON.")
+    ap = argparse.ArgumentParser(
+        prog="emoface-analysis", description="The paper's statistics, tables and figures from emoface results JSON."
+    )
     ap.add_argument("--version", action="version", version=f"emoface-analysis {__version__}")
     sub = ap.add_subparsers(dest="cmd", required=True)
 
@@ -130,7 +151,9 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="write synthetic participants' results documents")
     s.add_argument("--n", type=int, default=19, help="participants (default 19, as in the paper)")
     s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--intensity", type=float, default=0.35, help="proportional drop of ratings at low gain (default 0.35)")
+    s.add_argument(
+        "--intensity", type=float, default=0.35, help="proportional drop of ratings at low gain (default 0.35)"
+    )
     s.add_argument("--morphology", type=float, default=0.0, help="proportional rise for the female head")
     s.add_argument("--view", type=float, default=0.0, help="proportional drop in the lateral view")
     s.add_argument("--distance", type=float, default=0.0, help="proportional drop at 3 m")

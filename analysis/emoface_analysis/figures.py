@@ -39,7 +39,15 @@ RED = "#c0392b"
 BLUE = "#2e6da4"
 LOW_HIGH = {"low": GRAY, "high": RED}
 
-_NON_LABELS = {"participant", "condition_id", "expression", "naturalness", "nrShows", "mean_intensity", "target_intensity"}
+_NON_LABELS = {
+    "participant",
+    "condition_id",
+    "expression",
+    "naturalness",
+    "nrShows",
+    "mean_intensity",
+    "target_intensity",
+}
 
 
 def _labels(cells: pd.DataFrame) -> list[str]:
@@ -82,8 +90,16 @@ def _bars(ax, groups: list[str], series: dict[str, tuple[list[float], list[float
     width = 0.8 / k
     x = np.arange(len(groups))
     for i, (name, (m, h)) in enumerate(series.items()):
-        ax.bar(x + (i - (k - 1) / 2) * width, m, width, yerr=h, color=colors[name], label=name,
-               capsize=2, error_kw={"elinewidth": 0.8, "ecolor": "#333333"})
+        ax.bar(
+            x + (i - (k - 1) / 2) * width,
+            m,
+            width,
+            yerr=h,
+            color=colors[name],
+            label=name,
+            capsize=2,
+            error_kw={"elinewidth": 0.8, "ecolor": "#333333"},
+        )
     ax.set_xticks(x, groups, rotation=35, ha="right")
     ax.set_xlim(-0.6, len(groups) - 0.4)
     ax.spines[["top", "right"]].set_visible(False)
@@ -106,8 +122,15 @@ def fig2_distance_intensity(cells: pd.DataFrame, ax=None, label: str = "sad"):
             m, h = mean_ci(v)
             ms.append(m)
             hs.append(h)
-        ax.errorbar([xs["low"] + dx, xs["high"] + dx], ms, yerr=hs, color=color, marker=marker, capsize=3,
-                    label=f"distance {dist}")
+        ax.errorbar(
+            [xs["low"] + dx, xs["high"] + dx],
+            ms,
+            yerr=hs,
+            color=color,
+            marker=marker,
+            capsize=3,
+            label=f"distance {dist}",
+        )
     ax.set_xticks([0, 1], ["low (1.2×)", "high (2.4×)"])
     ax.set_xlim(-0.4, 1.4)
     ax.set_xlabel("intensity (gain)")
@@ -195,8 +218,14 @@ def fig7_profile(cells: pd.DataFrame, expression: str, ax=None):
     mh = [mean_ci(pe[lab]) for lab in labels]
     colors = [RED if lab == expression else GRAY for lab in labels]
     x = np.arange(len(labels))
-    ax.bar(x, [m for m, _ in mh], yerr=[h for _, h in mh], color=colors, capsize=2,
-           error_kw={"elinewidth": 0.8, "ecolor": "#333333"})
+    ax.bar(
+        x,
+        [m for m, _ in mh],
+        yerr=[h for _, h in mh],
+        color=colors,
+        capsize=2,
+        error_kw={"elinewidth": 0.8, "ecolor": "#333333"},
+    )
     ax.set_xticks(x, labels, rotation=45, ha="right", fontsize=8)
     ax.set_ylim(0, 1)
     ax.set_ylabel("rating (0–1)", fontsize=8)
@@ -217,12 +246,14 @@ def fig7_profiles(cells: pd.DataFrame):
         ax.set_title(f"7{chr(ord('a') + i)}  {e}", loc="left", fontsize=10)
         if i % ncols:
             ax.set_ylabel("")
-    for ax in axes[len(exprs):]:
+    for ax in axes[len(exprs) :]:
         ax.set_visible(False)
     n = cells[cells["condition_id"].isin(PROFILE_CONDITIONS)]["participant"].nunique()
     fig.suptitle(
         f"Fig. 7  Rating profile of each expression (red: the target label; n = {n}, conditions 1–3, 95% CI)",
-        x=0.01, ha="left", fontsize=11,
+        x=0.01,
+        ha="left",
+        fontsize=11,
     )
     return fig
 
@@ -235,8 +266,14 @@ def label_in_expressions(cells: pd.DataFrame, label: str, ax=None, title: str | 
     pe = _pe(cells, PROFILE_CONDITIONS, [label])
     mh = [mean_ci(pe.loc[pe["expression"] == e, label]) for e in exprs]
     x = np.arange(len(exprs))
-    ax.bar(x, [m for m, _ in mh], yerr=[h for _, h in mh], color=[RED if e == label else GRAY for e in exprs],
-           capsize=2, error_kw={"elinewidth": 0.8, "ecolor": "#333333"})
+    ax.bar(
+        x,
+        [m for m, _ in mh],
+        yerr=[h for _, h in mh],
+        color=[RED if e == label else GRAY for e in exprs],
+        capsize=2,
+        error_kw={"elinewidth": 0.8, "ecolor": "#333333"},
+    )
     ax.set_xticks(x, exprs, rotation=35, ha="right")
     ax.set_ylim(0, 1)
     ax.set_xlabel("expression shown")
@@ -259,8 +296,15 @@ def fig10_evil(cells: pd.DataFrame, ax=None):
 
 def fig9_nrshows(cells: pd.DataFrame, ax=None):
     """Fig. 9: nrShows (first show + replays) per expression, conditions 1–3."""
-    ax = _single(cells, "nrShows", ax, "Fig. 9  Difficulty: nrShows",
-                 "nrShows (1 = seen once, no replay)", color="#8e6c8a", ylim=None)
+    ax = _single(
+        cells,
+        "nrShows",
+        ax,
+        "Fig. 9  Difficulty: nrShows",
+        "nrShows (1 = seen once, no replay)",
+        color="#8e6c8a",
+        ylim=None,
+    )
     ax.set_ylim(bottom=0)
     return ax
 
@@ -281,8 +325,16 @@ def confusion_heatmap(cells: pd.DataFrame, ax=None):
     for i in range(len(exprs)):
         for j in range(len(labels)):
             v = m.iat[i, j]
-            ax.text(j, i, f"{v:.2f}", ha="center", va="center", fontsize=7,
-                    color="white" if v > 0.4 else "black", fontweight="bold" if exprs[i] == labels[j] else None)
+            ax.text(
+                j,
+                i,
+                f"{v:.2f}",
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="white" if v > 0.4 else "black",
+                fontweight="bold" if exprs[i] == labels[j] else None,
+            )
     ax.figure.colorbar(im, ax=ax, shrink=0.8, label="mean rating (0–1)")
     ax.set_title("Expression × label: mean ratings (conditions 1–3)", loc="left", fontsize=10)
     return ax
@@ -290,7 +342,10 @@ def confusion_heatmap(cells: pd.DataFrame, ax=None):
 
 #: Report figures: file stem → (function, caption). fig7 is a Figure, the rest Axes.
 REPORT_FIGURES = {
-    "fig2-distance-intensity": (fig2_distance_intensity, "Fig. 2: distance × intensity on perceived sadness (all expressions)."),
+    "fig2-distance-intensity": (
+        fig2_distance_intensity,
+        "Fig. 2: distance × intensity on perceived sadness (all expressions).",
+    ),
     "fig3-target-low-high": (fig3_target_low_high, "Fig. 3: target intensity at low and high intensity, 95% CIs."),
     "fig5-naturalness": (fig5_naturalness, "Fig. 5: perceived naturalness per expression."),
     "fig6-target-average": (fig6_target_average, "Fig. 6: target and average intensity per expression."),

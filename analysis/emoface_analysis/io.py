@@ -105,9 +105,7 @@ def _validators(directory: str) -> dict[str, Draft202012Validator]:
         resources.append((name, res))
     registry = Registry().with_resources(resources)
     fc = FormatChecker()
-    return {
-        name: Draft202012Validator(s, registry=registry, format_checker=fc) for name, s in schemas.items()
-    }
+    return {name: Draft202012Validator(s, registry=registry, format_checker=fc) for name, s in schemas.items()}
 
 
 def _json_path(parts: Iterable[Any]) -> str:
@@ -160,9 +158,7 @@ def _check_consistency(doc: dict[str, Any], file: str, prefix: list[Any]) -> Non
                     file, _json_path(base + ["ratings", lab]), f"unknown label {lab!r} (allowed: {sorted(labels)})"
                 )
             if v > points:
-                raise InputError(
-                    file, _json_path(base + ["ratings", lab]), f"{v} is above the scale's {points} points"
-                )
+                raise InputError(file, _json_path(base + ["ratings", lab]), f"{v} is above the scale's {points} points")
         if t["naturalness"] > npoints:
             raise InputError(
                 file, _json_path(base + ["naturalness"]), f"{t['naturalness']} is above the scale's {npoints} points"

@@ -86,7 +86,9 @@ def hotelling_n(D2: float, p: int = 13, alpha: float = 0.05, power: float = 0.8,
     return n
 
 
-def rm_anova_n(eta2: float, levels: int, corr: float = 0.5, epsilon: float = 1.0, alpha: float = 0.05, power: float = 0.8) -> int:
+def rm_anova_n(
+    eta2: float, levels: int, corr: float = 0.5, epsilon: float = 1.0, alpha: float = 0.05, power: float = 0.8
+) -> int:
     """Participants needed for a one-way repeated-measures ANOVA (partial η², k levels)."""
     _check(alpha, power)
     n = pg.power_rm_anova(eta_squared=eta2, m=levels, power=power, alpha=alpha, corr=corr, epsilon=epsilon)

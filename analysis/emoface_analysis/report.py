@@ -44,23 +44,40 @@ def _fmt_p(v: Any) -> str:
     return "<.001" if v < 0.001 else f"{v:.3f}"
 
 
+def _blank(v: Any) -> bool:
+    return v is None or (isinstance(v, float) and not np.isfinite(v))
+
+
+def _fmt_num(v: Any, digits: int) -> str:
+    if _blank(v):
+        return ""
+    return f"{v:.{digits}f}" if isinstance(v, (int, float)) else str(v)
+
+
+def _fmt_typed(v: Any) -> str:
+    """A published value as typed in the paper (no re-rounding)."""
+    if _blank(v):
+        return ""
+    return f"{v:g}" if isinstance(v, (int, float)) else str(v)
+
+
 def _display(df: pd.DataFrame, cols: Sequence[str] | None = None, rename: dict[str, str] | None = None) -> pd.DataFrame:
-    """Numbers to text for the report: 3 decimals (2 for df), p as .xxx or <.001, blanks for NaN."""
+    """Numbers to text for the report: 3 decimals (2 for df), p as .xxx or <.001, blanks for NaN,
+    the paper's values as typed."""
     d = df[list(cols)] if cols else df
     out = pd.DataFrame(index=d.index)
     for c in d.columns:
         s = d[c]
-        is_p = c == "p" or c.startswith("p_") or c == "paper_p" or c == "max_p"
+        is_p = c in ("p", "paper_p", "max_p") or c.startswith("p_")
         if c.startswith("paper_") and not is_p:
-            # the paper's values as typed from the paper, not re-rounded
-            out[c] = s.map(lambda v: "" if v is None or (isinstance(v, float) and not np.isfinite(v)) else (f"{v:g}" if isinstance(v, (int, float)) else str(v)))
+            out[c] = s.map(_fmt_typed)
         elif is_p:
             out[c] = s.map(_fmt_p)
         elif c in ("n", "df", "df1", "df2") and pd.api.types.is_integer_dtype(s):
             out[c] = s.astype(str)
         elif pd.api.types.is_float_dtype(s) or s.map(lambda v: isinstance(v, float)).any():
             digits = 2 if c.startswith("df") or c.endswith("_df") or "df" in c.split("_") else 3
-            out[c] = s.map(lambda v: "" if v is None or (isinstance(v, float) and not np.isfinite(v)) else (f"{v:.{digits}f}" if isinstance(v, (int, float)) else str(v)))
+            out[c] = [_fmt_num(v, digits) for v in s]
         else:
             out[c] = s.map(lambda v: "" if v is None else str(v))
     if rename:
@@ -111,7 +128,10 @@ def stats_document(results: Results, inputs: Sequence[str], figures: dict[str, s
         "inputs": list(inputs),
         "n_participants": results.n_participants,
         "n_trials": results.n_trials,
-        "directions": {k: {"a": f.a, "b": f.b, "a_conditions": list(f.a_conditions), "b_conditions": list(f.b_conditions)} for k, f in FACTORS.items()},
+        "directions": {
+            k: {"a": f.a, "b": f.b, "a_conditions": list(f.a_conditions), "b_conditions": list(f.b_conditions)}
+            for k, f in FACTORS.items()
+        },
     }
     for k in STATS_KEYS:
         rows = to_jsonable(results.tables[k])
@@ -156,7 +176,9 @@ def write_report(
     long_frame(trials, design).to_csv(out / "trials-long.csv", index=False)
 
     say("stats.json")
-    (out / "stats.json").write_text(json.dumps(stats_document(results, inputs, figs), indent=1, allow_nan=False) + "\n", encoding="utf-8")
+    (out / "stats.json").write_text(
+        json.dumps(stats_document(results, inputs, figs), indent=1, allow_nan=False) + "\n", encoding="utf-8"
+    )
 
     say("report.md, report.html")
     d = _Doc()
@@ -168,19 +190,44 @@ def write_report(
         "published values (n = 19) are in the paper_* columns where the paper gives them. Differences and t are "
         "level a − level b: morphology female − male, view frontal − lateral, distance 1 m − 3 m, intensity low − high."
     )
-    d.p("Files: stats.json (every statistic), trials.csv (one row per trial), trials-long.csv (one row per trial × outcome).")
+    d.p(
+        "Files: stats.json (every statistic), trials.csv (one row per trial), trials-long.csv (one row per trial × outcome)."
+    )
 
     d.h(2, "1. Multivariate tests (Hotelling's T² on the 13 independent outcomes)", "multivariate")
-    d.p("Repeated-measures MANOVA on participant means over the ten expressions; for two-level effects this is Hotelling's T² of the contrast scores, F(13, n − 13).")
+    d.p(
+        "Repeated-measures MANOVA on participant means over the ten expressions; for two-level effects this is Hotelling's T² of the contrast scores, F(13, n − 13)."
+    )
     d.table(_display(t["multivariate"], ["effect", "T2", "F", "df1", "df2", "p", "n", "paper_F", "paper_p"]))
 
     d.h(2, "2. Univariate main effects: morphology (1 vs 3) and view (1 vs 6)", "main")
     for f in ("morphology", "view"):
         fa = FACTORS[f]
         d.h(3, f"{f}: a = {fa.a}, b = {fa.b}")
-        d.table(_display(t["main_effects"][t["main_effects"]["effect"] == f],
-                         ["outcome", "mean_a", "mean_b", "F", "df1", "df2", "p", "paper_mean_a", "paper_mean_b", "paper_F", "paper_p"],
-                         {"mean_a": f"mean {fa.a}", "mean_b": f"mean {fa.b}", "paper_mean_a": f"paper_mean {fa.a}", "paper_mean_b": f"paper_mean {fa.b}"}))
+        d.table(
+            _display(
+                t["main_effects"][t["main_effects"]["effect"] == f],
+                [
+                    "outcome",
+                    "mean_a",
+                    "mean_b",
+                    "F",
+                    "df1",
+                    "df2",
+                    "p",
+                    "paper_mean_a",
+                    "paper_mean_b",
+                    "paper_F",
+                    "paper_p",
+                ],
+                {
+                    "mean_a": f"mean {fa.a}",
+                    "mean_b": f"mean {fa.b}",
+                    "paper_mean_a": f"paper_mean {fa.a}",
+                    "paper_mean_b": f"paper_mean {fa.b}",
+                },
+            )
+        )
 
     d.h(2, "3. Distance × intensity (conditions 1, 2, 4, 5), univariate", "factorial")
     for eff in ("distance", "intensity", "distance:intensity"):
@@ -196,31 +243,87 @@ def write_report(
     for f in ("morphology", "view", "distance", "intensity"):
         sub = t["interactions"][t["interactions"]["effect"] == f"{f}:expression"]
         d.h(3, f"{f} × expression")
-        d.table(_display(sub, ["outcome", "eps", "df1_gg", "df2_gg", "F", "p_gg", "paper_df1_gg", "paper_df2_gg", "paper_F", "paper_p"],
-                         {"df1_gg": "df (GG)", "df2_gg": "error df (GG)", "p_gg": "p (GG)"}))
+        d.table(
+            _display(
+                sub,
+                [
+                    "outcome",
+                    "eps",
+                    "df1_gg",
+                    "df2_gg",
+                    "F",
+                    "p_gg",
+                    "paper_df1_gg",
+                    "paper_df2_gg",
+                    "paper_F",
+                    "paper_p",
+                ],
+                {"df1_gg": "df (GG)", "df2_gg": "error df (GG)", "p_gg": "p (GG)"},
+            )
+        )
 
     d.h(2, "5. Paired t-tests per expression", "paired")
     pt = t["paired_tests"]
     keep = (pt["p"] < 0.05) | _paper_noted(pt, ["paper_t", "paper_p", "paper_mean_a"])
-    d.p(f"The {int(keep.sum())} of {len(pt)} tests with p < .05 or reported in the paper; all are in stats.json (paired_tests). Not corrected for multiple comparisons, as in the paper.")
-    d.table(_display(pt[keep], ["effect", "expression", "outcome", "mean_a", "mean_b", "t", "df", "p", "paper_mean_a", "paper_mean_b", "paper_t", "paper_p"]))
+    d.p(
+        f"The {int(keep.sum())} of {len(pt)} tests with p < .05 or reported in the paper; all are in stats.json (paired_tests). Not corrected for multiple comparisons, as in the paper."
+    )
+    d.table(
+        _display(
+            pt[keep],
+            [
+                "effect",
+                "expression",
+                "outcome",
+                "mean_a",
+                "mean_b",
+                "t",
+                "df",
+                "p",
+                "paper_mean_a",
+                "paper_mean_b",
+                "paper_t",
+                "paper_p",
+            ],
+        )
+    )
 
     d.h(2, "Table 2. Target intensity, low vs high intensity", "table2")
-    d.table(_display(t["table2"], ["expression", "low", "high", "t", "df", "p", "paper_low", "paper_high", "paper_t", "paper_p"]))
+    d.table(
+        _display(
+            t["table2"], ["expression", "low", "high", "t", "df", "p", "paper_low", "paper_high", "paper_t", "paper_p"]
+        )
+    )
 
     d.h(2, "Table 3. Effect of expression on every outcome (Greenhouse–Geisser), conditions 1–3", "table3")
-    d.table(_display(t["table3"], ["outcome", "eps", "df", "error_df", "F", "p", "paper_df", "paper_error_df", "paper_F", "paper_p"]))
+    d.table(
+        _display(
+            t["table3"],
+            ["outcome", "eps", "df", "error_df", "F", "p", "paper_df", "paper_error_df", "paper_F", "paper_p"],
+        )
+    )
 
     d.h(2, "Table 4. Average and target intensity, and quality", "table4")
-    d.p("quality = target / (average × number of labels): the share of all perceived intensity that went to the target label.")
-    d.table(_display(t["table4"], ["expression", "average", "target", "quality", "paper_average", "paper_target", "paper_quality"]))
+    d.p(
+        "quality = target / (average × number of labels): the share of all perceived intensity that went to the target label."
+    )
+    d.table(
+        _display(
+            t["table4"],
+            ["expression", "average", "target", "quality", "paper_average", "paper_target", "paper_quality"],
+        )
+    )
 
     d.h(2, "Uniqueness: target label vs every other label", "uniqueness")
-    d.p("Per expression, paired t of the target label against each other label (conditions 1–3). not_above: labels the target was not rated significantly higher than.")
+    d.p(
+        "Per expression, paired t of the target label against each other label (conditions 1–3). not_above: labels the target was not rated significantly higher than."
+    )
     d.table(_display(t["uniqueness_summary"], ["expression", "min_t", "max_p", "unique", "not_above", "paper"]))
 
     d.h(2, "Correlation: naturalness and target intensity across participants", "correlation")
-    d.table(_display(t["correlation"], ["x", "y", "r", "n", "p", "ci95_low", "ci95_high", "paper_r", "paper_n", "paper_p"]))
+    d.table(
+        _display(t["correlation"], ["x", "y", "r", "n", "p", "ci95_low", "ci95_high", "paper_r", "paper_n", "paper_p"])
+    )
 
     d.h(2, "Figures", "figures")
     for stem, (_fn, cap) in REPORT_FIGURES.items():

@@ -248,7 +248,11 @@ def write_study(docs: list[dict[str, Any]], out: str | Path, export: bool = Fals
     out = Path(out)
     if export:
         out.parent.mkdir(parents=True, exist_ok=True)
-        body = {"schemaVersion": "emoface-results-export/1", "exportedAt": docs[-1]["session"]["completedAt"], "results": docs}
+        body = {
+            "schemaVersion": "emoface-results-export/1",
+            "exportedAt": docs[-1]["session"]["completedAt"],
+            "results": docs,
+        }
         out.write_text(json.dumps(body, separators=(",", ":")) + "\n", encoding="utf-8")
         return [out]
     out.mkdir(parents=True, exist_ok=True)

@@ -144,7 +144,9 @@ def trials_frame(docs: Sequence[ResultsDocument], progress=None) -> tuple[pd.Dat
             row["responseTimeMs"] = float(t["responseTimeMs"])
             rows.append(row)
     if progress:
-        progress(f"{len(rows)} trials from {len(seen_participants)} participants ({n_practice} practice trials excluded)")
+        progress(
+            f"{len(rows)} trials from {len(seen_participants)} participants ({n_practice} practice trials excluded)"
+        )
     if not rows:
         raise InputError(docs[0].source, "$.trials", "no non-practice trials in any document")
     df = pd.DataFrame(rows, columns=DESIGN_COLUMNS + design.outcomes + ["responseTimeMs"])
@@ -153,6 +155,4 @@ def trials_frame(docs: Sequence[ResultsDocument], progress=None) -> tuple[pd.Dat
 
 def long_frame(trials: pd.DataFrame, design: Design) -> pd.DataFrame:
     """The tidy long form: one row per trial × outcome (``outcome``, ``value``)."""
-    return trials.melt(
-        id_vars=DESIGN_COLUMNS, value_vars=design.outcomes, var_name="outcome", value_name="value"
-    )
+    return trials.melt(id_vars=DESIGN_COLUMNS, value_vars=design.outcomes, var_name="outcome", value_name="value")

@@ -120,3 +120,12 @@ def test_practice_trials_and_pilot_sessions_are_excluded(tmp_path):
     assert len(trials) == 2 * 60
     assert set(trials["participant"]) == {"sim-001", "sim-002"}
     assert 0 not in set(trials["trial"])  # index 0 is the practice trial
+
+
+def test_bad_date_time(tmp_path, doc):
+    bad = copy.deepcopy(doc)
+    bad["session"]["startedAt"] = "yesterday"
+    with pytest.raises(InputError) as e:
+        load_inputs([_write(tmp_path, bad)])
+    assert e.value.path == "$.session.startedAt"
+    assert "is not a 'date-time'" in e.value.message

@@ -51,3 +51,14 @@ def test_power_cli(capsys):
     assert out["n"] == 34 and out["alpha"] == 0.05 and out["power"] == 0.8
     assert main(["power", "--test", "hotelling", "--D2", "1.0"]) == 0
     assert "31 participants" in capsys.readouterr().out
+
+
+def test_observed_effects(fixture_results):
+    obs = P.observed_effects(fixture_results)
+    mv = fixture_results["multivariate"].set_index("effect")
+    # D² = T² / n
+    assert obs["multivariate_D2"]["intensity"] == pytest.approx(mv.loc["intensity", "T2"] / 19)
+    t2 = fixture_results["table2"].set_index("expression")
+    assert obs["table2_dz"]["afraid"] == pytest.approx(t2.loc["afraid", "t"] / 19**0.5)
+    # a strong observed effect needs fewer participants than the study had
+    assert P.hotelling_n(obs["multivariate_D2"]["intensity"]) < 19

@@ -11,11 +11,10 @@ call that produced it. ``prof`` is the participant × expression means over cond
 from __future__ import annotations
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
-
-from pathlib import Path
 
 REFERENCE_CSV = Path(__file__).parents[1] / "reference" / "reference-values.csv"
 
@@ -115,7 +114,9 @@ def test_main_and_factorial_effects(fixture_results):
     assert row(fe, effect="distance", outcome="target_intensity")["p"] == pytest.approx(0.03239812082, rel=REL)
     assert row(fe, effect="intensity", outcome="target_intensity")["F"] == pytest.approx(200.195122, rel=REL)
     assert row(fe, effect="intensity", outcome="target_intensity")["p"] == pytest.approx(3.411024204e-11, rel=1e-6)
-    assert row(fe, effect="distance:intensity", outcome="target_intensity")["F"] == pytest.approx(0.0195545899, rel=1e-6)
+    assert row(fe, effect="distance:intensity", outcome="target_intensity")["F"] == pytest.approx(
+        0.0195545899, rel=1e-6
+    )
     assert row(fe, effect="distance:intensity", outcome="target_intensity")["p"] == pytest.approx(0.8903410361, rel=REL)
 
 

@@ -52,7 +52,13 @@ def test_stats_json_keys(report):
     for k in STATS_KEYS:
         assert k in s, k
     assert len(s["table2"]) == 10 and len(s["table3"]) == 14 and len(s["table4"]) == 10
-    assert {r["effect"] for r in s["multivariate"]} == {"morphology", "view", "distance", "intensity", "distance:intensity"}
+    assert {r["effect"] for r in s["multivariate"]} == {
+        "morphology",
+        "view",
+        "distance",
+        "intensity",
+        "distance:intensity",
+    }
     assert set(s["correlation"]) >= {"r", "n", "p", "paper_r", "paper_n", "paper_p"}
     assert s["directions"]["intensity"] == {"a": "low", "b": "high", "a_conditions": [4, 5], "b_conditions": [1, 2]}
     t3 = {r["outcome"]: r for r in s["table3"]}
@@ -63,8 +69,12 @@ def test_paper_values_beside_ours(report):
     s = json.loads((report / "stats.json").read_text())
     t3 = {r["outcome"]: r for r in s["table3"]}
     # Table 3 as printed: nrShows 4.654, 83.77017, 1.554, 0.186
-    assert (t3["nrShows"]["paper_df"], t3["nrShows"]["paper_error_df"], t3["nrShows"]["paper_F"], t3["nrShows"]["paper_p"]) == (
-        4.654, 83.77017, 1.554, 0.186)
+    assert (
+        t3["nrShows"]["paper_df"],
+        t3["nrShows"]["paper_error_df"],
+        t3["nrShows"]["paper_F"],
+        t3["nrShows"]["paper_p"],
+    ) == (4.654, 83.77017, 1.554, 0.186)
     t2 = {r["expression"]: r for r in s["table2"]}
     assert (t2["furious"]["paper_low"], t2["furious"]["paper_high"], t2["furious"]["paper_t"]) == (0.05, 0.32, -3.47)
     t4 = {r["expression"]: r for r in s["table4"]}
@@ -107,10 +117,19 @@ def test_bad_input_exit_code(tmp_path, capsys):
     assert "bad.json: $: 'emofaceVersion' is a required property" in err
 
 
-@pytest.mark.parametrize("fn", [
-    F.fig2_distance_intensity, F.fig3_target_low_high, F.fig5_naturalness, F.fig6_target_average,
-    F.fig8_frustration, F.fig9_nrshows, F.fig10_evil, F.confusion_heatmap,
-])
+@pytest.mark.parametrize(
+    "fn",
+    [
+        F.fig2_distance_intensity,
+        F.fig3_target_low_high,
+        F.fig5_naturalness,
+        F.fig6_target_average,
+        F.fig8_frustration,
+        F.fig9_nrshows,
+        F.fig10_evil,
+        F.confusion_heatmap,
+    ],
+)
 def test_figures_return_axes_and_accept_ax(fn, fixture_cells):
     import matplotlib.pyplot as plt
 
@@ -137,3 +156,14 @@ def test_mean_ci():
     m, h = F.mean_ci([1.0, 2.0, 3.0])
     assert m == 2.0
     assert h == pytest.approx(2.4841377, rel=1e-6)  # R: t.test(c(1,2,3))$conf.int -> 2 ± 2.484138
+
+
+def test_analyze_script_runs_the_cli():
+    """analysis/analyze.sh, what `npm run analyze -- …` calls (it reuses the existing venv)."""
+    import subprocess
+
+    script = Path(__file__).parents[1] / "analyze.sh"
+    r = subprocess.run(["bash", str(script), "power", "--test", "paired-t", "--d", "0.8", "--json"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["n"] == 15

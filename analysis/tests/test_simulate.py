@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import pytest
 
-from emoface_analysis.analyses import cell_means, factorial_effects, main_effects, multivariate_tests, table2
+from emoface_analysis.analyses import (
+    cell_means,
+    factorial_effects,
+    main_effects,
+    multivariate_tests,
+    table2,
+)
 from emoface_analysis.io import validate_document
 from emoface_analysis.simulate import Effects, simulate_study
 from emoface_analysis.tidy import trials_frame
