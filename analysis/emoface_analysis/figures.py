@@ -102,6 +102,7 @@ def _bars(ax, groups: list[str], series: dict[str, tuple[list[float], list[float
         )
     ax.set_xticks(x, groups, rotation=35, ha="right")
     ax.set_xlim(-0.6, len(groups) - 0.4)
+    ax.set_xlabel("expression shown")
     ax.spines[["top", "right"]].set_visible(False)
 
 

@@ -43,3 +43,16 @@ def test_long_frame(fixture_trials):
     assert len(long) == len(trials) * 14
     assert list(long.columns[-2:]) == ["outcome", "value"]
     assert set(long["outcome"]) == set(design.outcomes)
+
+
+def test_incomplete_participant_is_left_out_only_where_needed(fixture_trials):
+    from emoface_analysis.analyses import cell_means, main_effects, multivariate_tests, table3
+
+    trials, design = fixture_trials
+    gone = (trials["participant"] == "sim-004") & (trials["condition_id"] == 6) & (trials["expression"] == "joy")
+    cells = cell_means(trials[~gone], design)
+    mv = multivariate_tests(cells, design).set_index("effect")
+    assert mv.loc["view", "n"] == 18 and mv.loc["view", "df2"] == 5
+    assert mv.loc["morphology", "n"] == 19
+    assert set(main_effects(cells, design, "view")["df2"]) == {17}
+    assert set(table3(cells, design)["n"]) == {19}  # conditions 1-3 are complete
