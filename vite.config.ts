@@ -8,7 +8,7 @@ export default defineConfig({
     target: 'es2022',
     outDir: 'dist',
     sourcemap: true,
-    rollupOptions: { input: { index: page('index.html'), study: page('study.html') } },
+    rollupOptions: { input: { index: page('index.html'), study: page('study.html'), render: page('render.html') } },
   },
   server: { port: Number(process.env.PORT ?? 5173) },
   preview: { port: Number(process.env.PORT ?? 8080), strictPort: true },

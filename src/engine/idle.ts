@@ -162,7 +162,8 @@ function blinkSchedule(rng: Rng, o: BlinkOptions) {
   const closed = requireNonNegative('blink.closed', o.closed ?? 0.04);
   const open = requirePositive('blink.open', o.open ?? 0.15);
   const starts: number[] = [];
-  let next = min * rng() + -(mean - min) * Math.log(1 - rng()) * 0.5;
+  // The first blink comes one interval after the start (never before minInterval), like every later one.
+  let next = min + -(mean - min) * Math.log(1 - rng());
   const extend = (t: number) => {
     while (next <= t + 1) {
       starts.push(next);

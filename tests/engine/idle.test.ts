@@ -50,6 +50,13 @@ describe('idle behaviour', () => {
     expect(sd).toBeGreaterThan(0.5); // random, not a metronome
   });
 
+  it('never blinks before the minimum interval after the start (stills at mid-hold are blink-free)', () => {
+    for (let seed = 0; seed < 200; seed++) {
+      const [first] = createIdle({ seed }).blinkTimes(0, 100);
+      expect(first).toBeGreaterThanOrEqual(0.6);
+    }
+  });
+
   it('closes the eyelids fully during each blink and opens them between blinks', () => {
     const idle = createIdle({ seed: 9 });
     const [first] = idle.blinkTimes(0, 10);

@@ -1,0 +1,96 @@
+/**
+ * The page half of `npm run render` (render.html): renders stimuli on request of the Node half, with a fixed
+ * clock and seeded idle motion, and returns PNG data URLs. No requestAnimationFrame, no wall clock.
+ */
+import { IDLE_REST, PAPER_TIMING, addScaled, blend, createField, createIdle } from '../engine/index.js';
+import {
+  applyFeatureDisplacements,
+  applyIdle,
+  createFaceRenderer,
+  loadHead,
+  resetHead,
+  type HeadRig,
+} from '../render/index.js';
+import { stimulusField } from '../study/stimulus.js';
+import type { StimulusJob } from './render-args.js';
+
+/** A job as sent to the page: the head as a URL. */
+export type PageJob = Omit<StimulusJob, 'head'> & { headUrl: string };
+
+const canvas = document.createElement('canvas');
+canvas.width = canvas.height = 512;
+document.body.append(canvas);
+const face = createFaceRenderer(canvas, { preserveDrawingBuffer: true, pixelRatio: 1 });
+const heads = new Map<string, Promise<HeadRig>>();
+const field = createField();
+const mood = createField();
+const DEG = Math.PI / 180;
+
+async function render(job: PageJob): Promise<string> {
+  let p = heads.get(job.headUrl);
+  if (!p) {
+    p = loadHead(job.headUrl);
+    heads.set(job.headUrl, p);
+  }
+  const head = await p;
+  if (canvas.width !== job.size) {
+    canvas.width = canvas.height = job.size;
+  }
+  face.setSize(job.size, job.size);
+  face.setHead(head);
+  face.setView({ distance: job.distance, yaw: job.yaw * DEG });
+  (face.scene.background as { setHex(hex: number): void }).setHex(job.background);
+  resetHead(head);
+  if (job.expression)
+    stimulusField(
+      { expression: job.expression, intensity: job.intensity, timing: PAPER_TIMING },
+      job.time,
+      field,
+    );
+  else field.fill(0);
+  if (job.mood) addScaled(field, blend({ [job.mood]: job.moodIntensity }, { mood: true, out: mood }), 1);
+  applyFeatureDisplacements(head, field);
+  applyIdle(head, job.idle ? createIdle({ seed: job.seed }).sample(job.time) : IDLE_REST);
+  face.render();
+  return canvas.toDataURL('image/png');
+}
+
+/** Composes a labelled contact sheet from data URLs. */
+async function sheet(
+  items: { label: string; url: string }[],
+  columns: number,
+  cell: number,
+): Promise<string> {
+  const rows = Math.ceil(items.length / columns);
+  const labelH = Math.max(14, Math.round(cell / 14));
+  const c = document.createElement('canvas');
+  c.width = columns * cell;
+  c.height = rows * (cell + labelH);
+  const ctx = c.getContext('2d')!;
+  ctx.fillStyle = '#ffffff';
+  ctx.fillRect(0, 0, c.width, c.height);
+  ctx.font = `${Math.round(labelH * 0.75)}px sans-serif`;
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  for (const [i, item] of items.entries()) {
+    const img = new Image();
+    img.src = item.url;
+    await img.decode();
+    const x = (i % columns) * cell;
+    const y = Math.floor(i / columns) * (cell + labelH);
+    ctx.drawImage(img, x, y, cell, cell);
+    ctx.fillStyle = '#1b1b1b';
+    ctx.fillText(item.label, x + cell / 2, y + cell + labelH / 2);
+  }
+  return c.toDataURL('image/png');
+}
+
+/** The GL renderer string, for the manifest. */
+function gpu(): string {
+  const gl = face.renderer.getContext();
+  const ext = gl.getExtension('WEBGL_debug_renderer_info');
+  return String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
+}
+
+Object.assign(window, { emofaceRender: { render, sheet, gpu } });
+document.body.dataset.ready = 'true';
