@@ -1,0 +1,32 @@
+/**
+ * Library build (`npm run build:lib`): three ES module entry points in dist-lib/, three.js left to the
+ * user (a peer dependency). Type declarations come from `tsc -p tsconfig.lib.json`. The app build
+ * (vite.config.ts → dist/) is separate.
+ */
+import { resolve } from 'node:path';
+import { defineConfig } from 'vite';
+
+const src = (path: string) => resolve(import.meta.dirname, 'src', path);
+
+export default defineConfig({
+  publicDir: false, // the heads ship from public/heads (package.json "files"), not copied
+  build: {
+    target: 'es2022',
+    outDir: 'dist-lib',
+    emptyOutDir: true,
+    sourcemap: true,
+    minify: false,
+    lib: {
+      entry: {
+        index: src('engine/index.ts'), // emoface: the engine, no three
+        three: src('render/index.ts'), // emoface/three
+        element: src('element/index.ts'), // emoface/element: registers <emoface-head>
+      },
+      formats: ['es'],
+    },
+    rollupOptions: {
+      external: [/^three($|\/)/],
+      output: { chunkFileNames: 'chunks/[name]-[hash].js' },
+    },
+  },
+});
