@@ -76,11 +76,44 @@ def with_paper_values(key: str, df: pd.DataFrame, pv: dict[str, Any]) -> pd.Data
         src = pv["correlation"]
         for col in ("r", "n", "p"):
             df[f"paper_{col}"] = [src.get(col)]
+    if "paper_p" in df.columns:
+        ours = "p_gg" if "p_gg" in df.columns else "p"
+        df["agrees"] = [_agrees(o, pp) for o, pp in zip(df[ours], df["paper_p"])]
     # object columns mixing None and numbers: use NaN for missing numbers
     for c in df.columns:
         if c.startswith("paper_") and df[c].map(lambda v: v is None or isinstance(v, (int, float))).all():
             df[c] = pd.to_numeric(df[c], errors="coerce")
     return df
+
+
+def paper_significant(p: Any, alpha: float = 0.05) -> bool | None:
+    """Whether the paper reports a result as significant at ``alpha``.
+
+    ``"ns"`` → False; a bound ``"<0.02"`` → True when the bound is ≤ ``alpha`` (the paper uses
+    .05 throughout); a printed p → p ≤ ``alpha`` (its Table 2 marks p = .05 as significant);
+    missing → None.
+    """
+    if p is None or (isinstance(p, float) and not np.isfinite(p)):
+        return None
+    if isinstance(p, str):
+        t = p.strip().lower()
+        if t == "ns":
+            return False
+        if t.startswith("<"):
+            return float(t[1:]) <= alpha
+        if t.startswith("="):
+            return float(t[1:]) <= alpha
+        return float(t) <= alpha
+    return float(p) <= alpha
+
+
+def _agrees(ours: Any, paper_p: Any, alpha: float = 0.05) -> bool | None:
+    """True when our p and the paper's p fall on the same side of ``alpha``; None when the paper
+    gives no p or ours is undefined."""
+    sig = paper_significant(paper_p, alpha)
+    if sig is None or ours is None or not np.isfinite(ours):
+        return None
+    return bool((ours < alpha) == sig)
 
 
 def _uniqueness_summary(u: pd.DataFrame) -> pd.DataFrame:

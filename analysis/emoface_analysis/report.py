@@ -79,10 +79,29 @@ def _display(df: pd.DataFrame, cols: Sequence[str] | None = None, rename: dict[s
             digits = 2 if c.startswith("df") or c.endswith("_df") or "df" in c.split("_") else 3
             out[c] = [_fmt_num(v, digits) for v in s]
         else:
-            out[c] = s.map(lambda v: "" if v is None else str(v))
+            out[c] = s.map(
+                lambda v: (
+                    ""
+                    if v is None
+                    else ({True: "yes", False: "no"}[bool(v)] if isinstance(v, (bool, np.bool_)) else str(v))
+                )
+            )
     if rename:
         out = out.rename(columns=rename)
     return out
+
+
+def _agreement_text(t: dict[str, pd.DataFrame]) -> str:
+    n = agree = 0
+    for df in t.values():
+        if "agrees" in df.columns:
+            v = [a for a in df["agrees"] if isinstance(a, (bool, np.bool_))]
+            n += len(v)
+            agree += sum(bool(a) for a in v)
+    return (
+        f"Agreement with the paper: of the {n} results for which the paper gives a p value, {agree} fall on the "
+        "same side of .05 as ours (column agrees)."
+    )
 
 
 class _Doc:
@@ -193,12 +212,13 @@ def write_report(
     d.p(
         "Files: stats.json (every statistic), trials.csv (one row per trial), trials-long.csv (one row per trial × outcome)."
     )
+    d.p(_agreement_text(t))
 
     d.h(2, "1. Multivariate tests (Hotelling's T² on the 13 independent outcomes)", "multivariate")
     d.p(
         "Repeated-measures MANOVA on participant means over the ten expressions; for two-level effects this is Hotelling's T² of the contrast scores, F(13, n − 13)."
     )
-    d.table(_display(t["multivariate"], ["effect", "T2", "F", "df1", "df2", "p", "n", "paper_F", "paper_p"]))
+    d.table(_display(t["multivariate"], ["effect", "T2", "F", "df1", "df2", "p", "n", "paper_F", "paper_p", "agrees"]))
 
     d.h(2, "2. Univariate main effects: morphology (1 vs 3) and view (1 vs 6)", "main")
     for f in ("morphology", "view"):
@@ -219,6 +239,7 @@ def write_report(
                     "paper_mean_b",
                     "paper_F",
                     "paper_p",
+                    "agrees",
                 ],
                 {
                     "mean_a": f"mean {fa.a}",
@@ -237,7 +258,9 @@ def write_report(
         else:
             ren = {"mean_a": f"mean {FACTORS[eff].a}", "mean_b": f"mean {FACTORS[eff].b}"}
         d.h(3, eff)
-        d.table(_display(sub, ["outcome", "mean_a", "mean_b", "F", "df1", "df2", "p", "paper_F", "paper_p"], ren))
+        d.table(
+            _display(sub, ["outcome", "mean_a", "mean_b", "F", "df1", "df2", "p", "paper_F", "paper_p", "agrees"], ren)
+        )
 
     d.h(2, "4. Expression × factor interactions (Greenhouse–Geisser)", "interactions")
     for f in ("morphology", "view", "distance", "intensity"):
@@ -257,6 +280,7 @@ def write_report(
                     "paper_df2_gg",
                     "paper_F",
                     "paper_p",
+                    "agrees",
                 ],
                 {"df1_gg": "df (GG)", "df2_gg": "error df (GG)", "p_gg": "p (GG)"},
             )
@@ -284,6 +308,7 @@ def write_report(
                 "paper_mean_b",
                 "paper_t",
                 "paper_p",
+                "agrees",
             ],
         )
     )
@@ -291,7 +316,8 @@ def write_report(
     d.h(2, "Table 2. Target intensity, low vs high intensity", "table2")
     d.table(
         _display(
-            t["table2"], ["expression", "low", "high", "t", "df", "p", "paper_low", "paper_high", "paper_t", "paper_p"]
+            t["table2"],
+            ["expression", "low", "high", "t", "df", "p", "paper_low", "paper_high", "paper_t", "paper_p", "agrees"],
         )
     )
 
@@ -299,7 +325,19 @@ def write_report(
     d.table(
         _display(
             t["table3"],
-            ["outcome", "eps", "df", "error_df", "F", "p", "paper_df", "paper_error_df", "paper_F", "paper_p"],
+            [
+                "outcome",
+                "eps",
+                "df",
+                "error_df",
+                "F",
+                "p",
+                "paper_df",
+                "paper_error_df",
+                "paper_F",
+                "paper_p",
+                "agrees",
+            ],
         )
     )
 
@@ -322,7 +360,10 @@ def write_report(
 
     d.h(2, "Correlation: naturalness and target intensity across participants", "correlation")
     d.table(
-        _display(t["correlation"], ["x", "y", "r", "n", "p", "ci95_low", "ci95_high", "paper_r", "paper_n", "paper_p"])
+        _display(
+            t["correlation"],
+            ["x", "y", "r", "n", "p", "ci95_low", "ci95_high", "paper_r", "paper_n", "paper_p", "agrees"],
+        )
     )
 
     d.h(2, "Figures", "figures")

@@ -163,7 +163,33 @@ def test_analyze_script_runs_the_cli():
     import subprocess
 
     script = Path(__file__).parents[1] / "analyze.sh"
-    r = subprocess.run(["bash", str(script), "power", "--test", "paired-t", "--d", "0.8", "--json"],
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        ["bash", str(script), "power", "--test", "paired-t", "--d", "0.8", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["n"] == 15
+
+
+def test_agreement_with_the_paper(report):
+    from emoface_analysis.pipeline import paper_significant
+
+    assert [paper_significant(p) for p in ("ns", "<0.05", "<0.02", "<0.001", 0.05, 0.08, None)] == [
+        False,
+        True,
+        True,
+        True,
+        True,
+        False,
+        None,
+    ]
+    s = json.loads((report / "stats.json").read_text())
+    mv = {r["effect"]: r for r in s["multivariate"]}
+    assert mv["intensity"]["agrees"] is True  # ours p < .001, the paper's p < .02
+    assert mv["morphology"]["agrees"] is True  # both not significant
+    t3 = {r["outcome"]: r for r in s["table3"]}
+    assert t3["naturalness"]["agrees"] is False  # the fixture plants no naturalness effect; the paper found one
+    assert s["table4"][0].get("agrees") is None  # Table 4 has no p
+    assert "results for which the paper gives a p value" in (report / "report.md").read_text()
