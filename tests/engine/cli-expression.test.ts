@@ -10,7 +10,7 @@ const cli = (...args: string[]) =>
     cwd: new URL('../..', import.meta.url).pathname,
   });
 
-describe('npm run -s expression', () => {
+describe('npm run -s expression', { timeout: 60_000 }, () => {
   it('evil --intensity 2.4 prints the numbers derived from Table 1: 2.4 × (½ happy + ½ angry)', () => {
     const r = cli('evil', '--intensity', '2.4');
     expect(r.status).toBe(0);

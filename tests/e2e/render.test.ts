@@ -1,0 +1,144 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { PNG } from 'pngjs';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
+import { openRenderSession, resolveHeadFile, type RenderSession } from '../../src/cli/render.js';
+import { GOLDENS, GOLDEN_DIR } from './render-fixtures.js';
+
+let session: RenderSession;
+const male = resolveHeadFile('male');
+const female = resolveHeadFile('female');
+beforeAll(async () => {
+  session = await openRenderSession([male, female]);
+}, 180_000);
+afterAll(async () => session?.close());
+
+const decode = (b: Buffer) => PNG.sync.read(b);
+const still = (over: Partial<StimulusJob>) =>
+  session.render({ ...defaultJob(), size: 256, idle: false, ...over }, male);
+
+/** Mean absolute channel difference inside a box of fractions. */
+function diff(a: PNG, b: PNG, box = { x0: 0, y0: 0, x1: 1, y1: 1 }): number {
+  let s = 0;
+  let n = 0;
+  for (let y = Math.floor(box.y0 * a.height); y < Math.ceil(box.y1 * a.height); y++)
+    for (let x = Math.floor(box.x0 * a.width); x < Math.ceil(box.x1 * a.width); x++) {
+      const i = 4 * (y * a.width + x);
+      for (let k = 0; k < 3; k++) s += Math.abs(a.data[i + k]! - b.data[i + k]!);
+      n += 3;
+    }
+  return s / n;
+}
+
+/** Rows and columns that differ from the background colour. */
+function bbox(img: PNG, bg = [0x80, 0x80, 0x80]) {
+  let x0 = img.width,
+    x1 = -1,
+    y0 = img.height,
+    y1 = -1;
+  for (let y = 0; y < img.height; y++)
+    for (let x = 0; x < img.width; x++) {
+      const i = 4 * (y * img.width + x);
+      if (
+        Math.abs(img.data[i]! - bg[0]!) +
+          Math.abs(img.data[i + 1]! - bg[1]!) +
+          Math.abs(img.data[i + 2]! - bg[2]!) >
+        12
+      ) {
+        x0 = Math.min(x0, x);
+        x1 = Math.max(x1, x);
+        y0 = Math.min(y0, y);
+        y1 = Math.max(y1, y);
+      }
+    }
+  return { x0, x1, y0, y1, height: y1 - y0 + 1, width: x1 - x0 + 1 };
+}
+
+/** Mean difference between the image and its mirror image (0 for a perfectly symmetric picture). */
+function asymmetry(img: PNG): number {
+  let s = 0;
+  for (let y = 0; y < img.height; y++)
+    for (let x = 0; x < img.width; x++) {
+      const i = 4 * (y * img.width + x),
+        j = 4 * (y * img.width + (img.width - 1 - x));
+      for (let k = 0; k < 3; k++) s += Math.abs(img.data[i + k]! - img.data[j + k]!);
+    }
+  return s / (img.width * img.height * 3);
+}
+
+// Face regions in the 256 px frontal image of the male head at 1 m (fractions of the image).
+const BROWS = { x0: 0.36, y0: 0.33, x1: 0.64, y1: 0.4 };
+const MOUTH = { x0: 0.4, y0: 0.53, x1: 0.6, y1: 0.66 };
+
+describe('render: golden images (regenerate with npm run render:goldens)', () => {
+  for (const g of GOLDENS) {
+    it(`${g.name} matches its golden within tolerance`, async () => {
+      const got = decode(await session.render(g.job, male));
+      const want = decode(readFileSync(join(GOLDEN_DIR, `${g.name}.png`)));
+      expect([got.width, got.height]).toEqual([want.width, want.height]);
+      let off = 0;
+      for (let i = 0; i < got.data.length; i += 4) {
+        const d = Math.max(
+          Math.abs(got.data[i]! - want.data[i]!),
+          Math.abs(got.data[i + 1]! - want.data[i + 1]!),
+          Math.abs(got.data[i + 2]! - want.data[i + 2]!),
+        );
+        if (d > 8) off++;
+      }
+      expect(off / (got.width * got.height)).toBeLessThan(0.005);
+    });
+  }
+});
+
+describe('render: semantics', () => {
+  it('is deterministic: the same arguments give pixel-identical images (idle on, seeded)', async () => {
+    const job = { expression: 'evil', idle: true, seed: 3, time: 0.5 } as const;
+    const a = await still(job);
+    const b = await still(job);
+    expect(Buffer.compare(decode(a).data, decode(b).data)).toBe(0);
+    const c = await still({ ...job, seed: 4, time: 2.7 });
+    expect(diff(decode(a), decode(c))).toBeGreaterThan(0);
+  });
+
+  it('each expression moves its own regions: joy the mouth, surprise brows and jaw, angry the brows', async () => {
+    const neutral = decode(await still({ expression: null }));
+    const m = async (expression: string) => {
+      const img = decode(await still({ expression }));
+      return { brows: diff(neutral, img, BROWS), mouth: diff(neutral, img, MOUTH) };
+    };
+    const joy = await m('joy');
+    const surprised = await m('surprised');
+    const angry = await m('angry');
+    const sad = await m('sad');
+    expect(joy.mouth).toBeGreaterThan(5);
+    expect(joy.mouth).toBeGreaterThan(10 * joy.brows);
+    expect(surprised.brows).toBeGreaterThan(3);
+    expect(surprised.mouth).toBeGreaterThan(5);
+    expect(angry.brows).toBeGreaterThan(3);
+    expect(angry.brows).toBeGreaterThan(joy.brows * 10);
+    expect(sad.brows).toBeGreaterThan(1);
+    expect(sad.mouth).toBeGreaterThan(1);
+  });
+
+  it('at 3 m the face spans about a third of the pixel height it spans at 1 m', async () => {
+    const near = bbox(decode(await still({ size: 384 })));
+    const far = bbox(decode(await still({ size: 384, distance: 3 })));
+    const ratio = far.height / near.height;
+    expect(ratio).toBeGreaterThan(0.28);
+    expect(ratio).toBeLessThan(0.39);
+  });
+
+  it('the lateral view shows a profile: strongly asymmetric, where the frontal view is nearly symmetric', async () => {
+    const frontal = decode(await still({}));
+    const lateral = decode(await still({ view: 'lateral', yaw: 90 }));
+    expect(asymmetry(frontal)).toBeLessThan(4);
+    expect(asymmetry(lateral)).toBeGreaterThan(3 * asymmetry(frontal));
+  });
+
+  it('the female head renders and differs from the male head', async () => {
+    const m = decode(await still({}));
+    const f = decode(await session.render({ ...defaultJob(), size: 256, idle: false }, female));
+    expect(diff(m, f)).toBeGreaterThan(2);
+  });
+});
