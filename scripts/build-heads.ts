@@ -17,7 +17,8 @@ function arg(name: string, fallback: string): string {
 }
 
 async function main(): Promise<void> {
-  if (FEATURES.join() !== RIG_FEATURES.join()) throw new Error('scripts/heads/rig.ts RIG_FEATURES differ from the engine FEATURES');
+  if (FEATURES.join() !== RIG_FEATURES.join())
+    throw new Error('scripts/heads/rig.ts RIG_FEATURES differ from the engine FEATURES');
   const outDir = arg('--out', 'public/heads');
   const files = readSourceFiles(loadWheel(arg('--cache', '.cache/anny')));
   mkdirSync(outDir, { recursive: true });

@@ -4,6 +4,7 @@
  *
  * Usage: tsx scripts/snap-head.ts [--out DIR] [--chromium PATH] [--size PX] [--zoom F] SHOT...
  *   SHOT = head[:expression[:intensity[:view[:distance[:blink]]]]], e.g. male:joy:2.4:frontal:1
+ *   --context-loss also loses and restores the WebGL context and snaps after-context-restore.png.
  *   --lift M shifts the camera down by M metres (close-ups: 0.045 frames the mouth).
  *   Defaults: neutral, intensity 1, frontal, 1 m, eyes open.
  */
@@ -22,16 +23,33 @@ async function main(): Promise<void> {
   const size = Number(option('--size', '640'));
   const zoom = Number(option('--zoom', '1'));
   const lift = Number(option('--lift', '0'));
-  const shots = process.argv.slice(2).filter((a, i, all) => !a.startsWith('--') && !all[i - 1]?.startsWith('--'));
-  if (shots.length === 0) shots.push('male', 'female');
+  const flags = new Set(['--context-loss']);
+  const shots = process.argv
+    .slice(2)
+    .filter((a, i, all) => !a.startsWith('--') && !(all[i - 1]?.startsWith('--') && !flags.has(all[i - 1]!)));
+  if (shots.length === 0 && !process.argv.includes('--context-loss')) shots.push('male', 'female');
   mkdirSync(out, { recursive: true });
-  const server = await createServer({ root: process.cwd(), logLevel: 'error', server: { port: 0, host: '127.0.0.1' } });
+  const server = await createServer({
+    root: process.cwd(),
+    logLevel: 'error',
+    server: { port: 0, host: '127.0.0.1' },
+  });
   await server.listen();
   const address = server.httpServer?.address();
   const port = typeof address === 'object' && address ? address.port : 5173;
   const browser = await chromium.launch({
     executablePath: option('--chromium', '/usr/bin/chromium'),
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+      '--use-angle=swiftshader',
+      '--enable-unsafe-swiftshader',
+    ],
   });
   try {
     const page = await browser.newPage({ viewport: { width: size, height: size } });
@@ -41,15 +59,36 @@ async function main(): Promise<void> {
     await page.goto(`http://127.0.0.1:${port}/scripts/snap/snap.html`);
     await page.waitForFunction(() => (window as unknown as { snapReady?: boolean }).snapReady === true);
     await page.evaluate((s) => (window as unknown as { snapSize: (s: number) => void }).snapSize(s), size);
+    if (process.argv.includes('--context-loss')) {
+      // Draw once, lose and restore the context, and snap again: the face must come back.
+      await page.evaluate(async () =>
+        (window as unknown as { snap: (o: unknown) => Promise<void> }).snap({ head: 'male' }),
+      );
+      const result = await page.evaluate(async () =>
+        (window as unknown as { snapContextLoss: () => Promise<unknown> }).snapContextLoss(),
+      );
+      console.log('context loss:', JSON.stringify(result));
+      await page.locator('#c').screenshot({ path: join(out, 'after-context-restore.png') });
+      console.log(join(out, 'after-context-restore.png'));
+    }
     for (const shot of shots) {
-      const [head = 'male', expression = '', intensity = '1', view = 'frontal', distance = '1', blink = '0'] = shot.split(':');
+      const [head = 'male', expression = '', intensity = '1', view = 'frontal', distance = '1', blink = '0'] =
+        shot.split(':');
       const yaw = view === 'frontal' || view === 'lateral' ? undefined : (Number(view) * Math.PI) / 180;
       await page.evaluate(
         async (o) => {
           const w = window as unknown as { snap: (o: unknown) => Promise<void> };
           await w.snap(o);
         },
-        { head, expression: expression || undefined, intensity: Number(intensity), distance: Number(distance) / zoom, ...(yaw === undefined ? { view } : { yaw }), blink: Number(blink), targetY: lift },
+        {
+          head,
+          expression: expression || undefined,
+          intensity: Number(intensity),
+          distance: Number(distance) / zoom,
+          ...(yaw === undefined ? { view } : { yaw }),
+          blink: Number(blink),
+          targetY: lift,
+        },
       );
       const file = join(out, `${shot.replaceAll(':', '_')}.png`);
       await page.locator('#c').screenshot({ path: file });

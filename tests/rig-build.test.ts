@@ -23,7 +23,9 @@ describe.skipIf(!cached)('npm run heads', () => {
       const { glb, rig } = await buildHead(files, spec, expressions);
       const committed = readFileSync(`public/heads/${spec.name}.glb`);
       expect(Buffer.from(glb).equals(committed), `${spec.name}.glb differs from a fresh build`).toBe(true);
-      expect(JSON.stringify(rig, null, 2) + '\n').toBe(readFileSync(`public/heads/${spec.name}.rig.json`, 'utf8'));
+      expect(JSON.stringify(rig, null, 2) + '\n').toBe(
+        readFileSync(`public/heads/${spec.name}.rig.json`, 'utf8'),
+      );
     }
   });
 });

@@ -5,7 +5,14 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { FEATURES, createField, expressionVectors, toRendererFrame } from '../src/engine/index.js';
-import { HeadFormatError, REQUIRED_TARGETS, applyExpressionWeights, applyFeatureDisplacements, applyIdle, loadHead } from '../src/render/index.js';
+import {
+  HeadFormatError,
+  REQUIRED_TARGETS,
+  applyExpressionWeights,
+  applyFeatureDisplacements,
+  applyIdle,
+  loadHead,
+} from '../src/render/index.js';
 
 function bytes(name: string): ArrayBuffer {
   const b = readFileSync(`public/heads/${name}.glb`);
@@ -39,7 +46,14 @@ describe.each(['male', 'female'])('loadHead(%s)', (name) => {
 
   it('applies blink, gaze and head pose', async () => {
     const head = await loadHead(bytes(name));
-    applyIdle(head, { blink: 1.5, eyeYaw: 0.2, eyePitch: -0.1, headYaw: 0.3, headPitch: 0.05, headRoll: -0.02 });
+    applyIdle(head, {
+      blink: 1.5,
+      eyeYaw: 0.2,
+      eyePitch: -0.1,
+      headYaw: 0.3,
+      headPitch: 0.05,
+      headRoll: -0.02,
+    });
     expect(head.influences[head.blinkIndex.left]).toBe(1);
     expect(head.influences[head.blinkIndex.right]).toBe(1);
     expect(head.eyes.right.rotation.y).toBeCloseTo(0.2);

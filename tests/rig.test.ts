@@ -56,7 +56,10 @@ async function load(name: string): Promise<Loaded> {
   const io = new NodeIO().registerExtensions([KHRMeshQuantization]);
   const doc = await io.read(`public/heads/${name}.glb`);
   const rig = JSON.parse(readFileSync(`public/heads/${name}.rig.json`, 'utf8')) as RigJson;
-  const face = doc.getRoot().listMeshes().find((m) => m.getName() === 'Face')!;
+  const face = doc
+    .getRoot()
+    .listMeshes()
+    .find((m) => m.getName() === 'Face')!;
   const names = (face.getExtras() as { targetNames: string[] }).targetNames;
   const targets = new Map<string, Map<string, Float64Array>>();
   const positions = new Map<string, Float64Array>();
@@ -82,11 +85,17 @@ describe.each(HEADS)('%s head', (name) => {
   });
 
   it('has Face, EyeLeft and EyeRight nodes; every Face primitive carries all targets in order', () => {
-    const nodes = h.doc.getRoot().listNodes().map((n) => n.getName());
+    const nodes = h.doc
+      .getRoot()
+      .listNodes()
+      .map((n) => n.getName());
     expect(nodes).toEqual(expect.arrayContaining(['Head', 'Face', 'EyeLeft', 'EyeRight']));
     expect(h.names.slice(0, REQUIRED_TARGETS.length)).toEqual([...REQUIRED_TARGETS]);
     expect(h.names).toEqual(h.rig.targetNames);
-    const face = h.doc.getRoot().listMeshes().find((m) => m.getName() === 'Face')!;
+    const face = h.doc
+      .getRoot()
+      .listMeshes()
+      .find((m) => m.getName() === 'Face')!;
     expect(face.listPrimitives()).toHaveLength(4);
     for (const p of face.listPrimitives()) {
       expect(p.listTargets().map((t) => t.getName())).toEqual(h.names);
@@ -95,7 +104,10 @@ describe.each(HEADS)('%s head', (name) => {
 
   it('eyeballs are separate, never deformed, centred on the rig pivots, left at +x', () => {
     const root = h.doc.getRoot();
-    for (const [node, pivot] of [['EyeLeft', h.rig.pivots.eyeLeft], ['EyeRight', h.rig.pivots.eyeRight]] as const) {
+    for (const [node, pivot] of [
+      ['EyeLeft', h.rig.pivots.eyeLeft],
+      ['EyeRight', h.rig.pivots.eyeRight],
+    ] as const) {
       const n = root.listNodes().find((x) => x.getName() === node)!;
       expect(n.getTranslation()[0]).toBeCloseTo(pivot[0]!, 5);
       expect(n.getTranslation()[1]).toBeCloseTo(pivot[1]!, 5);
@@ -106,7 +118,10 @@ describe.each(HEADS)('%s head', (name) => {
   });
 
   it('basis targets are weight × unit axis with weights in [0, 1]', () => {
-    let outside = 0, offAxis = 0, axisMismatch = 0, nonZero = 0;
+    let outside = 0,
+      offAxis = 0,
+      axisMismatch = 0,
+      nonZero = 0;
     for (const prim of PRIMS) {
       for (const f of FEATURES) {
         const w = weights(h, prim, f);
@@ -132,15 +147,26 @@ describe.each(HEADS)('%s head', (name) => {
   });
 
   it('upper and lower lips never share a vertex, and the mouth is closed in neutral', () => {
-    const upper = new Set([...support(weights(h, 'skin', 'LipUpperLeft')), ...support(weights(h, 'skin', 'LipUpperRight'))]);
-    const lower = new Set([...support(weights(h, 'skin', 'LipLowerLeft')), ...support(weights(h, 'skin', 'LipLowerRight'))]);
+    const upper = new Set([
+      ...support(weights(h, 'skin', 'LipUpperLeft')),
+      ...support(weights(h, 'skin', 'LipUpperRight')),
+    ]);
+    const lower = new Set([
+      ...support(weights(h, 'skin', 'LipLowerLeft')),
+      ...support(weights(h, 'skin', 'LipLowerRight')),
+    ]);
     expect(upper.size).toBeGreaterThan(50);
     expect(lower.size).toBeGreaterThan(50);
     expect([...upper].filter((v) => lower.has(v))).toEqual([]);
     // Closed mouth: the two lip regions come within 1 mm of each other.
     const P = h.positions.get('skin')!;
     let closest = Infinity;
-    for (const u of upper) for (const l of lower) closest = Math.min(closest, Math.hypot(P[3 * u]! - P[3 * l]!, P[3 * u + 1]! - P[3 * l + 1]!, P[3 * u + 2]! - P[3 * l + 2]!));
+    for (const u of upper)
+      for (const l of lower)
+        closest = Math.min(
+          closest,
+          Math.hypot(P[3 * u]! - P[3 * l]!, P[3 * u + 1]! - P[3 * l + 1]!, P[3 * u + 2]! - P[3 * l + 2]!),
+        );
     expect(closest).toBeLessThan(0.001);
   });
 
@@ -163,10 +189,17 @@ describe.each(HEADS)('%s head', (name) => {
       // The anchor sits on its vertex and is (nearly) the most weighted point.
       expect(P[3 * a.skinVertex]!).toBeCloseTo(a.position[0]!, 5);
       expect(w[a.skinVertex]!, a.feature).toBeGreaterThan(0.8 * a.region.peak);
-      let maxW = 0, cx = 0, sw = 0;
+      let maxW = 0,
+        cx = 0,
+        sw = 0;
       for (const v of moved) {
-        const d = Math.hypot(P[3 * v]! - a.position[0]!, P[3 * v + 1]! - a.position[1]!, P[3 * v + 2]! - a.position[2]!);
-        if (a.region.radius !== undefined) expect(d, `${a.feature} vertex ${v}`).toBeLessThanOrEqual(a.region.radius + 1e-6);
+        const d = Math.hypot(
+          P[3 * v]! - a.position[0]!,
+          P[3 * v + 1]! - a.position[1]!,
+          P[3 * v + 2]! - a.position[2]!,
+        );
+        if (a.region.radius !== undefined)
+          expect(d, `${a.feature} vertex ${v}`).toBeLessThanOrEqual(a.region.radius + 1e-6);
         expect(d).toBeLessThanOrEqual(a.region.extent + 1e-6);
         maxW = Math.max(maxW, w[v]!);
         cx += w[v]! * P[3 * v]!;
@@ -205,7 +238,8 @@ describe.each(HEADS)('%s head', (name) => {
         });
       }
       const tolerance = STEP * (0.5 + 0.5 * gain) + 1e-9;
-      let worst = 0, largest = 0;
+      let worst = 0,
+        largest = 0;
       for (let i = 0; i < sum.length; i++) {
         worst = Math.max(worst, Math.abs(sum[i]! - baked[i]!));
         largest = Math.max(largest, Math.abs(baked[i]!));
@@ -215,28 +249,33 @@ describe.each(HEADS)('%s head', (name) => {
     }
   });
 
-  it.each(['Left', 'Right'])('Blink.%s closes that eye: the lids meet and stay outside the cornea', (side) => {
-    const blink = h.targets.get('skin')!.get(`Blink.${side}`)!;
-    const P = h.positions.get('skin')!;
-    const c = side === 'Left' ? h.rig.pivots.eyeLeft : h.rig.pivots.eyeRight;
-    const sign = side === 'Left' ? 1 : -1;
-    for (let v = 0; v < P.length / 3; v++) {
-      if (blink[3 * v] || blink[3 * v + 1] || blink[3 * v + 2]) expect(Math.sign(P[3 * v]!), `vertex ${v}`).toBe(sign);
-    }
-    const up = h.rig.anchors.find((a) => a.feature === `LidUpper${side}`)!.skinVertex;
-    const lo = h.rig.anchors.find((a) => a.feature === `LidLower${side}`)!.skinVertex;
-    const at = (v: number, t: number) => [0, 1, 2].map((d) => P[3 * v + d]! + t * blink[3 * v + d]! - c[d]!);
-    expect(at(up, 1)[1]! - at(up, 0)[1]!).toBeLessThan(-0.005); // upper margin comes down > 5 mm
-    expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(0.0015); // and meets the lower one
-    for (let v = 0; v < P.length / 3; v++) {
-      if (!(blink[3 * v + 1] || blink[3 * v + 2])) continue;
-      const p0 = at(v, 0);
-      if (p0[2]! <= 0 || Math.hypot(...p0) < h.rig.corneaRadius) continue;
-      for (const t of [0.25, 0.5, 0.75, 1]) {
-        expect(Math.hypot(...at(v, t)), `vertex ${v} at ${t}`).toBeGreaterThan(h.rig.corneaRadius - 0.0002);
+  it.each(['Left', 'Right'])(
+    'Blink.%s closes that eye: the lids meet and stay outside the cornea',
+    (side) => {
+      const blink = h.targets.get('skin')!.get(`Blink.${side}`)!;
+      const P = h.positions.get('skin')!;
+      const c = side === 'Left' ? h.rig.pivots.eyeLeft : h.rig.pivots.eyeRight;
+      const sign = side === 'Left' ? 1 : -1;
+      for (let v = 0; v < P.length / 3; v++) {
+        if (blink[3 * v] || blink[3 * v + 1] || blink[3 * v + 2])
+          expect(Math.sign(P[3 * v]!), `vertex ${v}`).toBe(sign);
       }
-    }
-  });
+      const up = h.rig.anchors.find((a) => a.feature === `LidUpper${side}`)!.skinVertex;
+      const lo = h.rig.anchors.find((a) => a.feature === `LidLower${side}`)!.skinVertex;
+      const at = (v: number, t: number) =>
+        [0, 1, 2].map((d) => P[3 * v + d]! + t * blink[3 * v + d]! - c[d]!);
+      expect(at(up, 1)[1]! - at(up, 0)[1]!).toBeLessThan(-0.005); // upper margin comes down > 5 mm
+      expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(0.0015); // and meets the lower one
+      for (let v = 0; v < P.length / 3; v++) {
+        if (!(blink[3 * v + 1] || blink[3 * v + 2])) continue;
+        const p0 = at(v, 0);
+        if (p0[2]! <= 0 || Math.hypot(...p0) < h.rig.corneaRadius) continue;
+        for (const t of [0.25, 0.5, 0.75, 1]) {
+          expect(Math.hypot(...at(v, t)), `vertex ${v} at ${t}`).toBeGreaterThan(h.rig.corneaRadius - 0.0002);
+        }
+      }
+    },
+  );
 });
 
 describe('rig JSON', () => {

@@ -58,7 +58,10 @@ export interface HeadBase {
   readonly lowerTeeth: Part;
   readonly tongue: Part;
   /** Eyeball centres (m, head frame): character's left (+x) and right. */
-  readonly eyeCentres: { readonly left: readonly [number, number, number]; readonly right: readonly [number, number, number] };
+  readonly eyeCentres: {
+    readonly left: readonly [number, number, number];
+    readonly right: readonly [number, number, number];
+  };
   /** Sclera radius (m), the median distance of the helper-eye vertices from the eye joint. */
   readonly eyeRadius: number;
   /** Cornea apex distance from the eye centre (m). */
@@ -89,7 +92,9 @@ function readCc0(files: SourceFiles): Cc0 {
   const cc0: Cc0 = {
     obj: parseObj(sourceText(files, '3dobjs/base.obj')),
     groups: JSON.parse(sourceText(files, 'mesh_metadata/basemesh_vertex_groups.json')) as Cc0['groups'],
-    weights: (JSON.parse(sourceText(files, 'rigs/standard/weights.default.json')) as { weights: Cc0['weights'] }).weights,
+    weights: (
+      JSON.parse(sourceText(files, 'rigs/standard/weights.default.json')) as { weights: Cc0['weights'] }
+    ).weights,
     rig: JSON.parse(sourceText(files, 'rigs/standard/rig.default.json')) as Cc0['rig'],
     lipsMask: decodeMask('textures/mpfb_lips.jpg'),
     mouthMask: decodeMask('textures/mpfb_inside-mouth.jpg'),
@@ -113,7 +118,12 @@ function mean(p: Float64Array, ids: readonly number[]): [number, number, number]
 }
 
 /** Builds a part from the OBJ faces of the given groups that pass `keepFace`, compacting vertices. */
-function extractPart(obj: ObjMesh, p: Float64Array, groups: ReadonlySet<string>, keepFace: (f: readonly number[]) => boolean): Part {
+function extractPart(
+  obj: ObjMesh,
+  p: Float64Array,
+  groups: ReadonlySet<string>,
+  keepFace: (f: readonly number[]) => boolean,
+): Part {
   const remap = new Map<number, number>();
   const source: number[] = [];
   const tris: number[] = [];
@@ -132,7 +142,12 @@ function extractPart(obj: ObjMesh, p: Float64Array, groups: ReadonlySet<string>,
   });
   const positions = new Float64Array(3 * source.length);
   source.forEach((v, k) => positions.set(p.subarray(3 * v, 3 * v + 3), 3 * k));
-  return { positions, indices: Uint32Array.from(tris), source: Int32Array.from(source), dataSource: Int32Array.from(source) };
+  return {
+    positions,
+    indices: Uint32Array.from(tris),
+    source: Int32Array.from(source),
+    dataSource: Int32Array.from(source),
+  };
 }
 
 /**
@@ -209,15 +224,24 @@ function extractClipped(obj: ObjMesh, p: Float64Array, groups: ReadonlySet<strin
     source.push(-1);
     dataSource.push(dataSource[outline[0]!]!);
     for (const [a, b] of capEdges) {
-      const ca = copy.get(a)!, cb = copy.get(b)!;
+      const ca = copy.get(a)!,
+        cb = copy.get(b)!;
       // Face down (−y): (a − c) × (b − c) must have a negative y.
-      const ax = pos[3 * ca]! - c[0]!, az = pos[3 * ca + 2]! - c[2]!, bx = pos[3 * cb]! - c[0]!, bz = pos[3 * cb + 2]! - c[2]!;
+      const ax = pos[3 * ca]! - c[0]!,
+        az = pos[3 * ca + 2]! - c[2]!,
+        bx = pos[3 * cb]! - c[0]!,
+        bz = pos[3 * cb + 2]! - c[2]!;
       const ny = az * bx - ax * bz;
       if (ny < 0) tris.push(ca, cb, centre);
       else tris.push(cb, ca, centre);
     }
   }
-  return { positions: Float64Array.from(pos), indices: Uint32Array.from(tris), source: Int32Array.from(source), dataSource: Int32Array.from(dataSource) };
+  return {
+    positions: Float64Array.from(pos),
+    indices: Uint32Array.from(tris),
+    source: Int32Array.from(source),
+    dataSource: Int32Array.from(dataSource),
+  };
 }
 
 function sampleMask(mask: Cc0['lipsMask'], u: number, v: number): number {
@@ -238,9 +262,17 @@ export function buildHeadBase(files: SourceFiles, targets: readonly MacroTarget[
   const left = mean(p, groupVertices(cc0.groups, 'joint-l-eye'));
   const right = mean(p, groupVertices(cc0.groups, 'joint-r-eye'));
   const headJoint = mean(p, groupVertices(cc0.groups, 'joint-head'));
-  const origin: [number, number, number] = [(left[0] + right[0]) / 2, (left[1] + right[1]) / 2, (left[2] + right[2]) / 2];
+  const origin: [number, number, number] = [
+    (left[0] + right[0]) / 2,
+    (left[1] + right[1]) / 2,
+    (left[2] + right[2]) / 2,
+  ];
   for (let i = 0; i < p.length; i++) p[i]! -= origin[i % 3]!;
-  const rel = (q: readonly number[]): [number, number, number] => [q[0]! - origin[0], q[1]! - origin[1], q[2]! - origin[2]];
+  const rel = (q: readonly number[]): [number, number, number] => [
+    q[0]! - origin[0],
+    q[1]! - origin[1],
+    q[2]! - origin[2],
+  ];
   const neckPivot = rel(headJoint);
 
   const eyeL = rel(left);
@@ -256,12 +288,13 @@ export function buildHeadBase(files: SourceFiles, targets: readonly MacroTarget[
   const upperTeeth = extractPart(obj, p, new Set(['helper-upper-teeth']), all);
   const lowerTeeth = extractPart(obj, p, new Set(['helper-lower-teeth']), all);
   // The hm08 teeth touch the inside of the closed lips and show through as a white line; set them back.
-  for (const t of [upperTeeth, lowerTeeth]) for (let i = 2; i < t.positions.length; i += 3) t.positions[i]! -= TEETH_SETBACK;
+  for (const t of [upperTeeth, lowerTeeth])
+    for (let i = 2; i < t.positions.length; i += 3) t.positions[i]! -= TEETH_SETBACK;
   const tongue = extractPart(obj, p, new Set(['helper-tongue']), all);
 
   // Per-vertex CC0 data for the skin.
   const jawBones = new Set<string>(['jaw']);
-  for (let grew = true; grew; ) {
+  for (let grew = true; grew;) {
     grew = false;
     for (const [bone, def] of Object.entries(cc0.rig)) {
       if (!jawBones.has(bone) && def.parent !== undefined && jawBones.has(def.parent)) {

@@ -65,7 +65,10 @@ export function buildEye(style: EyeStyle): EyeMesh {
     const t = Math.cos((a / aCornea) * (Math.PI / 2));
     return style.radius + (style.corneaRadius - style.radius) * t * t;
   };
-  const pos: number[] = [], nrm: number[] = [], col: number[] = [], idx: number[] = [];
+  const pos: number[] = [],
+    nrm: number[] = [],
+    col: number[] = [],
+    idx: number[] = [];
   rings.forEach(([a, c], i) => {
     const count = i === 0 || i === rings.length - 1 ? 1 : SEGMENTS;
     const r = radiusAt(a);
@@ -84,7 +87,8 @@ export function buildEye(style: EyeStyle): EyeMesh {
     const s1 = (s + 1) % SEGMENTS;
     idx.push(0, ringStart(1) + s, ringStart(1) + s1);
     for (let i = 1; i < last - 1; i++) {
-      const a = ringStart(i), b = ringStart(i + 1);
+      const a = ringStart(i),
+        b = ringStart(i + 1);
       idx.push(a + s, b + s, b + s1, a + s, b + s1, a + s1);
     }
     idx.push(ringStart(last - 1) + s, ringStart(last), ringStart(last - 1) + s1);

@@ -4,10 +4,18 @@
 export function vertexNormals(positions: Float64Array, indices: Uint32Array): Float64Array {
   const n = new Float64Array(positions.length);
   for (let t = 0; t < indices.length; t += 3) {
-    const a = 3 * indices[t]!, b = 3 * indices[t + 1]!, c = 3 * indices[t + 2]!;
-    const ux = positions[b]! - positions[a]!, uy = positions[b + 1]! - positions[a + 1]!, uz = positions[b + 2]! - positions[a + 2]!;
-    const vx = positions[c]! - positions[a]!, vy = positions[c + 1]! - positions[a + 1]!, vz = positions[c + 2]! - positions[a + 2]!;
-    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const a = 3 * indices[t]!,
+      b = 3 * indices[t + 1]!,
+      c = 3 * indices[t + 2]!;
+    const ux = positions[b]! - positions[a]!,
+      uy = positions[b + 1]! - positions[a + 1]!,
+      uz = positions[b + 2]! - positions[a + 2]!;
+    const vx = positions[c]! - positions[a]!,
+      vy = positions[c + 1]! - positions[a + 1]!,
+      vz = positions[c + 2]! - positions[a + 2]!;
+    const nx = uy * vz - uz * vy,
+      ny = uz * vx - ux * vz,
+      nz = ux * vy - uy * vx;
     for (const i of [a, b, c]) {
       n[i]! += nx;
       n[i + 1]! += ny;
@@ -34,7 +42,8 @@ export function adjacency(vertexCount: number, indices: Uint32Array): Adjacency 
   const sets: Set<number>[] = Array.from({ length: vertexCount }, () => new Set<number>());
   for (let t = 0; t < indices.length; t += 3) {
     for (let k = 0; k < 3; k++) {
-      const a = indices[t + k]!, b = indices[t + ((k + 1) % 3)]!;
+      const a = indices[t + k]!,
+        b = indices[t + ((k + 1) % 3)]!;
       sets[a]!.add(b);
       sets[b]!.add(a);
     }
@@ -42,7 +51,11 @@ export function adjacency(vertexCount: number, indices: Uint32Array): Adjacency 
   const start = new Uint32Array(vertexCount + 1);
   for (let v = 0; v < vertexCount; v++) start[v + 1] = start[v]! + sets[v]!.size;
   const list = new Uint32Array(start[vertexCount]!);
-  for (let v = 0; v < vertexCount; v++) list.set([...sets[v]!].sort((x, y) => x - y), start[v]!);
+  for (let v = 0; v < vertexCount; v++)
+    list.set(
+      [...sets[v]!].sort((x, y) => x - y),
+      start[v]!,
+    );
   return { start, list };
 }
 
@@ -72,11 +85,13 @@ export function surfaceDistance(
     for (let k = adj.start[v]!; k < adj.start[v + 1]!; k++) {
       const u = adj.list[k]!;
       if (!allowed(u)) continue;
-      const nd = d + Math.hypot(
-        positions[3 * u]! - positions[3 * v]!,
-        positions[3 * u + 1]! - positions[3 * v + 1]!,
-        positions[3 * u + 2]! - positions[3 * v + 2]!,
-      );
+      const nd =
+        d +
+        Math.hypot(
+          positions[3 * u]! - positions[3 * v]!,
+          positions[3 * u + 1]! - positions[3 * v + 1]!,
+          positions[3 * u + 2]! - positions[3 * v + 2]!,
+        );
       if (nd < dist[u]!) {
         dist[u] = nd;
         heap.push(nd, u);
@@ -106,13 +121,15 @@ class MinHeap {
   }
   pop(): [number, number] {
     const top: [number, number] = [this.keys[0]!, this.values[0]!];
-    const lastK = this.keys.pop()!, lastV = this.values.pop()!;
+    const lastK = this.keys.pop()!,
+      lastV = this.values.pop()!;
     if (this.keys.length > 0) {
       this.keys[0] = lastK;
       this.values[0] = lastV;
       let i = 0;
       for (;;) {
-        const l = 2 * i + 1, r = l + 1;
+        const l = 2 * i + 1,
+          r = l + 1;
         let m = i;
         if (l < this.keys.length && this.less(l, m)) m = l;
         if (r < this.keys.length && this.less(r, m)) m = r;
@@ -124,7 +141,9 @@ class MinHeap {
     return top;
   }
   private less(i: number, j: number): boolean {
-    return this.keys[i]! < this.keys[j]! || (this.keys[i] === this.keys[j] && this.values[i]! < this.values[j]!);
+    return (
+      this.keys[i]! < this.keys[j]! || (this.keys[i] === this.keys[j] && this.values[i]! < this.values[j]!)
+    );
   }
   private swap(i: number, j: number): void {
     [this.keys[i], this.keys[j]] = [this.keys[j]!, this.keys[i]!];
@@ -143,11 +162,23 @@ export interface SurfaceHit {
  * Casts a ray from (x, y, +∞) towards −z and returns the front-most triangle it meets, or null.
  * Used to drop brow hairs onto the forehead.
  */
-export function castFromFront(positions: Float64Array, indices: Uint32Array, x: number, y: number): SurfaceHit | null {
+export function castFromFront(
+  positions: Float64Array,
+  indices: Uint32Array,
+  x: number,
+  y: number,
+): SurfaceHit | null {
   let best: SurfaceHit | null = null;
   for (let t = 0; t < indices.length; t += 3) {
-    const a = 3 * indices[t]!, b = 3 * indices[t + 1]!, c = 3 * indices[t + 2]!;
-    const ax = positions[a]!, ay = positions[a + 1]!, bx = positions[b]!, by = positions[b + 1]!, cx = positions[c]!, cy = positions[c + 1]!;
+    const a = 3 * indices[t]!,
+      b = 3 * indices[t + 1]!,
+      c = 3 * indices[t + 2]!;
+    const ax = positions[a]!,
+      ay = positions[a + 1]!,
+      bx = positions[b]!,
+      by = positions[b + 1]!,
+      cx = positions[c]!,
+      cy = positions[c + 1]!;
     const det = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy);
     if (Math.abs(det) < 1e-14) continue;
     const l0 = ((by - cy) * (x - cx) + (cx - bx) * (y - cy)) / det;

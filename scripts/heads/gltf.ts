@@ -41,7 +41,11 @@ export const TARGET_STEP = 1 / 32767;
 const QUANTIZED = 'emoface:q';
 
 /** Float → normalised int (round to nearest), as KHR_mesh_quantization stores it. */
-function quantize(values: Float32Array, max: number, Out: Int16ArrayConstructor | Int8ArrayConstructor): Int16Array | Int8Array {
+function quantize(
+  values: Float32Array,
+  max: number,
+  Out: Int16ArrayConstructor | Int8ArrayConstructor,
+): Int16Array | Int8Array {
   const out = new Out(values.length);
   for (let i = 0; i < values.length; i++) out[i] = Math.round(Math.min(1, Math.max(-1, values[i]!)) * max);
   return out;
@@ -55,7 +59,13 @@ function markNormalized(glb: Uint8Array): Uint8Array {
   const view = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
   const jsonLength = view.getUint32(12, true);
   const json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLength))) as {
-    accessors: { name?: string; componentType: number; normalized?: boolean; min?: number[]; max?: number[] }[];
+    accessors: {
+      name?: string;
+      componentType: number;
+      normalized?: boolean;
+      min?: number[];
+      max?: number[];
+    }[];
     extensionsUsed?: string[];
     extensionsRequired?: string[];
   };
@@ -117,7 +127,14 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     const prim = doc
       .createPrimitive()
       .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setArray(positions).setBuffer(buffer))
-      .setAttribute('NORMAL', doc.createAccessor(QUANTIZED).setType('VEC3').setArray(quantize(normals, 127, Int8Array)).setBuffer(buffer))
+      .setAttribute(
+        'NORMAL',
+        doc
+          .createAccessor(QUANTIZED)
+          .setType('VEC3')
+          .setArray(quantize(normals, 127, Int8Array))
+          .setBuffer(buffer),
+      )
       .setIndices(doc.createAccessor().setType('SCALAR').setArray(indices).setBuffer(buffer))
       .setMaterial(material(mat));
     if (colors) {
@@ -135,7 +152,12 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     for (const name of head.targetNames) {
       const d = p.targets.get(name);
       if (!d) throw new Error(`primitive ${p.name} lacks target ${name}`);
-      const acc = doc.createAccessor(QUANTIZED).setType('VEC3').setArray(quantize(d, 32767, Int16Array)).setSparse(true).setBuffer(buffer);
+      const acc = doc
+        .createAccessor(QUANTIZED)
+        .setType('VEC3')
+        .setArray(quantize(d, 32767, Int16Array))
+        .setSparse(true)
+        .setBuffer(buffer);
       prim.addTarget(doc.createPrimitiveTarget(name).setAttribute('POSITION', acc));
     }
     mesh.addPrimitive(prim);

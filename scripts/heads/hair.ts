@@ -20,7 +20,11 @@ export interface HairPart extends Part {
 
 type V3 = [number, number, number];
 const sub = (a: readonly number[], b: readonly number[]): V3 => [a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!];
-const cross = (a: V3, b: V3): V3 => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const cross = (a: V3, b: V3): V3 => [
+  a[1] * b[2] - a[2] * b[1],
+  a[2] * b[0] - a[0] * b[2],
+  a[0] * b[1] - a[1] * b[0],
+];
 const norm = (a: V3): V3 => {
   const l = Math.hypot(a[0], a[1], a[2]) || 1;
   return [a[0] / l, a[1] / l, a[2] / l];
@@ -110,7 +114,10 @@ interface BrowShape {
 }
 
 const BROW: BrowShape = {
-  y: (s) => 0.0195 + 0.0055 * Math.sin(Math.PI * Math.min(1, s / 0.75) * 0.5) - 0.006 * Math.max(0, s - 0.75) / 0.25,
+  y: (s) =>
+    0.0195 +
+    0.0055 * Math.sin(Math.PI * Math.min(1, s / 0.75) * 0.5) -
+    (0.006 * Math.max(0, s - 0.75)) / 0.25,
   half: (s) => 0.0042 * (1 - 0.65 * s) + 0.0008,
   inner: -0.0125,
   outer: 0.0245,
@@ -155,7 +162,12 @@ export function buildHair(
       const yr = c[1]! + BROW.y(sc) + v;
       const root = rootAt(skin, normals, xr, yr);
       if (!root) continue;
-      const angle = (1 - smooth(sc / 0.35)) * 1.25 + 0.12 - 0.25 * sc + (rand() - 0.5) * 0.35 - 0.6 * v / BROW.half(sc) * 0.3;
+      const angle =
+        (1 - smooth(sc / 0.35)) * 1.25 +
+        0.12 -
+        0.25 * sc +
+        (rand() - 0.5) * 0.35 -
+        ((0.6 * v) / BROW.half(sc)) * 0.3;
       const dir2: V3 = [side * Math.cos(angle), Math.sin(angle), 0];
       const t = norm(sub(dir2, root.normal.map((q) => q * dot(dir2, root.normal)) as V3));
       const len = options.browLength * (0.0075 - 0.003 * sc) * (0.75 + 0.5 * rand());

@@ -6,7 +6,15 @@ import { writeHeadGlb, type FacePrimitive, type MaterialSpec } from './gltf.js';
 import { buildHair } from './hair.js';
 import { REGION_PARAMS, WEIGHT_EPSILON, buildRig } from './rig.js';
 import { FILES_USED, WHEEL, type SourceFiles } from './source.js';
-import { AXES, basisTargets, blinkTargets, expressionTargets, mouthParts, type ExpressionSource, type TargetSet } from './targets.js';
+import {
+  AXES,
+  basisTargets,
+  blinkTargets,
+  expressionTargets,
+  mouthParts,
+  type ExpressionSource,
+  type TargetSet,
+} from './targets.js';
 
 /** What distinguishes one head from another. */
 export interface HeadSpec {
@@ -55,7 +63,11 @@ export const HEADS: readonly HeadSpec[] = [
 ];
 
 const f32 = (a: Float64Array) => Float32Array.from(a);
-const lerp = (a: Rgb, b: Rgb, t: number): Rgb => [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t];
+const lerp = (a: Rgb, b: Rgb, t: number): Rgb => [
+  a[0] + (b[0] - a[0]) * t,
+  a[1] + (b[1] - a[1]) * t,
+  a[2] + (b[2] - a[2]) * t,
+];
 const smoothstep = (a: number, b: number, x: number) => {
   const t = Math.min(1, Math.max(0, (x - a) / (b - a)));
   return t * t * (3 - 2 * t);
@@ -63,7 +75,11 @@ const smoothstep = (a: number, b: number, x: number) => {
 const round = (v: readonly number[], digits = 6) => v.map((x) => Number(x.toFixed(digits)));
 
 /** Builds the glb bytes and the rig JSON object of one head. */
-export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions: ExpressionSource): Promise<{ glb: Uint8Array; rig: object }> {
+export async function buildHead(
+  files: SourceFiles,
+  spec: HeadSpec,
+  expressions: ExpressionSource,
+): Promise<{ glb: Uint8Array; rig: object }> {
   const head = buildHeadBase(files, spec.macroTargets);
   const rig = buildRig(head);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
@@ -79,21 +95,33 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   const browShade = new Float64Array(nSkin);
   for (let v = 0; v < hair.bindVertices.length / 3; v++) {
     const lash = hair.kind[v] === 1;
-    for (let k = 0; k < 3; k++) browShade[hair.bindVertices[3 * v + k]!]! += (lash ? 0.03 : 0.015) * hair.bindWeights[3 * v + k]!;
+    for (let k = 0; k < 3; k++)
+      browShade[hair.bindVertices[3 * v + k]!]! += (lash ? 0.03 : 0.015) * hair.bindWeights[3 * v + k]!;
   }
-  const skinLin = srgbToLinear(spec.skin), lipsLin = srgbToLinear(spec.lips), browLin = srgbToLinear(spec.brow);
+  const skinLin = srgbToLinear(spec.skin),
+    lipsLin = srgbToLinear(spec.lips),
+    browLin = srgbToLinear(spec.brow);
   const mouthLin = srgbToLinear([0.3, 0.1, 0.1]);
   const throatLin = srgbToLinear([0.08, 0.025, 0.025]);
   // The mouth interior: the CC0 mask, plus any non-lip vertex behind the mouth corners and between
   // them (the mask misses parts of the mouth bag); darker the deeper it is.
-  const corners = [rig.anchors.find((a) => a.feature === 'LipCornerLeft')!, rig.anchors.find((a) => a.feature === 'LipCornerRight')!];
+  const corners = [
+    rig.anchors.find((a) => a.feature === 'LipCornerLeft')!,
+    rig.anchors.find((a) => a.feature === 'LipCornerRight')!,
+  ];
   const mouthY = (corners[0]!.position[1] + corners[1]!.position[1]) / 2;
   const cornerZ = (corners[0]!.position[2] + corners[1]!.position[2]) / 2;
   const cornerX = corners[0]!.position[0];
   const P = head.skin.positions;
   const interior = (v: number) => {
-    const x = P[3 * v]!, y = P[3 * v + 1]!, z = P[3 * v + 2]!;
-    const inside = Math.abs(x) < cornerX && Math.abs(y - mouthY) < 0.03 && z < cornerZ - 0.003 && head.skinData.lips[v]! < 0.3;
+    const x = P[3 * v]!,
+      y = P[3 * v + 1]!,
+      z = P[3 * v + 2]!;
+    const inside =
+      Math.abs(x) < cornerX &&
+      Math.abs(y - mouthY) < 0.03 &&
+      z < cornerZ - 0.003 &&
+      head.skinData.lips[v]! < 0.3;
     return Math.max(head.skinData.insideMouth[v]!, inside ? 1 : 0);
   };
   const skinColors = new Float32Array(3 * nSkin);
@@ -108,14 +136,18 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   // Mouth primitive: upper teeth, lower teeth, tongue.
   const parts = mouthParts(head);
   const mouthCount = parts.reduce((s, p) => s + p.source.length, 0);
-  const mouthPos = new Float32Array(3 * mouthCount), mouthNrm = new Float32Array(3 * mouthCount), mouthCol = new Float32Array(3 * mouthCount);
+  const mouthPos = new Float32Array(3 * mouthCount),
+    mouthNrm = new Float32Array(3 * mouthCount),
+    mouthCol = new Float32Array(3 * mouthCount);
   const mouthIdx: number[] = [];
   let offset = 0;
   parts.forEach((p, i) => {
     mouthPos.set(p.positions, 3 * offset);
     mouthNrm.set(vertexNormals(p.positions, p.indices), 3 * offset);
     // Teeth: ivory crowns within 9 mm of the biting edge, gum pink beyond; tongue red.
-    const ivory = srgbToLinear([0.86, 0.83, 0.76]), gum = srgbToLinear([0.62, 0.3, 0.3]), tongue = srgbToLinear([0.55, 0.22, 0.24]);
+    const ivory = srgbToLinear([0.86, 0.83, 0.76]),
+      gum = srgbToLinear([0.62, 0.3, 0.3]),
+      tongue = srgbToLinear([0.55, 0.22, 0.24]);
     const ys = Array.from({ length: p.source.length }, (_, v) => p.positions[3 * v + 1]!);
     const edge = i === 0 ? Math.min(...ys) : Math.max(...ys);
     for (let v = 0; v < p.source.length; v++) {
@@ -139,7 +171,8 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
   // The mouth interior gets its own primitive with a matt material: without shadows, the skin's sheen
   // would light it up. Its vertices are copies of skin vertices (same targets), so the skin keeps its
   // vertex numbering (the rig's skinVertex indices).
-  const skinIdx: number[] = [], cavityTris: number[] = [];
+  const skinIdx: number[] = [],
+    cavityTris: number[] = [];
   for (let t = 0; t < head.skin.indices.length; t += 3) {
     const tri = [0, 1, 2].map((k) => head.skin.indices[t + k]!);
     (tri.every((v) => interior(v) > 0.5) ? cavityTris : skinIdx).push(...tri);
@@ -157,7 +190,8 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
     };
     return { verts, local, gather, indices: Uint16Array.from(tris, (v) => local.get(v)!) };
   };
-  const outer = subset(skinIdx), cavity = subset(cavityTris);
+  const outer = subset(skinIdx),
+    cavity = subset(cavityTris);
   const skinNormals = f32(vertexNormals(head.skin.positions, head.skin.indices));
   const skinTargets = pick('skin');
   const primitives: FacePrimitive[] = [
@@ -222,7 +256,12 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
     eyes: head.eyeCentres,
     eyeMeshes: { left: eyeMesh, right: eyeMesh },
     eyeMaterial: { name: 'Eye', baseColor: [1, 1, 1, 1], roughness: 0.08 },
-    extras: { units: 'm', frame: 'renderer: +z front, +y up, +x character left', pivots, eyeRadius: Number(head.corneaRadius.toFixed(6)) },
+    extras: {
+      units: 'm',
+      frame: 'renderer: +z front, +y up, +x character left',
+      pivots,
+      eyeRadius: Number(head.corneaRadius.toFixed(6)),
+    },
     generator: 'emoface scripts/build-heads.ts',
   });
 
@@ -236,7 +275,8 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
     head: spec.name,
     description: spec.description,
     units: 'm',
-    frame: 'renderer: head looking along +z, +y up, +x the character\'s left; origin midway between the eyeball centres',
+    frame:
+      "renderer: head looking along +z, +y up, +x the character's left; origin midway between the eyeball centres",
     glb: `${spec.name}.glb`,
     pivots,
     eyeRadius: Number(head.eyeRadius.toFixed(6)),
@@ -254,12 +294,16 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
       'Geodesic falloff regions (weight = peak·(1−(d/R)²)², d = distance along the skin) confined to the upper or lower face by the CC0 jaw-hierarchy skin weights; eyelids from the CC0 orbicularis03/04 weights made disjoint; jaw from the CC0 jaw-hierarchy weights. See docs/heads.md.',
     weightEpsilon: WEIGHT_EPSILON,
     anchors: rig.anchors.map((a) => {
-      let moved = 0, maxDist = 0;
+      let moved = 0,
+        maxDist = 0;
       const P = head.skin.positions;
       a.skinWeights.forEach((w, v) => {
         if (w === 0 || !outer.local.has(v)) return;
         moved++;
-        maxDist = Math.max(maxDist, Math.hypot(P[3 * v]! - a.position[0], P[3 * v + 1]! - a.position[1], P[3 * v + 2]! - a.position[2]));
+        maxDist = Math.max(
+          maxDist,
+          Math.hypot(P[3 * v]! - a.position[0], P[3 * v + 1]! - a.position[1], P[3 * v + 2]! - a.position[2]),
+        );
       });
       const p = REGION_PARAMS[a.feature];
       return {
@@ -282,8 +326,14 @@ export async function buildHead(files: SourceFiles, spec: HeadSpec, expressions:
     expressions: [...expressions.ids],
     blink: {
       targets: ['Blink.Left', 'Blink.Right'],
-      left: { upperAngle: Number(blink.info.left.upperAngle.toFixed(6)), lowerAngle: Number(blink.info.left.lowerAngle.toFixed(6)) },
-      right: { upperAngle: Number(blink.info.right.upperAngle.toFixed(6)), lowerAngle: Number(blink.info.right.lowerAngle.toFixed(6)) },
+      left: {
+        upperAngle: Number(blink.info.left.upperAngle.toFixed(6)),
+        lowerAngle: Number(blink.info.left.lowerAngle.toFixed(6)),
+      },
+      right: {
+        upperAngle: Number(blink.info.right.upperAngle.toFixed(6)),
+        lowerAngle: Number(blink.info.right.lowerAngle.toFixed(6)),
+      },
     },
     targetNames,
   };

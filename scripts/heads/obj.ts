@@ -34,7 +34,9 @@ export function parseObj(text: string): ObjMesh {
     } else if (line.startsWith('f ')) {
       const corners = line.slice(2).trim().split(/\s+/);
       faces.push(corners.map((c) => Number.parseInt(c, 10) - 1));
-      faceUvs.push(corners.map((c) => (c.includes('/') ? Number.parseInt(c.split('/')[1] ?? '0', 10) - 1 : -1)));
+      faceUvs.push(
+        corners.map((c) => (c.includes('/') ? Number.parseInt(c.split('/')[1] ?? '0', 10) - 1 : -1)),
+      );
       faceGroups.push(group);
     }
   }

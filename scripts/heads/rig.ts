@@ -18,9 +18,24 @@ import type { HeadBase, Part } from './base.js';
 
 /** Feature names in Table 1 order (mirrors src/engine FEATURES; the build checks they agree). */
 export const RIG_FEATURES = [
-  'Jaw', 'Nostrils', 'LipLowerLeft', 'LipLowerRight', 'LipUpperLeft', 'LipUpperRight',
-  'LipCornerLeft', 'LipCornerRight', 'CheekLeft', 'CheekRight', 'LidLowerLeft', 'LidLowerRight',
-  'LidUpperLeft', 'LidUpperRight', 'BrowInnerLeft', 'BrowInnerRight', 'BrowOuterLeft', 'BrowOuterRight',
+  'Jaw',
+  'Nostrils',
+  'LipLowerLeft',
+  'LipLowerRight',
+  'LipUpperLeft',
+  'LipUpperRight',
+  'LipCornerLeft',
+  'LipCornerRight',
+  'CheekLeft',
+  'CheekRight',
+  'LidLowerLeft',
+  'LidLowerRight',
+  'LidUpperLeft',
+  'LidUpperRight',
+  'BrowInnerLeft',
+  'BrowInnerRight',
+  'BrowOuterLeft',
+  'BrowOuterRight',
 ] as const;
 export type RigFeature = (typeof RIG_FEATURES)[number];
 
@@ -105,7 +120,8 @@ function clean(w: number): number {
 }
 
 function argBest(n: number, score: (v: number) => number): number {
-  let best = -1, bestScore = -Infinity;
+  let best = -1,
+    bestScore = -Infinity;
   for (let v = 0; v < n; v++) {
     const s = score(v);
     if (s > bestScore) {
@@ -132,17 +148,21 @@ export function buildRig(head: HeadBase): Rig {
   const P = skin.positions;
   const n = skin.source.length;
   const adj = adjacency(n, skin.indices);
-  const x = (v: number) => P[3 * v]!, y = (v: number) => P[3 * v + 1]!, z = (v: number) => P[3 * v + 2]!;
+  const x = (v: number) => P[3 * v]!,
+    y = (v: number) => P[3 * v + 1]!,
+    z = (v: number) => P[3 * v + 2]!;
   const upperFace = (v: number) => skinData.jawInfluence[v]! < 0.5;
   const lipsMask = (v: number) => skinData.lips[v]! > 0.5;
 
   // Eyelids: disjoint, normalised CC0 weights, split per eye by the sign of x.
   const lidMax = (arr: Float64Array) => arr.reduce((m, w) => Math.max(m, w), 0);
-  const upMax = lidMax(skinData.upperLid), loMax = lidMax(skinData.lowerLid);
+  const upMax = lidMax(skinData.upperLid),
+    loMax = lidMax(skinData.lowerLid);
   const lidWeights = (upper: boolean, side: 1 | -1) =>
     Float32Array.from({ length: n }, (_, v) => {
       if (Math.sign(x(v)) !== side) return 0;
-      const u = skinData.upperLid[v]!, l = skinData.lowerLid[v]!;
+      const u = skinData.upperLid[v]!,
+        l = skinData.lowerLid[v]!;
       return clean(upper ? (u - l) / upMax : (l - u) / loMax);
     });
   const lids = {
@@ -158,7 +178,12 @@ export function buildRig(head: HeadBase): Rig {
   const lipVertex = (side: 1 | -1, upper: boolean) => {
     const cx = side > 0 ? x(cornerL) : x(cornerR);
     return argBest(n, (v) =>
-      lipsMask(v) && upperFace(v) === upper && x(v) * side >= Math.abs(cx) * 0.35 && x(v) * side <= Math.abs(cx) * 0.65 ? z(v) : -Infinity,
+      lipsMask(v) &&
+      upperFace(v) === upper &&
+      x(v) * side >= Math.abs(cx) * 0.35 &&
+      x(v) * side <= Math.abs(cx) * 0.65
+        ? z(v)
+        : -Infinity,
     );
   };
   const midline = (v: number) => Math.abs(x(v)) < 1e-4;
@@ -166,13 +191,22 @@ export function buildRig(head: HeadBase): Rig {
   const noseTip = argBest(n, (v) => (midline(v) && y(v) > mouthY ? z(v) : -Infinity));
   // Subnasale: the deepest point of the front midline profile between the nose tip and the upper lip.
   const subnasale = argBest(n, (v) =>
-    midline(v) && upperFace(v) && y(v) < y(noseTip) - 0.005 && y(v) > mouthY && !lipsMask(v) && z(v) > z(noseTip) - 0.02 ? -z(v) : -Infinity,
+    midline(v) &&
+    upperFace(v) &&
+    y(v) < y(noseTip) - 0.005 &&
+    y(v) > mouthY &&
+    !lipsMask(v) &&
+    z(v) > z(noseTip) - 0.02
+      ? -z(v)
+      : -Infinity,
   );
   const eye = (side: 1 | -1) => (side > 0 ? head.eyeCentres.left : head.eyeCentres.right);
   // Lid anchors: the front lid-margin vertex nearest the eye's vertical midline among the strongly
   // weighted (≥ 0.8) lid vertices.
   const lidAnchor = (w: Float32Array, side: 1 | -1) =>
-    argBest(n, (v) => (w[v]! >= 0.8 && z(v) > eye(side)[2] + 0.01 ? -Math.abs(x(v) - eye(side)[0]) : -Infinity));
+    argBest(n, (v) =>
+      w[v]! >= 0.8 && z(v) > eye(side)[2] + 0.01 ? -Math.abs(x(v) - eye(side)[0]) : -Infinity,
+    );
   const cheek = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.006, eye(side)[1] - 0.032);
   const browInner = (side: 1 | -1) => frontVertex(skin, eye(side)[0] - side * 0.013, eye(side)[1] + 0.021);
   const browOuter = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.017, eye(side)[1] + 0.021);
@@ -216,7 +250,11 @@ export function buildRig(head: HeadBase): Rig {
     } else {
       const R = params.radius!;
       const allowed =
-        params.side === 'upper' ? upperFace : params.side === 'lower' ? (v: number) => !upperFace(v) : () => true;
+        params.side === 'upper'
+          ? upperFace
+          : params.side === 'lower'
+            ? (v: number) => !upperFace(v)
+            : () => true;
       const d = surfaceDistance(P, adj, [a], allowed, R);
       skinWeights = Float32Array.from(d, (dist, v) => {
         if (!(dist < R)) return 0;

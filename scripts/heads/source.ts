@@ -51,7 +51,9 @@ export function loadWheel(cacheDir: string): Uint8Array {
   const bytes = new Uint8Array(readFileSync(path));
   const digest = createHash('sha256').update(bytes).digest('hex');
   if (digest !== WHEEL.sha256) {
-    throw new Error(`${path}: sha256 ${digest} does not match the expected ${WHEEL.sha256}; delete it and rerun`);
+    throw new Error(
+      `${path}: sha256 ${digest} does not match the expected ${WHEEL.sha256}; delete it and rerun`,
+    );
   }
   return bytes;
 }

@@ -29,7 +29,8 @@ function hairFromSkin(hair: HairPart, skin: Float32Array): Float32Array {
   const out = new Float32Array(3 * n);
   for (let v = 0; v < n; v++) {
     for (let k = 0; k < 3; k++) {
-      const s = hair.bindVertices[3 * v + k]!, w = hair.bindWeights[3 * v + k]!;
+      const s = hair.bindVertices[3 * v + k]!,
+        w = hair.bindWeights[3 * v + k]!;
       for (let d = 0; d < 3; d++) out[3 * v + d]! += w * skin[3 * s + d]!;
     }
   }
@@ -45,7 +46,9 @@ export function mouthParts(head: HeadBase): readonly Part[] {
 export function basisTargets(head: HeadBase, rig: Rig, hair: HairPart): TargetSet {
   const set: TargetSet = new Map();
   const nSkin = head.skin.source.length;
-  const nUpper = head.upperTeeth.source.length, nLower = head.lowerTeeth.source.length, nTongue = head.tongue.source.length;
+  const nUpper = head.upperTeeth.source.length,
+    nLower = head.lowerTeeth.source.length,
+    nTongue = head.tongue.source.length;
   for (const anchor of rig.anchors) {
     AXES.forEach((axis, d) => {
       const skin = new Float32Array(3 * nSkin);
@@ -80,12 +83,17 @@ export function expressionTargets(basis: TargetSet, source: ExpressionSource): T
         const b = basis.get(`${f}.${axis}`);
         if (!b) throw new Error(`missing basis target ${f}.${axis}`);
         for (const part of ['skin', 'hair', 'mouth'] as const) {
-          const dst = acc[part], src = b[part];
+          const dst = acc[part],
+            src = b[part];
           for (let i = 0; i < src.length; i++) dst[i]! += k * src[i]!;
         }
       });
     }
-    set.set(id, { skin: Float32Array.from(acc.skin), hair: Float32Array.from(acc.hair), mouth: Float32Array.from(acc.mouth) });
+    set.set(id, {
+      skin: Float32Array.from(acc.skin),
+      hair: Float32Array.from(acc.hair),
+      mouth: Float32Array.from(acc.mouth),
+    });
   }
   return set;
 }
@@ -102,20 +110,30 @@ export interface BlinkInfo {
  * centre (upper down, lower up) by angle × lid weight, so the margins meet over the cornea; vertices in
  * front of the eye are pushed out a little so the straight-line morph path never cuts into the cornea.
  */
-export function blinkTargets(head: HeadBase, rig: Rig, hair: HairPart, info: { left?: BlinkInfo; right?: BlinkInfo } = {}): { set: TargetSet; info: { left: BlinkInfo; right: BlinkInfo } } {
+export function blinkTargets(
+  head: HeadBase,
+  rig: Rig,
+  hair: HairPart,
+  info: { left?: BlinkInfo; right?: BlinkInfo } = {},
+): { set: TargetSet; info: { left: BlinkInfo; right: BlinkInfo } } {
   const set: TargetSet = new Map();
   const P = head.skin.positions;
   const n = head.skin.source.length;
   const nMouth = mouthParts(head).reduce((s, p) => s + p.source.length, 0);
-  const result: { left: BlinkInfo; right: BlinkInfo } = { left: { upperAngle: 0, lowerAngle: 0 }, right: { upperAngle: 0, lowerAngle: 0 } };
+  const result: { left: BlinkInfo; right: BlinkInfo } = {
+    left: { upperAngle: 0, lowerAngle: 0 },
+    right: { upperAngle: 0, lowerAngle: 0 },
+  };
   for (const side of ['left', 'right'] as const) {
     const c = head.eyeCentres[side];
-    const up = rig.lids.upper[side], lo = rig.lids.lower[side];
+    const up = rig.lids.upper[side],
+      lo = rig.lids.lower[side];
     const elevation = (v: number) => Math.atan2(P[3 * v + 1]! - c[1], P[3 * v + 2]! - c[2]);
     // Margin elevations at the lid anchors (mid-lid margin vertices); the angles are for weight 1.
     const Side = side === 'left' ? 'Left' : 'Right';
     const anchor = (f: string) => rig.anchors.find((a) => a.feature === f)!;
-    const upA = anchor(`LidUpper${Side}`), loA = anchor(`LidLower${Side}`);
+    const upA = anchor(`LidUpper${Side}`),
+      loA = anchor(`LidLower${Side}`);
     const gap = elevation(upA.skinVertex) - elevation(loA.skinVertex);
     // The margins meet a fifth of the way down from the upper one, overlapping by 0.03 rad each.
     const given = info[side];
@@ -128,9 +146,12 @@ export function blinkTargets(head: HeadBase, rig: Rig, hair: HairPart, info: { l
       const w = up[v]! > 0 ? up[v]! : lo[v]!;
       if (w === 0) continue;
       const angle = (up[v]! > 0 ? upperAngle : lowerAngle) * w;
-      const py = P[3 * v + 1]! - c[1], pz = P[3 * v + 2]! - c[2];
-      const cos = Math.cos(angle), sin = Math.sin(angle);
-      let ny = py * cos - pz * sin, nz = py * sin + pz * cos;
+      const py = P[3 * v + 1]! - c[1],
+        pz = P[3 * v + 2]! - c[2];
+      const cos = Math.cos(angle),
+        sin = Math.sin(angle);
+      let ny = py * cos - pz * sin,
+        nz = py * sin + pz * cos;
       const r = Math.hypot(P[3 * v]! - c[0], py, pz);
       if (pz > 0 && r > head.eyeRadius) {
         // Keep the chord's midpoint outside the cornea: scale the end point by s ≥ 1.
@@ -143,7 +164,11 @@ export function blinkTargets(head: HeadBase, rig: Rig, hair: HairPart, info: { l
       skin[3 * v + 1] = ny - py;
       skin[3 * v + 2] = nz - pz;
     }
-    set.set(`Blink.${side === 'left' ? 'Left' : 'Right'}`, { skin, hair: hairFromSkin(hair, skin), mouth: new Float32Array(3 * nMouth) });
+    set.set(`Blink.${side === 'left' ? 'Left' : 'Right'}`, {
+      skin,
+      hair: hairFromSkin(hair, skin),
+      mouth: new Float32Array(3 * nMouth),
+    });
   }
   return { set, info: result };
 }

@@ -3,7 +3,13 @@
  * expression and idle pose, draws one frame and resolves when it is on the canvas.
  */
 import { expressionVectors, FEATURES } from '../../src/engine/index.js';
-import { applyFeatureDisplacements, applyIdle, createFaceRenderer, loadHead, type HeadRig } from '../../src/render/index.js';
+import {
+  applyFeatureDisplacements,
+  applyIdle,
+  createFaceRenderer,
+  loadHead,
+  type HeadRig,
+} from '../../src/render/index.js';
 
 /** What to draw. */
 export interface SnapOptions {
@@ -37,9 +43,20 @@ async function snap(o: SnapOptions): Promise<void> {
     FEATURES.forEach((f, i) => field.set(v[f], 3 * i));
   }
   applyFeatureDisplacements(head, field);
-  applyIdle(head, { blink: o.blink ?? 0, eyeYaw: o.eyeYaw ?? 0, eyePitch: o.eyePitch ?? 0, headYaw: 0, headPitch: 0, headRoll: 0 });
+  applyIdle(head, {
+    blink: o.blink ?? 0,
+    eyeYaw: o.eyeYaw ?? 0,
+    eyePitch: o.eyePitch ?? 0,
+    headYaw: 0,
+    headPitch: 0,
+    headRoll: 0,
+  });
   fr.setHead(head);
-  fr.setView(o.yaw !== undefined ? { distance: o.distance ?? 1, yaw: o.yaw } : { distance: o.distance ?? 1, view: o.view ?? 'frontal' });
+  fr.setView(
+    o.yaw !== undefined
+      ? { distance: o.distance ?? 1, yaw: o.yaw }
+      : { distance: o.distance ?? 1, view: o.view ?? 'frontal' },
+  );
   fr.camera.position.y -= o.targetY ?? 0; // parallel shift: frame a lower part of the face
   fr.render();
 }
@@ -51,6 +68,30 @@ function snapSize(size: number): void {
   fr.setSize(size, size);
 }
 
+/**
+ * Loses and restores the WebGL context (WEBGL_lose_context) and resolves once the renderer has
+ * redrawn, with what it saw: whether it noticed the loss and whether it is drawing again.
+ */
+async function snapContextLoss(): Promise<{ sawLoss: boolean; restored: boolean }> {
+  const gl = fr.renderer.getContext();
+  const ext = gl.getExtension('WEBGL_lose_context');
+  if (!ext) throw new Error('WEBGL_lose_context is not available');
+  const lost = new Promise<void>((r) =>
+    canvas.addEventListener('webglcontextlost', () => setTimeout(r, 0), { once: true }),
+  );
+  ext.loseContext();
+  await lost;
+  const sawLoss = fr.contextLost;
+  const restored = new Promise<void>((r) =>
+    canvas.addEventListener('webglcontextrestored', () => setTimeout(r, 0), { once: true }),
+  );
+  ext.restoreContext();
+  await restored;
+  fr.render();
+  return { sawLoss, restored: !fr.contextLost };
+}
+
+(window as unknown as { snapContextLoss: typeof snapContextLoss }).snapContextLoss = snapContextLoss;
 (window as unknown as { snapSize: typeof snapSize }).snapSize = snapSize;
 (window as unknown as { snap: typeof snap }).snap = snap;
 (window as unknown as { snapReady: boolean }).snapReady = true;

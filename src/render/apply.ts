@@ -17,7 +17,9 @@ export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | A
   const inf = head.influences;
   const idx = head.basisIndex;
   for (let f = 0; f < 18; f++) {
-    const z = field[3 * f] ?? 0, x = field[3 * f + 1] ?? 0, y = field[3 * f + 2] ?? 0;
+    const z = field[3 * f] ?? 0,
+      x = field[3 * f + 1] ?? 0,
+      y = field[3 * f + 2] ?? 0;
     inf[idx[3 * f]!] = x;
     inf[idx[3 * f + 1]!] = -y;
     inf[idx[3 * f + 2]!] = z;
@@ -34,7 +36,8 @@ export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<s
   for (const [, i] of head.expressionIndex) head.influences[i] = 0;
   for (const id in weights) {
     const i = head.expressionIndex.get(id);
-    if (i === undefined) throw new Error(`unknown expression "${id}"; known: ${[...head.expressionIndex.keys()].join(', ')}`);
+    if (i === undefined)
+      throw new Error(`unknown expression "${id}"; known: ${[...head.expressionIndex.keys()].join(', ')}`);
     head.influences[i] = weights[id]!;
   }
 }

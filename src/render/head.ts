@@ -46,7 +46,11 @@ export class HeadFormatError extends Error {
 }
 
 function vec(value: unknown, what: string): Vector3 {
-  if (!Array.isArray(value) || value.length !== 3 || !value.every((x) => typeof x === 'number' && Number.isFinite(x))) {
+  if (
+    !Array.isArray(value) ||
+    value.length !== 3 ||
+    !value.every((x) => typeof x === 'number' && Number.isFinite(x))
+  ) {
     throw new HeadFormatError(`head file: ${what} must be [x, y, z] in metres, got ${JSON.stringify(value)}`);
   }
   return new Vector3(value[0] as number, value[1] as number, value[2] as number);
@@ -90,15 +94,22 @@ export function bindHead(scene: Object3D): HeadRig {
 
   const first = faceMeshes[0]!;
   const dict = first.morphTargetDictionary;
-  if (!dict || !first.morphTargetInfluences) throw new HeadFormatError('head file: Face has no named morph targets (mesh.extras.targetNames)');
+  if (!dict || !first.morphTargetInfluences)
+    throw new HeadFormatError('head file: Face has no named morph targets (mesh.extras.targetNames)');
   const missing = REQUIRED_TARGETS.filter((n) => dict[n] === undefined);
   if (missing.length > 0) throw new HeadFormatError(`head file lacks morph target(s): ${missing.join(', ')}`);
   const targetNames = Object.keys(dict).sort((a, b) => dict[a]! - dict[b]!);
   const influences = first.morphTargetInfluences;
   for (const m of faceMeshes) {
     const d = m.morphTargetDictionary;
-    const same = d !== undefined && Object.keys(d).length === targetNames.length && targetNames.every((n, i) => d[n] === i);
-    if (!same) throw new HeadFormatError(`head file: primitive "${m.name}" of Face has different morph targets from the first`);
+    const same =
+      d !== undefined &&
+      Object.keys(d).length === targetNames.length &&
+      targetNames.every((n, i) => d[n] === i);
+    if (!same)
+      throw new HeadFormatError(
+        `head file: primitive "${m.name}" of Face has different morph targets from the first`,
+      );
     m.morphTargetInfluences = influences; // one array for all primitives: one write per frame
   }
   influences.fill(0);

@@ -3,10 +3,31 @@
  * draw it. See docs/render.md.
  * @packageDocumentation
  */
-export { BASIS_AXES, BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
+export {
+  BASIS_AXES,
+  BASIS_TARGETS,
+  BLINK_TARGETS,
+  EXPRESSION_TARGETS,
+  NODE_NAMES,
+  REQUIRED_TARGETS,
+} from './names.js';
 export { HeadFormatError, bindHead, loadHead, type HeadPivots, type HeadRig } from './head.js';
-export { applyExpressionWeights, applyFeatureDisplacements, applyIdle, resetHead, type IdleInput } from './apply.js';
-export { FIELD_OF_VIEW_DEG, PAPER_DISTANCES, VIEW_TARGET, VIEW_YAW, placeCamera, type ViewName, type ViewSpec } from './view.js';
+export {
+  applyExpressionWeights,
+  applyFeatureDisplacements,
+  applyIdle,
+  resetHead,
+  type IdleInput,
+} from './apply.js';
+export {
+  FIELD_OF_VIEW_DEG,
+  PAPER_DISTANCES,
+  VIEW_TARGET,
+  VIEW_YAW,
+  placeCamera,
+  type ViewName,
+  type ViewSpec,
+} from './view.js';
 export { createDefaultLights } from './lights.js';
 export { createFaceRenderer, type FaceRenderer, type FaceRendererOptions } from './renderer.js';
 export { createAnchorOverlay, type AnchorOverlay } from './overlay.js';

@@ -8,7 +8,9 @@ import { EXPRESSION_IDS, FEATURES } from '../engine/index.js';
 export const BASIS_AXES = ['x', 'y', 'z'] as const;
 
 /** The 54 basis target names `<Feature>.<axis>`, feature-major in Table 1 order. */
-export const BASIS_TARGETS: readonly string[] = Object.freeze(FEATURES.flatMap((f) => BASIS_AXES.map((a) => `${f}.${a}`)));
+export const BASIS_TARGETS: readonly string[] = Object.freeze(
+  FEATURES.flatMap((f) => BASIS_AXES.map((a) => `${f}.${a}`)),
+);
 
 /** The 10 baked expression targets (intensity 1), named by expression id. */
 export const EXPRESSION_TARGETS: readonly string[] = Object.freeze([...EXPRESSION_IDS]);
@@ -25,4 +27,9 @@ export const REQUIRED_TARGETS: readonly string[] = Object.freeze([
 ]);
 
 /** Node names in a head file. */
-export const NODE_NAMES = Object.freeze({ head: 'Head', face: 'Face', eyeLeft: 'EyeLeft', eyeRight: 'EyeRight' } as const);
+export const NODE_NAMES = Object.freeze({
+  head: 'Head',
+  face: 'Face',
+  eyeLeft: 'EyeLeft',
+  eyeRight: 'EyeRight',
+} as const);

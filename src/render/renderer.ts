@@ -2,7 +2,15 @@
  * `createFaceRenderer`: owns a WebGLRenderer, scene, camera and lights for one canvas, shows one head,
  * and survives WebGL context loss. The caller owns time: call `render()` when something changed.
  */
-import { Color, NeutralToneMapping, PerspectiveCamera, SRGBColorSpace, Scene, Vector3, WebGLRenderer } from 'three';
+import {
+  Color,
+  NeutralToneMapping,
+  PerspectiveCamera,
+  SRGBColorSpace,
+  Scene,
+  Vector3,
+  WebGLRenderer,
+} from 'three';
 import type { HeadRig } from './head.js';
 import { createDefaultLights } from './lights.js';
 import { FIELD_OF_VIEW_DEG, VIEW_TARGET, placeCamera, type ViewSpec } from './view.js';
@@ -47,7 +55,10 @@ export interface FaceRenderer {
 const _target = new Vector3();
 
 /** Creates a {@link FaceRenderer} on `canvas` (size taken from its client size, or its width/height). */
-export function createFaceRenderer(canvas: HTMLCanvasElement, options: FaceRendererOptions = {}): FaceRenderer {
+export function createFaceRenderer(
+  canvas: HTMLCanvasElement,
+  options: FaceRendererOptions = {},
+): FaceRenderer {
   const renderer = new WebGLRenderer({
     canvas,
     antialias: options.antialias ?? true,

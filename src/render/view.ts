@@ -17,10 +17,15 @@ export const VIEW_TARGET: readonly [number, number, number] = [0, -0.03, 0];
 export type ViewName = 'frontal' | 'lateral';
 
 /** Camera yaw (radians) per named view. Lateral = +90°, the character's left side. */
-export const VIEW_YAW: Readonly<Record<ViewName, number>> = Object.freeze({ frontal: 0, lateral: Math.PI / 2 });
+export const VIEW_YAW: Readonly<Record<ViewName, number>> = Object.freeze({
+  frontal: 0,
+  lateral: Math.PI / 2,
+});
 
 /** A view: distance (m, camera to {@link VIEW_TARGET}) and either a named view or a yaw (radians). */
-export type ViewSpec = { readonly distance: number; readonly view: ViewName } | { readonly distance: number; readonly yaw: number };
+export type ViewSpec =
+  | { readonly distance: number; readonly view: ViewName }
+  | { readonly distance: number; readonly yaw: number };
 
 /** The paper's distances (m). */
 export const PAPER_DISTANCES = Object.freeze([1, 3] as const);
@@ -30,7 +35,8 @@ export const PAPER_DISTANCES = Object.freeze([1, 3] as const);
  * @throws Error when distance is not a positive finite number or the view name is unknown
  */
 export function placeCamera(camera: PerspectiveCamera, spec: ViewSpec, target: Vector3): void {
-  if (!(spec.distance > 0) || !Number.isFinite(spec.distance)) throw new Error(`view distance must be > 0 m, got ${spec.distance}`);
+  if (!(spec.distance > 0) || !Number.isFinite(spec.distance))
+    throw new Error(`view distance must be > 0 m, got ${spec.distance}`);
   let yaw: number;
   if ('view' in spec) {
     const y = VIEW_YAW[spec.view];
@@ -39,7 +45,11 @@ export function placeCamera(camera: PerspectiveCamera, spec: ViewSpec, target: V
   } else {
     yaw = spec.yaw;
   }
-  camera.position.set(target.x + spec.distance * Math.sin(yaw), target.y, target.z + spec.distance * Math.cos(yaw));
+  camera.position.set(
+    target.x + spec.distance * Math.sin(yaw),
+    target.y,
+    target.z + spec.distance * Math.cos(yaw),
+  );
   camera.up.set(0, 1, 0);
   camera.lookAt(target);
   camera.near = Math.max(0.01, spec.distance - 0.5);
