@@ -47,6 +47,7 @@ __all__ = [
     "table3",
     "table4",
     "uniqueness",
+    "expression_pairwise",
     "correlation",
     "PROFILE_CONDITIONS",
 ]
@@ -520,6 +521,49 @@ def uniqueness(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
                     df=r["df"],
                     p=r["p"],
                     n=len(pe),
+                )
+            )
+    return pd.DataFrame(rows)
+
+
+#: Outcomes whose expression-by-expression comparisons section 3.2 discusses (Figs. 5, 6, 9).
+PAIRWISE_OUTCOMES = ("naturalness", "target_intensity", "nrShows")
+
+
+def expression_pairwise(
+    cells: pd.DataFrame, design: Design, outcomes: tuple[str, ...] = PAIRWISE_OUTCOMES
+) -> pd.DataFrame:
+    """Paired t-tests between every two expressions on an outcome (conditions 1–3).
+
+    :func:`pingouin.pairwise_tests` (within = expression, no p adjustment, as in the paper),
+    for e.g. "enthusiasm is perceived far less natural than the other expressions".
+
+    Returns
+    -------
+    DataFrame
+        outcome, a, b, mean_a, mean_b, t (a − b), df, p, n.
+    """
+    prof = _profile_means(cells, design).reset_index()
+    n = prof["participant"].nunique()
+    rows = []
+    for o in outcomes:
+        d = prof[["participant", "expression", o]].rename(columns={o: "value"})
+        means = d.groupby("expression")["value"].mean()
+        res = _quiet(
+            pg.pairwise_tests, data=d, dv="value", within="expression", subject="participant", padjust="none"
+        )
+        for r in res.to_dict("records"):
+            rows.append(
+                dict(
+                    outcome=o,
+                    a=r["A"],
+                    b=r["B"],
+                    mean_a=float(means[r["A"]]),
+                    mean_b=float(means[r["B"]]),
+                    t=float(r["T"]),
+                    df=int(round(float(r["dof"]))),
+                    p=float(r["p-unc"]),
+                    n=n,
                 )
             )
     return pd.DataFrame(rows)

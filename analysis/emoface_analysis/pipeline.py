@@ -72,6 +72,9 @@ def with_paper_values(key: str, df: pd.DataFrame, pv: dict[str, Any]) -> pd.Data
     elif key == "uniqueness_summary":
         src = pv["uniqueness"]
         df["paper"] = [src.get(e) for e in df["expression"]]
+    elif key == "expression_pairwise_summary":
+        src = pv["expression_pairwise"]
+        df["paper"] = [src.get(o, {}).get(e) for o, e in zip(df["outcome"], df["expression"])]
     elif key == "correlation":
         src = pv["correlation"]
         for col in ("r", "n", "p"):
@@ -134,6 +137,20 @@ def _uniqueness_summary(u: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _pairwise_summary(pw: pd.DataFrame) -> pd.DataFrame:
+    """Per outcome and expression: against how many other expressions it differs at p < .05."""
+    rows = []
+    for o, g in pw.groupby("outcome", sort=False):
+        exprs = sorted(set(g["a"]) | set(g["b"]))
+        for e in exprs:
+            h = g[(g["a"] == e) | (g["b"] == e)]
+            sig = h[h["p"] < 0.05]
+            others = [b if a == e else a for a, b in zip(sig["a"], sig["b"])]
+            mine = float(h["mean_a"].iloc[0] if h["a"].iloc[0] == e else h["mean_b"].iloc[0])
+            rows.append(dict(outcome=o, expression=e, mean=mine, n_differs=len(others), differs_from=", ".join(others)))
+    return pd.DataFrame(rows)
+
+
 def run_all(trials: pd.DataFrame, design: Design, progress: Callable[[str], None] | None = None) -> Results:
     """Compute every analysis of section 3.
 
@@ -141,7 +158,8 @@ def run_all(trials: pd.DataFrame, design: Design, progress: Callable[[str], None
     -------
     Results
         ``tables`` keys: multivariate, main_effects, factorial_effects, interactions,
-        paired_tests, table2, table3, table4, uniqueness, uniqueness_summary, correlation, each
+        paired_tests, table2, table3, table4, uniqueness, uniqueness_summary, expression_pairwise,
+        correlation, each
         with the paper's values in ``paper_*`` columns where the paper gives them.
     """
     say = progress or (lambda _m: None)
@@ -170,6 +188,9 @@ def run_all(trials: pd.DataFrame, design: Design, progress: Callable[[str], None
     t["table4"] = A.table4(cells, design)
     t["uniqueness"] = A.uniqueness(cells, design)
     t["uniqueness_summary"] = _uniqueness_summary(t["uniqueness"])
+    say("expression pairwise comparisons (naturalness, target intensity, nrShows)")
+    t["expression_pairwise"] = A.expression_pairwise(cells, design)
+    t["expression_pairwise_summary"] = _pairwise_summary(t["expression_pairwise"])
     say("correlation naturalness × target intensity")
     t["correlation"] = A.correlation(trials)
     for k in list(t):

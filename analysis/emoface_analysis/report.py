@@ -32,6 +32,8 @@ STATS_KEYS = {
     "table4": "Table 4: average, target intensity and quality per expression",
     "uniqueness": "target label vs every other label, paired t per expression",
     "uniqueness_summary": "per expression: smallest t, largest p, labels not significantly below the target",
+    "expression_pairwise": "paired t between every two expressions on naturalness, target intensity, nrShows",
+    "expression_pairwise_summary": "per outcome and expression: the expressions it differs from at p < .05",
     "correlation": "Pearson r of mean naturalness and mean target intensity across participants",
 }
 
@@ -357,6 +359,19 @@ def write_report(
         "Per expression, paired t of the target label against each other label (conditions 1–3). not_above: labels the target was not rated significantly higher than."
     )
     d.table(_display(t["uniqueness_summary"], ["expression", "min_t", "max_p", "unique", "not_above", "paper"]))
+
+    d.h(2, "Expressions compared: naturalness, target intensity, nrShows", "pairwise")
+    d.p(
+        "Paired t between every two expressions (conditions 1–3, no correction, as in the paper; Figs. 5, 6, 9). "
+        "Per expression, the expressions it differs from at p < .05; all 135 tests are in stats.json "
+        "(expression_pairwise)."
+    )
+    d.table(
+        _display(
+            t["expression_pairwise_summary"],
+            ["outcome", "expression", "mean", "n_differs", "differs_from", "paper"],
+        )
+    )
 
     d.h(2, "Correlation: naturalness and target intensity across participants", "correlation")
     d.table(

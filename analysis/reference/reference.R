@@ -190,6 +190,18 @@ for (e in expressions) {
   }
 }
 
+# ---- expressions compared pairwise (conditions 1-3) ---------------------------------------
+for (o in c("naturalness", "target_intensity", "nrShows")) {
+  ex_sorted <- sort(expressions)
+  for (i in seq_along(ex_sorted)) for (j in seq_along(ex_sorted)) if (i < j) {
+    a <- prof[prof$expression == ex_sorted[i], ]; b <- prof[prof$expression == ex_sorted[j], ]
+    stopifnot(all(a$participant == b$participant))
+    tt <- t.test(a[[o]], b[[o]], paired = TRUE)
+    put("pairwise", ex_sorted[i], o, ex_sorted[j], "t", tt$statistic)
+    put("pairwise", ex_sorted[i], o, ex_sorted[j], "p", tt$p.value)
+  }
+}
+
 # ---- correlation across participants (all trials) -----------------------------------------
 pm <- aggregate(trials[c("naturalness", "target_intensity")], by = list(participant = trials$participant), FUN = mean)
 ct <- cor.test(pm$naturalness, pm$target_intensity, method = "pearson")

@@ -176,6 +176,14 @@ def test_paired_t(fixture_results):
     assert r["p"] == pytest.approx(5.412575603e-13, rel=1e-6)
 
 
+def test_expression_pairwise(fixture_results):
+    pw = fixture_results["expression_pairwise"]
+    # R: t.test(prof$naturalness[prof$expression=="enthusiastic"], prof$naturalness[prof$expression=="evil"], paired=TRUE)
+    r = row(pw, outcome="naturalness", a="enthusiastic", b="evil")
+    assert r["t"] == pytest.approx(0.7504787744, rel=REL)
+    assert r["p"] == pytest.approx(0.4626647147, rel=REL)
+
+
 # ---------------------------------------------------------------- Table 4, Pearson r
 
 
@@ -218,6 +226,8 @@ def _ours(t, r):
         return row(t["table4"], expression=lv)[s]
     if a == "uniqueness":
         return row(t["uniqueness"], expression=e, label=o)[s]
+    if a == "pairwise":
+        return row(t["expression_pairwise"], outcome=o, a=e, b=lv)[s]
     if a == "correlation":
         return t["correlation"].iloc[0][s]
     raise KeyError(a)
@@ -225,10 +235,11 @@ def _ours(t, r):
 
 def test_every_reference_value(fixture_results):
     """All values of reference-values.csv (Table 3, all interactions and main effects, the 2 × 2,
-    Hotelling, Table 2, Table 4, uniqueness, correlation) agree to 1e-6 relative."""
+    Hotelling, Table 2, Table 4, uniqueness, expression pairwise, correlation) agree to 1e-6
+    relative."""
     with open(REFERENCE_CSV, newline="") as f:
         ref = list(csv.DictReader(f))
-    assert len(ref) > 900
+    assert len(ref) == 1203
     bad = []
     for r in ref:
         want = float(r["value"])

@@ -52,6 +52,7 @@ def test_stats_json_keys(report):
     for k in STATS_KEYS:
         assert k in s, k
     assert len(s["table2"]) == 10 and len(s["table3"]) == 14 and len(s["table4"]) == 10
+    assert len(s["expression_pairwise"]) == 3 * 45 and len(s["uniqueness"]) == 90
     assert {r["effect"] for r in s["multivariate"]} == {
         "morphology",
         "view",
