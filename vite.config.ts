@@ -8,7 +8,16 @@ export default defineConfig({
     target: 'es2022',
     outDir: 'dist',
     sourcemap: true,
-    rollupOptions: { input: { index: page('index.html'), study: page('study.html'), render: page('render.html') } },
+    rollupOptions: {
+      input: {
+        index: page('index.html'),
+        study: page('study.html'),
+        render: page('render.html'),
+        agent: page('examples/agent.html'),
+        pad: page('examples/pad.html'),
+        heads: page('examples/heads.html'),
+      },
+    },
   },
   server: { port: Number(process.env.PORT ?? 5173) },
   preview: { port: Number(process.env.PORT ?? 8080), strictPort: true },
