@@ -1,6 +1,49 @@
+import { existsSync, readFileSync } from 'node:fs';
+import { Agent, request } from 'node:http';
 import { afterAll, describe, expect, it } from 'vitest';
 import { spawnServer, type ChildServer } from './child.js';
-import { call, createSession, exportAll, participant, percentile, tempDir } from './helpers.js';
+import { createSession, exportAll, participant, percentile, tempDir } from './helpers.js';
+
+/** CPU time (user + system, ms) a process has used, from /proc on Linux; NaN elsewhere. */
+function cpuMs(pid: number | undefined): number {
+  const stat = `/proc/${pid}/stat`;
+  if (pid === undefined || !existsSync(stat)) return NaN;
+  const f = readFileSync(stat, 'utf8').split(') ')[1]!.split(' ');
+  return ((Number(f[11]) + Number(f[12])) * 1000) / 100; // clock ticks of 10 ms
+}
+
+/** A lean JSON PUT/POST over a keep-alive agent (fetch costs the client more CPU than the server spends). */
+function send(
+  agent: Agent,
+  url: URL,
+  method: string,
+  path: string,
+  token: string,
+  body?: unknown,
+): Promise<number> {
+  const text = body === undefined ? '' : JSON.stringify(body);
+  return new Promise((resolve, reject) => {
+    const req = request(
+      {
+        agent,
+        host: url.hostname,
+        port: url.port,
+        method,
+        path,
+        headers: {
+          authorization: `Bearer ${token}`,
+          ...(text ? { 'content-type': 'application/json', 'content-length': Buffer.byteLength(text) } : {}),
+        },
+      },
+      (res) => {
+        res.resume();
+        res.on('end', () => resolve(res.statusCode ?? 0));
+      },
+    );
+    req.on('error', reject);
+    req.end(text);
+  });
+}
 
 /** 200 simulated participants, each writing its 61 trials one after another, all at once, on loopback. */
 const PARTICIPANTS = 200;
@@ -16,32 +59,41 @@ describe('load on loopback', () => {
   it(`${PARTICIPANTS} concurrent participants: every trial stored, latency reported`, async () => {
     child = await spawnServer(tmp.dir);
     const base = child.url;
+    const url = new URL(base);
+    const agent = new Agent({ keepAlive: true, maxSockets: PARTICIPANTS + 10 });
     const people = Array.from({ length: PARTICIPANTS }, (_, i) => participant(`load-${i}`));
     const latencies: number[] = [];
     const failures: string[] = [];
     const t0 = performance.now();
+    const cpu0 = cpuMs(child.proc.pid);
     await Promise.all(
       people.map(async (p) => {
         const { sessionId, token } = await createSession(base, p.body);
         for (const t of p.trials) {
           const start = performance.now();
-          const r = await call(base, 'PUT', `/api/sessions/${sessionId}/trials/${t.index}`, {
+          const status = await send(
+            agent,
+            url,
+            'PUT',
+            `/api/sessions/${sessionId}/trials/${t.index}`,
             token,
-            body: t,
-          });
+            t,
+          );
           latencies.push(performance.now() - start);
-          if (r.status !== 201) failures.push(`${sessionId}/${t.index}: ${r.status} ${r.text}`);
+          if (status !== 201) failures.push(`${sessionId}/${t.index}: ${status}`);
         }
-        const done = await call(base, 'POST', `/api/sessions/${sessionId}/complete`, { token });
-        if (done.status !== 200) failures.push(`${sessionId} complete: ${done.status}`);
+        const done = await send(agent, url, 'POST', `/api/sessions/${sessionId}/complete`, token);
+        if (done !== 200) failures.push(`${sessionId} complete: ${done}`);
       }),
     );
     const seconds = (performance.now() - t0) / 1000;
+    agent.destroy();
+    const serverCpu = cpuMs(child.proc.pid) - cpu0;
     const n = latencies.length;
     console.log(
       `load: ${PARTICIPANTS} participants × ${people[0]!.trials.length} trials = ${n} PUTs in ${seconds.toFixed(1)} s ` +
         `(${Math.round(n / seconds)}/s); latency p50 ${percentile(latencies, 50).toFixed(1)} ms, ` +
-        `p99 ${percentile(latencies, 99).toFixed(1)} ms, max ${percentile(latencies, 100).toFixed(1)} ms`,
+        `p99 ${percentile(latencies, 99).toFixed(1)} ms, max ${percentile(latencies, 100).toFixed(1)} ms; server CPU ${(serverCpu / n).toFixed(2)} ms per request`,
     );
     expect(failures).toEqual([]);
 
