@@ -3,7 +3,8 @@
  * Debian's Chromium (SwiftShader WebGL) with playwright-core, writes PNGs.
  *
  * Usage: tsx scripts/snap-head.ts [--out DIR] [--chromium PATH] [--size PX] [--zoom F] SHOT...
- *   SHOT = head[:expression[:intensity[:view[:distance[:blink]]]]], e.g. male:joy:2.4:frontal:1
+ *   SHOT = head[:expression[:intensity[:view[:distance[:blink[:eyeYaw°[:eyePitch°[:headYaw°]]]]]]]],
+ *   e.g. male:joy:2.4:frontal:1 or male::1:frontal:1:0:20:0:15 (view may also be a camera yaw in degrees)
  *   --context-loss also loses and restores the WebGL context and snaps after-context-restore.png.
  *   --lift M shifts the camera down by M metres (close-ups: 0.045 frames the mouth).
  *   Defaults: neutral, intensity 1, frontal, 1 m, eyes open.
@@ -72,8 +73,10 @@ async function main(): Promise<void> {
       console.log(join(out, 'after-context-restore.png'));
     }
     for (const shot of shots) {
+      const fields = shot.split(':');
       const [head = 'male', expression = '', intensity = '1', view = 'frontal', distance = '1', blink = '0'] =
-        shot.split(':');
+        fields;
+      const deg = (k: number) => (Number(fields[k] ?? '0') * Math.PI) / 180;
       const yaw = view === 'frontal' || view === 'lateral' ? undefined : (Number(view) * Math.PI) / 180;
       await page.evaluate(
         async (o) => {
@@ -87,6 +90,9 @@ async function main(): Promise<void> {
           distance: Number(distance) / zoom,
           ...(yaw === undefined ? { view } : { yaw }),
           blink: Number(blink),
+          eyeYaw: deg(6),
+          eyePitch: deg(7),
+          headYaw: deg(8),
           targetY: lift,
         },
       );

@@ -22,6 +22,7 @@ export interface SnapOptions {
   readonly blink?: number;
   readonly eyeYaw?: number;
   readonly eyePitch?: number;
+  readonly headYaw?: number;
   /** Shifts the camera down by this much (m) so a close-up can frame the mouth. */
   readonly targetY?: number;
 }
@@ -47,7 +48,7 @@ async function snap(o: SnapOptions): Promise<void> {
     blink: o.blink ?? 0,
     eyeYaw: o.eyeYaw ?? 0,
     eyePitch: o.eyePitch ?? 0,
-    headYaw: 0,
+    headYaw: o.headYaw ?? 0,
     headPitch: 0,
     headRoll: 0,
   });
