@@ -549,9 +549,7 @@ def expression_pairwise(
     for o in outcomes:
         d = prof[["participant", "expression", o]].rename(columns={o: "value"})
         means = d.groupby("expression")["value"].mean()
-        res = _quiet(
-            pg.pairwise_tests, data=d, dv="value", within="expression", subject="participant", padjust="none"
-        )
+        res = _quiet(pg.pairwise_tests, data=d, dv="value", within="expression", subject="participant", padjust="none")
         for r in res.to_dict("records"):
             rows.append(
                 dict(

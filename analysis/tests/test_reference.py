@@ -247,3 +247,22 @@ def test_every_reference_value(fixture_results):
         if not (abs(got - want) <= 1e-6 * abs(want) or abs(got - want) < 1e-12):
             bad.append((r, got))
     assert not bad, bad[:5]
+
+
+def test_hotelling_equals_statsmodels_manova(fixture_cells, fixture_results):
+    """A second library for the multivariate test: statsmodels' MANOVA of the intercept on the
+    contrast scores gives the same exact F (all four statistics agree for one hypothesis df)."""
+    import pandas as pd
+    from statsmodels.multivariate.manova import MANOVA
+
+    from emoface_analysis.analyses import FACTORS, _pair
+
+    cells, design = fixture_cells
+    a, b = _pair(cells, FACTORS["view"], design.mv_outcomes, by_expression=False)
+    d = (a - b).reset_index(drop=True)
+    m = MANOVA(endog=d.to_numpy(), exog=pd.DataFrame({"const": [1.0] * len(d)}))
+    res = m.mv_test().results
+    st = res[next(iter(res))]["stat"]
+    mv = fixture_results["multivariate"].set_index("effect")
+    assert float(st.loc["Hotelling-Lawley trace", "F Value"]) == pytest.approx(mv.loc["view", "F"], rel=1e-9)
+    assert float(st.loc["Wilks' lambda", "Pr > F"]) == pytest.approx(mv.loc["view", "p"], rel=1e-7)
