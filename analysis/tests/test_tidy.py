@@ -56,3 +56,14 @@ def test_incomplete_participant_is_left_out_only_where_needed(fixture_trials):
     assert mv.loc["morphology", "n"] == 19
     assert set(main_effects(cells, design, "view")["df2"]) == {17}
     assert set(table3(cells, design)["n"]) == {19}  # conditions 1-3 are complete
+
+
+def test_other_protocol_is_refused_with_the_condition():
+    from emoface_analysis.pipeline import run_all
+
+    docs = simulate_study(2, seed=2, detail=False)
+    for d in docs:
+        d["protocol"]["conditions"][1]["distance"] = 5
+    trials, design = trials_frame([validate_document(d, f"d{i}.json") for i, d in enumerate(docs)])
+    with pytest.raises(ValueError, match=r"condition 2 is \(gain, head, distance, view\) = \('high', 'male', 5.0, 'frontal'\)"):
+        run_all(trials, design)
