@@ -53,7 +53,8 @@ function quantize(
 
 /**
  * glTF Transform writes sparse values of normalised accessors wrongly, so quantised accessors are
- * written as plain integers and marked normalised here, in the glb's JSON chunk (min/max rescaled).
+ * written as plain integers and marked normalised here, in the glb's JSON chunk (min/max stay in
+ * integer units, as the spec wants for normalised accessors).
  */
 function markNormalized(glb: Uint8Array): Uint8Array {
   const view = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
@@ -73,9 +74,6 @@ function markNormalized(glb: Uint8Array): Uint8Array {
     if (a.name !== QUANTIZED) continue;
     delete a.name;
     a.normalized = true;
-    const scale = a.componentType === 5122 ? 32767 : 127;
-    if (a.min) a.min = a.min.map((x) => Math.max(-1, x / scale));
-    if (a.max) a.max = a.max.map((x) => Math.max(-1, x / scale));
   }
   json.extensionsUsed = [...(json.extensionsUsed ?? []), 'KHR_mesh_quantization'];
   json.extensionsRequired = [...(json.extensionsRequired ?? []), 'KHR_mesh_quantization'];
