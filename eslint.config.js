@@ -25,7 +25,20 @@ const ENGINE_FORBIDDEN_GLOBALS = [
 }));
 
 export default tseslint.config(
-  { ignores: ['dist/**', 'dist-lib/**', 'docs/api/**', '.cache/**', 'src/generated/**', 'node_modules/**', 'public/**', 'analysis/**', 'coverage/**', 'data/**'] },
+  {
+    ignores: [
+      'dist/**',
+      'dist-lib/**',
+      'docs/api/**',
+      '.cache/**',
+      'src/generated/**',
+      'node_modules/**',
+      'public/**',
+      'analysis/**',
+      'coverage/**',
+      'data/**',
+    ],
+  },
   js.configs.recommended,
   ...tseslint.configs.recommended,
   {
