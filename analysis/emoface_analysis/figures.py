@@ -23,6 +23,7 @@ __all__ = [
     "mean_ci",
     "fig2_distance_intensity",
     "fig3_target_low_high",
+    "fig4_label_low_high",
     "fig5_naturalness",
     "fig6_target_average",
     "fig7_profile",
@@ -162,6 +163,28 @@ def fig3_target_low_high(cells: pd.DataFrame, ax=None):
     ax.set_ylim(0, 1)
     ax.set_ylabel("target intensity (0–1)")
     ax.set_title("Fig. 3  Target intensity, low vs high intensity", loc="left", fontsize=10)
+    ax.legend(title="intensity", frameon=False, loc="upper left", ncols=2)
+    _n_note(ax, n)
+    return ax
+
+
+def fig4_label_low_high(cells: pd.DataFrame, ax=None, label: str = "angry"):
+    """Fig. 4: a typical intensity effect: perceived ``label`` (default anger) in every
+    expression at low (gray) and high (red) intensity, each over both distances."""
+    ax = _ax(ax)
+    exprs = _expressions(cells)
+    f = FACTORS["intensity"]
+    series = {}
+    n = 0
+    for name, conds in (("low", f.a_conditions), ("high", f.b_conditions)):
+        pe = _pe(cells, conds, [label])
+        mh = [mean_ci(pe.loc[pe["expression"] == e, label]) for e in exprs]
+        n = pe["participant"].nunique()
+        series[name] = ([m for m, _ in mh], [h for _, h in mh])
+    _bars(ax, exprs, series, LOW_HIGH)
+    ax.set_ylim(0, 1)
+    ax.set_ylabel(f"perceived '{label}' (0–1)")
+    ax.set_title(f"Fig. 4  Intensity effect on perceived '{label}'", loc="left", fontsize=10)
     ax.legend(title="intensity", frameon=False, loc="upper left", ncols=2)
     _n_note(ax, n)
     return ax
@@ -348,6 +371,10 @@ REPORT_FIGURES = {
         "Fig. 2: distance × intensity on perceived sadness (all expressions).",
     ),
     "fig3-target-low-high": (fig3_target_low_high, "Fig. 3: target intensity at low and high intensity, 95% CIs."),
+    "fig4-anger-low-high": (
+        fig4_label_low_high,
+        "Fig. 4: perceived anger in every expression, low and high intensity.",
+    ),
     "fig5-naturalness": (fig5_naturalness, "Fig. 5: perceived naturalness per expression."),
     "fig6-target-average": (fig6_target_average, "Fig. 6: target and average intensity per expression."),
     "fig7-profiles": (fig7_profiles, "Fig. 7a–j: the rating profile of each expression."),

@@ -122,6 +122,7 @@ def test_bad_input_exit_code(tmp_path, capsys):
     "fn",
     [
         F.fig2_distance_intensity,
+        F.fig4_label_low_high,
         F.fig3_target_low_high,
         F.fig5_naturalness,
         F.fig6_target_average,

@@ -65,5 +65,7 @@ def test_other_protocol_is_refused_with_the_condition():
     for d in docs:
         d["protocol"]["conditions"][1]["distance"] = 5
     trials, design = trials_frame([validate_document(d, f"d{i}.json") for i, d in enumerate(docs)])
-    with pytest.raises(ValueError, match=r"condition 2 is \(gain, head, distance, view\) = \('high', 'male', 5.0, 'frontal'\)"):
+    with pytest.raises(
+        ValueError, match=r"condition 2 is \(gain, head, distance, view\) = \('high', 'male', 5.0, 'frontal'\)"
+    ):
         run_all(trials, design)
