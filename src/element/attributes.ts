@@ -36,7 +36,15 @@ export function parseMood(value: string | null): Intensities {
         `<emoface-head> attribute mood="${value}": cannot read "${entry}"; write e.g. "sad 0.4, joy 0.1"`,
       );
     }
-    out[m[1]!] = parseNumber('mood', m[2] ?? null, 1, 0);
+    const n = m[2] === undefined ? 1 : Number(m[2]);
+    if (!Number.isFinite(n) || n < 0) {
+      throw new EmofaceError(
+        'mood',
+        value,
+        `<emoface-head> attribute mood="${value}": ${m[1]} must be a finite number ≥ 0, got ${m[2]}`,
+      );
+    }
+    out[m[1]!] = n;
   }
   return out;
 }
