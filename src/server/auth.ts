@@ -45,7 +45,7 @@ export interface AdminToken {
 /** The admin token: EMOFACE_ADMIN_TOKEN when set, else `<dataDir>/admin-token`, generated on first start. */
 export function loadAdminToken(dataDir: string, fromEnv: string | undefined): AdminToken {
   if (fromEnv) return { token: fromEnv, source: 'env', path: undefined };
-  mkdirSync(dataDir, { recursive: true });
+  mkdirSync(dataDir, { recursive: true, mode: 0o700 });
   const path = join(dataDir, ADMIN_TOKEN_FILE);
   const { value, created } = readOrCreate(path);
   return { token: value, source: created ? 'generated' : 'file', path };
@@ -65,7 +65,7 @@ export class SessionTokens {
 
   /** Loads `<dataDir>/server-secret`, creating it on first start. */
   static load(dataDir: string): SessionTokens {
-    mkdirSync(dataDir, { recursive: true });
+    mkdirSync(dataDir, { recursive: true, mode: 0o700 });
     return new SessionTokens(readOrCreate(join(dataDir, SECRET_FILE)).value);
   }
 

@@ -472,7 +472,10 @@ export function createUploader(options: UploaderOptions): Uploader {
 }
 
 /** Options of {@link createResultsSink}: those of the uploader, less the storage key (one per participant session). */
-export type ResultsSinkOptions = Omit<UploaderOptions, 'key'>;
+export type ResultsSinkOptions = Omit<UploaderOptions, 'key'> & {
+  /** Where to listen for the "online" event, to retry at once when the connection returns; default globalThis when it is an EventTarget (the window), null for none. */
+  readonly events?: Pick<EventTarget, 'addEventListener'> | null;
+};
 
 /**
  * The study runner's results sink (src/study/app.ts `ResultsSink`) on top of uploaders: one queue per
@@ -482,6 +485,14 @@ export type ResultsSinkOptions = Omit<UploaderOptions, 'key'>;
  */
 export function createResultsSink(options: ResultsSinkOptions) {
   const uploaders = new Map<string, Uploader>();
+  const g = globalThis as Partial<Pick<EventTarget, 'addEventListener'>>;
+  const events =
+    options.events !== undefined
+      ? options.events
+      : typeof g.addEventListener === 'function'
+        ? (g as EventTarget)
+        : null;
+  events?.addEventListener('online', () => uploaders.forEach((u) => u.retryNow()));
   const of = (doc: ResultsDocument): Uploader => {
     const key = `emoface:upload:${doc.protocol.id}:${doc.participant.id}`;
     let up = uploaders.get(key);

@@ -430,4 +430,28 @@ describe('createResultsSink (the study runner’s ResultsSink)', () => {
     await sink.flush();
     expect(server.sessions.get('s1')!.trials.size).toBe(5);
   });
+
+  it('retries at once when the window reports it is online again', async () => {
+    const server = fakeServer();
+    const clock = fakeClock();
+    const events = new EventTarget();
+    const sink = createResultsSink({
+      baseUrl: 'https://results.example',
+      storage: memoryStorage(),
+      fetch: server.fetch,
+      now: clock.now,
+      random: createRng(5),
+      setTimeout: clock.setTimeout,
+      clearTimeout: clock.clearTimeout,
+      events,
+    });
+    server.faults.push('offline');
+    sink.startSession({ ...doc, trials: [] });
+    await clock.advance(0);
+    expect(server.sessions.size).toBe(0);
+    events.dispatchEvent(new Event('online'));
+    await settle();
+    expect(server.sessions.size).toBe(1);
+    expect(clock.now()).toBe(0);
+  });
 });
