@@ -12,6 +12,7 @@ import {
   type HeadRig,
 } from '../render/index.js';
 import { stimulusField } from '../study/stimulus.js';
+import { ArrayBufferTarget, Muxer } from 'webm-muxer';
 import type { StimulusJob } from './render-args.js';
 
 /** A job as sent to the page: the head as a URL. */
@@ -85,6 +86,74 @@ async function sheet(
   return c.toDataURL('image/png');
 }
 
+let video: {
+  muxer: Muxer<ArrayBufferTarget>;
+  encoder: VideoEncoder;
+  fps: number;
+  frames: number;
+  error: Error | null;
+} | null = null;
+
+/** Starts a VP8 WebM of the following frames (WebCodecs, software encoder). */
+async function webmStart(size: number, fps: number): Promise<void> {
+  if (typeof VideoEncoder === 'undefined') throw new Error('this Chromium has no WebCodecs VideoEncoder');
+  const config: VideoEncoderConfig = {
+    codec: 'vp8',
+    width: size,
+    height: size,
+    bitrate: 4_000_000,
+    framerate: fps,
+  };
+  const support = await VideoEncoder.isConfigSupported(config);
+  if (!support.supported) throw new Error('this Chromium cannot encode VP8');
+  const muxer = new Muxer({
+    target: new ArrayBufferTarget(),
+    video: { codec: 'V_VP8', width: size, height: size, frameRate: fps },
+  });
+  const state = {
+    muxer,
+    fps,
+    frames: 0,
+    error: null as Error | null,
+    encoder: null as unknown as VideoEncoder,
+  };
+  state.encoder = new VideoEncoder({
+    output: (chunk, meta) => muxer.addVideoChunk(chunk, meta),
+    error: (e) => (state.error = e),
+  });
+  state.encoder.configure(config);
+  video = state;
+}
+
+/** Encodes the canvas as the next frame, at timestamp frame / fps. */
+function webmFrame(): void {
+  if (!video) throw new Error('webmFrame() before webmStart()');
+  const frame = new VideoFrame(canvas, {
+    timestamp: Math.round((video.frames * 1e6) / video.fps),
+    duration: Math.round(1e6 / video.fps),
+  });
+  video.encoder.encode(frame, { keyFrame: video.frames % 30 === 0 });
+  frame.close();
+  video.frames++;
+}
+
+/** Finishes the WebM and returns it as a data URL. */
+async function webmFinish(): Promise<string> {
+  if (!video) throw new Error('webmFinish() before webmStart()');
+  const v = video;
+  video = null;
+  await v.encoder.flush();
+  if (v.error) throw v.error;
+  v.muxer.finalize();
+  const blob = new Blob([v.muxer.target.buffer], { type: 'video/webm' });
+  return new Promise((ok, fail) => {
+    const r = new FileReader();
+    r.onload = () => ok(String(r.result));
+    r.onerror = () => fail(r.error);
+    r.readAsDataURL(blob);
+  });
+}
+
 /** The GL renderer string, for the manifest. */
 function gpu(): string {
   const gl = face.renderer.getContext();
@@ -92,5 +161,5 @@ function gpu(): string {
   return String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
 }
 
-Object.assign(window, { emofaceRender: { render, sheet, gpu } });
+Object.assign(window, { emofaceRender: { render, sheet, gpu, webmStart, webmFrame, webmFinish } });
 document.body.dataset.ready = 'true';

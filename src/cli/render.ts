@@ -197,6 +197,12 @@ const sha256 = (file: string) => createHash('sha256').update(readFileSync(file))
 export interface RenderSession {
   render(job: StimulusJob, headFile: string): Promise<Buffer>;
   sheet(items: { label: string; png: Buffer }[], columns: number, cell: number): Promise<Buffer>;
+  /** Records the following renders into a VP8 WebM (WebCodecs in the page). */
+  webmStart(size: number, fps: number): Promise<void>;
+  /** Adds the last rendered image as the next video frame. */
+  webmFrame(): Promise<void>;
+  /** Finishes the video and returns the .webm bytes. */
+  webmFinish(): Promise<Buffer>;
   readonly gpu: string;
   readonly browserVersion: string;
   close(): Promise<void>;
@@ -260,6 +266,29 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
           { list, columns, cell },
         );
         return toBuffer(url);
+      },
+      async webmStart(size, fps) {
+        await page.evaluate(
+          ({ size, fps }) =>
+            (
+              window as unknown as { emofaceRender: { webmStart(s: number, f: number): Promise<void> } }
+            ).emofaceRender.webmStart(size, fps),
+          { size, fps },
+        );
+      },
+      async webmFrame() {
+        await page.evaluate(() =>
+          (window as unknown as { emofaceRender: { webmFrame(): void } }).emofaceRender.webmFrame(),
+        );
+      },
+      async webmFinish() {
+        return toBuffer(
+          await page.evaluate(() =>
+            (
+              window as unknown as { emofaceRender: { webmFinish(): Promise<string> } }
+            ).emofaceRender.webmFinish(),
+          ),
+        );
       },
       async close() {
         await b.close();
@@ -350,13 +379,13 @@ export async function main(argv: readonly string[]): Promise<number> {
       const stem = out.replace(/\.png$/i, '');
       mkdirSync(dirname(out), { recursive: true });
       const entries = [];
-      const pngs: Buffer[] = [];
+      if (args.webm) await session.webmStart(args.job.size, args.fps);
       for (let k = 0; k < n; k++) {
         const job = { ...args.job, time: k / args.fps };
         const png = await session.render(job, jobs[0]!.headFile);
         const file = `${stem}-${String(k).padStart(4, '0')}.png`;
         writeFileSync(file, png);
-        if (args.webm) pngs.push(png);
+        if (args.webm) await session.webmFrame();
         entries.push(manifestEntry(basename(file), job, jobs[0]!.headFile, hashes));
         if (k % 10 === 0 || k === n - 1) log(`[${k + 1}/${n}] ${basename(file)}`);
       }
@@ -364,7 +393,10 @@ export async function main(argv: readonly string[]): Promise<number> {
         `${stem}.manifest.json`,
         JSON.stringify({ ...common, fps: args.fps, frames: n, stimuli: entries }, null, 2) + '\n',
       );
-      if (args.webm) log('emoface render: --webm is not supported yet; the PNG sequence was written');
+      if (args.webm) {
+        writeFileSync(`${stem}.webm`, await session.webmFinish());
+        log(`${stem}.webm`);
+      }
     } else {
       const out = resolve(args.out!);
       mkdirSync(dirname(out), { recursive: true });

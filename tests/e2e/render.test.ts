@@ -136,6 +136,19 @@ describe('render: semantics', () => {
     expect(asymmetry(lateral)).toBeGreaterThan(3 * asymmetry(frontal));
   });
 
+  it('encodes a sequence as a VP8 WebM (WebCodecs)', async () => {
+    await session.webmStart(128, 30);
+    for (let k = 0; k < 12; k++) {
+      await session.render({ ...defaultJob(), size: 128, expression: 'joy', time: k / 30 }, male);
+      await session.webmFrame();
+    }
+    const webm = await session.webmFinish();
+    expect(webm.subarray(0, 4).toString('hex')).toBe('1a45dfa3'); // EBML
+    expect(webm.subarray(0, 64).includes(Buffer.from('webm'))).toBe(true);
+    expect(webm.subarray(0, 400).includes(Buffer.from('V_VP8'))).toBe(true);
+    expect(webm.length).toBeGreaterThan(2000);
+  });
+
   it('the female head renders and differs from the male head', async () => {
     const m = decode(await still({}));
     const f = decode(await session.render({ ...defaultJob(), size: 256, idle: false }, female));
