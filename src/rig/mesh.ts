@@ -1,0 +1,98 @@
+/**
+ * A head's surface as one welded triangle mesh: glTF files split vertices at UV and normal seams and
+ * spread a head over several primitives; the surface walk of the weight computation needs one
+ * connected vertex set. Pure: no three.js, no DOM.
+ */
+import { adjacency, type Adjacency } from '../../scripts/heads/geometry.js';
+
+/** One primitive's geometry (m, head frame). `indices` null = non-indexed triangles. */
+export interface PrimitiveGeometry {
+  readonly positions: ArrayLike<number>;
+  readonly indices: ArrayLike<number> | null;
+}
+
+/** The welded surface. */
+export interface WeldedMesh {
+  /** Welded vertex positions, xyz (m). */
+  readonly positions: Float64Array;
+  /** Triangles over welded vertices (degenerate ones dropped). */
+  readonly indices: Uint32Array;
+  /** Per primitive: welded index of each of its vertices. */
+  readonly maps: readonly Uint32Array[];
+  readonly adjacency: Adjacency;
+}
+
+/**
+ * Welds vertices closer than `tolerance` (m; default 1e-6) over all primitives.
+ * @throws Error when a primitive has no vertices or an index is out of range
+ */
+export function weldPrimitives(primitives: readonly PrimitiveGeometry[], tolerance = 1e-6): WeldedMesh {
+  const keyOf = new Map<string, number>();
+  const pos: number[] = [];
+  const maps: Uint32Array[] = [];
+  const tris: number[] = [];
+  primitives.forEach((p, pi) => {
+    const n = Math.floor(p.positions.length / 3);
+    if (n === 0) throw new Error(`primitive ${pi} has no vertices`);
+    const map = new Uint32Array(n);
+    for (let v = 0; v < n; v++) {
+      const x = p.positions[3 * v]!,
+        y = p.positions[3 * v + 1]!,
+        z = p.positions[3 * v + 2]!;
+      const key = `${Math.round(x / tolerance)},${Math.round(y / tolerance)},${Math.round(z / tolerance)}`;
+      let w = keyOf.get(key);
+      if (w === undefined) {
+        w = pos.length / 3;
+        keyOf.set(key, w);
+        pos.push(x, y, z);
+      }
+      map[v] = w;
+    }
+    maps.push(map);
+    const count = p.indices ? p.indices.length : n;
+    for (let t = 0; t + 2 < count; t += 3) {
+      const a = p.indices ? p.indices[t]! : t,
+        b = p.indices ? p.indices[t + 1]! : t + 1,
+        c = p.indices ? p.indices[t + 2]! : t + 2;
+      if (a >= n || b >= n || c >= n) throw new Error(`primitive ${pi}: index out of range (${n} vertices)`);
+      const wa = map[a]!,
+        wb = map[b]!,
+        wc = map[c]!;
+      if (wa !== wb && wb !== wc && wa !== wc) tris.push(wa, wb, wc);
+    }
+  });
+  const positions = Float64Array.from(pos);
+  const indices = Uint32Array.from(tris);
+  return { positions, indices, maps, adjacency: adjacency(positions.length / 3, indices) };
+}
+
+/** Index of the welded vertex nearest to `p` (m). */
+export function nearestVertex(mesh: Pick<WeldedMesh, 'positions'>, p: readonly number[]): number {
+  const P = mesh.positions;
+  let best = 0,
+    bestD = Infinity;
+  for (let v = 0; v < P.length / 3; v++) {
+    const d = (P[3 * v]! - p[0]!) ** 2 + (P[3 * v + 1]! - p[1]!) ** 2 + (P[3 * v + 2]! - p[2]!) ** 2;
+    if (d < bestD) {
+      bestD = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+/** Axis-aligned bounds of a position array (m). */
+export function bounds(positions: ArrayLike<number>): {
+  min: [number, number, number];
+  max: [number, number, number];
+} {
+  const min: [number, number, number] = [Infinity, Infinity, Infinity];
+  const max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i + 2 < positions.length; i += 3)
+    for (let k = 0; k < 3; k++) {
+      const v = positions[i + k]!;
+      if (v < min[k]!) min[k] = v;
+      if (v > max[k]!) max[k] = v;
+    }
+  return { min, max };
+}
