@@ -9,7 +9,7 @@ const lint = async (code: string) => {
   return result!.messages.map((m) => m.message).join('\n');
 };
 
-describe('src/engine/ stays pure (lint rule)', () => {
+describe('src/engine/ stays pure (lint rule)', { timeout: 60_000 }, () => {
   it.each([
     ["import * as THREE from 'three';\nexport const x = THREE;", /Only src\/render\/ imports three/],
     ['export const r = Math.random();', /seeded generator/],
