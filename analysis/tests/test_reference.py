@@ -1,5 +1,6 @@
 """Our statistics against an independent implementation (R 4.x: afex, car, stats) on the
-committed fixture tests/fixtures/sim19-export.json (19 simulated participants).
+committed fixture tests/fixtures/sim19-export.json (19 simulated participants). "Ours" are the
+numbers the report command writes to stats.json (conftest.fixture_results).
 
 The R script is analysis/reference/reference.R; it reads the fixture with jsonlite and
 rescales and aggregates it itself. Its output, reference/reference-values.csv, is committed;

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 from pathlib import Path
 
@@ -19,17 +17,9 @@ from emoface_analysis.report import STATS_KEYS
 FIXTURE = Path(__file__).parent / "fixtures" / "sim19-export.json"
 
 
-CAPTURED: dict[str, str] = {}
-
-
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("report")
-    o, e = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(o), contextlib.redirect_stderr(e):
-        assert main(["report", str(FIXTURE), "--out", str(out)]) == 0
-    CAPTURED.update(out=o.getvalue(), err=e.getvalue())
-    return out
+def report(report_run):
+    return report_run[0]
 
 
 def test_report_files(report, capfd):
@@ -104,8 +94,8 @@ def test_paper_values_file_is_complete():
     assert set(pv["multivariate"]) == {"morphology", "view", "distance", "intensity", "distance:intensity"}
 
 
-def test_progress_on_stderr(report):
-    err, out = CAPTURED["err"], CAPTURED["out"]
+def test_progress_on_stderr(report_run):
+    _, out, err = report_run
     assert "read " in err and "Hotelling" in err and "figure fig2-distance-intensity.png" in err
     assert "report.html" in out and "Hotelling" not in out
 
