@@ -4,7 +4,7 @@ import { buildEye, srgbToLinear, type Rgb } from './eyes.js';
 import { vertexNormals } from './geometry.js';
 import { writeHeadGlb, type FacePrimitive, type MaterialSpec } from './gltf.js';
 import { buildHair } from './hair.js';
-import { REGION_PARAMS, WEIGHT_EPSILON, buildRig } from './rig.js';
+import { EYE_OPENING, REGION_PARAMS, WEIGHT_EPSILON, buildRig, openEyes } from './rig.js';
 import { FILES_USED, WHEEL, type SourceFiles } from './source.js';
 import {
   AXES,
@@ -81,6 +81,7 @@ export async function buildHead(
   expressions: ExpressionSource,
 ): Promise<{ glb: Uint8Array; rig: object }> {
   const head = buildHeadBase(files, spec.macroTargets);
+  openEyes(head);
   const rig = buildRig(head);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: spec.browHairs,
@@ -282,6 +283,7 @@ export async function buildHead(
     eyeRadius: Number(head.eyeRadius.toFixed(6)),
     corneaRadius: Number(head.corneaRadius.toFixed(6)),
     neckCutY: NECK_CUT_Y,
+    eyeOpening: { ...EYE_OPENING },
     source: {
       wheel: WHEEL.name,
       version: WHEEL.version,

@@ -142,6 +142,57 @@ function frontVertex(skin: Part, x: number, y: number): number {
   return corners[b[0] >= b[1] && b[0] >= b[2] ? 0 : b[1] >= b[2] ? 1 : 2]!;
 }
 
+/**
+ * Disjoint, normalised eyelid weights per eye from the CC0 orbicularis03 (upper) / 04 (lower) weights:
+ * upper = max(0, w03 − w04) / max w03, lower = max(0, w04 − w03) / max w04, split by the sign of x.
+ */
+export function lidWeights(head: HeadBase): Rig['lids'] {
+  const { skin, skinData } = head;
+  const n = skin.source.length;
+  const lidMax = (arr: Float64Array) => arr.reduce((m, w) => Math.max(m, w), 0);
+  const upMax = lidMax(skinData.upperLid),
+    loMax = lidMax(skinData.lowerLid);
+  const make = (upper: boolean, side: 1 | -1) =>
+    Float32Array.from({ length: n }, (_, v) => {
+      if (Math.sign(skin.positions[3 * v]!) !== side) return 0;
+      const u = skinData.upperLid[v]!,
+        l = skinData.lowerLid[v]!;
+      return clean(upper ? (u - l) / upMax : (l - u) / loMax);
+    });
+  return {
+    upper: { left: make(true, 1), right: make(true, -1) },
+    lower: { left: make(false, 1), right: make(false, -1) },
+  };
+}
+
+/** Lid rotation (rad, at lid weight 1) applied to the neutral mesh to open the hm08 eyes a little. */
+export const EYE_OPENING = { upper: 0.09, lower: 0.03 } as const;
+
+/**
+ * Opens the eyes of the neutral mesh: upper-lid vertices rotate up by `upper` × weight and lower-lid
+ * vertices down by `lower` × weight about the horizontal axis through the eyeball centre (the hm08
+ * default lids cover a third of the iris, which looks sleepy and leaves no room for Table 1's lid moves).
+ */
+export function openEyes(head: HeadBase, opening: { upper: number; lower: number } = EYE_OPENING): void {
+  const lids = lidWeights(head);
+  const P = head.skin.positions;
+  for (const side of ['left', 'right'] as const) {
+    const c = head.eyeCentres[side];
+    const up = lids.upper[side],
+      lo = lids.lower[side];
+    for (let v = 0; v < up.length; v++) {
+      const angle = up[v]! > 0 ? -opening.upper * up[v]! : lo[v]! > 0 ? opening.lower * lo[v]! : 0;
+      if (angle === 0) continue;
+      const py = P[3 * v + 1]! - c[1],
+        pz = P[3 * v + 2]! - c[2];
+      const cos = Math.cos(angle),
+        sin = Math.sin(angle);
+      P[3 * v + 1] = c[1] + py * cos - pz * sin;
+      P[3 * v + 2] = c[2] + py * sin + pz * cos;
+    }
+  }
+}
+
 /** Places the 18 anchors and computes their regions on the neutral head. */
 export function buildRig(head: HeadBase): Rig {
   const { skin, skinData } = head;
@@ -155,20 +206,7 @@ export function buildRig(head: HeadBase): Rig {
   const lipsMask = (v: number) => skinData.lips[v]! > 0.5;
 
   // Eyelids: disjoint, normalised CC0 weights, split per eye by the sign of x.
-  const lidMax = (arr: Float64Array) => arr.reduce((m, w) => Math.max(m, w), 0);
-  const upMax = lidMax(skinData.upperLid),
-    loMax = lidMax(skinData.lowerLid);
-  const lidWeights = (upper: boolean, side: 1 | -1) =>
-    Float32Array.from({ length: n }, (_, v) => {
-      if (Math.sign(x(v)) !== side) return 0;
-      const u = skinData.upperLid[v]!,
-        l = skinData.lowerLid[v]!;
-      return clean(upper ? (u - l) / upMax : (l - u) / loMax);
-    });
-  const lids = {
-    upper: { left: lidWeights(true, 1), right: lidWeights(true, -1) },
-    lower: { left: lidWeights(false, 1), right: lidWeights(false, -1) },
-  };
+  const lids = lidWeights(head);
   const lidFade = (v: number) => 1 - smoothstep(0, 0.5, skinData.upperLid[v]! + skinData.lowerLid[v]!);
 
   // Landmarks.
