@@ -1,4 +1,4 @@
-"""Our statistics against an independent implementation (R 4.x: afex, car, stats) on the
+"""Our statistics against an independent implementation (R 4.2.2: afex 1.2-1, car 3.1-1, stats) on the
 committed fixture tests/fixtures/sim19-export.json (19 simulated participants). "Ours" are the
 numbers the report command writes to stats.json (conftest.fixture_results).
 
