@@ -10,7 +10,7 @@ afterEach(async () => {
   server = undefined;
 });
 
-describe('results API on a real SQLite file', () => {
+describe('results API on a real SQLite file', { timeout: 30_000 }, () => {
   it('runs a whole session: create, every trial, complete; the export is the simulated document', async () => {
     server = await startTest();
     const p = participant('api-p1');

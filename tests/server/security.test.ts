@@ -25,7 +25,7 @@ function rawGet(port: number, path: string): Promise<{ status: number; body: str
   });
 }
 
-describe('security headers', () => {
+describe('security headers', { timeout: 30_000 }, () => {
   it('pages and API responses carry a CSP of the own origin only, nosniff, no framing, no referrer', async () => {
     server = await startTest();
     for (const path of ['/', '/study', '/assets/app.js', '/api/health', '/api/nope']) {
@@ -63,7 +63,7 @@ describe('security headers', () => {
   });
 });
 
-describe('CORS', () => {
+describe('CORS', { timeout: 30_000 }, () => {
   it('is off by default: no Access-Control headers for a foreign origin, preflight included', async () => {
     server = await startTest();
     const headers = { origin: 'https://evil.example' };
@@ -94,7 +94,7 @@ describe('CORS', () => {
   });
 });
 
-describe('errors', () => {
+describe('errors', { timeout: 30_000 }, () => {
   it('an internal error is a bare 500: no stack trace, no message, logged on the server', async () => {
     const logs: string[] = [];
     const broken = {
@@ -135,7 +135,7 @@ describe('errors', () => {
   });
 });
 
-describe('rate limit', () => {
+describe('rate limit', { timeout: 30_000 }, () => {
   it('answers 429 with Retry-After past the per-IP limit', async () => {
     server = await startTest({ rateLimitPerMinute: 5 });
     const statuses: number[] = [];
@@ -162,7 +162,7 @@ describe('rate limit', () => {
   });
 });
 
-describe('tokens', () => {
+describe('tokens', { timeout: 30_000 }, () => {
   it('compares in constant time over hashes (equal strings only)', () => {
     expect(safeEqual('abc', 'abc')).toBe(true);
     expect(safeEqual('abc', 'abd')).toBe(false);

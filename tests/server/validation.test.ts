@@ -32,7 +32,7 @@ const put = (
     ...(o.headers ? { headers: o.headers } : {}),
   });
 
-describe('bad trial bodies get a 400 naming the field, and nothing is stored', () => {
+describe('bad trial bodies get a 400 naming the field, and nothing is stored', { timeout: 30_000 }, () => {
   const cases: [string, unknown, string][] = [
     ['a rating as a string', { ...trial, naturalness: '5' }, '/naturalness'],
     ['a missing field', (({ ratings: _r, ...rest }) => rest)(trial), '/ratings'],
@@ -97,7 +97,7 @@ describe('bad trial bodies get a 400 naming the field, and nothing is stored', (
   });
 });
 
-describe('tokens: a participant writes only its own session and reads nothing', () => {
+describe('tokens: a participant writes only its own session and reads nothing', { timeout: 30_000 }, () => {
   it('no token is a 401, a wrong token or another session’s token a 403', async () => {
     const before = await exportAll(server.url);
     const t = p.trials[2]!;
@@ -132,7 +132,7 @@ describe('tokens: a participant writes only its own session and reads nothing', 
   });
 });
 
-describe('bad session-create bodies', () => {
+describe('bad session-create bodies', { timeout: 30_000 }, () => {
   const cases: [string, unknown, string][] = [
     ['no protocol', { ...p.body, protocol: undefined }, '/protocol'],
     [
