@@ -62,6 +62,22 @@ describe.each(['male', 'female'])('loadHead(%s)', (name) => {
     expect(head.root.position.distanceTo(head.pivots.neck)).toBe(0);
   });
 
+  it('turns the head about the neck pivot: the pivot stays, the eyes swing towards +x for yaw > 0', async () => {
+    const head = await loadHead(bytes(name));
+    const eye0 = head.pivots.neck.clone(); // any Vector3 (tests do not import three)
+    head.root.updateMatrixWorld(true);
+    head.eyes.left.getWorldPosition(eye0);
+    applyIdle(head, { blink: 0, eyeYaw: 0, eyePitch: 0, headYaw: 0.5, headPitch: 0, headRoll: 0 });
+    head.root.updateMatrixWorld(true);
+    const eye1 = head.eyes.left.getWorldPosition(head.pivots.neck.clone());
+    const pivot = head.pivots.neck.clone();
+    // Distance to the pivot is preserved (a rotation about it), and the eye moved to +x.
+    expect(eye1.distanceTo(pivot)).toBeCloseTo(eye0.distanceTo(pivot), 9);
+    expect(eye1.x - eye0.x).toBeGreaterThan(0.02);
+    // At rest the head frame is the file's frame: the left eye sits at its pivot.
+    expect(eye0.distanceTo(head.pivots.eyeLeft)).toBeLessThan(1e-6); // pivots are stored to 1 µm
+  });
+
   it('sets baked expression weights and rejects unknown ids', async () => {
     const head = await loadHead(bytes(name));
     applyExpressionWeights(head, { joy: 2.4 });
