@@ -152,7 +152,10 @@ export class EmofaceHeadElement extends Base {
         return self.#head;
       },
       get view(): ViewSpec {
-        return { distance: self.distance, view: self.view };
+        return self.#safe(() => ({ distance: self.distance, view: self.view }), {
+          distance: 1,
+          view: 'frontal',
+        });
       },
       get background() {
         return self.background;
@@ -480,6 +483,15 @@ export class EmofaceHeadElement extends Base {
     const head = this.head === 'male' || this.head === 'female' ? `${this.head} ` : '';
     this.setAttribute('aria-label', `${head}face${expr}`);
     this.dataset.emofaceLabel = 'auto';
+  }
+
+  /** A value read every frame: an invalid attribute was reported when it was set, so fall back quietly here. */
+  #safe<T>(read: () => T, fallback: T): T {
+    try {
+      return read();
+    } catch {
+      return fallback;
+    }
   }
 
   #reflect(name: string, value: string | null): void {

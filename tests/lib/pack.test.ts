@@ -157,12 +157,23 @@ export { id, loadHead, EmotionModel };
       mkdirSync(join(site, 'public/heads'), { recursive: true });
       for (const f of ['male.glb', 'female.glb'])
         copyFileSync(join(dir, 'node_modules/emoface/public/heads', f), join(site, 'public/heads', f));
-      writeFileSync(join(site, 'main.js'), `import 'emoface/element';\n`);
+      // The bundler can host a head too (exports "./heads/*").
+      writeFileSync(
+        join(site, 'url.js'),
+        `import female from 'emoface/heads/female.glb?url';\nexport { female };\n`,
+      );
       writeFileSync(
         join(site, 'index.html'),
         `<!doctype html><html><head><meta charset="utf-8"><title>t</title><link rel="icon" href="data:,"></head><body>
 <emoface-head head="male" expression="joy" intensity="2.4" idle></emoface-head>
-<script type="module" src="./main.js"></script></body></html>`,
+<script type="module">
+  import 'emoface/element';
+  document.querySelector('emoface-head').trigger('joy', 1.2);
+</script>
+<script type="module">
+  import { female } from './url.js';
+  document.body.dataset.female = female;
+</script></body></html>`,
       );
       await build({ root: site, configFile: false, logLevel: 'warn', build: { outDir: 'dist' } });
       const server = await preview({
@@ -191,6 +202,11 @@ export { id, loadHead, EmotionModel };
           return hi - lo;
         });
         expect(spread).toBeGreaterThan(40);
+        const female = await page.evaluate(async () => {
+          const r = await fetch(document.body.dataset.female!);
+          return new TextDecoder().decode((await r.arrayBuffer()).slice(0, 4));
+        });
+        expect(female).toBe('glTF');
         expect(errors, errors.join('\n')).toEqual([]);
         await page.close();
       } finally {
