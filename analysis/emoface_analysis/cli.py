@@ -86,7 +86,7 @@ def _cmd_power(a) -> int:
                     "test": "hotelling",
                     "effect": eff,
                     "D2": D2,
-                    "n": P.hotelling_n(D2, 13, a.alpha, a.power) if D2 > 0 else None,
+                    "n": P.hotelling_n(D2, 13, a.alpha, a.power) if D2 > 0 else None,  # None: no effect seen
                 }
             )
         for e, dz in obs["table2_dz"].items():
@@ -98,11 +98,19 @@ def _cmd_power(a) -> int:
                     "n": P.paired_t_n(dz, a.alpha, a.power) if dz != 0 else None,
                 }
             )
-        out = {"alpha": a.alpha, "power": a.power, "method": "noncentral t / F", "observed": rows}
+        out = {
+            "alpha": a.alpha,
+            "power": a.power,
+            "method": "noncentral t / F; observed effects bias-corrected (D²: unbiased from T²; d_z: Hedges' J)",
+            "observed": rows,
+        }
         if a.json:
             print(json.dumps(out, indent=1))
         else:
-            print(f"participants needed for power {a.power} at alpha {a.alpha}, with the effects observed in the data:")
+            print(
+                f"participants needed for power {a.power} at alpha {a.alpha}, with the effects observed in the data "
+                "(bias-corrected; n = None: no effect left after the correction):"
+            )
             for r in rows:
                 size = f"D²={r['D2']:.3f}" if "D2" in r else f"d={r['d']:.3f}"
                 print(f"  {r['test']:9s} {r['effect']:24s} {size:12s} n = {r['n']}")

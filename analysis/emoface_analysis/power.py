@@ -23,7 +23,16 @@ import numpy as np
 import pingouin as pg
 from scipy import stats
 
-__all__ = ["paired_t_power", "paired_t_n", "hotelling_power", "hotelling_n", "rm_anova_n", "observed_effects"]
+__all__ = [
+    "paired_t_power",
+    "paired_t_n",
+    "hotelling_power",
+    "hotelling_n",
+    "rm_anova_n",
+    "unbiased_D2",
+    "unbiased_dz",
+    "observed_effects",
+]
 
 
 def _check(alpha: float, power: float) -> None:
@@ -95,12 +104,31 @@ def rm_anova_n(
     return int(math.ceil(n))
 
 
+def unbiased_D2(T2: float, n: int, p: int) -> float:
+    """Unbiased estimate of the population D² from a one-sample Hotelling T², truncated at 0.
+
+    E[T²] = n (n − 1) / (n − p − 2) · (D² + p / n), so D² ≈ T² (n − p − 2) / (n (n − 1)) − p / n.
+    The plain T² / n is far too large with many outcomes and few participants (13 and 19 here).
+    """
+    if n <= p + 2:
+        return float("nan")
+    return max(0.0, T2 * (n - p - 2) / (n * (n - 1)) - p / n)
+
+
+def unbiased_dz(t: float, n: int) -> float:
+    """d_z = t / √n with the small-sample correction J = 1 − 3 / (4 (n − 1) − 1)."""
+    return t / math.sqrt(n) * (1 - 3 / (4 * (n - 1) - 1))
+
+
 def observed_effects(results_tables) -> dict:
-    """Effect sizes observed in a data set, to plan the next study: D² of each multivariate
-    test (from its T²: D² = T² / n) and d_z of each Table 2 row (t / √n)."""
+    """Effect sizes observed in a data set, to plan the next study, bias-corrected:
+    D² of each multivariate test (:func:`unbiased_D2`) and d_z of each Table 2 row
+    (:func:`unbiased_dz`)."""
     mv = results_tables["multivariate"]
     t2 = results_tables["table2"]
     return {
-        "multivariate_D2": {r.effect: float(r.T2 / r.n) for r in mv.itertuples() if np.isfinite(r.T2)},
-        "table2_dz": {r.expression: float(r.t / math.sqrt(r.n)) for r in t2.itertuples() if np.isfinite(r.t)},
+        "multivariate_D2": {
+            r.effect: unbiased_D2(float(r.T2), int(r.n), int(r.df1)) for r in mv.itertuples() if np.isfinite(r.T2)
+        },
+        "table2_dz": {r.expression: unbiased_dz(float(r.t), int(r.n)) for r in t2.itertuples() if np.isfinite(r.t)},
     }

@@ -56,9 +56,30 @@ def test_power_cli(capsys):
 def test_observed_effects(fixture_results):
     obs = P.observed_effects(fixture_results)
     mv = fixture_results["multivariate"].set_index("effect")
-    # D² = T² / n
-    assert obs["multivariate_D2"]["intensity"] == pytest.approx(mv.loc["intensity", "T2"] / 19)
+    # unbiased D² = T² (n − p − 2) / (n (n − 1)) − p / n, truncated at 0
+    t2i = mv.loc["intensity", "T2"]
+    assert obs["multivariate_D2"]["intensity"] == pytest.approx(t2i * 4 / (19 * 18) - 13 / 19)
+    assert obs["multivariate_D2"]["morphology"] == 0.0  # no morphology effect planted in the fixture
     t2 = fixture_results["table2"].set_index("expression")
-    assert obs["table2_dz"]["afraid"] == pytest.approx(t2.loc["afraid", "t"] / 19**0.5)
+    assert obs["table2_dz"]["afraid"] == pytest.approx(t2.loc["afraid", "t"] / 19**0.5 * (1 - 3 / 71))
     # a strong observed effect needs fewer participants than the study had
     assert P.hotelling_n(obs["multivariate_D2"]["intensity"]) < 19
+
+
+def test_unbiased_D2_is_unbiased():
+    """Simulated one-sample T² with known D²: the correction's mean is close to the truth, the
+    plain T² / n far above it."""
+    import numpy as np
+
+    rng = np.random.default_rng(1)
+    n, p, delta = 19, 13, 0.3  # D² = p * delta² = 1.17
+    est, plain = [], []
+    for _ in range(2000):
+        x = rng.standard_normal((n, p)) + delta
+        m, s = x.mean(0), np.cov(x, rowvar=False)
+        t2 = n * m @ np.linalg.solve(s, m)
+        est.append(t2 * (n - p - 2) / (n * (n - 1)) - p / n)
+        plain.append(t2 / n)
+    assert np.mean(est) == pytest.approx(p * delta**2, rel=0.1)
+    assert np.mean(plain) > 3 * p * delta**2
+    assert P.unbiased_D2(100.0, 19, 13) == pytest.approx(max(0.0, 100 * 4 / 342 - 13 / 19))
