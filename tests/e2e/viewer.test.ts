@@ -55,6 +55,17 @@ describe('viewer', () => {
     // Back to neutral: the same image as before.
     expect(await regionDiff(page, neutral, back, { x0: 0, y0: 0, x1: 1, y1: 1 })).toBeLessThan(0.05);
 
+    // WebGL context loss: the viewer stops drawing, then recovers and redraws the same face.
+    await page.evaluate(() => {
+      const gl = document.querySelector<HTMLCanvasElement>('#face')!.getContext('webgl2')!;
+      const ext = gl.getExtension('WEBGL_lose_context')!;
+      ext.loseContext();
+      setTimeout(() => ext.restoreContext(), 300);
+    });
+    await page.waitForTimeout(1500);
+    const restored = await shot(page);
+    expect(await regionDiff(page, neutral, restored, { x0: 0, y0: 0, x1: 1, y1: 1 })).toBeLessThan(0.05);
+
     // Female head, lateral view, an event and PAD input run without errors.
     await page.getByRole('combobox', { name: 'Head' }).selectOption('female');
     await page.waitForSelector('body[data-head=female]');
