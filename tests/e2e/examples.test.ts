@@ -76,10 +76,24 @@ describe('examples', () => {
     await page.close();
   });
 
-  it('pad: the pleasure slider changes the face', async () => {
+  it('pad: a PAD preset changes the face; idle motion honours prefers-reduced-motion', async () => {
     const { page, errors } = await open('examples/pad.html');
-    await page.evaluate(() => (document.querySelector('emoface-head')!.idle = false));
     const face = page.locator('emoface-head');
+    // Neutral (no mood building up yet). prefers-reduced-motion: idle keeps blinking (eyes) but the head and gaze stay still; the element
+    // follows the setting while it runs.
+    await page.emulateMedia({ reducedMotion: 'reduce' });
+    await page.waitForTimeout(200);
+    const still1 = await face.screenshot();
+    await page.waitForTimeout(1200);
+    const still2 = await face.screenshot();
+    expect(await regionDiff(page, still1, still2, MOUTH)).toBeLessThan(0.05);
+    await page.emulateMedia({ reducedMotion: 'no-preference' });
+    await page.waitForTimeout(200);
+    const moving1 = await face.screenshot();
+    await page.waitForTimeout(1200);
+    const moving2 = await face.screenshot();
+    expect(await regionDiff(page, moving1, moving2, MOUTH)).toBeGreaterThan(0.2); // the same box moves without it
+    await page.evaluate(() => (document.querySelector('emoface-head')!.idle = false));
     await page.waitForTimeout(200);
     const before = await face.screenshot();
     await page.getByRole('button', { name: 'angry' }).click();
@@ -89,6 +103,7 @@ describe('examples', () => {
       for (const [n, b] of Object.entries({ before, angry })) writeFileSync(`/tmp/pad-${n}.png`, b);
     expect(await regionDiff(page, before, angry, ALL)).toBeGreaterThan(1);
     expect(Number(await page.locator('#intensities output[data-id=angry]').textContent())).toBeCloseTo(1, 2);
+
     expect(errors, errors.join('\n')).toEqual([]);
     await page.close();
   });
