@@ -125,9 +125,22 @@ export async function buildHead(
       head.skinData.lips[v]! < 0.3;
     return Math.max(head.skinData.insideMouth[v]!, inside ? 1 : 0);
   };
+  // Subtle variation so the skin does not read as plastic: flushed cheeks and nose (their anchor
+  // regions), slightly darker eye sockets (the CC0 lid weights).
+  const region = (f: string) => {
+    const a = rig.anchors.find((x) => x.feature === f)!;
+    return (v: number) => a.skinWeights[v]! / a.params.peak;
+  };
+  const cheekL = region('CheekLeft'),
+    cheekR = region('CheekRight'),
+    nose = region('Nostrils');
+  const flushLin = srgbToLinear([spec.skin[0] * 0.97, spec.skin[1] * 0.8, spec.skin[2] * 0.78]);
+  const socketLin = srgbToLinear([spec.skin[0] * 0.8, spec.skin[1] * 0.72, spec.skin[2] * 0.7]);
   const skinColors = new Float32Array(3 * nSkin);
   for (let v = 0; v < nSkin; v++) {
-    let c = lerp(skinLin, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
+    let c = lerp(skinLin, flushLin, 0.35 * Math.max(cheekL(v), cheekR(v)) + 0.25 * nose(v));
+    c = lerp(c, socketLin, 0.5 * Math.min(1, head.skinData.upperLid[v]! + head.skinData.lowerLid[v]!));
+    c = lerp(c, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
     const depth = smoothstep(0, 0.04, cornerZ - P[3 * v + 2]!);
     c = lerp(c, lerp(mouthLin, throatLin, depth), smoothstep(0.2, 0.8, interior(v)));
     c = lerp(c, browLin, Math.min(0.45, browShade[v]!));
