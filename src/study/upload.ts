@@ -81,6 +81,8 @@ export interface UploadState {
   readonly lastError: string | null;
   /** Requests refused for good. */
   readonly rejected: readonly Rejection[];
+  /** The completion is queued or acknowledged: no more trials can be queued. */
+  readonly completing: boolean;
   /** The session is created and completed on the server and nothing is pending. */
   readonly done: boolean;
 }
@@ -130,6 +132,8 @@ export interface Uploader {
   retryNow(): void;
   /** Whether {@link startSession} was called for this queue (in this page or an earlier one). */
   started(): boolean;
+  /** Whether trial `index` was ever queued here (pending or already acknowledged). */
+  queued(index: number): boolean;
   /** Stops sending and timers (nothing in storage is touched). */
   dispose(): void;
 }
@@ -139,6 +143,8 @@ interface Persisted {
   start: { body: unknown; key: string } | null;
   session: SessionHandle | null;
   trials: Record<string, unknown>;
+  /** Every trial index ever queued, ascending. */
+  seen: number[];
   complete: { completedAt: string } | null;
   completed: boolean;
   rejected: Rejection[];
@@ -149,6 +155,7 @@ const EMPTY: Persisted = {
   start: null,
   session: null,
   trials: {},
+  seen: [],
   complete: null,
   completed: false,
   rejected: [],
@@ -228,6 +235,7 @@ export function createUploader(options: UploaderOptions): Uploader {
     nextRetryAt,
     lastError,
     rejected: s.rejected,
+    completing: s.complete !== null || s.completed,
     done: s.completed && pending() === 0,
   });
   const emit = () => {
@@ -437,7 +445,8 @@ export function createUploader(options: UploaderOptions): Uploader {
         if (canonical(queued) === canonical(trial)) return;
         throw new Error(`enqueueTrial: trial ${index} is already queued with a different body`);
       }
-      s = { ...s, trials: { ...s.trials, [String(index)]: trial } };
+      const seen = s.seen.includes(index) ? s.seen : [...s.seen, index].sort((a, b) => a - b);
+      s = { ...s, trials: { ...s.trials, [String(index)]: trial }, seen };
       persist();
       emit();
       kick();
@@ -454,6 +463,7 @@ export function createUploader(options: UploaderOptions): Uploader {
     flush,
     pending,
     started: () => s.start !== null || s.session !== null,
+    queued: (index) => s.seen.includes(index),
     onStateChange(cb) {
       listeners.add(cb);
       return () => listeners.delete(cb);
@@ -500,16 +510,20 @@ export function createResultsSink(options: ResultsSinkOptions) {
     return up;
   };
   let last: Uploader | null = null;
-  /** The document's uploader, its session queued: also when storage lost it, then with every trial so far. */
+  /**
+   * The document's uploader with everything of the document queued: the session (also when storage
+   * lost it) and every trial not queued before — e.g. rated on a page that had no sink because the
+   * server did not answer when it loaded.
+   */
   const ensure = (doc: ResultsDocument): Uploader => {
     const up = of(doc);
     last = up;
-    if (!up.started()) {
+    if (!up.started())
       up.startSession({ ...doc, session: { ...doc.session, completedAt: null }, trials: [] }).catch(
         () => undefined,
       );
-      for (const t of doc.trials) up.enqueueTrial(t.index, t);
-    }
+    if (up.state().completing) return up;
+    for (const t of doc.trials) if (!up.queued(t.index)) up.enqueueTrial(t.index, t);
     return up;
   };
   return {

@@ -454,4 +454,24 @@ describe('createResultsSink (the study runner’s ResultsSink)', () => {
     expect(server.sessions.size).toBe(1);
     expect(clock.now()).toBe(0);
   });
+
+  it('queues trials rated on a page that had no sink (the server did not answer when it loaded)', async () => {
+    const server = fakeServer();
+    const storage = memoryStorage();
+    const options = { baseUrl: 'https://results.example', storage, fetch: server.fetch, events: null };
+    let d = { ...doc, session: { ...doc.session, completedAt: null }, trials: trials.slice(0, 1) };
+    createResultsSink(options).startSession({ ...d, trials: [] });
+    const first = createResultsSink(options);
+    first.enqueueTrial(d, trials[0]!);
+    await first.flush();
+    // Trials 1 and 2 were rated on a page without a sink; the next page's sink sends them with trial 3.
+    d = { ...d, trials: trials.slice(0, 4) };
+    const next = createResultsSink(options);
+    next.enqueueTrial(d, trials[3]!);
+    await next.flush();
+    expect([...server.sessions.get('s1')!.trials.keys()].sort()).toEqual([0, 1, 2, 3]);
+    expect(server.log.filter((l) => l.includes('/trials/0'))).toHaveLength(1);
+    await next.complete({ ...d, session: { ...d.session, completedAt: '2026-01-01T00:20:00.000Z' } });
+    expect(next.uploaderFor(d).state()).toMatchObject({ done: true, completing: true, pending: 0 });
+  });
 });
