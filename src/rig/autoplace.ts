@@ -1,9 +1,9 @@
 /**
  * Automatic first guess of the 18 anchors for a head in the standard orientation (looking along +z, +y
  * up, the midline at the centre of its x range), from the front midline profile:
- * nose tip (the front-most point near the midline) → subnasale (deepest point of the profile 4–25 mm
- * below it) → upper lip (front-most below that) → lower lip → mouth slit (deepest between the lips) →
- * chin (front-most 15–45 mm below the lower lip). The subnasale–chin distance gives the scale of the
+ * nose tip (the front-most point near the midline), then walking down to each next local extreme:
+ * subnasale (dip) → upper lip (bump) → mouth slit (dip) → lower lip (bump) → mentolabial sulcus (dip) →
+ * chin (bump). The subnasale–chin distance gives the scale of the
  * bundled male head's anchor template (params.ts `ANCHOR_TEMPLATE`), which places eyes, cheeks and
  * brows; every anchor is then dropped onto the front surface and snapped to the nearest vertex.
  * Pure: no three.js, no DOM.
@@ -70,18 +70,27 @@ export function autoPlace(mesh: WeldedMesh): AutoPlacement {
   }
   if (profile.length < 20)
     throw new Error('auto-place: no front surface below the nose tip along the midline');
-  const pick = (lo: number, hi: number, best: 'max' | 'min') => {
-    let out: { y: number; z: number } | null = null;
-    for (const p of profile)
-      if (p.y >= lo && p.y <= hi && (!out || (best === 'max' ? p.z > out.z : p.z < out.z))) out = p;
-    if (!out) throw new Error(`auto-place: no profile between y=${lo.toFixed(3)} and ${hi.toFixed(3)} m`);
-    return out;
+  // Walks down the profile from y0 to the first local extreme: it ends where the profile has turned back
+  // by more than 0.5 mm (so small noise does not stop it).
+  const turn = 0.0005 * s0;
+  const next = (y0: number, kind: 'max' | 'min') => {
+    const sign = kind === 'max' ? 1 : -1;
+    let best: { y: number; z: number } | null = null;
+    for (const p of profile) {
+      if (p.y >= y0) continue;
+      if (!best || sign * p.z > sign * best.z) best = p;
+      else if (sign * (best.z - p.z) > turn) return best;
+    }
+    throw new Error(
+      `auto-place: the midline profile has no ${kind === 'max' ? 'bump' : 'dip'} below y=${y0.toFixed(3)} m`,
+    );
   };
-  const sub = pick(tipY - 0.025 * s0, tipY - 0.004 * s0, 'min');
-  const ls = pick(sub.y - 0.02 * s0, sub.y - 0.002 * s0, 'max');
-  const li = pick(ls.y - 0.025 * s0, ls.y - 0.006 * s0, 'max');
-  const sto = pick(li.y, ls.y, 'min');
-  const chin = pick(li.y - 0.045 * s0, li.y - 0.015 * s0, 'max');
+  const sub = next(tipY, 'min');
+  const ls = next(sub.y, 'max');
+  const sto = next(ls.y, 'min');
+  const li = next(sto.y, 'max');
+  const sulcus = next(li.y, 'min');
+  const chin = next(sulcus.y, 'max');
   const T = ANCHOR_TEMPLATE;
   const scale = (sub.y - chin.y) / (T.Nostrils[1] - T.Jaw[1]);
   const eyeY = sub.y - T.Nostrils[1] * scale;
@@ -90,17 +99,28 @@ export function autoPlace(mesh: WeldedMesh): AutoPlacement {
     const hit = castFromFront(P, mesh.indices, x, y);
     return snapToVertex(mesh, hit ? [x, y, hit.point[2]] : [x, y, max[2]]);
   };
+  const zAt = (x: number, y: number) => castFromFront(P, mesh.indices, x, y)?.point[2] ?? -Infinity;
+  // A lid anchor must be on the lid, not through the eye opening: from the template position, move away
+  // from the eye line until the surface is within 6 mm of the lid skin 1 cm above (below) the eye line.
+  const lid = (x: number, y: number, dir: 1 | -1): Vec3 => {
+    const ref = zAt(x, eyeY + dir * 0.011 * scale) - 0.006 * scale;
+    let yy = y;
+    while (zAt(x, yy) < ref && Math.abs(yy - eyeY) < 0.011 * scale) yy += dir * 0.0005 * scale;
+    return front(x, yy);
+  };
   const out = {} as Record<FeatureName, Vec3>;
   for (const f of FEATURES) {
     const t = T[f];
-    out[f] = front(cx + t[0] * scale, eyeY + t[1] * scale);
+    const x = cx + t[0] * scale,
+      y = eyeY + t[1] * scale;
+    out[f] = f.startsWith('LidUpper') ? lid(x, y, 1) : f.startsWith('LidLower') ? lid(x, y, -1) : front(x, y);
   }
   out.Nostrils = front(cx, sub.y);
   out.Jaw = front(cx, chin.y);
   for (const side of [1, -1] as const) {
     const L = side > 0 ? 'Left' : 'Right';
-    out[`LipUpper${L}`] = front(cx + side * 0.0116 * scale, (ls.y + sto.y) / 2 + 0.25 * (ls.y - sto.y));
-    out[`LipLower${L}`] = front(cx + side * 0.0116 * scale, (li.y + sto.y) / 2 + 0.25 * (li.y - sto.y));
+    out[`LipUpper${L}`] = front(cx + side * 0.0116 * scale, ls.y);
+    out[`LipLower${L}`] = front(cx + side * 0.0116 * scale, li.y);
     out[`LipCorner${L}`] = front(cx + side * T.LipCornerLeft[0] * scale, sto.y);
   }
   return { anchors: out, scale, midlineX: cx };

@@ -1,0 +1,178 @@
+/**
+ * The rig editor's rig JSON (schemas/rig-editor.schema.json) and reading either it or a bundled head's
+ * rig (schemas/rig.schema.json) back into anchors and regions. Pure: no three.js, no DOM.
+ */
+import { EXPRESSION_IDS, FEATURES, isFeatureName, type FeatureName } from '../engine/index.js';
+import type { Affine } from './affine.js';
+import { DEFAULT_REGIONS, WEIGHT_EPSILON, type RegionSettings, type RegionSide } from './params.js';
+import { TARGET_NAMES, type LidAngles } from './targets.js';
+import type { AnchorPositions, Vec3 } from './weights.js';
+
+/** `format` of an editor rig file. */
+export const RIG_EDITOR_FORMAT = 'emoface-rig-editor/1';
+
+/** An editor rig file (all positions in the exported head frame, m). */
+export interface EditorRigJson {
+  $schema: string;
+  format: typeof RIG_EDITOR_FORMAT;
+  head: string;
+  units: 'm';
+  frame: string;
+  glb: string;
+  /** Row-major 3 × 4 affine from the source file's scene (world) coordinates to the head frame. */
+  sourceTransform: number[];
+  pivots: { neck: number[]; eyeLeft: number[]; eyeRight: number[] };
+  eyeRadius: number;
+  weightEpsilon: number;
+  anchors: {
+    feature: FeatureName;
+    position: number[];
+    region: RegionSettings;
+    /** "geodesic": computed from the region; "file": kept from the source glb's basis targets. */
+    weights: 'geodesic' | 'file';
+    targets: string[];
+  }[];
+  expressions: string[];
+  blink: { targets: string[]; left: LidAngles; right: LidAngles };
+  targetNames: string[];
+}
+
+const r6 = (x: number) => Math.round(x * 1e6) / 1e6;
+const v6 = (p: readonly number[]) => p.map(r6);
+
+/** Builds the editor rig JSON. Anchors and pivots are given in the head frame. */
+export function editorRigJson(o: {
+  head: string;
+  glb: string;
+  sourceTransform: Affine;
+  anchors: AnchorPositions;
+  regions: Readonly<Record<FeatureName, RegionSettings>>;
+  fromFile: ReadonlySet<FeatureName>;
+  pivots: { neck: Vec3; eyeLeft: Vec3; eyeRight: Vec3 };
+  eyeRadius: number;
+  lidAngles: { left: LidAngles; right: LidAngles };
+}): EditorRigJson {
+  const ang = (a: LidAngles): LidAngles => ({ upperAngle: r6(a.upperAngle), lowerAngle: r6(a.lowerAngle) });
+  return {
+    $schema: 'https://emoface.dev/schemas/rig-editor.schema.json',
+    format: RIG_EDITOR_FORMAT,
+    head: o.head,
+    units: 'm',
+    frame:
+      'renderer: head looking along +z, +y up, +x the character\u2019s left; origin midway between the eye pivots',
+    glb: o.glb,
+    sourceTransform: o.sourceTransform.map((x) => Math.round(x * 1e9) / 1e9),
+    pivots: { neck: v6(o.pivots.neck), eyeLeft: v6(o.pivots.eyeLeft), eyeRight: v6(o.pivots.eyeRight) },
+    eyeRadius: r6(o.eyeRadius),
+    weightEpsilon: WEIGHT_EPSILON,
+    anchors: FEATURES.map((f) => ({
+      feature: f,
+      position: v6(o.anchors[f]),
+      region: { ...o.regions[f] },
+      weights: o.fromFile.has(f) ? 'file' : 'geodesic',
+      targets: ['x', 'y', 'z'].map((a) => `${f}.${a}`),
+    })),
+    expressions: [...EXPRESSION_IDS],
+    blink: {
+      targets: ['Blink.Left', 'Blink.Right'],
+      left: ang(o.lidAngles.left),
+      right: ang(o.lidAngles.right),
+    },
+    targetNames: [...TARGET_NAMES],
+  };
+}
+
+/** A rig read back for editing. */
+export interface ImportedRig {
+  readonly anchors: AnchorPositions;
+  readonly regions: Record<FeatureName, RegionSettings>;
+  /** Features whose weights should stay the glb's. */
+  readonly fromFile: ReadonlySet<FeatureName>;
+  /** The editor file's sourceTransform, or null (bundled rigs are already in the head frame). */
+  readonly sourceTransform: Affine | null;
+  readonly kind: 'editor' | 'bundled';
+}
+
+/** Thrown for a rig JSON that cannot be read; the message names the field. */
+export class RigFormatError extends Error {
+  constructor(message: string) {
+    super(message);
+    this.name = 'RigFormatError';
+  }
+}
+
+const isVec3 = (v: unknown): v is [number, number, number] =>
+  Array.isArray(v) && v.length === 3 && v.every((x) => typeof x === 'number' && Number.isFinite(x));
+
+const SIDES: readonly RegionSide[] = ['upper', 'lower', 'both'];
+
+/**
+ * Reads an editor rig JSON or a bundled head's rig JSON.
+ * @throws {RigFormatError} naming the bad field and what is allowed
+ */
+export function importRig(json: unknown): ImportedRig {
+  if (typeof json !== 'object' || json === null) throw new RigFormatError('rig JSON: expected an object');
+  const o = json as Record<string, unknown>;
+  const editor = o['format'] === RIG_EDITOR_FORMAT;
+  if (!editor && o['format'] !== undefined)
+    throw new RigFormatError(`rig JSON: format ${JSON.stringify(o['format'])} is not ${RIG_EDITOR_FORMAT}`);
+  const list = o['anchors'];
+  if (!Array.isArray(list)) throw new RigFormatError('rig JSON: "anchors" must be an array of 18 anchors');
+  const anchors = {} as Record<FeatureName, Vec3>;
+  const regions = { ...DEFAULT_REGIONS } as Record<FeatureName, RegionSettings>;
+  const fromFile = new Set<FeatureName>();
+  list.forEach((a: unknown, i) => {
+    const e = a as Record<string, unknown>;
+    const f = e['feature'];
+    if (typeof f !== 'string' || !isFeatureName(f))
+      throw new RigFormatError(
+        `rig JSON: anchors[${i}].feature ${JSON.stringify(f)} is not one of ${FEATURES.join(', ')}`,
+      );
+    if (!isVec3(e['position']))
+      throw new RigFormatError(`rig JSON: anchors[${i}].position must be [x, y, z] in metres`);
+    anchors[f] = e['position'];
+    const r = (e['region'] ?? {}) as Record<string, unknown>;
+    if (editor) {
+      const num = (k: string, lo: number, hi: number) => {
+        const x = r[k];
+        if (typeof x !== 'number' || !(x >= lo && x <= hi))
+          throw new RigFormatError(
+            `rig JSON: anchors[${i}].region.${k} = ${JSON.stringify(x)}, expected ${lo}…${hi}`,
+          );
+        return x;
+      };
+      const side = r['side'] as RegionSide;
+      if (!SIDES.includes(side))
+        throw new RigFormatError(`rig JSON: anchors[${i}].region.side must be one of ${SIDES.join(', ')}`);
+      regions[f] = {
+        radius: num('radius', 1e-4, 1),
+        peak: num('peak', 0, 1),
+        falloff: num('falloff', 0, 0.95),
+        side,
+        avoidLids: r['avoidLids'] === true,
+      };
+      if (e['weights'] === 'file') fromFile.add(f);
+    } else {
+      // Bundled rig: geodesic regions carry their parameters; bone-derived ones stay the glb's.
+      if (r['kind'] === 'geodesic' && typeof r['radius'] === 'number' && typeof r['peak'] === 'number')
+        regions[f] = {
+          radius: r['radius'],
+          peak: r['peak'],
+          falloff: 0,
+          side: SIDES.includes(r['side'] as RegionSide) ? (r['side'] as RegionSide) : 'both',
+          avoidLids: r['avoidLids'] === true,
+        };
+      fromFile.add(f);
+    }
+  });
+  const missing = FEATURES.filter((f) => !anchors[f]);
+  if (missing.length) throw new RigFormatError(`rig JSON: no anchor for ${missing.join(', ')}`);
+  let sourceTransform: Affine | null = null;
+  if (editor) {
+    const t = o['sourceTransform'];
+    if (!Array.isArray(t) || t.length !== 12 || !t.every((x) => typeof x === 'number' && Number.isFinite(x)))
+      throw new RigFormatError('rig JSON: sourceTransform must be 12 numbers (row-major 3 × 4 affine)');
+    sourceTransform = t as number[];
+  }
+  return { anchors, regions, fromFile, sourceTransform, kind: editor ? 'editor' : 'bundled' };
+}
