@@ -1,8 +1,8 @@
 /**
  * Camera presets of the paper: 1 m or 3 m, frontal or lateral (90°).
  *
- * The camera looks at {@link VIEW_TARGET} (a point on the head, ~3 cm below the eyes) from `distance`
- * metres. `yaw` is the camera's angle around the head's vertical axis: 0 = frontal (camera on +z),
+ * The camera looks at {@link VIEW_TARGET} (a point inside the head, 3 cm below and 6 cm behind the eyes,
+ * near the head's centre, so the lateral view is centred like the frontal one) from `distance` metres. `yaw` is the camera's angle around the head's vertical axis: 0 = frontal (camera on +z),
  * +90° = lateral from the character's left (+x) side, which the paper's "lateral" view uses here.
  */
 import { PerspectiveCamera, Vector3 } from 'three';
@@ -10,8 +10,11 @@ import { PerspectiveCamera, Vector3 } from 'three';
 /** Fixed vertical field of view (degrees) for every preset, so 1 m and 3 m differ in apparent size only. */
 export const FIELD_OF_VIEW_DEG = 25;
 
-/** Point the camera aims at, head frame (m): midline, 3 cm below the eyes. */
-export const VIEW_TARGET: readonly [number, number, number] = [0, -0.03, 0];
+/**
+ * Point the camera aims at, head frame (m): midline, 3 cm below the eyes and 6 cm behind them (the eyeball
+ * centres are the origin; the face spans about +3 … −17 cm in z). Distances are measured to this point.
+ */
+export const VIEW_TARGET: readonly [number, number, number] = [0, -0.03, -0.06];
 
 /** Named view directions. */
 export type ViewName = 'frontal' | 'lateral';

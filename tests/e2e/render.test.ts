@@ -55,16 +55,31 @@ function bbox(img: PNG, bg = [0x80, 0x80, 0x80]) {
   return { x0, x1, y0, y1, height: y1 - y0 + 1, width: x1 - x0 + 1 };
 }
 
-/** Mean difference between the image and its mirror image (0 for a perfectly symmetric picture). */
+/**
+ * Silhouette asymmetry: the fraction of face pixels whose mirror image about the silhouette's vertical
+ * centre line is background (≈ 0 for a frontal face; large for a profile, where nose, lips and chin stick
+ * out on one side only).
+ */
 function asymmetry(img: PNG): number {
-  let s = 0;
+  const fg = (x: number, y: number) => {
+    const i = 4 * (y * img.width + x);
+    return (
+      Math.abs(img.data[i]! - 0x80) + Math.abs(img.data[i + 1]! - 0x80) + Math.abs(img.data[i + 2]! - 0x80) >
+      12
+    );
+  };
+  const b = bbox(img);
+  const c = (b.x0 + b.x1) / 2;
+  let n = 0;
+  let off = 0;
   for (let y = 0; y < img.height; y++)
     for (let x = 0; x < img.width; x++) {
-      const i = 4 * (y * img.width + x),
-        j = 4 * (y * img.width + (img.width - 1 - x));
-      for (let k = 0; k < 3; k++) s += Math.abs(img.data[i + k]! - img.data[j + k]!);
+      if (!fg(x, y)) continue;
+      n++;
+      const m = Math.round(2 * c - x);
+      if (m < 0 || m >= img.width || !fg(m, y)) off++;
     }
-  return s / (img.width * img.height * 3);
+  return off / n;
 }
 
 // Face regions in the 256 px frontal image of the male head at 1 m (fractions of the image).
@@ -132,8 +147,8 @@ describe('render: semantics', () => {
   it('the lateral view shows a profile: strongly asymmetric, where the frontal view is nearly symmetric', async () => {
     const frontal = decode(await still({}));
     const lateral = decode(await still({ view: 'lateral', yaw: 90 }));
-    expect(asymmetry(frontal)).toBeLessThan(4);
-    expect(asymmetry(lateral)).toBeGreaterThan(3 * asymmetry(frontal));
+    expect(asymmetry(frontal)).toBeLessThan(0.02);
+    expect(asymmetry(lateral)).toBeGreaterThan(0.08);
   });
 
   it('encodes a sequence as a VP8 WebM (WebCodecs)', async () => {
