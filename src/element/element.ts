@@ -70,6 +70,31 @@ p { position: absolute; inset: auto 0 0 0; margin: 0; padding: 0.25em 0.5em; fon
 p:empty { display: none; }
 `;
 
+let sheet: CSSStyleSheet | null = null;
+
+/**
+ * Styles the shadow root with one constructed stylesheet shared by every element: unlike a `<style>`
+ * element it is allowed under a strict Content-Security-Policy (`style-src 'self'`, as the app's server
+ * sends). Falls back to `<style>` where constructed stylesheets are missing.
+ */
+function adoptStyle(root: ShadowRoot): void {
+  if (
+    'adoptedStyleSheets' in root &&
+    typeof CSSStyleSheet === 'function' &&
+    'replaceSync' in CSSStyleSheet.prototype
+  ) {
+    if (!sheet) {
+      sheet = new CSSStyleSheet();
+      sheet.replaceSync(STYLE);
+    }
+    root.adoptedStyleSheets = [sheet];
+    return;
+  }
+  const style = document.createElement('style');
+  style.textContent = STYLE;
+  root.append(style);
+}
+
 let nextSeed = 1;
 let reducedMotion: MediaQueryList | null = null;
 
@@ -130,14 +155,13 @@ export class EmofaceHeadElement extends Base {
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });
-    const style = document.createElement('style');
-    style.textContent = STYLE;
     this.#canvas = document.createElement('canvas');
     this.#canvas.setAttribute('part', 'canvas');
     this.#status = document.createElement('p');
     this.#status.setAttribute('role', 'status');
     this.#status.setAttribute('part', 'status');
-    root.append(style, this.#canvas, this.#status);
+    adoptStyle(root);
+    root.append(this.#canvas, this.#status);
     this.#model = new EmotionModel();
     this.#unsubscribe = this.#model.subscribe(this.#onModelEvent);
     this.#newReady();
@@ -321,6 +345,43 @@ export class EmofaceHeadElement extends Base {
     } finally {
       this.#applying = false;
     }
+  }
+
+  /** Typed listeners for the element's own events (`e.detail` is typed); others as on any element. */
+  override addEventListener<K extends keyof EmofaceHeadEventMap>(
+    type: K,
+    listener: (this: EmofaceHeadElement, event: EmofaceHeadEventMap[K]) => unknown,
+    options?: boolean | AddEventListenerOptions,
+  ): void;
+  override addEventListener(
+    type: string,
+    listener: EventListenerOrEventListenerObject,
+    options?: boolean | AddEventListenerOptions,
+  ): void;
+  override addEventListener(
+    type: string,
+    listener: EventListenerOrEventListenerObject,
+    options?: boolean | AddEventListenerOptions,
+  ): void {
+    super.addEventListener(type, listener, options);
+  }
+
+  override removeEventListener<K extends keyof EmofaceHeadEventMap>(
+    type: K,
+    listener: (this: EmofaceHeadElement, event: EmofaceHeadEventMap[K]) => unknown,
+    options?: boolean | EventListenerOptions,
+  ): void;
+  override removeEventListener(
+    type: string,
+    listener: EventListenerOrEventListenerObject,
+    options?: boolean | EventListenerOptions,
+  ): void;
+  override removeEventListener(
+    type: string,
+    listener: EventListenerOrEventListenerObject,
+    options?: boolean | EventListenerOptions,
+  ): void {
+    super.removeEventListener(type, listener, options);
   }
 
   // --- lifecycle ------------------------------------------------------------------------------

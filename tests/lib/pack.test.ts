@@ -114,9 +114,9 @@ import { EmofaceHeadElement, type ExpressionEventDetail } from 'emoface/element'
 const pad: PAD = [0.4, 0.2, 0.1];
 const face: EmofaceHeadElement = document.createElement('emoface-head');
 face.setPAD(...pad);
-face.addEventListener('expressionstart', (e) => console.log((e as CustomEvent<ExpressionEventDetail>).detail.id));
+face.addEventListener('expressionstart', (e) => console.log(e.detail.id satisfies string));\nconst detail: ExpressionEventDetail | null = null;
 const id: string = face.trigger('joy', 0.3);
-export { id, loadHead, EmotionModel };
+export { id, detail, loadHead, EmotionModel };
 `,
     );
     writeFileSync(
