@@ -489,9 +489,11 @@ export type ResultsSinkOptions = Omit<UploaderOptions, 'key'> & {
 
 /**
  * The study runner's results sink (src/study/app.ts `ResultsSink`) on top of uploaders: one queue per
- * protocol and participant, stored under "emoface:upload:<protocol id>:<participant id>".
- * `startSession` returns at once (the creation is queued and persisted), so the study never waits on
- * the network; `complete` and `flush` resolve once the server has everything.
+ * protocol and participant, stored under "emoface:upload:<protocol id>:<participant id>". Nothing
+ * waits on the network: every call queues (persisted) and returns; `complete` and `flush` resolve
+ * once the server has everything. The session is created on the server with the first trial, from
+ * the document as it is then — the runner adds `session.webglRenderer` when the trials start, and
+ * the server stores the session document as created.
  */
 export function createResultsSink(options: ResultsSinkOptions) {
   const uploaders = new Map<string, Uploader>();
@@ -529,9 +531,9 @@ export function createResultsSink(options: ResultsSinkOptions) {
   return {
     /** The uploader of a document's session (e.g. to show its state). */
     uploaderFor: of,
-    /** Queues the session's creation and returns at once; a refusal surfaces in flush(). */
+    /** Selects the document's queue; the session itself is created with the first trial (see above). */
     startSession(doc: ResultsDocument): void {
-      ensure(doc);
+      last = of(doc);
     },
     /** Queues a rated trial (it is in storage when this returns). */
     enqueueTrial(doc: ResultsDocument, trial: TrialRecord): void {

@@ -446,7 +446,9 @@ describe('createResultsSink (the study runner’s ResultsSink)', () => {
       events,
     });
     server.faults.push('offline');
-    sink.startSession({ ...doc, trials: [] });
+    const d = { ...doc, session: { ...doc.session, completedAt: null }, trials: trials.slice(0, 1) };
+    sink.startSession(d);
+    sink.enqueueTrial(d, trials[0]!);
     await clock.advance(0);
     expect(server.sessions.size).toBe(0);
     events.dispatchEvent(new Event('online'));

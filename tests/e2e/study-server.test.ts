@@ -1,0 +1,167 @@
+/**
+ * The study page served by the results server (`npm start`'s server, in process), taken by a
+ * participant whose browser goes offline for part of the study and reloads: every trial reaches the
+ * server exactly as saved in the browser, and neither page (study, viewer) breaks the server's CSP.
+ */
+import type { Browser, Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { startServer, type RunningServer } from '../../src/server/server.js';
+import { DEFAULT_PROTOCOL, type Protocol } from '../../src/study/protocol.js';
+import type { ResultsDocument } from '../../src/study/session.js';
+import { ADMIN, exportAll, tempDir, testConfig } from '../server/helpers.js';
+import { buildOnce, launch } from './browser.js';
+
+const root = new URL('../..', import.meta.url).pathname;
+const tmp = tempDir('emoface-e2e-server-');
+let server: RunningServer;
+let browser: Browser;
+
+beforeAll(async () => {
+  buildOnce();
+  server = await startServer(testConfig(tmp.dir, { distDir: `${root}dist` }), () => undefined);
+  browser = await launch();
+});
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+  tmp.cleanup();
+});
+
+/** The paper's protocol cut to two conditions × three expressions and one practice face (7 trials). */
+const SHORT: Protocol = {
+  ...DEFAULT_PROTOCOL,
+  id: 'e2e-server',
+  conditions: DEFAULT_PROTOCOL.conditions.slice(0, 2),
+  expressions: DEFAULT_PROTOCOL.expressions.slice(0, 3),
+};
+const PID = 'e2e-server-participant';
+const KEY = `emoface:study:${SHORT.id}:${PID}`;
+
+/** Errors that going offline causes by design. */
+const OFFLINE_NOISE = /ERR_INTERNET_DISCONNECTED|Failed to load resource|Failed to fetch|NetworkError/;
+
+/** Records console errors, page errors and CSP violations of a page. */
+function watch(page: Page): { errors: string[]; csp: string[] } {
+  const errors: string[] = [];
+  const csp: string[] = [];
+  page.on('console', (m) => {
+    if (m.type() !== 'error') return;
+    if (/Content Security Policy/.test(m.text())) csp.push(m.text());
+    else if (!OFFLINE_NOISE.test(m.text())) errors.push(m.text());
+  });
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  return { errors, csp };
+}
+
+async function currentIndex(page: Page): Promise<number> {
+  return Number(await page.locator('.trial-screen').getAttribute('data-trial-index'));
+}
+
+/** Rates every item of the current trial (labels, then naturalness) and submits it with the space bar. */
+async function rate(page: Page, i: number): Promise<void> {
+  await expect.poll(() => currentIndex(page).catch(() => -1)).toBe(i);
+  const digits = '1234543212' + String((i % 5) + 1);
+  await page.evaluate((d) => {
+    const groups = [...document.querySelectorAll<HTMLElement>('[role=radiogroup]')];
+    groups.forEach((g, k) => g.querySelector<HTMLInputElement>(`input[value="${d[k]}"]`)!.click());
+  }, digits);
+  await page.keyboard.press('Space');
+  await expect.poll(() => currentIndex(page).catch(() => 99)).not.toBe(i);
+}
+
+async function storedTrials(): Promise<number> {
+  const exp = await exportAll(server.url);
+  return exp.results.reduce((n, d) => n + d.trials.length, 0);
+}
+
+describe('the study against the results server', () => {
+  it(
+    'loses nothing when the browser is offline for part of the study and reloads',
+    { timeout: 300_000 },
+    async () => {
+      const context = await browser.newContext({ viewport: { width: 1024, height: 768 } });
+      const page = await context.newPage();
+      const seen = watch(page);
+      const protocolUrl = `${server.url}/e2e-protocol.json`;
+      await context.route(protocolUrl, (route) => route.fulfill({ json: SHORT }));
+      const url = `${server.url}/study.html?participant=${PID}&protocol=${encodeURIComponent(protocolUrl)}&STUDY_ID=e2e`;
+      await page.goto(url);
+
+      await page.getByRole('checkbox', { name: 'I agree to take part' }).check();
+      await page.getByRole('button', { name: 'Continue' }).click();
+      await page.getByLabel('Age').fill('31');
+      await page.getByLabel('Gender').fill('non-binary');
+      await page.getByLabel('Cultural background').fill('Dutch');
+      await page.getByRole('button', { name: 'Continue' }).click();
+      await page.getByRole('heading', { name: 'Instructions' }).waitFor();
+      await page.getByRole('button', { name: 'Continue' }).click();
+      await page.getByRole('img', { name: 'Stimulus' }).waitFor();
+
+      // Online: the session and the first two trials reach the server.
+      await rate(page, 0);
+      await rate(page, 1);
+      await expect.poll(storedTrials, { timeout: 20_000 }).toBe(2);
+
+      // Offline for three trials: they stay queued in the browser.
+      await context.setOffline(true);
+      for (const i of [2, 3, 4]) await rate(page, i);
+      expect(await storedTrials()).toBe(2);
+      const queue = JSON.parse(
+        (await page.evaluate((k) => localStorage.getItem(`emoface:upload:${k}`), `${SHORT.id}:${PID}`))!,
+      ) as { trials: Record<string, unknown> };
+      expect(Object.keys(queue.trials).sort()).toEqual(['2', '3', '4']);
+
+      // Back online: the queue drains without waiting for the backoff (the "online" event).
+      await context.setOffline(false);
+      await expect.poll(storedTrials, { timeout: 20_000 }).toBe(5);
+
+      // One more trial, then a reload; the study resumes at the next trial.
+      await rate(page, 5);
+      await page.reload();
+      await page.getByRole('img', { name: 'Stimulus' }).waitFor();
+      await rate(page, 6);
+
+      await page.getByRole('heading', { name: 'Thank you' }).waitFor();
+      await expect
+        .poll(() => page.locator('.save-status').textContent(), { timeout: 30_000 })
+        .toBe('Your answers have been saved on the server.');
+
+      const local = JSON.parse(
+        (await page.evaluate((k) => localStorage.getItem(k), KEY))!,
+      ) as ResultsDocument;
+      expect(local.trials).toHaveLength(7);
+      const exp = await exportAll(server.url);
+      expect(exp.results).toHaveLength(1);
+      expect(exp.results[0]).toEqual(local);
+      const list = await fetch(`${server.url}/api/admin/sessions`, {
+        headers: { authorization: `Bearer ${ADMIN}` },
+      });
+      expect(((await list.json()) as { sessions: { trials: number }[] }).sessions[0]!.trials).toBe(7);
+
+      expect(seen.csp, seen.csp.join('\n')).toEqual([]);
+      expect(seen.errors, seen.errors.join('\n')).toEqual([]);
+      await context.close();
+    },
+  );
+
+  it('the viewer shows a head under the server’s CSP', { timeout: 120_000 }, async () => {
+    const page = await browser.newPage({ viewport: { width: 1024, height: 768 } });
+    const seen = watch(page);
+    const res = await page.goto(`${server.url}/`);
+    expect(res?.headers()['content-security-policy']).toContain("default-src 'self'");
+    await expect
+      .poll(
+        () =>
+          page.evaluate(() => {
+            const c = document.querySelector('canvas');
+            return c !== null && c.width > 0;
+          }),
+        { timeout: 60_000 },
+      )
+      .toBe(true);
+    await page.waitForTimeout(2000);
+    expect(seen.csp, seen.csp.join('\n')).toEqual([]);
+    expect(seen.errors, seen.errors.join('\n')).toEqual([]);
+    await page.close();
+  });
+});
