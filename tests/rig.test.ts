@@ -36,6 +36,8 @@ interface Loaded {
   targets: Map<string, Map<string, Float64Array>>;
   /** Primitive name → neutral positions. */
   positions: Map<string, Float64Array>;
+  /** Primitive name → triangle indices. */
+  indices: Map<string, Uint32Array>;
 }
 
 const PRIMS = ['skin', 'hair', 'mouth', 'cavity'] as const;
@@ -63,12 +65,14 @@ async function load(name: string): Promise<Loaded> {
   const names = (face.getExtras() as { targetNames: string[] }).targetNames;
   const targets = new Map<string, Map<string, Float64Array>>();
   const positions = new Map<string, Float64Array>();
+  const indices = new Map<string, Uint32Array>();
   face.listPrimitives().forEach((p, i) => {
     const key = PRIMS[i]!;
     targets.set(key, decode(p, names));
     positions.set(key, Float64Array.from(p.getAttribute('POSITION')!.getArray()!));
+    indices.set(key, Uint32Array.from(p.getIndices()!.getArray()!));
   });
-  return { doc, rig, names, targets, positions };
+  return { doc, rig, names, targets, positions, indices };
 }
 
 /** Per-vertex weight of a feature (its .x target's x component). */
@@ -246,6 +250,27 @@ describe.each(HEADS)('%s head', (name) => {
       }
       expect(worst, `${prim} ${id}`).toBeLessThanOrEqual(tolerance);
       if (prim === 'skin') expect(largest, id).toBeGreaterThan(0.003);
+    }
+  });
+
+  it('Table 1 at intensity 2.4 folds over few skin triangles (regression guard, measured ≤ 3.2 %)', () => {
+    const P = h.positions.get('skin')!,
+      I = h.indices.get('skin')!;
+    const normal = (D: Float64Array | null, s: number, t: number) => {
+      const p = (k: number, d: number) => P[3 * I[t + k]! + d]! + (D ? s * D[3 * I[t + k]! + d]! : 0);
+      const u = [0, 1, 2].map((d) => p(1, d) - p(0, d)),
+        w = [0, 1, 2].map((d) => p(2, d) - p(0, d));
+      return [u[1]! * w[2]! - u[2]! * w[1]!, u[2]! * w[0]! - u[0]! * w[2]!, u[0]! * w[1]! - u[1]! * w[0]!];
+    };
+    for (const id of EXPRESSION_IDS) {
+      const D = h.targets.get('skin')!.get(id)!;
+      let flipped = 0;
+      for (let t = 0; t < I.length; t += 3) {
+        const a = normal(null, 0, t),
+          b = normal(D, 2.4, t);
+        if (a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! < 0) flipped++;
+      }
+      expect(flipped / (I.length / 3), id).toBeLessThan(0.035);
     }
   });
 

@@ -332,6 +332,7 @@ export async function buildHead(
           ...(p.radius !== undefined ? { radius: p.radius } : {}),
           ...(p.side !== undefined ? { side: p.side } : {}),
           ...(p.avoidLids !== undefined ? { avoidLids: p.avoidLids } : {}),
+          ...(p.midlineFade !== undefined ? { midlineFade: p.midlineFade } : {}),
           skinVertexCount: moved,
           extent: Number(maxDist.toFixed(6)),
         },

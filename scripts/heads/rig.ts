@@ -53,6 +53,11 @@ export interface RegionParams {
   readonly side?: 'upper' | 'lower' | 'both';
   /** Fade the weight to 0 over the eyelids. */
   readonly avoidLids?: boolean;
+  /**
+   * Fade the weight to 0 at the midline, smoothly over this distance from it (m), so left and right
+   * regions do not push the midline skin across each other (inner brows in anger).
+   */
+  readonly midlineFade?: number;
 }
 
 /** The region parameters every head uses (the same "vertex weights" for every morphology). */
@@ -71,8 +76,22 @@ export const REGION_PARAMS: Readonly<Record<RigFeature, RegionParams>> = {
   LidLowerRight: { kind: 'lid-bones', peak: 1 },
   LidUpperLeft: { kind: 'lid-bones', peak: 1 },
   LidUpperRight: { kind: 'lid-bones', peak: 1 },
-  BrowInnerLeft: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
-  BrowInnerRight: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
+  BrowInnerLeft: {
+    kind: 'geodesic',
+    radius: 0.04,
+    peak: 0.55,
+    side: 'upper',
+    avoidLids: true,
+    midlineFade: 0.016,
+  },
+  BrowInnerRight: {
+    kind: 'geodesic',
+    radius: 0.04,
+    peak: 0.55,
+    side: 'upper',
+    avoidLids: true,
+    midlineFade: 0.016,
+  },
   BrowOuterLeft: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
   BrowOuterRight: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
 };
@@ -298,7 +317,9 @@ export function buildRig(head: HeadBase): Rig {
         if (!(dist < R)) return 0;
         const t = dist / R;
         const fade = params.avoidLids ? lidFade(v) : 1;
-        return clean(params.peak * (1 - t * t) ** 2 * fade);
+        const sideSign = feature.endsWith('Left') ? 1 : -1;
+        const mid = params.midlineFade !== undefined ? smoothstep(0, params.midlineFade, sideSign * x(v)) : 1;
+        return clean(params.peak * (1 - t * t) ** 2 * fade * mid);
       });
     }
     return {
