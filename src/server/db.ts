@@ -35,7 +35,18 @@ CREATE TABLE trials (
  */
 export function openDatabase(dataDir: string): Database.Database {
   mkdirSync(dataDir, { recursive: true, mode: 0o700 });
-  const db = new Database(join(dataDir, DB_FILE));
+  let db: Database.Database;
+  try {
+    db = new Database(join(dataDir, DB_FILE));
+  } catch (err) {
+    const e = err as NodeJS.ErrnoException;
+    if (e.code === 'ERR_DLOPEN_FAILED' || /bindings|better_sqlite3\.node/.test(e.message))
+      throw new Error(
+        `better-sqlite3's native module is missing or was built for another Node (${e.message.split('\n')[0]}). ` +
+          'Run `npm rebuild better-sqlite3`; its install script must be allowed (package.json "allowScripts").',
+      );
+    throw err;
+  }
   db.pragma('journal_mode = WAL');
   db.pragma('synchronous = FULL');
   db.pragma('foreign_keys = ON');
