@@ -343,15 +343,7 @@ export async function runStudy(
         document.removeEventListener('keydown', onKey, true);
         canvas.removeEventListener('contextmenu', onContext);
         const responseTimeMs = Math.round(performance.now() - firstShowAt);
-        if (player.playing)
-          player.setTrial({
-            head,
-            distance: condition.distance,
-            view: condition.view,
-            expression: plan.expression,
-            intensity: condition.intensity,
-            timing: protocol.timing,
-          });
+        player.stop(); // a show still running is recorded as interrupted
         const records = await Promise.all(shows);
         const values = panel.values();
         const { naturalness, ...ratings } = values;

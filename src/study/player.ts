@@ -2,7 +2,7 @@
  * The stimulus player of a trial: a requestAnimationFrame loop that idles the face in neutral and plays
  * the expression from rAF timestamps (never frame counts), recording every frame of every show.
  */
-import { createField, createIdle, type Idle } from '../engine/index.js';
+import { createField, createIdle, type FeatureField, type Idle } from '../engine/index.js';
 import {
   applyFeatureDisplacements,
   applyIdle,
@@ -26,6 +26,12 @@ export interface StimulusPlayerOptions {
   /** requestAnimationFrame; default the window's. */
   readonly raf?: (cb: (ts: number) => void) => number;
   readonly cancelRaf?: (id: number) => void;
+  /**
+   * Called on every drawn frame of a trial, just before rendering, with the rAF timestamp (ms), the field
+   * applied to the head (do not keep or modify it) and the show's phase (null when no show is running).
+   * For instrumentation (the timing benchmark); it does not change what is shown.
+   */
+  readonly onFrame?: (ts: number, field: Readonly<FeatureField>, phase: FrameSample['phase'] | null) => void;
 }
 
 /** What to show: head, view and stimulus. */
@@ -45,6 +51,8 @@ export interface StimulusPlayer {
    * A new `play()` during a show interrupts it (its record says `interrupted: true`).
    */
   play(trigger: 'auto' | 'replay'): Promise<ShowRecord>;
+  /** Interrupts the running show, if any (its record says `interrupted: true`); the face returns to neutral. */
+  stop(): void;
   /** True while a show is running. */
   readonly playing: boolean;
   /** Stops the loop and frees the renderer. */
@@ -93,10 +101,11 @@ export function createStimulusPlayer(
     if (!trial) return;
     loopStart ??= ts;
     const head = trial.head;
+    let phase: FrameSample['phase'] | null = null;
     if (show) {
       show.start ??= ts;
       const elapsed = (ts - show.start) / 1000;
-      const phase = phaseAt(elapsed, trial.timing);
+      phase = phaseAt(elapsed, trial.timing);
       show.frames.push({ ts, phase });
       stimulusField(trial, elapsed, field);
       if (phase === 'done') {
@@ -107,6 +116,7 @@ export function createStimulusPlayer(
     } else field.fill(0);
     applyFeatureDisplacements(head, field);
     if (idle) applyIdle(head, idle.sample((ts - loopStart) / 1000));
+    options.onFrame?.(ts, field, phase);
     renderer.render();
   };
   handle = raf(frame);
@@ -123,12 +133,15 @@ export function createStimulusPlayer(
     get playing() {
       return show !== null;
     },
-    setTrial(next) {
+    stop() {
       if (show) {
         const s = show;
         show = null;
         finish(s, true);
       }
+    },
+    setTrial(next) {
+      this.stop();
       trial = next;
       resetHead(next.head);
       renderer.setHead(next.head);
@@ -137,11 +150,7 @@ export function createStimulusPlayer(
     },
     play(trigger) {
       if (!trial) return Promise.reject(new Error('play() before setTrial()'));
-      if (show) {
-        const s = show;
-        show = null;
-        finish(s, true);
-      }
+      this.stop();
       return new Promise<ShowRecord>((resolve) => {
         show = { start: null, startedAt: new Date(wall()).toISOString(), trigger, frames: [], resolve };
       });

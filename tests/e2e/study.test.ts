@@ -147,8 +147,10 @@ describe('the study, taken as a participant would', () => {
       const complete = doc.trials.flatMap((t) => t.shows).filter((s) => !s.interrupted);
       expect(complete.length).toBeGreaterThan(0);
       for (const s of complete) {
-        expect(s.totalMs).toBeGreaterThan(900);
-        expect(s.frames).toBeGreaterThan(2);
+        // The first frame showing "done" comes at least 1 s (onset + hold + decay) after the first frame.
+        expect(s.totalMs).toBeGreaterThanOrEqual(999.9);
+        expect(s.frames).toBeGreaterThanOrEqual(2);
+        expect(s.refreshHz).toBeGreaterThan(0);
       }
       expect(errors, errors.join('\n')).toEqual([]);
       await page.close();
