@@ -139,3 +139,11 @@ def _paired(x: pd.Series, y: pd.Series) -> dict:
 
 def _profile_means(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
     return _level_means(cells, PROFILE_CONDITIONS, design.outcomes, by_expression=True)
+
+
+def _num(row: pd.Series | dict, key: str) -> float:
+    """A number from a pingouin result row; NaN where pingouin left it out (it drops F and p
+    when the error variance is 0, e.g. an outcome that never varies)."""
+    if key not in row or pd.isna(row[key]):
+        return float("nan")
+    return float(row[key])

@@ -3,10 +3,11 @@ naturalness × target intensity."""
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pingouin as pg
 
-from .factors import FACTORS, _pair, _paired, _profile_means, _quiet
+from .factors import FACTORS, _num, _pair, _paired, _profile_means, _quiet
 from .tidy import Design
 
 __all__ = ["table2", "table3", "table4", "uniqueness", "PAIRWISE_OUTCOMES", "expression_pairwise", "correlation"]
@@ -52,18 +53,18 @@ def table3(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
         d = prof[["participant", "expression", o]].rename(columns={o: "value"})
         aov = _quiet(pg.rm_anova, data=d, dv="value", within="expression", subject="participant", correction=True)
         r = aov.iloc[0]
-        eps = float(r["eps"])
+        eps = _num(r, "eps")
         rows.append(
             dict(
                 outcome=o,
                 df=float(r["ddof1"]) * eps,
                 error_df=float(r["ddof2"]) * eps,
-                F=float(r["F"]),
-                p=float(r["p-GG-corr"]) if "p-GG-corr" in r else float(r["p-unc"]),
+                F=_num(r, "F"),
+                p=_num(r, "p-GG-corr") if np.isfinite(_num(r, "p-GG-corr")) else _num(r, "p-unc"),
                 eps=eps,
                 df1=int(r["ddof1"]),
                 df2=int(r["ddof2"]),
-                p_unc=float(r["p-unc"]),
+                p_unc=_num(r, "p-unc"),
                 n=n,
             )
         )
@@ -167,9 +168,9 @@ def expression_pairwise(
                     b=r["B"],
                     mean_a=float(means[r["A"]]),
                     mean_b=float(means[r["B"]]),
-                    t=float(r["T"]),
+                    t=_num(r, "T"),
                     df=int(round(float(r["dof"]))),
-                    p=float(r["p-unc"]),
+                    p=_num(r, "p-unc"),
                     n=n,
                 )
             )

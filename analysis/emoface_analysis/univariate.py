@@ -11,6 +11,7 @@ from .factors import (
     FACTORS,
     _level_means,
     _long_levels,
+    _num,
     _pair,
     _paired,
     _quiet,
@@ -49,10 +50,10 @@ def main_effects(cells: pd.DataFrame, design: Design, factor: str) -> pd.DataFra
                 outcome=o,
                 mean_a=float(a[o].mean()),
                 mean_b=float(b[o].mean()),
-                F=float(r["F"]),
+                F=_num(r, "F"),
                 df1=int(r["DF"]),
                 df2=int(err["DF"]),
-                p=float(r["p-unc"]),
+                p=_num(r, "p-unc"),
                 n=len(a),
             )
         )
@@ -104,10 +105,10 @@ def factorial_effects(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
                     outcome=o,
                     mean_a=float(ma.loc[idx].mean()),
                     mean_b=float(mb.loc[idx].mean()),
-                    F=float(r["F"]),
+                    F=_num(r, "F"),
                     df1=int(r["ddof1"]),
                     df2=int(r["ddof2"]),
-                    p=float(r["p-unc"]),
+                    p=_num(r, "p-unc"),
                     n=len(idx),
                 )
             )
@@ -135,19 +136,19 @@ def expression_interactions(cells: pd.DataFrame, design: Design, factor: str) ->
         long = _long_levels(a, b, f, o)
         aov = _quiet(pg.rm_anova, data=long, dv="value", within=[f.name, "expression"], subject="participant")
         r = aov.set_index("Source").loc[f"{f.name} * expression"]
-        eps = float(r["eps"])
+        eps = _num(r, "eps")
         rows.append(
             dict(
                 effect=f"{factor}:expression",
                 outcome=o,
-                F=float(r["F"]),
+                F=_num(r, "F"),
                 df1=int(r["ddof1"]),
                 df2=int(r["ddof2"]),
                 eps=eps,
                 df1_gg=float(r["ddof1"]) * eps,
                 df2_gg=float(r["ddof2"]) * eps,
-                p=float(r["p-unc"]),
-                p_gg=float(r["p-GG-corr"]),
+                p=_num(r, "p-unc"),
+                p_gg=_num(r, "p-GG-corr"),
                 n=n,
             )
         )

@@ -185,3 +185,21 @@ def test_agreement_with_the_paper(report):
     assert t3["naturalness"]["agrees"] is False  # the fixture plants no naturalness effect; the paper found one
     assert s["table4"][0].get("agrees") is None  # Table 4 has no p
     assert "results for which the paper gives a p value" in (report / "report.md").read_text()
+
+
+def test_report_survives_a_constant_outcome(tmp_path):
+    """Nobody replays (nrShows always 1): its tests are NaN/null, Hotelling drops it, the rest runs."""
+    from emoface_analysis.io import validate_document
+    from emoface_analysis.report import write_report
+    from emoface_analysis.simulate import Effects, simulate_study
+    from emoface_analysis.tidy import trials_frame
+
+    docs = simulate_study(15, Effects(intensity=0.3, replays=0.0), seed=3, detail=False)
+    trials, design = trials_frame([validate_document(d, f"c{i}.json") for i, d in enumerate(docs)])
+    write_report(trials, design, tmp_path)
+    s = json.loads((tmp_path / "stats.json").read_text())
+    mv = {r["effect"]: r for r in s["multivariate"]}
+    assert mv["intensity"]["dropped"] == "nrShows" and mv["intensity"]["df1"] == 12
+    assert mv["intensity"]["p"] < 0.05
+    t3 = {r["outcome"]: r for r in s["table3"]}
+    assert t3["nrShows"]["F"] is None and t3["joy"]["F"] > 0
