@@ -1,0 +1,260 @@
+/**
+ * §2 Loading: bytes transferred to load the study page (study.html) with both heads, as the real server
+ * (`npm start`, src/server) serves them, and the time to the first rendered face in a cold headless
+ * Chromium on localhost.
+ *
+ * The app is built into a temporary folder (the production vite.config.ts; the repo's dist/ is left
+ * alone) and served by src/server/main.ts as a child process. The server does not compress, so the
+ * figure is what it serves; gzip and brotli sizes of the same files are reported beside it.
+ */
+import { spawn } from 'node:child_process';
+import { mkdirSync, readFileSync, rmSync } from 'node:fs';
+import { join } from 'node:path';
+import { brotliCompressSync, constants, gzipSync } from 'node:zlib';
+import { buildPages, launch } from './lib/browser.js';
+import type { Figure } from './lib/figures.js';
+import { ROOT, type BenchOptions } from './lib/context.js';
+import { median, repeat, spread } from './lib/stats.js';
+
+const ADMIN = 'bench-admin-token-0123456789abcdef';
+
+/** Starts src/server/main.ts with `cwd` as its root (serving `cwd`/dist); resolves with its URL. */
+function startServer(cwd: string): Promise<{ url: string; stop: () => Promise<void> }> {
+  const proc = spawn(
+    process.execPath,
+    ['--import', import.meta.resolve('tsx'), join(ROOT, 'src/server/main.ts')],
+    {
+      cwd,
+      env: {
+        ...process.env,
+        PORT: '0',
+        HOST: '127.0.0.1',
+        EMOFACE_DATA: join(cwd, 'data'),
+        EMOFACE_ADMIN_TOKEN: ADMIN,
+        EMOFACE_NO_BUILD: '1',
+      },
+      stdio: ['ignore', 'pipe', 'pipe'],
+    },
+  );
+  let out = '';
+  const exited = new Promise<void>((r) => proc.once('exit', () => r()));
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`server did not start in 60 s:\n${out}`)), 60_000);
+    proc.stdout.on('data', (c: Buffer) => {
+      out += c.toString();
+      const m = /listening on (http:\/\/127\.0\.0\.1:\d+)/.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolve({
+          url: m[1]!,
+          stop: async () => {
+            proc.kill('SIGTERM');
+            await exited;
+          },
+        });
+      }
+    });
+    proc.stderr.on('data', (c: Buffer) => (out += c.toString()));
+    proc.once('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Error(`server exited (${code}) before listening:\n${out}`));
+    });
+  });
+}
+
+/** Instrumentation injected before the page's scripts: the time of the first WebGL draw call and of clicks. */
+const INIT = `(() => {
+  window.__bench = { firstDraw: null, clicks: [] };
+  for (const C of [window.WebGLRenderingContext, window.WebGL2RenderingContext]) {
+    if (!C) continue;
+    for (const name of ['drawElements', 'drawArrays', 'drawElementsInstanced', 'drawArraysInstanced', 'drawRangeElements']) {
+      const orig = C.prototype[name];
+      if (!orig) continue;
+      C.prototype[name] = function (...args) {
+        if (window.__bench.firstDraw === null) window.__bench.firstDraw = performance.now();
+        return orig.apply(this, args);
+      };
+    }
+  }
+  for (const type of ['click', 'submit']) document.addEventListener(type, () => window.__bench.clicks.push(performance.now()), true);
+})();`;
+
+interface Load {
+  bytes: number;
+  requests: { url: string; bytes: number; body: number }[];
+  firstDraw: number;
+  screens: number;
+  headsLoaded: number;
+  domContentLoaded: number;
+}
+
+/** One cold load: a fresh browser, the study page clicked through as fast as automation can. */
+async function coldLoad(base: string, id: string): Promise<Load> {
+  const browser = await launch();
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+    await page.addInitScript(INIT);
+    const requests: Load['requests'] = [];
+    const pending: Promise<void>[] = [];
+    page.on('requestfinished', (req) =>
+      pending.push(
+        req.sizes().then((s) => {
+          requests.push({
+            url: req.url(),
+            bytes: s.responseBodySize + s.responseHeadersSize,
+            body: s.responseBodySize,
+          });
+        }),
+      ),
+    );
+    await page.goto(`${base}/study.html?pilot=1&participant=${id}`);
+    await page.check('input[name=consent]');
+    const shown = await page.evaluate(() => performance.now());
+    await page.click('button:not([disabled])');
+    await page.fill('input[name=age]', '30');
+    await page.fill('input[name=gender]', 'x');
+    await page.fill('input[name=culture]', 'x');
+    await page.click('button[type=submit]');
+    await page.click('section.screen button');
+    await page.waitForFunction(
+      () => (window as unknown as { __bench: { firstDraw: number | null } }).__bench.firstDraw !== null,
+      null,
+      {
+        timeout: 60_000,
+      },
+    );
+    await page.waitForLoadState('networkidle');
+    const r = await page.evaluate(() => {
+      const b = (window as unknown as { __bench: { firstDraw: number; clicks: number[] } }).__bench;
+      const heads = performance
+        .getEntriesByType('resource')
+        .filter((e) => e.name.endsWith('.glb'))
+        .map((e) => (e as PerformanceResourceTiming).responseEnd);
+      const nav = performance.getEntriesByType('navigation')[0] as PerformanceNavigationTiming;
+      return { firstDraw: b.firstDraw, clicks: b.clicks, heads, dcl: nav.domContentLoadedEventEnd };
+    });
+    await Promise.all(pending);
+    if (r.heads.length < 2) throw new Error(`the study page loaded ${r.heads.length} heads, expected 2`);
+    const lastClick = Math.max(...r.clicks);
+    return {
+      bytes: requests.reduce((s, x) => s + x.bytes, 0),
+      requests,
+      firstDraw: r.firstDraw,
+      screens: lastClick - shown,
+      headsLoaded: Math.max(...r.heads),
+      domContentLoaded: r.dcl,
+    };
+  } finally {
+    await browser.close();
+  }
+}
+
+export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
+  const build = await buildPages(null);
+  const root = join(build, '..', `${build.split('/').pop()}-root`);
+  mkdirSync(root, { recursive: true });
+  const { renameSync } = await import('node:fs');
+  renameSync(build, join(root, 'dist'));
+  const dist = join(root, 'dist');
+  const server = await startServer(root);
+  try {
+    const loads: Load[] = [];
+    const firstFace = await repeat(
+      async (i) => {
+        const l = await coldLoad(server.url, `bench-${i < 0 ? 'warm' : i}`);
+        loads.push(l);
+        return l.firstDraw;
+      },
+      { warmup: 1, reps: o.quick ? 2 : 5 },
+    );
+    const measured = loads.slice(1);
+    const net = measured.map((l) => l.firstDraw - l.screens);
+    const first = measured[0]!;
+    // Compressed sizes of the same files (what a compressing server or CDN would send).
+    let gzip = 0;
+    let brotli = 0;
+    let headBytes = 0;
+    for (const req of first.requests) {
+      const path = decodeURIComponent(new URL(req.url).pathname);
+      let body: Buffer;
+      try {
+        body = readFileSync(join(dist, path === '/' ? 'index.html' : path));
+      } catch {
+        continue;
+      }
+      if (path.endsWith('.glb')) headBytes += body.length;
+      const headers = req.bytes - req.body;
+      gzip += gzipSync(body, { level: 9 }).length + headers;
+      brotli +=
+        brotliCompressSync(body, { params: { [constants.BROTLI_PARAM_QUALITY]: 11 } }).length + headers;
+    }
+    const list = first.requests
+      .map((r) => `${new URL(r.url).pathname} ${(r.bytes / 1e3).toFixed(1)} kB`)
+      .join(', ');
+    const MB = 1e6;
+    return [
+      {
+        id: 'loading.bytes',
+        section: '2 loading',
+        label: 'study page + both heads, as served (uncompressed)',
+        value: first.bytes / MB,
+        unit: 'MB',
+        goal: { op: '<=', value: 1.5 },
+        detail: `${first.requests.length} requests, headers included (src/server serves files uncompressed): ${list}; the two heads ${(headBytes / MB).toFixed(3)} MB`,
+        digits: 3,
+      },
+      {
+        id: 'loading.bytesGzip',
+        section: '2 loading',
+        label: 'the same, if served gzip -9',
+        value: gzip / MB,
+        unit: 'MB',
+        better: 'lower',
+        detail: 'zlib gzip level 9 of each file + the same headers; not what the server sends today',
+        digits: 3,
+      },
+      {
+        id: 'loading.bytesBrotli',
+        section: '2 loading',
+        label: 'the same, if served brotli 11',
+        value: brotli / MB,
+        unit: 'MB',
+        better: 'lower',
+        detail: 'zlib brotli quality 11 of each file + the same headers; not what the server sends today',
+        digits: 3,
+      },
+      {
+        id: 'loading.firstFace',
+        section: '2 loading',
+        label: 'first rendered face, cold Chromium, less the participant screens',
+        value: median(net),
+        unit: 'ms',
+        goal: { op: '<=', value: 1000 },
+        detail: `navigation start → first WebGL draw of the face, minus the time automation spent on the consent, form and instruction screens; ${spread(net, 0)}`,
+        digits: 0,
+      },
+      {
+        id: 'loading.firstFaceClicked',
+        section: '2 loading',
+        label: 'first rendered face, cold Chromium, screens clicked by automation',
+        value: median(firstFace),
+        unit: 'ms',
+        better: 'lower',
+        detail: `${spread(firstFace, 0)}; screens took ${spread(
+          measured.map((l) => l.screens),
+          0,
+        )} ms; both heads loaded at ${spread(
+          measured.map((l) => l.headsLoaded),
+          0,
+        )} ms; DOMContentLoaded ${spread(
+          measured.map((l) => l.domContentLoaded),
+          0,
+        )} ms`,
+        digits: 0,
+      },
+    ];
+  } finally {
+    await server.stop();
+    rmSync(root, { recursive: true, force: true });
+  }
+}

@@ -1,0 +1,137 @@
+/**
+ * §4 Rendering: the 60-stimulus set of the paper's protocol with the render command's batch mode
+ * (`npm run -s render -- --batch spec.json --out dir`, one browser for the set) against one browser
+ * launch per image (`npm run -s render -- --expression … --out …` per image, as a shell loop would).
+ * Launch-per-image is timed on a sample of images (one per condition) and scaled to 60.
+ */
+import { spawn } from 'node:child_process';
+import { mkdtempSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { DEFAULT_PROTOCOL } from '../src/study/protocol.js';
+import type { Figure } from './lib/figures.js';
+import { ROOT, type BenchOptions } from './lib/context.js';
+import { mean, median, repeat, spread } from './lib/stats.js';
+
+/** Runs `npm run -s render -- …args`; resolves with the wall seconds and stderr. Rejects on failure. */
+function render(args: readonly string[]): Promise<{ seconds: number; stderr: string }> {
+  return new Promise((resolve, reject) => {
+    const t0 = performance.now();
+    const p = spawn('npm', ['run', '-s', 'render', '--', ...args], {
+      cwd: ROOT,
+      stdio: ['ignore', 'ignore', 'pipe'],
+    });
+    let stderr = '';
+    p.stderr.on('data', (c: Buffer) => (stderr += c.toString()));
+    p.once('exit', (code) => {
+      const seconds = (performance.now() - t0) / 1000;
+      if (code !== 0) reject(new Error(`render ${args.join(' ')} exited ${code}: ${stderr.slice(-500)}`));
+      else if (/building the app/.test(stderr))
+        reject(new Error('the render command rebuilt dist/ while being timed (sources changed); run again'));
+      else resolve({ seconds, stderr });
+    });
+  });
+}
+
+export async function benchRender(o: BenchOptions): Promise<Figure[]> {
+  const dir = mkdtempSync(join(tmpdir(), 'emoface-bench-render-'));
+  try {
+    const spec = join(dir, 'spec.json');
+    writeFileSync(spec, JSON.stringify({ protocol: 'broekens2010' }));
+    const p = DEFAULT_PROTOCOL;
+    const count = p.conditions.length * p.expressions.length;
+    // Warm-up: one image (builds dist/ if it is stale, warms the file cache); not timed.
+    await new Promise<void>((resolve, reject) => {
+      const w = spawn(
+        'npm',
+        ['run', '-s', 'render', '--', '--expression', 'joy', '--out', join(dir, 'warm.png')],
+        {
+          cwd: ROOT,
+          stdio: 'ignore',
+        },
+      );
+      w.once('exit', (c) => (c === 0 ? resolve() : reject(new Error(`warm-up render exited ${c}`))));
+    });
+    const inSession: number[] = [];
+    const batch = await repeat(
+      async (i) => {
+        const out = join(dir, `batch-${i}`);
+        const r = await render(['--batch', spec, '--out', out]);
+        const n = readdirSync(out).filter((f) => f.endsWith('.png')).length;
+        if (n !== count) throw new Error(`batch wrote ${n} images, expected ${count}`);
+        const m = /rendered \d+ stimuli in ([\d.]+) s/.exec(r.stderr);
+        if (m) inSession.push(Number(m[1]));
+        return r.seconds;
+      },
+      { warmup: 0, reps: o.quick ? 1 : 2 },
+    );
+    const sample = p.conditions.map((c, i) => ({
+      c,
+      expression: p.expressions[(3 * i) % p.expressions.length]!,
+    }));
+    const single: number[] = [];
+    for (const { c, expression } of o.quick ? sample.slice(0, 2) : sample) {
+      const r = await render([
+        '--head',
+        c.head,
+        '--expression',
+        expression,
+        '--intensity',
+        String(p.gains[c.gain]),
+        '--distance',
+        String(c.distance),
+        '--view',
+        c.view,
+        '--out',
+        join(dir, `single-c${c.id}-${expression}.png`),
+      ]);
+      single.push(r.seconds);
+    }
+    const batchS = median(batch);
+    const perLaunch = mean(single);
+    return [
+      {
+        id: 'render.batchSeconds',
+        section: '4 render',
+        label: `batch: the ${count}-stimulus set, whole command`,
+        value: batchS,
+        unit: 's',
+        goal: { op: '<=', value: 15 },
+        detail: `${spread(batch, 1)} s (npm + tsx start, browser launch, ${count} renders, PNG writes); inside the session: ${inSession.length ? spread(inSession, 1) : 'n/a'} s`,
+        digits: 1,
+      },
+      {
+        id: 'render.batchImagesPerSecond',
+        section: '4 render',
+        label: 'batch: images per second',
+        value: count / batchS,
+        unit: 'img/s',
+        better: 'higher',
+        detail: `${count} ÷ median batch seconds`,
+        digits: 2,
+      },
+      {
+        id: 'render.launchPerImageSeconds',
+        section: '4 render',
+        label: 'one launch per image: seconds per image',
+        value: perLaunch,
+        unit: 's',
+        better: 'lower',
+        detail: `${spread(single, 2)} s over ${single.length} images (one per condition); the set would take ≈ ${(count * perLaunch).toFixed(0)} s (${(1 / perLaunch).toFixed(2)} img/s)`,
+        digits: 2,
+      },
+      {
+        id: 'render.speedup',
+        section: '4 render',
+        label: 'batch vs one launch per image',
+        value: (count * perLaunch) / batchS,
+        unit: '×',
+        goal: { op: '>=', value: 4 },
+        detail: `${count} × mean seconds per launched image ÷ median batch seconds`,
+        digits: 1,
+      },
+    ];
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
