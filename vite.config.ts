@@ -13,6 +13,7 @@ export default defineConfig({
         index: page('index.html'),
         study: page('study.html'),
         render: page('render.html'),
+        rig: page('rig.html'),
         agent: page('examples/agent.html'),
         pad: page('examples/pad.html'),
         heads: page('examples/heads.html'),

@@ -28,8 +28,10 @@ export interface SourcePrimitive {
   /** Positions in the working frame (the node's world transform, then the editor's correction), m. */
   readonly positions: Float32Array;
   readonly indices: Uint32Array | null;
-  /** RGBA base colour of its material (for the preview). */
+  /** RGBA base colour factor of its material (linear; for the preview). */
   readonly color: readonly [number, number, number, number];
+  /** COLOR_0 as linear RGB per vertex, or null (for the preview). */
+  readonly vertexColors: Float32Array | null;
   /** Basis weights read from the file (18 arrays), or null when the file has no basis targets. */
   readonly fileWeights: Float32Array[] | null;
   /** Blink.Left / Blink.Right deltas read from the file, or null. */
@@ -92,6 +94,16 @@ export function readHead(doc: Document, transform: Affine = IDENTITY): HeadSourc
       const idx = prim.getIndices();
       const indices = idx ? Uint32Array.from(idx.getArray() as ArrayLike<number>) : null;
       const f = prim.getMaterial()?.getBaseColorFactor() ?? [0.8, 0.8, 0.8, 1];
+      const col = prim.getAttribute('COLOR_0');
+      let vertexColors: Float32Array | null = null;
+      if (col) {
+        vertexColors = new Float32Array(3 * n);
+        const c = [0, 0, 0, 1];
+        for (let v = 0; v < n; v++) {
+          col.getElement(v, c);
+          vertexColors.set([c[0]!, c[1]!, c[2]!], 3 * v);
+        }
+      }
       const targets = prim.listTargets();
       const target = (name: string) => {
         const i = names.indexOf(name);
@@ -124,6 +136,7 @@ export function readHead(doc: Document, transform: Affine = IDENTITY): HeadSourc
         positions,
         indices,
         color: [f[0]!, f[1]!, f[2]!, f[3]!],
+        vertexColors,
         fileWeights,
         fileBlink,
       };
