@@ -72,6 +72,20 @@ export function parseTiming(value: string | null): Timing | undefined {
   return resolveTiming({ onset, hold, decay });
 }
 
+/** The distance attribute: camera distance in metres, > 0; absent gives 1. */
+export function parseDistance(value: string | null): number {
+  if (value === null || value.trim() === '') return 1;
+  const n = Number(value);
+  if (!Number.isFinite(n) || n <= 0) {
+    throw new EmofaceError(
+      'distance',
+      value,
+      `<emoface-head> attribute distance="${value}" must be a distance in metres > 0`,
+    );
+  }
+  return n;
+}
+
 /** The view attribute: `frontal` (default) or `lateral`. */
 export function parseView(value: string | null): 'frontal' | 'lateral' {
   if (value === null || value === '' || value === 'frontal') return 'frontal';

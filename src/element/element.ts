@@ -18,7 +18,15 @@ import {
   type Timing,
 } from '../engine/index.js';
 import { applyFeatureDisplacements, applyIdle, type HeadRig, type ViewSpec } from '../render/index.js';
-import { formatMood, headUrl, parseMood, parseNumber, parseTiming, parseView } from './attributes.js';
+import {
+  formatMood,
+  headUrl,
+  parseDistance,
+  parseMood,
+  parseNumber,
+  parseTiming,
+  parseView,
+} from './attributes.js';
 import { loadSharedHead, stage, type StageView } from './stage.js';
 
 /** `detail` of the `expressionstart` and `expressionend` events. */
@@ -271,10 +279,10 @@ export class EmofaceHeadElement extends Base {
 
   /** Camera distance in metres (> 0). Default 1. */
   get distance(): number {
-    return parseNumber('distance', this.getAttribute('distance'), 1, Number.MIN_VALUE);
+    return parseDistance(this.getAttribute('distance'));
   }
   set distance(value: number) {
-    this.setAttribute('distance', String(parseNumber('distance', String(value), 1, Number.MIN_VALUE)));
+    this.setAttribute('distance', String(parseDistance(String(value))));
   }
 
   /** Background CSS colour. Default `#808080`. */

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { EmofaceError } from '../../src/engine/index.js';
-import { formatMood, headUrl, parseMood, parseTiming } from '../../src/element/attributes.js';
+import { formatMood, headUrl, parseDistance, parseMood, parseTiming } from '../../src/element/attributes.js';
 import { EmofaceHeadElement } from '../../src/element/index.js';
 
 describe('<emoface-head> attribute parsing', () => {
@@ -18,6 +18,8 @@ describe('<emoface-head> attribute parsing', () => {
     expect(() => parseMood('sad -1')).toThrow(/mood="sad -1": sad must be a finite number ≥ 0, got -1/);
     expect(() => parseMood('sad 0.4 0.2')).toThrow(/cannot read "sad 0.4 0.2"/);
     expect(() => parseTiming('0.4 0.3')).toThrow(/three durations/);
+    expect(() => parseDistance('0')).toThrow(/distance="0" must be a distance in metres > 0/);
+    expect(parseDistance(null)).toBe(1);
     expect(() => headUrl(' ', 'heads/', 'http://x/')).toThrow(/male or female or a .glb URL/);
   });
 
