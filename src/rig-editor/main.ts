@@ -428,7 +428,7 @@ function refresh(): void {
   for (const id of ['export-glb', 'export-rig']) $<HTMLButtonElement>(id).disabled = !rigging;
   const markers: EditorMarker[] = FEATURES.filter((f) => anchors[f]).map((f) => ({
     position: anchors[f]!,
-    color: f === current ? 0xffd54a : 0x1faa3a,
+    color: f === current ? 0xffd54a : 0xff2bd6,
     selected: f === current,
   }));
   view.setMarkers(markers);

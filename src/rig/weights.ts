@@ -6,7 +6,9 @@
  * the mouth line (through the lip corners and the middle of the lips) for every feature but the lids,
  * the eye line (midway between the two lid anchors of that eye) for the lids. So upper- and lower-lip
  * regions, and upper- and lower-lid regions, never overlap. Regions with `avoidLids` fade to 0 over the
- * lid regions: 1 − smoothstep(0, 0.5, upper + lower lid weight). Pure: no three.js, no DOM.
+ * lid regions: 1 − smoothstep(0, 0.5, upper + lower lid weight). Unconnected parts that come within 4 mm of
+ * the largest part (brow hairs, lashes, teeth) copy the weights of the vertex where they come closest, so
+ * they move rigidly with the skin there (mesh.ts `follow`). Pure: no three.js, no DOM.
  */
 import { FEATURES, type FeatureName } from '../engine/index.js';
 import { surfaceDistance } from '../../scripts/heads/geometry.js';
@@ -107,10 +109,14 @@ export function regionWeights(
           v === seed || (side === 'upper' ? P[3 * v + 1]! >= splitY(v) : P[3 * v + 1]! < splitY(v));
   const d = surfaceDistance(P, mesh.adjacency, [seed], allowed, region.radius);
   const fade = region.avoidLids && lidSum && !isLid(feature);
-  return Float32Array.from(d, (dist, v) => {
-    const w = falloffWeight(dist, region) * (fade ? 1 - smoothstep(0, 0.5, lidSum[v]!) : 1);
-    return w < WEIGHT_EPSILON ? 0 : w;
+  const w = Float32Array.from(d, (dist, v) => {
+    const x = falloffWeight(dist, region) * (fade ? 1 - smoothstep(0, 0.5, lidSum[v]!) : 1);
+    return x < WEIGHT_EPSILON ? 0 : x;
   });
+  // Unconnected parts near the skin (brows, lashes, teeth) move with the skin vertex under them.
+  const follow = mesh.follow;
+  for (let v = 0; v < follow.length; v++) if (follow[v]! >= 0) w[v] = w[follow[v]!]!;
+  return w;
 }
 
 /**

@@ -185,3 +185,27 @@ describe('computeWeights', () => {
     expect(one.CheekLeft).toEqual(w.CheekLeft);
   });
 });
+
+describe('unconnected parts', () => {
+  it('copy the weights of the skin under them when they come within 4 mm, and stay still when farther', () => {
+    const patch = (z: number): PrimitiveGeometry => ({
+      positions: [0.03, -0.032, z, 0.034, -0.032, z, 0.032, -0.028, z],
+      indices: [0, 1, 2],
+    });
+    const mesh = weldPrimitives([...grid(), patch(0.002), patch(0.01)]);
+    const w = computeWeights({ mesh, anchors: anchorsOnGrid(), regions: DEFAULT_REGIONS }, [
+      'CheekLeft',
+    ]).CheekLeft!;
+    const near = mesh.maps[2]!,
+      far = mesh.maps[3]!;
+    for (const v of near) {
+      expect(mesh.follow[v]).toBeGreaterThanOrEqual(0);
+      expect(w[v]).toBe(w[mesh.follow[v]!]);
+      expect(w[v]).toBeGreaterThan(0.3);
+    }
+    for (const v of far) {
+      expect(mesh.follow[v]).toBe(-1);
+      expect(w[v]).toBe(0);
+    }
+  });
+});
