@@ -11,6 +11,8 @@ import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { brotliCompressSync, constants, gzipSync } from 'node:zlib';
+import { NodeIO } from '@gltf-transform/core';
+import { ALL_EXTENSIONS, EXTMeshoptCompression } from '@gltf-transform/extensions';
 import { buildPages, launch } from './lib/browser.js';
 import type { Figure } from './lib/figures.js';
 import { ROOT, type BenchOptions } from './lib/context.js';
@@ -78,6 +80,45 @@ const INIT = `(() => {
   }
   for (const type of ['click', 'submit']) document.addEventListener(type, () => window.__bench.clicks.push(performance.now()), true);
 })();`;
+
+/**
+ * What the heads would weigh with EXT_meshopt_compression (glTF-Transform, FILTER method, no other
+ * change) and then gzip: bytes, raw and gzipped. A measured estimate for the heads pipeline's owner;
+ * the page would also need the meshopt decoder (GLTFLoader.setMeshoptDecoder).
+ */
+async function meshoptSizes(files: readonly string[]): Promise<{ raw: number; gzip: number } | null> {
+  // meshoptimizer comes with @gltf-transform/extensions (not a direct dependency): skip when absent.
+  let MeshoptEncoder, MeshoptDecoder;
+  try {
+    ({ MeshoptEncoder, MeshoptDecoder } = await import('meshoptimizer'));
+  } catch {
+    return null;
+  }
+  await MeshoptEncoder.ready;
+  await MeshoptDecoder.ready;
+  const io = new NodeIO()
+    .registerExtensions(ALL_EXTENSIONS)
+    .registerDependencies({ 'meshopt.encoder': MeshoptEncoder, 'meshopt.decoder': MeshoptDecoder });
+  let raw = 0;
+  let gzip = 0;
+  const warn = console.warn;
+  console.warn = () => {}; // glTF-Transform's notes on sparse accessors
+  try {
+    for (const f of files) {
+      const doc = await io.read(f);
+      doc
+        .createExtension(EXTMeshoptCompression)
+        .setRequired(true)
+        .setEncoderOptions({ method: EXTMeshoptCompression.EncoderMethod.FILTER });
+      const out = await io.writeBinary(doc);
+      raw += out.length;
+      gzip += gzipSync(out, { level: 9 }).length;
+    }
+  } finally {
+    console.warn = warn;
+  }
+  return { raw, gzip };
+}
 
 interface Load {
   bytes: number;
@@ -174,6 +215,8 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
     let gzip = 0;
     let brotli = 0;
     let headBytes = 0;
+    let headGzip = 0;
+    const headFiles: string[] = [];
     for (const req of first.requests) {
       const path = decodeURIComponent(new URL(req.url).pathname);
       let body: Buffer;
@@ -182,9 +225,14 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
       } catch {
         continue;
       }
-      if (path.endsWith('.glb')) headBytes += body.length;
       const headers = req.bytes - req.body;
-      gzip += gzipSync(body, { level: 9 }).length + headers;
+      const gz = gzipSync(body, { level: 9 }).length;
+      if (path.endsWith('.glb')) {
+        headBytes += body.length;
+        headGzip += gz;
+        headFiles.push(join(dist, path));
+      }
+      gzip += gz + headers;
       brotli +=
         brotliCompressSync(body, { params: { [constants.BROTLI_PARAM_QUALITY]: 11 } }).length + headers;
     }
@@ -192,6 +240,7 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
       .map((r) => `${new URL(r.url).pathname} ${(r.bytes / 1e3).toFixed(1)} kB`)
       .join(', ');
     const MB = 1e6;
+    const meshopt = await meshoptSizes(headFiles);
     return [
       {
         id: 'loading.bytes',
@@ -223,6 +272,20 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
         detail: 'zlib brotli quality 11 of each file + the same headers; not what the server sends today',
         digits: 3,
       },
+      ...(meshopt
+        ? [
+            {
+              id: 'loading.headsMeshoptGzip',
+              section: '2 loading',
+              label: 'the two heads with meshopt compression, gzip -9',
+              value: meshopt.gzip / MB,
+              unit: 'MB',
+              better: 'lower',
+              detail: `glTF-Transform EXT_meshopt_compression (FILTER) on the served glbs: ${(meshopt.raw / MB).toFixed(3)} MB raw, ${(meshopt.gzip / MB).toFixed(3)} MB gzipped, against ${(headBytes / MB).toFixed(3)} MB raw and ${(headGzip / MB).toFixed(3)} MB gzipped today; an estimate, not served`,
+              digits: 3,
+            } satisfies Figure,
+          ]
+        : []),
       {
         id: 'loading.firstFace',
         section: '2 loading',

@@ -13,8 +13,24 @@ import type { Figure } from './lib/figures.js';
 import { ROOT, type BenchOptions } from './lib/context.js';
 import { mean, median, repeat, spread } from './lib/stats.js';
 
-/** Runs `npm run -s render -- …args`; resolves with the wall seconds and stderr. Rejects on failure. */
-function render(args: readonly string[]): Promise<{ seconds: number; stderr: string }> {
+let rebuilds = 0;
+
+/**
+ * Runs `npm run -s render -- …args`; resolves with the wall seconds and stderr. Rejects on failure. A run
+ * in which the command rebuilt dist/ (other work changed the sources meanwhile) is set aside and run
+ * again, up to three times.
+ */
+async function render(args: readonly string[]): Promise<{ seconds: number; stderr: string }> {
+  for (let attempt = 1; ; attempt++) {
+    const r = await renderOnce(args);
+    if (!r.rebuilt) return r;
+    rebuilds++;
+    if (attempt === 3)
+      throw new Error('the render command rebuilt dist/ three times in a row (sources keep changing)');
+  }
+}
+
+function renderOnce(args: readonly string[]): Promise<{ seconds: number; stderr: string; rebuilt: boolean }> {
   return new Promise((resolve, reject) => {
     const t0 = performance.now();
     const p = spawn('npm', ['run', '-s', 'render', '--', ...args], {
@@ -26,15 +42,14 @@ function render(args: readonly string[]): Promise<{ seconds: number; stderr: str
     p.once('exit', (code) => {
       const seconds = (performance.now() - t0) / 1000;
       if (code !== 0) reject(new Error(`render ${args.join(' ')} exited ${code}: ${stderr.slice(-500)}`));
-      else if (/building the app/.test(stderr))
-        reject(new Error('the render command rebuilt dist/ while being timed (sources changed); run again'));
-      else resolve({ seconds, stderr });
+      else resolve({ seconds, stderr, rebuilt: /building the app/.test(stderr) });
     });
   });
 }
 
 export async function benchRender(o: BenchOptions): Promise<Figure[]> {
   const dir = mkdtempSync(join(tmpdir(), 'emoface-bench-render-'));
+  rebuilds = 0;
   try {
     const spec = join(dir, 'spec.json');
     writeFileSync(spec, JSON.stringify({ protocol: 'broekens2010' }));
@@ -127,7 +142,7 @@ export async function benchRender(o: BenchOptions): Promise<Figure[]> {
         value: (count * perLaunch) / batchS,
         unit: '×',
         goal: { op: '>=', value: 4 },
-        detail: `${count} × mean seconds per launched image ÷ median batch seconds`,
+        detail: `${count} × mean seconds per launched image ÷ median batch seconds; ${rebuilds} run(s) set aside because the command rebuilt dist/`,
         digits: 1,
       },
     ];

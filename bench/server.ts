@@ -45,8 +45,8 @@ function send(agent: Agent, url: URL, method: string, path: string, token: strin
   });
 }
 
-export async function benchServer(o: BenchOptions): Promise<Figure[]> {
-  const participants = o.quick ? 50 : 200;
+export async function benchServer(_o: BenchOptions): Promise<Figure[]> {
+  const participants = 200; // also in --quick: the figures stay comparable with the committed ones
   const tmp = tempDir('emoface-bench-server-');
   const child = await spawnServer(tmp.dir);
   try {

@@ -6,6 +6,7 @@
  * the next (onset: rising; hold: at the gain; decay: falling; end: back at 0).
  */
 import type { Page } from 'playwright-core';
+import { envelope } from '../src/engine/index.js';
 import type { BenchShow } from './timing-page.js';
 import { launch, serveBenchPages } from './lib/browser.js';
 import type { Figure } from './lib/figures.js';
@@ -33,6 +34,23 @@ export function phasesOf(show: BenchShow, gain: number): Record<Phase, number> |
   if (iDecay < 0 || iEnd < 0) return null;
   const [hold, decay, end] = [f[iHold]!.ts, f[iDecay]!.ts, f[iEnd]!.ts];
   return { onset: hold - t0, hold: decay - hold, decay: end - decay, total: end - t0 };
+}
+
+/**
+ * How many frames of a show drew the envelope at their own rAF timestamp (applied intensity =
+ * gain × envelope((ts − ts₀) / 1000), within 1e-9 of the gain). Where all do, the player follows the rAF
+ * clock exactly and every timing error is in the frames the browser delivered.
+ */
+export function framesOnClock(
+  show: BenchShow,
+  gain: number,
+  spec: { onset: number; hold: number; decay: number },
+): { ok: number; of: number } {
+  const t0 = show.frames[0]?.ts ?? 0;
+  const ok = show.frames.filter(
+    (f) => Math.abs(f.k - envelope((f.ts - t0) / 1000, gain, spec)) <= 1e-9 * gain,
+  ).length;
+  return { ok, of: show.frames.length };
 }
 
 export async function benchTiming(o: BenchOptions): Promise<Figure[]> {
@@ -100,6 +118,19 @@ export async function benchTiming(o: BenchOptions): Promise<Figure[]> {
         digits: 0,
       },
     ];
+    const onClock = shows.map((x) => framesOnClock(x, proto.gain, proto.timing));
+    const okFrames = onClock.reduce((a, b) => a + b.ok, 0);
+    const allFrames = onClock.reduce((a, b) => a + b.of, 0);
+    figures.push({
+      id: 'timing.framesOnClock',
+      section: '1 timing',
+      label: 'frames showing the envelope at their own rAF timestamp',
+      value: (100 * okFrames) / allFrames,
+      unit: '%',
+      goal: { op: '>=', value: 100 },
+      detail: `${okFrames} of ${allFrames} frames: at 100 % the player follows the rAF clock exactly, and every timing error above is in the frames the browser delivered`,
+      digits: 1,
+    });
     for (const p of PHASES) {
       const err = complete.map((m) => m[p] - spec[p]);
       const maxAbs = Math.max(...err.map(Math.abs));
