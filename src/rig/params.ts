@@ -90,7 +90,8 @@ const fromBundled = (f: FeatureName): RegionSettings => {
  * Default regions for a head about 0.25 m tall: the bundled heads' geodesic parameters
  * (scripts/heads/rig.ts `REGION_PARAMS`) where they are geodesic; the jaw and lids, which the bundled
  * heads take from CC0 bone weights, get geodesic stand-ins (jaw: 9 cm, flat to 60 %, lower face; lids:
- * 1.4 cm on their side of the eye line).
+ * 2 cm, flat to 50 %, on their side of the eye line, peak 0.65: Table 1's lid vectors at 2.4 then narrow
+ * the bundled male head's eyes by about 5 mm, as its own rig does, instead of closing them).
  */
 export const DEFAULT_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze(
   Object.fromEntries(
@@ -100,9 +101,9 @@ export const DEFAULT_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Ob
         return [
           f,
           {
-            radius: 0.014,
-            peak: 1,
-            falloff: 0.3,
+            radius: 0.02,
+            peak: 0.65,
+            falloff: 0.5,
             side: f.startsWith('LidUpper') ? 'upper' : 'lower',
             avoidLids: false,
           },

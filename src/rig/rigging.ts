@@ -118,10 +118,26 @@ export class HeadRigging {
     const il = { left: FEATURES.indexOf('LidLowerLeft'), right: FEATURES.indexOf('LidLowerRight') };
     return this.source.primitives.map((sp, pi) => {
       if (lidsFromFile && sp.fileBlink) return sp.fileBlink;
-      const w = this.perPrimitive[pi]!;
+      // The blink closes the margins fully whatever the lid peak: weights ÷ peak, clamped to 1.
+      const w = (i: number, f: FeatureName) => {
+        const peak = this.regions[f].peak || 1;
+        return Float32Array.from(this.perPrimitive[pi]![i]!, (x) => Math.min(1, x / peak));
+      };
       return {
-        left: blinkDeltas(sp.positions, w[iu.left]!, w[il.left]!, e.left, ang.left),
-        right: blinkDeltas(sp.positions, w[iu.right]!, w[il.right]!, e.right, ang.right),
+        left: blinkDeltas(
+          sp.positions,
+          w(iu.left, 'LidUpperLeft'),
+          w(il.left, 'LidLowerLeft'),
+          e.left,
+          ang.left,
+        ),
+        right: blinkDeltas(
+          sp.positions,
+          w(iu.right, 'LidUpperRight'),
+          w(il.right, 'LidLowerRight'),
+          e.right,
+          ang.right,
+        ),
       };
     });
   }

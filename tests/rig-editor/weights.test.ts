@@ -173,7 +173,10 @@ describe('computeWeights', () => {
   });
 
   it('fades regions with avoidLids to 0 where the lids are fully weighted', () => {
-    const v = Array.from({ length: n }, (_, i) => i).find((i) => w.LidUpperLeft![i] === 1)!;
+    const peak = DEFAULT_REGIONS.LidUpperLeft.peak; // ≥ 0.5: full fade
+    const v = Array.from({ length: n }, (_, i) => i).find(
+      (i) => Math.abs(w.LidUpperLeft![i]! - peak) < 1e-6,
+    )!;
     expect(v).toBeDefined();
     expect(w.BrowInnerLeft![v]).toBe(0);
     expect(w.CheekLeft![v]).toBe(0);
