@@ -78,6 +78,9 @@ describe('rig editor', () => {
     expect(after['CheekRight']![0]).toBeCloseTo(-after['CheekLeft']![0], 3); // mirrored
     expect(after['Jaw']).toEqual(before['Jaw']);
 
+    await page.selectOption('#heat', 'all');
+    await page.screenshot({ path: `${DIR}/rig-editor-regions.png` });
+    await page.selectOption('#heat', 'selected');
     await page.click('button[data-expression=joy]');
     await page.screenshot({ path: `${DIR}/rig-editor.png` });
 
@@ -111,6 +114,26 @@ describe('rig editor', () => {
     } finally {
       await session.close();
     }
+  });
+
+  it('re-opens the exported head with its rig JSON to continue editing', async () => {
+    const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+    const errors = collectErrors(page);
+    await page.goto(`${server.url}/rig.html`);
+    await page.setInputFiles('#file', EXPORTED);
+    await page.waitForSelector('body[data-state]');
+    await page.setInputFiles('#file', `${DIR}/plainhead-rigged.rig.json`);
+    await page.waitForFunction(() =>
+      document.getElementById('status')?.textContent?.startsWith('rig imported'),
+    );
+    const rig = JSON.parse(readFileSync(`${DIR}/plainhead-rigged.rig.json`, 'utf8')) as {
+      anchors: { feature: string; position: number[] }[];
+    };
+    const anchors = await hooks(page, (h) => h.anchors());
+    for (const a of rig.anchors)
+      a.position.forEach((x, k) => expect(anchors[a.feature]![k], a.feature).toBeCloseTo(x, 5));
+    expect(errors).toEqual([]);
+    await page.close();
   });
 
   it('opens a bundled head with its rig JSON, keeping every region from the file', async () => {
