@@ -1,6 +1,7 @@
-import { createReadStream, statSync, type Stats } from 'node:fs';
+import { createReadStream, readFileSync, statSync, type Stats } from 'node:fs';
 import type { IncomingMessage, ServerResponse } from 'node:http';
 import { extname, join, normalize, sep } from 'node:path';
+import { brotliCompressSync, constants, gzipSync } from 'node:zlib';
 
 const TYPES: Readonly<Record<string, string>> = {
   '.html': 'text/html; charset=utf-8',
@@ -24,6 +25,62 @@ const TYPES: Readonly<Record<string, string>> = {
   '.wasm': 'application/wasm',
   '.woff2': 'font/woff2',
 };
+
+/** Types worth compressing (text and glTF; images and fonts are compressed already). */
+const COMPRESSIBLE = new Set([
+  '.html',
+  '.js',
+  '.mjs',
+  '.css',
+  '.json',
+  '.map',
+  '.glb',
+  '.gltf',
+  '.bin',
+  '.svg',
+  '.txt',
+  '.md',
+  '.wasm',
+]);
+
+/** Files smaller than this are sent as they are. */
+const MIN_COMPRESS_BYTES = 1024;
+
+/** Compressed copies, made once per file version (path, size, mtime) and encoding. */
+const compressed = new Map<string, Buffer>();
+
+/**
+ * The encoding to answer with for an Accept-Encoding header: brotli, else gzip, else none.
+ * A coding with q=0 is refused.
+ */
+export function pickEncoding(accept: string | undefined): 'br' | 'gzip' | null {
+  const offered = new Map<string, number>();
+  for (const part of (accept ?? '').toLowerCase().split(',')) {
+    const [name, ...params] = part.trim().split(';');
+    if (!name) continue;
+    const q = params.map((x) => x.trim()).find((x) => x.startsWith('q='));
+    offered.set(name, q ? Number(q.slice(2)) : 1);
+  }
+  const ok = (c: string) => (offered.get(c) ?? offered.get('*') ?? 0) > 0;
+  return ok('br') ? 'br' : ok('gzip') ? 'gzip' : null;
+}
+
+/** The compressed bytes of a file (cached in memory; static files do not change while served). */
+function compressedFile(path: string, stat: Stats, encoding: 'br' | 'gzip'): Buffer {
+  const key = `${encoding}:${path}:${stat.size}:${stat.mtimeMs}`;
+  let out = compressed.get(key);
+  if (!out) {
+    const raw = readFileSync(path);
+    out =
+      encoding === 'br'
+        ? brotliCompressSync(raw, {
+            params: { [constants.BROTLI_PARAM_QUALITY]: 9, [constants.BROTLI_PARAM_SIZE_HINT]: raw.length },
+          })
+        : gzipSync(raw, { level: 9 });
+    compressed.set(key, out);
+  }
+  return out;
+}
 
 function fileAt(path: string): Stats | undefined {
   try {
@@ -65,16 +122,28 @@ export function serveStatic(
 ): boolean {
   const found = resolveStatic(root, urlPath);
   if (!found) return false;
-  const type = TYPES[extname(found.path).toLowerCase()] ?? 'application/octet-stream';
+  const ext = extname(found.path).toLowerCase();
+  const type = TYPES[ext] ?? 'application/octet-stream';
   const immutable = urlPath.startsWith('/assets/');
+  const encoding =
+    COMPRESSIBLE.has(ext) && found.stat.size >= MIN_COMPRESS_BYTES
+      ? pickEncoding(req.headers['accept-encoding'])
+      : null;
+  const body = encoding ? compressedFile(found.path, found.stat, encoding) : null;
   res.writeHead(200, {
     'Content-Type': type,
-    'Content-Length': found.stat.size,
+    'Content-Length': body ? body.length : found.stat.size,
     'Cache-Control': immutable ? 'public, max-age=31536000, immutable' : 'no-cache',
     'Last-Modified': found.stat.mtime.toUTCString(),
+    ...(COMPRESSIBLE.has(ext) ? { Vary: 'Accept-Encoding' } : {}),
+    ...(encoding ? { 'Content-Encoding': encoding } : {}),
   });
   if (req.method === 'HEAD') {
     res.end();
+    return true;
+  }
+  if (body) {
+    res.end(body);
     return true;
   }
   const stream = createReadStream(found.path);
