@@ -58,8 +58,11 @@ export interface EditorView {
   setMarkers(markers: readonly EditorMarker[]): void;
   /** Points the camera at `target` from +z at `distance` (m). */
   frame(target: readonly [number, number, number], distance: number, yawDeg?: number): void;
-  /** The front-most surface point under a canvas pixel (CSS px from the canvas's top left), or null. */
-  pick(x: number, y: number): EditorPick | null;
+  /**
+   * The front-most surface point under a canvas pixel (CSS px from the canvas's top left) on meshes
+   * `0 … pickable − 1` (default all; the others, e.g. eyeballs, are seen through), or null.
+   */
+  pick(x: number, y: number, pickable?: number): EditorPick | null;
   /** Canvas pixel (CSS px from the top left) of a point (m). */
   project(p: readonly [number, number, number]): [number, number];
   setSize(width: number, height: number): void;
@@ -190,12 +193,12 @@ export function createEditorView(
       markerSize = distance * 0.0028;
       axes.scale.setScalar(distance * 0.15);
     },
-    pick(x, y) {
+    pick(x, y, pickable = meshes.length) {
       const w = canvas.clientWidth || canvas.width,
         h = canvas.clientHeight || canvas.height;
       ndc.set((x / w) * 2 - 1, -(y / h) * 2 + 1);
       raycaster.setFromCamera(ndc, camera);
-      const hit = raycaster.intersectObjects(meshes, false)[0];
+      const hit = raycaster.intersectObjects(meshes.slice(0, pickable), false)[0];
       if (!hit) return null;
       return { mesh: meshes.indexOf(hit.object as Mesh), point: [hit.point.x, hit.point.y, hit.point.z] };
     },

@@ -16,7 +16,7 @@ import { bounds, weldPrimitives, type WeldedMesh } from '../rig/mesh.js';
 import {
   ANCHOR_HINTS,
   DEFAULT_REGIONS,
-  GUIDED_ORDER,
+  guidedOrder,
   isLid,
   mirrorFeature,
   type RegionSettings,
@@ -31,6 +31,7 @@ const io = new WebIO().registerExtensions(ALL_EXTENSIONS);
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
 // ---- state ----
+const order = () => guidedOrder($<HTMLInputElement>('mirror').checked);
 interface Loaded {
   name: string;
   reload: () => Promise<Document>;
@@ -242,14 +243,14 @@ function placeAt(feature: FeatureName, p: Vec3): void {
 
 function onPick(x: number, y: number): void {
   if (!loaded) return;
-  const hit = view.pick(x, y);
-  if (!hit || hit.mesh >= loaded.source.primitives.length) return;
-  const f = guided !== null ? GUIDED_ORDER[guided]! : selected;
+  const hit = view.pick(x, y, loaded.source.primitives.length); // through the eyeballs onto the lids
+  if (!hit) return;
+  const f = guided !== null ? order()[guided]! : selected;
   placeAt(f, hit.point);
   selected = f;
   if (guided !== null) {
     guided++;
-    if (guided >= GUIDED_ORDER.length) {
+    if (guided >= order().length) {
       guided = null;
       status('all 18 anchors placed (the right side mirrored). Select one to move it or edit its region.');
     }
@@ -399,7 +400,7 @@ $('blink').addEventListener('input', () => {
 
 function refresh(): void {
   const placed = new Set(FEATURES.filter((f) => anchors[f]));
-  const current = guided !== null ? GUIDED_ORDER[guided]! : selected;
+  const current = guided !== null ? order()[guided]! : selected;
   highlight(current, placed);
   $('hint').textContent =
     guided !== null
@@ -539,7 +540,7 @@ $('auto').addEventListener(
 );
 $('guided').addEventListener('click', () => {
   guided = 0;
-  status(`Click: ${GUIDED_ORDER[0]} — ${ANCHOR_HINTS[GUIDED_ORDER[0]!]}`);
+  status(`Click: ${order()[0]} — ${ANCHOR_HINTS[order()[0]!]}`);
   refresh();
 });
 $('export-glb').addEventListener(

@@ -101,12 +101,14 @@ export function autoPlace(mesh: WeldedMesh): AutoPlacement {
   };
   const zAt = (x: number, y: number) => castFromFront(P, mesh.indices, x, y)?.point[2] ?? -Infinity;
   // A lid anchor must be on the lid, not through the eye opening: from the template position, move away
-  // from the eye line until the surface is within 6 mm of the lid skin 1 cm above (below) the eye line.
+  // from the eye line until the surface is within 6 mm of the lid skin 1.1 cm above (below) the eye line,
+  // then (if it moved) 1 mm more.
   const lid = (x: number, y: number, dir: 1 | -1): Vec3 => {
     const ref = zAt(x, eyeY + dir * 0.011 * scale) - 0.006 * scale;
     let yy = y;
     while (zAt(x, yy) < ref && Math.abs(yy - eyeY) < 0.011 * scale) yy += dir * 0.0005 * scale;
-    return front(x, yy);
+    // If it had to move, 1 mm further, onto the front of the lid (the margin faces into the opening).
+    return front(x, yy === y ? y : yy + dir * 0.001 * scale);
   };
   const out = {} as Record<FeatureName, Vec3>;
   for (const f of FEATURES) {

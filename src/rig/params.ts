@@ -38,7 +38,8 @@ export const isLid = (f: FeatureName): boolean => f.startsWith('Lid');
 
 /**
  * The order the editor asks for the anchors: the character's left side of each pair first (the right is
- * mirrored), midline features once. 11 clicks place all 18.
+ * mirrored), midline features once: 10 clicks place all 18. Without mirroring, each right feature follows
+ * its left one ({@link guidedOrder}).
  */
 export const GUIDED_ORDER: readonly FeatureName[] = Object.freeze([
   'Nostrils',
@@ -52,6 +53,13 @@ export const GUIDED_ORDER: readonly FeatureName[] = Object.freeze([
   'BrowInnerLeft',
   'BrowOuterLeft',
 ] satisfies FeatureName[]);
+
+/** The guided order with or without mirroring (without: 18 clicks, each right feature after its left). */
+export function guidedOrder(mirror: boolean): readonly FeatureName[] {
+  return mirror
+    ? GUIDED_ORDER
+    : GUIDED_ORDER.flatMap((f) => (mirrorFeature(f) === f ? [f] : [f, mirrorFeature(f)]));
+}
 
 /** Where each anchor goes, in words (shown next to the diagram). */
 export const ANCHOR_HINTS: Readonly<Record<FeatureName, string>> = {

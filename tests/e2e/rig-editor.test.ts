@@ -1,9 +1,10 @@
 /**
  * The rig editor end to end: an unrigged head (the bundled male with its morph targets and emoface
- * extras stripped) is loaded through the file input, the anchors are auto-placed, one is moved by a
- * click on the surface (its mirror follows), the rigged .glb and rig JSON are downloaded; the exported
- * head then renders all ten expressions through the render command's session, each unlike neutral.
- * Also: a bundled head opens with its rig, keeping all 18 regions from the file.
+ * extras stripped) is loaded through the file input; the anchors are auto-placed, then placed again by
+ * clicks in the guided order (the right side mirrored); one is moved by a click on the surface (its
+ * mirror follows); the rigged .glb and rig JSON are downloaded, and the exported head renders all ten
+ * expressions through the render command's session, each unlike neutral. The export re-opens with its
+ * rig JSON, and a bundled head opens with its rig, keeping all 18 regions from the file.
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { NodeIO } from '@gltf-transform/core';
@@ -15,6 +16,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { defaultJob } from '../../src/cli/render-args.js';
 import { openRenderSession, resolveHeadFile } from '../../src/cli/render.js';
 import { EXPRESSION_IDS } from '../../src/engine/index.js';
+import { GUIDED_ORDER } from '../../src/rig/params.js';
 import { collectErrors, launch, serveDist } from './browser.js';
 
 const DIR = '.cache/rig-editor';
@@ -54,7 +56,7 @@ afterAll(async () => {
 });
 
 describe('rig editor', () => {
-  it('rigs an unrigged head: load, auto-place, move one anchor, export; the export renders all ten expressions', async () => {
+  it('rigs an unrigged head: load, auto-place, guided clicks, move one anchor, export; the export renders all ten expressions', async () => {
     const page = await browser.newPage({ viewport: { width: 1200, height: 800 }, acceptDownloads: true });
     const errors = collectErrors(page);
     await page.goto(`${server.url}/rig.html`);
@@ -66,6 +68,23 @@ describe('rig editor', () => {
     await page.click('#auto');
     await page.waitForSelector('body[data-state=rigged]');
     expect((await hooks(page, (h) => h.state())).placed).toBe(18);
+
+    // Guided placement: clicking where the automatic anchors are, in the guided order (10 clicks with
+    // mirroring), puts all 18 back within 3 mm.
+    const auto = await hooks(page, (h) => h.anchors());
+    const view = (await page.locator('#view').boundingBox())!;
+    await page.click('#guided');
+    for (const f of GUIDED_ORDER) {
+      const [px, py] = (await page.evaluate(
+        (g) => (window as unknown as { emofaceRigEditor: Hooks }).emofaceRigEditor.project(g),
+        f,
+      ))!;
+      await page.mouse.click(view.x + px, view.y + py);
+    }
+    const clicked = await hooks(page, (h) => h.anchors());
+    for (const [f, p] of Object.entries(auto))
+      expect(Math.hypot(...p.map((x, k) => x - clicked[f]![k]!)), f).toBeLessThan(0.003);
+    expect(await page.textContent('#status')).toMatch(/all 18 anchors placed/);
 
     // Move the left cheek anchor: select it, click 25 px (about 1 cm) to the right of it on the surface.
     const before = await hooks(page, (h) => h.anchors());
