@@ -4,8 +4,8 @@
  * Chromium on localhost.
  *
  * The app is built into a temporary folder (the production vite.config.ts; the repo's dist/ is left
- * alone) and served by src/server/main.ts as a child process. The server does not compress, so the
- * figure is what it serves; gzip and brotli sizes of the same files are reported beside it.
+ * alone) and served by src/server/main.ts as a child process. The figure is what it sends (it
+ * compresses with brotli or gzip by Accept-Encoding); gzip and brotli sizes computed here are beside it.
  */
 import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync } from 'node:fs';
@@ -79,6 +79,12 @@ const INIT = `(() => {
     }
   }
   for (const type of ['click', 'submit']) document.addEventListener(type, () => window.__bench.clicks.push(performance.now()), true);
+  window.__bench.screens = [];
+  new MutationObserver(() => {
+    const h = document.querySelector('.trial-screen') ? 'trial' : document.querySelector('section.screen h1')?.textContent;
+    const last = window.__bench.screens[window.__bench.screens.length - 1];
+    if (h && (!last || last.key !== h)) window.__bench.screens.push({ key: h, t: performance.now() });
+  }).observe(document, { childList: true, subtree: true });
 })();`;
 
 /**
@@ -122,7 +128,7 @@ async function meshoptSizes(files: readonly string[]): Promise<{ raw: number; gz
 
 interface Load {
   bytes: number;
-  requests: { url: string; bytes: number; body: number }[];
+  requests: { url: string; bytes: number; body: number; encoding: string }[];
   firstDraw: number;
   screens: number;
   headsLoaded: number;
@@ -135,53 +141,83 @@ async function coldLoad(base: string, id: string): Promise<Load> {
   try {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
     await page.addInitScript(INIT);
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
     const requests: Load['requests'] = [];
     const pending: Promise<void>[] = [];
     page.on('requestfinished', (req) =>
       pending.push(
-        req.sizes().then((s) => {
+        Promise.all([req.sizes(), req.response()]).then(([s, res]) => {
           requests.push({
             url: req.url(),
             bytes: s.responseBodySize + s.responseHeadersSize,
             body: s.responseBodySize,
+            encoding: res?.headers()['content-encoding'] ?? 'identity',
           });
         }),
       ),
     );
     await page.goto(`${base}/study.html?pilot=1&participant=${id}`);
     await page.check('input[name=consent]');
-    const shown = await page.evaluate(() => performance.now());
     await page.click('button:not([disabled])');
     await page.fill('input[name=age]', '30');
     await page.fill('input[name=gender]', 'x');
     await page.fill('input[name=culture]', 'x');
     await page.click('button[type=submit]');
-    await page.click('section.screen button');
-    await page.waitForFunction(
-      () => (window as unknown as { __bench: { firstDraw: number | null } }).__bench.firstDraw !== null,
-      null,
-      {
-        timeout: 60_000,
-      },
-    );
+    await page.click('section.screen:has(h1:text-is("Instructions")) button');
+    try {
+      await page.waitForFunction(
+        () => (window as unknown as { __bench: { firstDraw: number | null } }).__bench.firstDraw !== null,
+        null,
+        {
+          timeout: 60_000,
+        },
+      );
+    } catch (err) {
+      const screen = await page
+        .locator('body')
+        .innerText()
+        .catch(() => '');
+      throw new Error(
+        `${(err as Error).message}; page errors: ${errors.join('; ') || 'none'}; the page shows: ${screen.slice(0, 300)}`,
+      );
+    }
+
     await page.waitForLoadState('networkidle');
     const r = await page.evaluate(() => {
-      const b = (window as unknown as { __bench: { firstDraw: number; clicks: number[] } }).__bench;
+      const b = (
+        window as unknown as {
+          __bench: { firstDraw: number; clicks: number[]; screens: { key: string; t: number }[] };
+        }
+      ).__bench;
       const heads = performance
         .getEntriesByType('resource')
         .filter((e) => e.name.endsWith('.glb'))
         .map((e) => (e as PerformanceResourceTiming).responseEnd);
       const nav = performance.getEntriesByType('navigation')[0] as PerformanceNavigationTiming;
-      return { firstDraw: b.firstDraw, clicks: b.clicks, heads, dcl: nav.domContentLoadedEventEnd };
+      return {
+        firstDraw: b.firstDraw,
+        clicks: b.clicks,
+        screens: b.screens,
+        heads,
+        dcl: nav.domContentLoadedEventEnd,
+      };
     });
     await Promise.all(pending);
     if (r.heads.length < 2) throw new Error(`the study page loaded ${r.heads.length} heads, expected 2`);
-    const lastClick = Math.max(...r.clicks);
+    // Time automation spent on each screen: from its appearance to the last click before the next one.
+    let screens = 0;
+    r.screens.forEach((sc, i) => {
+      const next = r.screens[i + 1]?.t ?? Infinity;
+      const clicks = r.clicks.filter((c) => c >= sc.t && c < next);
+      if (sc.key !== 'trial' && clicks.length) screens += Math.max(...clicks) - sc.t;
+    });
     return {
       bytes: requests.reduce((s, x) => s + x.bytes, 0),
       requests,
       firstDraw: r.firstDraw,
-      screens: lastClick - shown,
+      screens,
       headsLoaded: Math.max(...r.heads),
       domContentLoaded: r.dcl,
     };
@@ -237,39 +273,40 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
         brotliCompressSync(body, { params: { [constants.BROTLI_PARAM_QUALITY]: 11 } }).length + headers;
     }
     const list = first.requests
-      .map((r) => `${new URL(r.url).pathname} ${(r.bytes / 1e3).toFixed(1)} kB`)
+      .map((r) => `${new URL(r.url).pathname} ${(r.bytes / 1e3).toFixed(1)} kB ${r.encoding}`)
       .join(', ');
+    const encoded = first.requests.filter((r) => r.encoding !== 'identity').length;
     const MB = 1e6;
     const meshopt = await meshoptSizes(headFiles);
     return [
       {
         id: 'loading.bytes',
         section: '2 loading',
-        label: 'study page + both heads, as served (uncompressed)',
+        label: 'study page + both heads, as served',
         value: first.bytes / MB,
         unit: 'MB',
         goal: { op: '<=', value: 1.5 },
-        detail: `${first.requests.length} requests, headers included (src/server serves files uncompressed): ${list}; the two heads ${(headBytes / MB).toFixed(3)} MB`,
+        detail: `${first.requests.length} requests, headers included, ${encoded} of them compressed by the server (Content-Encoding): ${list}; the two heads are ${(headBytes / MB).toFixed(3)} MB uncompressed`,
         digits: 3,
       },
       {
         id: 'loading.bytesGzip',
         section: '2 loading',
-        label: 'the same, if served gzip -9',
+        label: 'the same files, each gzip -9 (reference)',
         value: gzip / MB,
         unit: 'MB',
         better: 'lower',
-        detail: 'zlib gzip level 9 of each file + the same headers; not what the server sends today',
+        detail: 'zlib gzip level 9 of each file + the same headers, computed here',
         digits: 3,
       },
       {
         id: 'loading.bytesBrotli',
         section: '2 loading',
-        label: 'the same, if served brotli 11',
+        label: 'the same files, each brotli 11 (reference)',
         value: brotli / MB,
         unit: 'MB',
         better: 'lower',
-        detail: 'zlib brotli quality 11 of each file + the same headers; not what the server sends today',
+        detail: 'zlib brotli quality 11 of each file + the same headers, computed here',
         digits: 3,
       },
       ...(meshopt
@@ -293,7 +330,7 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
         value: median(net),
         unit: 'ms',
         goal: { op: '<=', value: 1000 },
-        detail: `navigation start → first WebGL draw of the face, minus the time automation spent on the consent, form and instruction screens; ${spread(net, 0)}`,
+        detail: `navigation start → first WebGL draw of the face, minus the time automation spent on the consent, form and instruction screens (each from its appearance to its last click); ${spread(net, 0)}`,
         digits: 0,
       },
       {

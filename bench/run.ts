@@ -99,11 +99,13 @@ async function main(argv: readonly string[]): Promise<number> {
     );
     return bad.length || failed.length ? 1 : 0;
   }
-  const kept = (previous?.figures ?? []).filter((f) => !selected.some((s) => f.id.startsWith(`${s}.`)));
+  // A benchmark that failed keeps its previous figures.
+  const ran = selected.filter((s) => !failed.some((f) => f.startsWith(`${s}:`)));
+  const kept = (previous?.figures ?? []).filter((f) => !ran.some((s) => f.id.startsWith(`${s}.`)));
   const results: Results = {
     date: new Date().toISOString(),
     command: ['npm', 'run', 'bench', ...(argv.length ? ['--', ...argv] : [])].join(' '),
-    machine: { ...machine(), ...options.facts },
+    machine: { ...(names.length ? previous?.machine : {}), ...machine(), ...options.facts },
     seconds: { ...(names.length ? previous?.seconds : {}), ...seconds },
     figures: [...kept, ...figures.map((f) => ({ ...f, ...(met(f) !== undefined ? { met: met(f)! } : {}) }))],
   };
