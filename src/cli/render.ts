@@ -3,22 +3,14 @@
  * renderer in headless Chromium (playwright-core + the system Chromium; nothing is downloaded).
  * See docs/rendering.md. Bad input: a one-line message on stderr, exit 2, nothing written.
  */
-import Ajv2020 from 'ajv/dist/2020.js';
 import { createHash } from 'node:crypto';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, readdirSync, statSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { chromium, type Browser, type Page } from 'playwright-core';
-import { BUNDLED_PROTOCOLS, ProtocolError, parseProtocol, type Protocol } from '../study/protocol.js';
 import { EMOFACE_VERSION } from '../study/session.js';
-import {
-  UsageError,
-  applyOption,
-  defaultJob,
-  parseRenderArgs,
-  type RenderArgs,
-  type StimulusJob,
-} from './render-args.js';
+import { UsageError, defaultJob, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
+import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
 import type { PageJob } from './render-page.js';
 
 const ROOT = resolve(import.meta.dirname, '../..');
@@ -31,126 +23,8 @@ const CHROMIUM_ARGS = [
   '--disable-sync',
   '--no-first-run',
 ];
-const BUILT_IN_HEADS = new Set(['male', 'female']);
-
-/** A named job with its resolved head file. */
-export interface NamedJob {
-  readonly name: string;
-  readonly job: StimulusJob;
-  readonly headFile: string;
-}
 
 const log = (msg: string) => process.stderr.write(`${msg}\n`);
-
-/** The .glb file of a head option: a built-in head name, or a path (relative to `base`). */
-export function resolveHeadFile(head: string, base = process.cwd()): string {
-  const file = BUILT_IN_HEADS.has(head) ? join(ROOT, 'public/heads', `${head}.glb`) : resolve(base, head);
-  if (!existsSync(file) || !statSync(file).isFile()) {
-    throw new UsageError(
-      BUILT_IN_HEADS.has(head)
-        ? `head "${head}" is missing at ${file}; run npm run heads`
-        : `--head: no such file ${JSON.stringify(head)} (use male, female or a path to a rigged .glb)`,
-    );
-  }
-  if (!/\.glb$/i.test(file)) throw new UsageError(`--head must be a .glb file, got ${JSON.stringify(head)}`);
-  return file;
-}
-
-const CAMEL_TO_FLAG: Record<string, string> = { moodIntensity: 'mood-intensity' };
-
-/** Applies a batch spec's options object (camelCase) onto a job. */
-function applyObject(job: StimulusJob, options: Record<string, unknown>, where: string): void {
-  for (const [key, value] of Object.entries(options)) {
-    if (key === 'name') continue;
-    try {
-      if (key === 'idle') job.idle = value as boolean;
-      else if (key === 'mood' && value === null) job.mood = null;
-      else applyOption(job, CAMEL_TO_FLAG[key] ?? key, String(value));
-    } catch (err) {
-      throw new UsageError(`${where}.${key}: ${(err as Error).message.replace(/^--[a-z-]+:? ?/, '')}`);
-    }
-  }
-}
-
-/** Reads and expands a batch spec into named jobs. @throws UsageError naming the bad field. */
-export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
-  if (!existsSync(specPath)) throw new UsageError(`--batch: no such file ${JSON.stringify(specPath)}`);
-  let spec: { defaults?: Record<string, unknown>; protocol?: string; stimuli?: Record<string, unknown>[] };
-  try {
-    spec = JSON.parse(readFileSync(specPath, 'utf8'));
-  } catch (err) {
-    throw new UsageError(`--batch: ${specPath} is not valid JSON: ${(err as Error).message}`);
-  }
-  const ajv = new Ajv2020({ strict: true, strictRequired: false, allErrors: true });
-  const validate = ajv.compile(
-    JSON.parse(readFileSync(join(ROOT, 'schemas/render-batch.schema.json'), 'utf8')),
-  );
-  if (!validate(spec)) {
-    const e = validate.errors![0]!;
-    const extra =
-      e.params && 'unevaluatedProperty' in e.params
-        ? ` "${String(e.params.unevaluatedProperty)}"`
-        : e.params && 'additionalProperty' in e.params
-          ? ` "${String(e.params.additionalProperty)}"`
-          : '';
-    throw new UsageError(`--batch: ${specPath}${e.instancePath || ''}: ${e.message}${extra}`);
-  }
-  const base = dirname(resolve(specPath));
-  const defaults = { ...cli };
-  applyObject(defaults, spec.defaults ?? {}, 'defaults');
-  const jobs: NamedJob[] = [];
-  if (spec.protocol) {
-    const protocol = loadProtocol(spec.protocol, base);
-    for (const c of protocol.conditions) {
-      for (const expression of protocol.expressions) {
-        const job = {
-          ...defaults,
-          expression,
-          intensity: protocol.gains[c.gain]!,
-          distance: c.distance,
-          view: c.view,
-          yaw: c.view === 'lateral' ? 90 : 0,
-        };
-        const url = protocol.heads[c.head]!;
-        const headFile = /^heads\/[a-z]+\.glb$/.test(url)
-          ? resolveHeadFile(basename(url, '.glb'))
-          : resolveHeadFile(url, base);
-        job.head = c.head;
-        jobs.push({ name: `c${c.id}-${expression}`, job, headFile });
-      }
-    }
-  }
-  for (const [i, s] of (spec.stimuli ?? []).entries()) {
-    const job = { ...defaults };
-    applyObject(job, s, `stimuli[${i}]`);
-    jobs.push({ name: String(s.name), job, headFile: resolveHeadFile(job.head, base) });
-  }
-  const seen = new Set<string>();
-  for (const j of jobs) {
-    if (seen.has(j.name)) throw new UsageError(`--batch: the stimulus name "${j.name}" is used twice`);
-    seen.add(j.name);
-  }
-  return jobs;
-}
-
-function loadProtocol(name: string, base: string): Protocol {
-  const bundled = BUNDLED_PROTOCOLS[name];
-  if (bundled) return bundled;
-  const file = resolve(base, name);
-  if (!existsSync(file))
-    throw new UsageError(
-      `--batch: protocol ${JSON.stringify(name)} is neither bundled (${Object.keys(BUNDLED_PROTOCOLS).join(', ')}) nor a file`,
-    );
-  try {
-    return parseProtocol(JSON.parse(readFileSync(file, 'utf8')), { source: file });
-  } catch (err) {
-    throw new UsageError(
-      err instanceof ProtocolError
-        ? err.message.replace(/\n\s*/g, ' ')
-        : `--batch: protocol ${file}: ${(err as Error).message}`,
-    );
-  }
-}
 
 /** Newest modification time (ms) of the files under the given paths. */
 function newest(paths: string[]): number {
@@ -420,4 +294,4 @@ if (isMain) {
   );
 }
 
-export { defaultJob };
+export { defaultJob, expandBatch, resolveHeadFile };
