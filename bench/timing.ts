@@ -111,11 +111,11 @@ export async function benchTiming(o: BenchOptions): Promise<Figure[]> {
         id: 'timing.showsComplete',
         section: '1 timing',
         label: `shows measured (${proto.expressions.length} expressions × ${reps})`,
-        value: complete.length,
-        unit: `of ${shows.length}`,
-        goal: { op: '>=', value: shows.length },
-        detail: `the player's own records: timingOk in ${recordOk} of ${shows.length}; its phase durations equal the ones from the intensities in ${agree}`,
-        digits: 0,
+        value: (100 * complete.length) / shows.length,
+        unit: '%',
+        goal: { op: '>=', value: 100 },
+        detail: `${complete.length} of ${shows.length}; the player's own records: timingOk in ${recordOk} of ${shows.length}; its phase durations equal the ones from the intensities in ${agree}`,
+        digits: 1,
       },
     ];
     const onClock = shows.map((x) => framesOnClock(x, proto.gain, proto.timing));
