@@ -8,7 +8,6 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
 import { HEADS, buildHead } from './heads/head.js';
-import { RIG_FEATURES } from './heads/rig.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 
 function arg(name: string, fallback: string): string {
@@ -17,8 +16,6 @@ function arg(name: string, fallback: string): string {
 }
 
 async function main(): Promise<void> {
-  if (FEATURES.join() !== RIG_FEATURES.join())
-    throw new Error('scripts/heads/rig.ts RIG_FEATURES differ from the engine FEATURES');
   const outDir = arg('--out', 'public/heads');
   const files = readSourceFiles(loadWheel(arg('--cache', '.cache/anny')));
   mkdirSync(outDir, { recursive: true });

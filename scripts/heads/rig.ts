@@ -13,30 +13,12 @@
  *   upper = max(0, w03 − w04) / max, lower = max(0, w04 − w03) / max.
  * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
  */
+import { FEATURES } from '../../src/engine/index.js';
 import { adjacency, castFromFront, surfaceDistance, type Adjacency } from './geometry.js';
 import type { HeadBase, Part } from './base.js';
 
-/** Feature names in Table 1 order (mirrors src/engine FEATURES; the build checks they agree). */
-export const RIG_FEATURES = [
-  'Jaw',
-  'Nostrils',
-  'LipLowerLeft',
-  'LipLowerRight',
-  'LipUpperLeft',
-  'LipUpperRight',
-  'LipCornerLeft',
-  'LipCornerRight',
-  'CheekLeft',
-  'CheekRight',
-  'LidLowerLeft',
-  'LidLowerRight',
-  'LidUpperLeft',
-  'LidUpperRight',
-  'BrowInnerLeft',
-  'BrowInnerRight',
-  'BrowOuterLeft',
-  'BrowOuterRight',
-] as const;
+/** Feature names in Table 1 order: the engine's FEATURES. */
+export const RIG_FEATURES = FEATURES;
 export type RigFeature = (typeof RIG_FEATURES)[number];
 
 /** How an anchor's region weights were made. */

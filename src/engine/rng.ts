@@ -1,6 +1,6 @@
 /**
  * A seeded pseudo-random generator: a function returning numbers uniformly in [0, 1).
- * The engine never calls Math.random; pass one of these in.
+ * The engine never uses the global random generator; pass one of these in.
  */
 export type Rng = () => number;
 
