@@ -206,9 +206,12 @@ export class EmotionModel {
       for (const s of this.#slots) {
         const ev = s.event;
         if (!ev) continue;
-        for (const b of [ev.t0 + ev.timing.onset, ev.t0 + ev.timing.onset + ev.timing.hold, ev.end]) {
-          if (b > this.#time && b < next) next = b;
-        }
+        // The envelope's breakpoints (end of onset, end of hold, end), without allocating.
+        const b1 = ev.t0 + ev.timing.onset;
+        const b2 = b1 + ev.timing.hold;
+        if (b1 > this.#time && b1 < next) next = b1;
+        if (b2 > this.#time && b2 < next) next = b2;
+        if (ev.end > this.#time && ev.end < next) next = ev.end;
       }
       for (const im of this.#impulses) {
         if (im.end > this.#time) next = Math.min(next, this.#time + this.#maxSubstep, im.end);
