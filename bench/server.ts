@@ -4,46 +4,12 @@
  * writing its trials one after another — the scenario of tests/server/load.test.ts, whose helpers this
  * reuses, timed here instead of asserted.
  */
-import { Agent, request } from 'node:http';
-import { existsSync, readFileSync } from 'node:fs';
+import { Agent } from 'node:http';
 import { spawnServer } from '../tests/server/child.js';
-import { createSession, participant, tempDir } from '../tests/server/helpers.js';
+import { cpuMs, createSession, participant, send, tempDir } from '../tests/server/helpers.js';
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
 import { percentile } from './lib/stats.js';
-
-/** CPU milliseconds a process has used (Linux /proc; NaN elsewhere). */
-function cpuMs(pid: number | undefined): number {
-  const stat = `/proc/${pid}/stat`;
-  if (pid === undefined || !existsSync(stat)) return NaN;
-  const f = readFileSync(stat, 'utf8').split(') ')[1]!.split(' ');
-  return (Number(f[11]) + Number(f[12])) * 10; // clock ticks of 10 ms
-}
-
-function send(agent: Agent, url: URL, method: string, path: string, token: string, body?: unknown) {
-  const text = body === undefined ? '' : JSON.stringify(body);
-  return new Promise<number>((resolve, reject) => {
-    const req = request(
-      {
-        agent,
-        host: url.hostname,
-        port: url.port,
-        method,
-        path,
-        headers: {
-          authorization: `Bearer ${token}`,
-          ...(text ? { 'content-type': 'application/json', 'content-length': Buffer.byteLength(text) } : {}),
-        },
-      },
-      (res) => {
-        res.resume();
-        res.on('end', () => resolve(res.statusCode ?? 0));
-      },
-    );
-    req.on('error', reject);
-    req.end(text);
-  });
-}
 
 export async function benchServer(_o: BenchOptions): Promise<Figure[]> {
   const participants = 200; // also in --quick: the figures stay comparable with the committed ones

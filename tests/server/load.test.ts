@@ -1,49 +1,7 @@
-import { existsSync, readFileSync } from 'node:fs';
-import { Agent, request } from 'node:http';
+import { Agent } from 'node:http';
 import { afterAll, describe, expect, it } from 'vitest';
 import { spawnServer, type ChildServer } from './child.js';
-import { createSession, exportAll, participant, percentile, tempDir } from './helpers.js';
-
-/** CPU time (user + system, ms) a process has used, from /proc on Linux; NaN elsewhere. */
-function cpuMs(pid: number | undefined): number {
-  const stat = `/proc/${pid}/stat`;
-  if (pid === undefined || !existsSync(stat)) return NaN;
-  const f = readFileSync(stat, 'utf8').split(') ')[1]!.split(' ');
-  return ((Number(f[11]) + Number(f[12])) * 1000) / 100; // clock ticks of 10 ms
-}
-
-/** A lean JSON PUT/POST over a keep-alive agent (fetch costs the client more CPU than the server spends). */
-function send(
-  agent: Agent,
-  url: URL,
-  method: string,
-  path: string,
-  token: string,
-  body?: unknown,
-): Promise<number> {
-  const text = body === undefined ? '' : JSON.stringify(body);
-  return new Promise((resolve, reject) => {
-    const req = request(
-      {
-        agent,
-        host: url.hostname,
-        port: url.port,
-        method,
-        path,
-        headers: {
-          authorization: `Bearer ${token}`,
-          ...(text ? { 'content-type': 'application/json', 'content-length': Buffer.byteLength(text) } : {}),
-        },
-      },
-      (res) => {
-        res.resume();
-        res.on('end', () => resolve(res.statusCode ?? 0));
-      },
-    );
-    req.on('error', reject);
-    req.end(text);
-  });
-}
+import { cpuMs, createSession, exportAll, participant, percentile, send, tempDir } from './helpers.js';
 
 /** 200 simulated participants, each writing its 61 trials one after another, all at once, on loopback. */
 const PARTICIPANTS = 200;
