@@ -178,3 +178,41 @@ export function recordTrial(doc: ResultsDocument, trial: TrialRecord): ResultsDo
   }
   return { ...doc, trials: [...doc.trials, trial] };
 }
+
+/** What the participant did in one trial, as the trial screen reports it. */
+export interface TrialOutcome {
+  /** Ratings by item id: every label id of the session's label order, plus "naturalness" (scale points). */
+  readonly values: Readonly<Record<string, number>>;
+  /** Every show of the stimulus, first show and replays, in order. */
+  readonly shows: readonly ShowRecord[];
+  /** From the first show's start to the submission (ms, rounded). */
+  readonly responseTimeMs: number;
+}
+
+/**
+ * The record of a rated trial: the plan it ran, its condition as recorded in the data, the ratings
+ * in the session's label order, the naturalness, the shows, and `savedAt` (ISO time, the moment it
+ * was rated). Pure: the same arguments give the same record.
+ */
+export function trialRecord(
+  doc: ResultsDocument,
+  plan: TrialPlan,
+  outcome: TrialOutcome,
+  savedAt: string,
+): TrialRecord {
+  const { naturalness, ...ratings } = outcome.values;
+  return {
+    index: plan.index,
+    practice: plan.practice,
+    conditionId: plan.conditionId,
+    condition: trialCondition(doc, plan.conditionId),
+    expression: plan.expression,
+    ratings: Object.fromEntries(doc.session.labelOrder.map((id) => [id, ratings[id]!])),
+    naturalness: naturalness!,
+    nrShows: outcome.shows.length,
+    shows: [...outcome.shows],
+    responseTimeMs: outcome.responseTimeMs,
+    labelOrder: [...doc.session.labelOrder],
+    savedAt,
+  };
+}

@@ -5,6 +5,7 @@ import {
   planTrials,
   recordTrial,
   trialCondition,
+  trialRecord,
   type ResultsDocument,
   type TrialPlan,
   type TrialRecord,
@@ -113,18 +114,12 @@ function simulateTrial(
     refreshHz: 60,
     timingOk: true,
   }));
-  return {
-    index: plan.index,
-    practice: plan.practice,
-    conditionId: plan.conditionId,
-    condition,
-    expression: plan.expression,
-    ratings,
-    naturalness: toPoint(0.55, doc.protocol.naturalness.points),
-    nrShows,
-    shows,
-    responseTimeMs,
-    labelOrder: [...doc.session.labelOrder],
-    savedAt: new Date(clock + responseTimeMs).toISOString(),
-  };
+  // Drawn after nrShows and responseTimeMs: the order of the seeded draws is part of the output.
+  const naturalness = toPoint(0.55, doc.protocol.naturalness.points);
+  return trialRecord(
+    doc,
+    plan,
+    { values: { ...ratings, naturalness }, shows, responseTimeMs },
+    new Date(clock + responseTimeMs).toISOString(),
+  );
 }
