@@ -7,6 +7,10 @@
  * server restart or a reload loses nothing. Requests go one at a time, in order, and are retried
  * with exponential backoff and jitter; the server makes every one of them idempotent.
  *
+ * This file is the queue itself (ordering, retries, waiters, listeners); what is queued is the outbox
+ * (upload-outbox.ts), how a request is sent and its answer read is upload-transport.ts, and when a
+ * failed one is retried is upload-backoff.ts.
+ *
  * ```ts
  * const up = createUploader({ baseUrl: '', storage: localStorage });
  * window.addEventListener('online', () => up.retryNow());
@@ -16,6 +20,25 @@
  * ```
  */
 import type { KeyValueStorage } from './storage.js';
+import { backoffDelay } from './upload-backoff.js';
+import {
+  acknowledge,
+  creationRefused,
+  loadOutbox,
+  nextItem,
+  pendingCount,
+  queueCompletion,
+  queueCreation,
+  queueTrial,
+  refuse,
+  saveOutbox,
+  type Outbox,
+  type Rejection,
+  type SessionHandle,
+} from './upload-outbox.js';
+import { createTransport } from './upload-transport.js';
+
+export type { Rejection, SessionHandle } from './upload-outbox.js';
 
 /** Options of {@link createUploader}. Everything with a side effect can be injected for tests. */
 export interface UploaderOptions {
@@ -44,26 +67,6 @@ export interface UploaderOptions {
   readonly requestTimeoutMs?: number;
   /** Resume sending what a previous page left in storage as soon as the uploader is created. Default true. */
   readonly autoStart?: boolean;
-}
-
-/** What the server returns when a session is created. */
-export interface SessionHandle {
-  /** The server's session id. */
-  readonly sessionId: string;
-  /** The secret write token of that session. */
-  readonly token: string;
-}
-
-/** A request the server refused for good (a 4xx other than 408/425/429). It is not retried. */
-export interface Rejection {
-  readonly what: 'session' | 'trial' | 'complete';
-  /** Trial index, for what = "trial". */
-  readonly index?: number;
-  readonly status: number;
-  /** The server's error message (naming the bad field). */
-  readonly message: string;
-  /** The refused body, kept so nothing is lost (e.g. for a download). */
-  readonly body: unknown;
 }
 
 /** Snapshot passed to {@link Uploader.onStateChange} listeners. */
@@ -139,64 +142,11 @@ export interface Uploader {
   dispose(): void;
 }
 
-interface Persisted {
-  v: 1;
-  start: { body: unknown; key: string } | null;
-  session: SessionHandle | null;
-  trials: Record<string, unknown>;
-  /** Every trial index ever queued, ascending. */
-  seen: number[];
-  complete: { completedAt: string } | null;
-  completed: boolean;
-  rejected: Rejection[];
-}
-
-const EMPTY: Persisted = {
-  v: 1,
-  start: null,
-  session: null,
-  trials: {},
-  seen: [],
-  complete: null,
-  completed: false,
-  rejected: [],
-};
-
-/** JSON with sorted keys, to compare two bodies. */
-function canonical(value: unknown): string {
-  return JSON.stringify(value, (_k, v: unknown) =>
-    v && typeof v === 'object' && !Array.isArray(v)
-      ? Object.fromEntries(
-          Object.entries(v as Record<string, unknown>).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)),
-        )
-      : v,
-  );
-}
-
-/**
- * Delay before retry number `failures` (1 = first retry): `baseMs · 2^(failures−1)` capped at
- * `maxMs`, with "equal jitter" (uniform in [½, 1] of that), and never shorter than the server's
- * Retry-After.
- */
-export function backoffDelay(
-  failures: number,
-  random: () => number,
-  o: { baseMs: number; maxMs: number; retryAfterMs?: number },
-): number {
-  const d = Math.min(o.maxMs, o.baseMs * 2 ** Math.max(0, failures - 1));
-  return Math.max(o.retryAfterMs ?? 0, Math.round(d / 2 + random() * (d / 2)));
-}
-
 function defaultKey(): string {
   const bytes = new Uint8Array(16);
   globalThis.crypto.getRandomValues(bytes);
   return Array.from(bytes, (b) => b.toString(16).padStart(2, '0')).join('');
 }
-
-type Outcome =
-  | { kind: 'ok'; json: unknown }
-  | { kind: 'retry'; error: string; retryAfterMs?: number }
-  | { kind: 'refused'; status: number; message: string };
 
 /** Creates the upload queue stored under `options.key` and, unless autoStart is false, resumes it. */
 export function createUploader(options: UploaderOptions): Uploader {
@@ -214,8 +164,8 @@ export function createUploader(options: UploaderOptions): Uploader {
     autoStart: true,
     ...options,
   };
-  const raw = o.storage.getItem(o.key);
-  let s: Persisted = raw === null ? structuredClone(EMPTY) : { ...EMPTY, ...(JSON.parse(raw) as Persisted) };
+  const send = createTransport(o);
+  let s: Outbox = loadOutbox(o.storage, o.key);
   let sending = false;
   let failures = 0;
   let lastError: string | null = null;
@@ -226,8 +176,7 @@ export function createUploader(options: UploaderOptions): Uploader {
   const flushWaiters: { resolve: () => void; reject: (e: unknown) => void }[] = [];
   const sessionWaiters: { resolve: (h: SessionHandle) => void; reject: (e: unknown) => void }[] = [];
 
-  const pending = () =>
-    (s.start ? 1 : 0) + Object.keys(s.trials).length + (s.complete && !s.completed ? 1 : 0);
+  const pending = () => pendingCount(s);
   const state = (): UploadState => ({
     pending: pending(),
     sending,
@@ -243,7 +192,7 @@ export function createUploader(options: UploaderOptions): Uploader {
     const st = state();
     for (const cb of listeners) cb(st);
   };
-  const persist = () => o.storage.setItem(o.key, JSON.stringify(s));
+  const persist = () => saveOutbox(o.storage, o.key, s);
   const persistQuietly = () => {
     try {
       persist();
@@ -252,108 +201,9 @@ export function createUploader(options: UploaderOptions): Uploader {
     }
   };
 
-  async function request(
-    method: string,
-    path: string,
-    body: unknown,
-    headers: Record<string, string>,
-  ): Promise<Outcome> {
-    const controller = new AbortController();
-    const t = o.setTimeout(() => controller.abort(), o.requestTimeoutMs);
-    try {
-      const text = body === undefined ? undefined : JSON.stringify(body);
-      const res = await o.fetch(o.baseUrl + path, {
-        method,
-        headers: { ...(text !== undefined ? { 'Content-Type': 'application/json' } : {}), ...headers },
-        signal: controller.signal,
-        keepalive: text === undefined || text.length < 32_000,
-        ...(text !== undefined ? { body: text } : {}),
-      });
-      let json: unknown = null;
-      try {
-        json = await res.json();
-      } catch {
-        /* not JSON */
-      }
-      if (res.ok) return { kind: 'ok', json };
-      const message = (json as { message?: unknown } | null)?.message;
-      if (res.status === 408 || res.status === 425 || res.status === 429 || res.status >= 500) {
-        const ra = Number(res.headers.get('Retry-After'));
-        return { kind: 'retry', error: `HTTP ${res.status}`, ...(ra > 0 ? { retryAfterMs: ra * 1000 } : {}) };
-      }
-      return {
-        kind: 'refused',
-        status: res.status,
-        message: typeof message === 'string' ? message : `HTTP ${res.status}`,
-      };
-    } catch (err) {
-      return { kind: 'retry', error: `network: ${(err as Error).message}` };
-    } finally {
-      o.clearTimeout(t);
-    }
-  }
-
-  /** The next request to send, in order: creation, trials by index, completion. */
-  function next(): { what: Rejection['what']; index?: number } | null {
-    if (s.start) return { what: 'session' };
-    if (!s.session) return null;
-    const indices = Object.keys(s.trials)
-      .map(Number)
-      .sort((a, b) => a - b);
-    if (indices.length > 0) return { what: 'trial', index: indices[0]! };
-    if (s.complete && !s.completed) return { what: 'complete' };
-    return null;
-  }
-
-  async function send(item: { what: Rejection['what']; index?: number }): Promise<Outcome> {
-    const auth = { Authorization: `Bearer ${s.session?.token ?? ''}` };
-    const sid = encodeURIComponent(s.session?.sessionId ?? '');
-    if (item.what === 'session')
-      return request('POST', '/api/sessions', s.start!.body, { 'Idempotency-Key': s.start!.key });
-    if (item.what === 'trial')
-      return request('PUT', `/api/sessions/${sid}/trials/${item.index!}`, s.trials[String(item.index)], auth);
-    return request('POST', `/api/sessions/${sid}/complete`, s.complete, auth);
-  }
-
-  function acknowledge(item: { what: Rejection['what']; index?: number }, json: unknown): boolean {
-    if (item.what === 'session') {
-      const h = json as Partial<SessionHandle> | null;
-      if (typeof h?.sessionId !== 'string' || typeof h.token !== 'string') return false;
-      s = { ...s, start: null, session: { sessionId: h.sessionId, token: h.token } };
-    } else if (item.what === 'trial') {
-      const trials = { ...s.trials };
-      delete trials[String(item.index)];
-      s = { ...s, trials };
-    } else s = { ...s, completed: true };
-    return true;
-  }
-
-  function refuse(item: { what: Rejection['what']; index?: number }, status: number, message: string): void {
-    const body =
-      item.what === 'session'
-        ? s.start!.body
-        : item.what === 'trial'
-          ? s.trials[String(item.index)]
-          : s.complete;
-    const r: Rejection = {
-      what: item.what,
-      ...(item.index !== undefined ? { index: item.index } : {}),
-      status,
-      message,
-      body,
-    };
-    if (item.what === 'trial') {
-      const trials = { ...s.trials };
-      delete trials[String(item.index)];
-      s = { ...s, trials };
-    } else if (item.what === 'complete') s = { ...s, complete: null };
-    // A refused creation stays queued (nothing else can be sent without a session) but is not retried.
-    s = { ...s, rejected: [...s.rejected, r] };
-  }
-
   function settleWaiters(): void {
     if (s.session) for (const w of sessionWaiters.splice(0)) w.resolve(s.session);
-    const sessionRefused = s.start !== null && s.rejected.some((r) => r.what === 'session');
+    const sessionRefused = s.start !== null && creationRefused(s);
     if (sessionRefused) for (const w of sessionWaiters.splice(0)) w.reject(new UploadError(s.rejected));
     // Flushes settle once nothing more can be sent: resolved when all went through, else rejected.
     if (pending() === 0 || sessionRefused) {
@@ -364,6 +214,21 @@ export function createUploader(options: UploaderOptions): Uploader {
     }
   }
 
+  /** Waits out the backoff after a failed attempt, then sends again. */
+  function scheduleRetry(retryAfterMs: number | undefined): void {
+    const delay = backoffDelay(failures, o.random, {
+      baseMs: o.baseDelayMs,
+      maxMs: o.maxDelayMs,
+      ...(retryAfterMs ? { retryAfterMs } : {}),
+    });
+    nextRetryAt = o.now() + delay;
+    timer = o.setTimeout(() => {
+      timer = null;
+      void pump();
+    }, delay);
+  }
+
+  /** Sends the outbox in order, one request at a time, until it is empty or a request fails. */
   async function pump(): Promise<void> {
     if (sending || disposed) return;
     if (timer !== null) {
@@ -374,28 +239,23 @@ export function createUploader(options: UploaderOptions): Uploader {
     sending = true;
     emit();
     try {
-      for (let item = next(); item && !disposed; item = next()) {
-        if (item.what === 'session' && s.rejected.some((r) => r.what === 'session')) break; // refused for good
-        const outcome = await send(item);
+      for (let item = nextItem(s); item && !disposed; item = nextItem(s)) {
+        if (item.what === 'session' && creationRefused(s)) break; // refused for good
+        const outcome = await send(s, item);
         if (disposed) return;
-        if (outcome.kind === 'retry' || (outcome.kind === 'ok' && !acknowledge(item, outcome.json))) {
+        const after =
+          outcome.kind === 'ok'
+            ? acknowledge(s, item, outcome.json)
+            : outcome.kind === 'refused'
+              ? refuse(s, item, outcome.status, outcome.message)
+              : null;
+        if (!after) {
           failures++;
           lastError = outcome.kind === 'retry' ? outcome.error : 'the server sent no session id and token';
-          const delay = backoffDelay(failures, o.random, {
-            baseMs: o.baseDelayMs,
-            maxMs: o.maxDelayMs,
-            ...(outcome.kind === 'retry' && outcome.retryAfterMs
-              ? { retryAfterMs: outcome.retryAfterMs }
-              : {}),
-          });
-          nextRetryAt = o.now() + delay;
-          timer = o.setTimeout(() => {
-            timer = null;
-            void pump();
-          }, delay);
+          scheduleRetry(outcome.kind === 'retry' ? outcome.retryAfterMs : undefined);
           return;
         }
-        if (outcome.kind === 'refused') refuse(item, outcome.status, outcome.message);
+        s = after;
         failures = 0;
         lastError = null;
         persistQuietly();
@@ -426,7 +286,7 @@ export function createUploader(options: UploaderOptions): Uploader {
     startSession(body) {
       if (s.session) return Promise.resolve(s.session);
       if (!s.start) {
-        s = { ...s, start: { body, key: o.newKey() } };
+        s = queueCreation(s, body, o.newKey());
         persist();
         emit();
       }
@@ -436,18 +296,9 @@ export function createUploader(options: UploaderOptions): Uploader {
       return p;
     },
     enqueueTrial(index, trial) {
-      if (!Number.isInteger(index) || index < 0)
-        throw new Error(`enqueueTrial: index ${index} is not an integer ≥ 0`);
-      if (!s.start && !s.session) throw new Error('enqueueTrial: call startSession first');
-      if (s.completed || s.complete)
-        throw new Error(`enqueueTrial: the session is already completed (trial ${index})`);
-      const queued = s.trials[String(index)];
-      if (queued !== undefined) {
-        if (canonical(queued) === canonical(trial)) return;
-        throw new Error(`enqueueTrial: trial ${index} is already queued with a different body`);
-      }
-      const seen = s.seen.includes(index) ? s.seen : [...s.seen, index].sort((a, b) => a - b);
-      s = { ...s, trials: { ...s.trials, [String(index)]: trial }, seen };
+      const next = queueTrial(s, index, trial);
+      if (next === s) return; // this very trial is queued already
+      s = next;
       persist();
       emit();
       kick();
@@ -455,7 +306,7 @@ export function createUploader(options: UploaderOptions): Uploader {
     complete(completedAt) {
       if (!s.start && !s.session) return Promise.reject(new Error('complete: call startSession first'));
       if (!s.complete && !s.completed) {
-        s = { ...s, complete: { completedAt: completedAt ?? new Date(o.now()).toISOString() } };
+        s = queueCompletion(s, completedAt ?? new Date(o.now()).toISOString());
         persist();
         emit();
       }

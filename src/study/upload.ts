@@ -1,17 +1,16 @@
 /**
  * Uploading study results to the results server (src/server, docs/server.md): the upload queue
- * ({@link createUploader}, in upload-queue.ts) and the study runner's results sink on top of it
+ * ({@link createUploader}, in upload-queue.ts and the upload-*.ts modules it is built from) and the study runner's results sink on top of it
  * ({@link createResultsSink}). Browser code without three or the DOM.
  */
 import { createUploader, type Uploader, type UploaderOptions } from './upload-queue.js';
 import type { ResultsDocument, TrialRecord } from './session.js';
 
+export { backoffDelay } from './upload-backoff.js';
+export type { Rejection, SessionHandle } from './upload-outbox.js';
 export {
-  backoffDelay,
   createUploader,
   UploadError,
-  type Rejection,
-  type SessionHandle,
   type Uploader,
   type UploaderOptions,
   type UploadState,
