@@ -8,6 +8,7 @@
  */
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { parseArgs } from 'node:util';
 import { format } from 'prettier';
 import { benchAnalysis } from './analysis.js';
 import { benchEngine } from './engine.js';
@@ -57,20 +58,29 @@ function regressions(now: readonly Figure[], before: readonly Figure[]): string[
 }
 
 async function main(argv: readonly string[]): Promise<number> {
-  const flags = new Set(argv.filter((a) => a.startsWith('--')));
-  const names = argv.filter((a) => !a.startsWith('--'));
-  for (const f of flags)
-    if (f !== '--quick' && f !== '--check') {
-      console.error(`bench: unknown option ${f} (known: --quick, --check)`);
+  const { values, tokens } = parseArgs({
+    args: [...argv],
+    options: { quick: { type: 'boolean' }, check: { type: 'boolean' } },
+    allowPositionals: true,
+    strict: false,
+    tokens: true,
+  });
+  const names: string[] = [];
+  for (const t of tokens) {
+    if (t.kind === 'option' && (t.name === 'quick' || t.name === 'check') && t.value === undefined) continue;
+    if (t.kind === 'positional') names.push(t.value);
+    else {
+      console.error(`bench: unknown option ${argv[t.index]} (known: --quick, --check)`);
       return 2;
     }
+  }
   for (const n of names)
     if (!BENCHES[n]) {
       console.error(`bench: unknown benchmark "${n}" (known: ${Object.keys(BENCHES).join(', ')})`);
       return 2;
     }
   const selected = names.length ? names : Object.keys(BENCHES);
-  const options: BenchOptions = { quick: flags.has('--quick'), facts: {} };
+  const options: BenchOptions = { quick: values.quick === true, facts: {} };
   const figures: Figure[] = [];
   const seconds: Record<string, number> = {};
   const failed: string[] = [];
@@ -90,7 +100,7 @@ async function main(argv: readonly string[]): Promise<number> {
   const previous: Results | null = existsSync(RESULTS)
     ? (JSON.parse(readFileSync(RESULTS, 'utf8')) as Results)
     : null;
-  if (flags.has('--check')) {
+  if (values.check === true) {
     const bad = regressions(figures, previous?.figures ?? []);
     console.log(
       bad.length

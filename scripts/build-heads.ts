@@ -6,18 +6,20 @@
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { parseArgs } from 'node:util';
 import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
 import { HEADS, buildHead } from './heads/head.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 
-function arg(name: string, fallback: string): string {
-  const i = process.argv.indexOf(name);
-  return i >= 0 && process.argv[i + 1] ? process.argv[i + 1]! : fallback;
-}
-
 async function main(): Promise<void> {
-  const outDir = arg('--out', 'public/heads');
-  const files = readSourceFiles(loadWheel(arg('--cache', '.cache/anny')));
+  const { values } = parseArgs({
+    options: {
+      out: { type: 'string', default: 'public/heads' },
+      cache: { type: 'string', default: '.cache/anny' },
+    },
+  });
+  const outDir = values.out;
+  const files = readSourceFiles(loadWheel(values.cache));
   mkdirSync(outDir, { recursive: true });
   const expressions = {
     features: FEATURES,

@@ -11,24 +11,33 @@
  */
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
+import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { createServer } from 'vite';
+import { chromiumExecutable, chromiumLaunchOptions } from '../src/cli/chromium.js';
 
-function option(name: string, fallback: string): string {
-  const i = process.argv.indexOf(name);
-  return i >= 0 && process.argv[i + 1] ? process.argv[i + 1]! : fallback;
-}
+const USAGE =
+  'usage: tsx scripts/snap-head.ts [--out DIR] [--chromium PATH] [--size PX] [--zoom F] [--lift M] [--context-loss] SHOT...';
 
 async function main(): Promise<void> {
-  const out = option('--out', '.cache/snaps');
-  const size = Number(option('--size', '640'));
-  const zoom = Number(option('--zoom', '1'));
-  const lift = Number(option('--lift', '0'));
-  const flags = new Set(['--context-loss']);
-  const shots = process.argv
-    .slice(2)
-    .filter((a, i, all) => !a.startsWith('--') && !(all[i - 1]?.startsWith('--') && !flags.has(all[i - 1]!)));
-  if (shots.length === 0 && !process.argv.includes('--context-loss')) shots.push('male', 'female');
+  const { values, positionals } = parseArgs({
+    options: {
+      out: { type: 'string', default: '.cache/snaps' },
+      chromium: { type: 'string', default: chromiumExecutable() },
+      size: { type: 'string', default: '640' },
+      zoom: { type: 'string', default: '1' },
+      lift: { type: 'string', default: '0' },
+      'context-loss': { type: 'boolean', default: false },
+    },
+    allowPositionals: true,
+  });
+  const out = values.out;
+  const size = Number(values.size);
+  const zoom = Number(values.zoom);
+  const lift = Number(values.lift);
+  const contextLoss = values['context-loss'];
+  const shots = [...positionals];
+  if (shots.length === 0 && !contextLoss) shots.push('male', 'female');
   mkdirSync(out, { recursive: true });
   const server = await createServer({
     root: process.cwd(),
@@ -38,20 +47,12 @@ async function main(): Promise<void> {
   await server.listen();
   const address = server.httpServer?.address();
   const port = typeof address === 'object' && address ? address.port : 5173;
-  const browser = await chromium.launch({
-    executablePath: option('--chromium', '/usr/bin/chromium'),
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--no-first-run',
-      '--use-angle=swiftshader',
-      '--enable-unsafe-swiftshader',
-    ],
-  });
+  const browser = await chromium.launch(
+    chromiumLaunchOptions({
+      executablePath: values.chromium,
+      args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+    }),
+  );
   try {
     const page = await browser.newPage({ viewport: { width: size, height: size } });
     page.on('console', (m) => {
@@ -60,7 +61,7 @@ async function main(): Promise<void> {
     await page.goto(`http://127.0.0.1:${port}/scripts/snap/snap.html`);
     await page.waitForFunction(() => (window as unknown as { snapReady?: boolean }).snapReady === true);
     await page.evaluate((s) => (window as unknown as { snapSize: (s: number) => void }).snapSize(s), size);
-    if (process.argv.includes('--context-loss')) {
+    if (contextLoss) {
       // Draw once, lose and restore the context, and snap again: the face must come back.
       await page.evaluate(async () =>
         (window as unknown as { snap: (o: unknown) => Promise<void> }).snap({ head: 'male' }),
@@ -107,6 +108,7 @@ async function main(): Promise<void> {
 }
 
 main().catch((e: unknown) => {
-  console.error(e);
-  process.exit(1);
+  const usage = e instanceof TypeError && String((e as NodeJS.ErrnoException).code).startsWith('ERR_PARSE_ARGS');
+  console.error(usage ? `snap-head: ${(e as Error).message}\n${USAGE}` : e);
+  process.exit(usage ? 2 : 1);
 });

@@ -3,24 +3,13 @@ import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium, type Browser } from 'playwright-core';
-import { chromiumPath } from '../../src/cli/render.js';
-import { serveStatic } from '../../src/cli/static-server.js';
+import { chromiumLaunchOptions } from '../../src/cli/chromium.js';
+import { startStaticServer } from '../../src/server/static.js';
 import { ROOT } from './context.js';
 
-/** The flags every headless run of the project uses (WebGL through SwiftShader). */
-export const CHROMIUM_ARGS = [
-  '--headless',
-  '--no-sandbox',
-  '--disable-gpu',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-];
-
-/** Launches a fresh (cold) headless Chromium. */
-export function launch(): Promise<Browser> {
-  return chromium.launch({ executablePath: chromiumPath(), args: CHROMIUM_ARGS });
+/** Launches a fresh (cold) headless Chromium (the project's flags: WebGL through SwiftShader). */
+export async function launch(): Promise<Browser> {
+  return chromium.launch(chromiumLaunchOptions());
 }
 
 /**
@@ -55,7 +44,7 @@ export async function serveBenchPages(
   inputs: Record<string, string>,
 ): Promise<{ url: string; close: () => Promise<void> }> {
   const dir = await buildPages(inputs);
-  const server = await serveStatic(dir);
+  const server = await startStaticServer(dir);
   return {
     url: server.url,
     close: async () => {

@@ -3,6 +3,7 @@ import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg, totalmem } from 'node:os';
 import { resolve } from 'node:path';
+import { chromiumExecutable } from '../../src/cli/chromium.js';
 
 export const ROOT = resolve(import.meta.dirname, '../..');
 
@@ -25,7 +26,7 @@ export function machine(): Record<string, string | number> {
   }
   let chromium = 'not found';
   try {
-    chromium = execFileSync(process.env.CHROMIUM_PATH ?? '/usr/bin/chromium', ['--version'], {
+    chromium = execFileSync(chromiumExecutable(), ['--version'], {
       encoding: 'utf8',
       timeout: 20_000,
       stdio: ['ignore', 'pipe', 'ignore'],

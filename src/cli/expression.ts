@@ -6,20 +6,30 @@
  * noise (0.005999999999999999 → 0.006) and nothing else: Table 1 has at most 4 significant digits.
  * Exit 2 with a message on stderr for bad input.
  */
+import { parseArgs } from 'node:util';
 import { EmofaceError, TABLE1_FRAME, blend, defaultExpressions, fieldToRecord } from '../engine/index.js';
 
 const USAGE = 'usage: npm run -s expression -- <id> [--intensity X] [--mood]';
 
 /** Parses argv and returns the JSON document to print. Throws EmofaceError for bad input. */
 export function expressionCommand(argv: readonly string[]): object {
+  const { tokens } = parseArgs({
+    args: [...argv],
+    options: { intensity: { type: 'string' }, mood: { type: 'boolean' } },
+    allowPositionals: true,
+    strict: false,
+    tokens: true,
+  });
   let id: string | undefined;
   let intensity = 1;
   let mood = false;
-  for (let i = 0; i < argv.length; i++) {
-    const arg = argv[i]!;
-    if (arg === '--mood') mood = true;
-    else if (arg === '--intensity' || arg.startsWith('--intensity=')) {
-      const raw = arg.includes('=') ? arg.slice(arg.indexOf('=') + 1) : argv[++i];
+  let last = -1;
+  for (const t of tokens) {
+    if (t.index === last) continue; // the rest of a group of short options (-ab)
+    last = t.index;
+    const arg = argv[t.index]!;
+    if (t.kind === 'option' && t.name === 'intensity' && t.rawName === '--intensity') {
+      const raw = t.value;
       if (raw === undefined)
         throw new EmofaceError('intensity', raw, '--intensity needs a value, e.g. --intensity 2.4');
       intensity = raw.trim() === '' ? NaN : Number(raw);
@@ -30,7 +40,8 @@ export function expressionCommand(argv: readonly string[]): object {
           `--intensity must be a finite number ≥ 0, got ${JSON.stringify(raw)}`,
         );
       }
-    } else if (arg.startsWith('--')) throw new EmofaceError('option', arg, `unknown option ${arg}; ${USAGE}`);
+    } else if (t.kind === 'option' && t.name === 'mood' && arg === '--mood') mood = true;
+    else if (arg.startsWith('--')) throw new EmofaceError('option', arg, `unknown option ${arg}; ${USAGE}`);
     else if (id === undefined) id = arg;
     else
       throw new EmofaceError(

@@ -2,7 +2,9 @@
  * Arguments of `npm run -s render`: parsing and validation, with one-line messages for bad input.
  * Pure (no I/O except the optional file-existence check passed in), so it is unit-tested.
  */
-import { PAPER_TIMING, defaultExpressions, midHold } from './render-shared.js';
+import { parseArgs } from 'node:util';
+import { PAPER_TIMING, defaultExpressions } from '../engine/index.js';
+import { midHold } from '../study/stimulus.js';
 
 /** Thrown for bad arguments; the CLI prints the message and exits with 2. */
 export class UsageError extends Error {
@@ -178,7 +180,8 @@ export function applyOption(job: StimulusJob, name: string, value: string | unde
   }
 }
 
-const FLAGS_WITH_VALUE = new Set([
+/** Options that take a value (`--name value` or `--name=value`); every other option is a flag. */
+const FLAGS_WITH_VALUE = [
   'head',
   'expression',
   'intensity',
@@ -196,7 +199,27 @@ const FLAGS_WITH_VALUE = new Set([
   'duration',
   'frames',
   'batch',
-]);
+] as const;
+
+/**
+ * The command line as node:util's parseArgs tokens. Not strict: a missing or misplaced value reaches the
+ * checks below, which name the option and what it needs.
+ */
+function tokens(argv: readonly string[]) {
+  return parseArgs({
+    args: [...argv],
+    options: {
+      ...Object.fromEntries(FLAGS_WITH_VALUE.map((name) => [name, { type: 'string' } as const])),
+      'no-idle': { type: 'boolean' },
+      sheet: { type: 'boolean' },
+      webm: { type: 'boolean' },
+      help: { type: 'boolean' },
+    },
+    allowPositionals: true,
+    strict: false,
+    tokens: true,
+  }).tokens;
+}
 
 /** Parses argv (without node and script). @throws UsageError with a one-line message. */
 export function parseRenderArgs(argv: readonly string[]): RenderArgs {
@@ -208,17 +231,12 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
   let batch: string | null = null;
   let sheet = false;
   let webm = false;
-  for (let i = 0; i < argv.length; i++) {
-    const arg = argv[i]!;
-    if (!arg.startsWith('--'))
+  for (const t of tokens(argv)) {
+    const arg = argv[t.index]!;
+    if (t.kind === 'option-terminator') throw new UsageError(`unknown option --\n${USAGE}`);
+    if (t.kind === 'positional' || !t.rawName.startsWith('--'))
       throw new UsageError(`unexpected argument ${JSON.stringify(arg)}; options start with --`);
-    let name = arg.slice(2);
-    let value: string | undefined;
-    const eq = name.indexOf('=');
-    if (eq >= 0) {
-      value = name.slice(eq + 1);
-      name = name.slice(0, eq);
-    } else if (FLAGS_WITH_VALUE.has(name)) value = argv[++i];
+    const { name, value } = t;
     if (name === 'no-idle') job.idle = false;
     else if (name === 'sheet') sheet = true;
     else if (name === 'webm') webm = true;

@@ -9,20 +9,12 @@ import { existsSync, mkdirSync, readFileSync, readdirSync, statSync, writeFileSy
 import { basename, dirname, join, resolve } from 'node:path';
 import { chromium, type Browser, type Page } from 'playwright-core';
 import { EMOFACE_VERSION } from '../study/session.js';
+import { chromiumLaunchOptions } from './chromium.js';
 import { UsageError, defaultJob, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
 import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
 import type { PageJob } from './render-page.js';
 
 const ROOT = resolve(import.meta.dirname, '../..');
-const CHROMIUM_ARGS = [
-  '--headless',
-  '--no-sandbox',
-  '--disable-gpu',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-];
 
 const log = (msg: string) => process.stderr.write(`${msg}\n`);
 
@@ -54,17 +46,6 @@ export function ensureBuild(): void {
   );
 }
 
-/** The Chromium executable, or a clear error naming the package. */
-export function chromiumPath(): string {
-  const path = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
-  if (!existsSync(path)) {
-    throw new Error(
-      `Chromium not found at ${path}: install the Debian package "chromium" (apt-get install chromium), or set CHROMIUM_PATH`,
-    );
-  }
-  return path;
-}
-
 const sha256 = (file: string) => createHash('sha256').update(readFileSync(file)).digest('hex');
 
 /** A rendering session: one browser, one page. */
@@ -84,9 +65,9 @@ export interface RenderSession {
 
 /** Starts Chromium on the built render page. */
 export async function openRenderSession(headFiles: readonly string[]): Promise<RenderSession> {
-  const executablePath = chromiumPath();
+  const launchOptions = chromiumLaunchOptions();
   ensureBuild();
-  const { serveStatic } = await import('./static-server.js');
+  const { startStaticServer } = await import('../server/static.js');
   const urls = new Map<string, string>();
   const extra = new Map<string, string>();
   for (const f of new Set(headFiles)) {
@@ -94,10 +75,10 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
     urls.set(f, path);
     extra.set(path, f);
   }
-  const server = await serveStatic(join(ROOT, 'dist'), extra);
+  const server = await startStaticServer(join(ROOT, 'dist'), { extra });
   let browser: Browser | null = null;
   try {
-    browser = await chromium.launch({ executablePath, args: CHROMIUM_ARGS });
+    browser = await chromium.launch(launchOptions);
     const page: Page = await browser.newPage({ viewport: { width: 600, height: 600 }, deviceScaleFactor: 1 });
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(e.message));

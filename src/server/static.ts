@@ -1,6 +1,11 @@
+/**
+ * The project's one static file server: the results server's pages (src/server/app.ts) and a loopback
+ * server for the render command, the benchmarks and the tests ({@link startStaticServer}). One MIME table;
+ * no directory listing; no path leaves the root.
+ */
 import { createReadStream, readFileSync, statSync, type Stats } from 'node:fs';
-import type { IncomingMessage, ServerResponse } from 'node:http';
-import { extname, join, normalize, sep } from 'node:path';
+import { createServer, type IncomingMessage, type ServerResponse } from 'node:http';
+import { extname, join, normalize, resolve, sep } from 'node:path';
 import { brotliCompressSync, constants, gzipSync } from 'node:zlib';
 
 const TYPES: Readonly<Record<string, string>> = {
@@ -113,29 +118,48 @@ export function resolveStatic(root: string, urlPath: string): { path: string; st
   return undefined;
 }
 
+/** How {@link serveStatic} answers. */
+export interface StaticOptions {
+  /**
+   * Compress text and glTF files of 1 KiB or more by Accept-Encoding (brotli, else gzip), cached in
+   * memory. Default true.
+   */
+  readonly compress?: boolean;
+  /**
+   * `revalidate` (default): `no-cache`, and a year `immutable` for /assets/ (Vite's hashed files).
+   * `no-store`: nothing is cached (a loopback server whose files may change between runs).
+   */
+  readonly cache?: 'revalidate' | 'no-store';
+  /** Extra files served under fixed URL paths (URL path → file), outside `root`. Default none. */
+  readonly extra?: ReadonlyMap<string, string>;
+}
+
 /** Serves GET/HEAD of a file of `root`; returns false when there is none (the caller answers 404). */
 export function serveStatic(
   root: string,
   req: IncomingMessage,
   res: ServerResponse,
   urlPath: string,
+  o: StaticOptions = {},
 ): boolean {
-  const found = resolveStatic(root, urlPath);
+  const extra = o.extra?.get(urlPath);
+  const stat = extra === undefined ? undefined : fileAt(extra);
+  const found = extra !== undefined && stat ? { path: extra, stat } : resolveStatic(root, urlPath);
   if (!found) return false;
   const ext = extname(found.path).toLowerCase();
   const type = TYPES[ext] ?? 'application/octet-stream';
+  const compress = (o.compress ?? true) && COMPRESSIBLE.has(ext);
   const immutable = urlPath.startsWith('/assets/');
   const encoding =
-    COMPRESSIBLE.has(ext) && found.stat.size >= MIN_COMPRESS_BYTES
-      ? pickEncoding(req.headers['accept-encoding'])
-      : null;
+    compress && found.stat.size >= MIN_COMPRESS_BYTES ? pickEncoding(req.headers['accept-encoding']) : null;
   const body = encoding ? compressedFile(found.path, found.stat, encoding) : null;
   res.writeHead(200, {
     'Content-Type': type,
     'Content-Length': body ? body.length : found.stat.size,
-    'Cache-Control': immutable ? 'public, max-age=31536000, immutable' : 'no-cache',
+    'Cache-Control':
+      o.cache === 'no-store' ? 'no-store' : immutable ? 'public, max-age=31536000, immutable' : 'no-cache',
     'Last-Modified': found.stat.mtime.toUTCString(),
-    ...(COMPRESSIBLE.has(ext) ? { Vary: 'Accept-Encoding' } : {}),
+    ...(compress ? { Vary: 'Accept-Encoding' } : {}),
     ...(encoding ? { 'Content-Encoding': encoding } : {}),
   });
   if (req.method === 'HEAD') {
@@ -150,4 +174,29 @@ export function serveStatic(
   stream.on('error', () => res.destroy());
   stream.pipe(res);
   return true;
+}
+
+/**
+ * Serves `root` (and `o.extra`) on 127.0.0.1 at a free port: 404 for anything else. For the render
+ * command, the benchmarks and the tests; by default uncompressed and uncached, as a local disk would be.
+ * @param o - default `{ compress: false, cache: 'no-store' }`
+ * @returns the base URL (no trailing slash) and a function that stops the server
+ */
+export async function startStaticServer(
+  root: string,
+  o: StaticOptions = {},
+): Promise<{ url: string; close: () => Promise<void> }> {
+  const base = resolve(root);
+  const options: StaticOptions = { compress: false, cache: 'no-store', ...o };
+  const server = createServer((req, res) => {
+    const path = new URL(req.url ?? '/', 'http://x').pathname;
+    if (!serveStatic(base, req, res, path, options)) res.writeHead(404).end('not found');
+  });
+  await new Promise<void>((ok) => server.listen(0, '127.0.0.1', ok));
+  const address = server.address();
+  if (!address || typeof address === 'string') throw new Error('static server has no address');
+  return {
+    url: `http://127.0.0.1:${address.port}`,
+    close: () => new Promise((ok) => server.close(() => ok())),
+  };
 }

@@ -3,20 +3,9 @@
  * port, and Debian's chromium driven by playwright-core (nothing is downloaded).
  */
 import { execFileSync } from 'node:child_process';
-import { existsSync } from 'node:fs';
 import { chromium, type Browser, type ConsoleMessage, type Page } from 'playwright-core';
 import { preview, type PreviewServer } from 'vite';
-
-export const CHROMIUM = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
-export const CHROMIUM_ARGS = [
-  '--headless',
-  '--no-sandbox',
-  '--disable-gpu',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-];
+import { chromiumLaunchOptions } from '../../src/cli/chromium.js';
 
 const root = new URL('../..', import.meta.url).pathname;
 let built = false;
@@ -44,13 +33,9 @@ export async function serveDist(): Promise<{ url: string; close: () => Promise<v
   return { url: url.replace(/\/$/, ''), close: () => server.close() };
 }
 
-/** Launches chromium headless. */
+/** Launches chromium headless (the project's flags; `$CHROMIUM_PATH` or /usr/bin/chromium). */
 export async function launch(): Promise<Browser> {
-  if (!existsSync(CHROMIUM))
-    throw new Error(
-      `Chromium not found at ${CHROMIUM}: install the Debian package 'chromium' or set CHROMIUM_PATH`,
-    );
-  return chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS });
+  return chromium.launch(chromiumLaunchOptions());
 }
 
 /** Collects console errors and page errors of a page (GPU driver performance warnings are not errors). */
