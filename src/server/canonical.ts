@@ -1,4 +1,9 @@
-/** JSON with object keys sorted at every level: equal values give equal strings, whatever the key order. */
+/**
+ * JSON with object keys sorted at every level: equal values give equal strings, whatever the key order.
+ * The server's replay checks (src/server/store.ts) and the browser's upload queue
+ * (src/study/upload-queue.ts) both compare bodies with it. Pure: no Node APIs, so the study bundle can
+ * import it.
+ */
 export function canonicalJson(value: unknown): string {
   return JSON.stringify(value, (_key, v: unknown) => {
     if (v === null || typeof v !== 'object' || Array.isArray(v)) return v;

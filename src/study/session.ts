@@ -1,3 +1,4 @@
+import { version } from '../../package.json';
 import { hashSeed } from '../engine/index.js';
 import { labelOrder, trialOrder, type PlannedTrial } from './order.js';
 import { findCondition, type Protocol } from './protocol.js';
@@ -77,8 +78,11 @@ export interface TrialPlan {
   readonly expression: string;
 }
 
-/** emoface's version, recorded in every result. */
-export const EMOFACE_VERSION = '0.1.0';
+/**
+ * emoface's version, recorded in every result: package.json's `version`, its one home. A named JSON
+ * import, so Vite bundles only this string (not the whole package.json) and tsx/Node read the same file.
+ */
+export const EMOFACE_VERSION: string = version;
 
 /** Options of {@link createResults}. */
 export interface CreateResultsOptions {

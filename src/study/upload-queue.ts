@@ -15,6 +15,7 @@
  * await up.complete(doc.session.completedAt); // resolves once everything is on the server
  * ```
  */
+import { canonicalJson } from '../server/canonical.js';
 import type { KeyValueStorage } from './storage.js';
 
 /** Options of {@link createUploader}. Everything with a side effect can be injected for tests. */
@@ -161,17 +162,6 @@ const EMPTY: Persisted = {
   completed: false,
   rejected: [],
 };
-
-/** JSON with sorted keys, to compare two bodies. */
-function canonical(value: unknown): string {
-  return JSON.stringify(value, (_k, v: unknown) =>
-    v && typeof v === 'object' && !Array.isArray(v)
-      ? Object.fromEntries(
-          Object.entries(v as Record<string, unknown>).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)),
-        )
-      : v,
-  );
-}
 
 /**
  * Delay before retry number `failures` (1 = first retry): `baseMs · 2^(failures−1)` capped at
@@ -443,7 +433,7 @@ export function createUploader(options: UploaderOptions): Uploader {
         throw new Error(`enqueueTrial: the session is already completed (trial ${index})`);
       const queued = s.trials[String(index)];
       if (queued !== undefined) {
-        if (canonical(queued) === canonical(trial)) return;
+        if (canonicalJson(queued) === canonicalJson(trial)) return;
         throw new Error(`enqueueTrial: trial ${index} is already queued with a different body`);
       }
       const seen = s.seen.includes(index) ? s.seen : [...s.seen, index].sort((a, b) => a - b);
