@@ -1,7 +1,23 @@
 // ESLint flat config. The engine purity rule is the important one: src/engine/
-// must stay data, math and state, with time and randomness passed in.
+// must stay data, math and state, with time and randomness passed in. The import rules keep the arrows
+// pointing down: only src/render/ imports three; src/ and bench/ never import scripts/ or tests/, and
+// scripts/ never imports tests/ (tests/ may import anything). A file matched by several blocks gets the
+// last block's no-restricted-imports, so each block lists every pattern that applies to it.
 import js from '@eslint/js';
 import tseslint from 'typescript-eslint';
+
+const THREE_ONLY_IN_RENDER = { group: ['three', 'three/*'], message: 'Only src/render/ imports three.' };
+
+// Relative imports that climb out to a top-level scripts/ or tests/ folder.
+const NO_SCRIPTS_OR_TESTS = {
+  regex: '^(\\.\\./)+(scripts|tests)(/|$)',
+  message:
+    'src/ and bench/ never import scripts/ or tests/ (arrows point down): move what both need into src/.',
+};
+const NO_TESTS = {
+  regex: '^(\\.\\./)+tests(/|$)',
+  message: 'scripts/ never imports tests/ (arrows point down): move what both need into scripts/ or src/.',
+};
 
 const ENGINE_FORBIDDEN_GLOBALS = [
   'window',
@@ -48,14 +64,23 @@ export default tseslint.config(
     },
   },
   {
-    files: ['src/**/*.ts', 'tests/**/*.ts', 'scripts/**/*.ts'],
+    files: ['src/**/*.ts'],
     ignores: ['src/render/**'],
     rules: {
-      'no-restricted-imports': [
-        'error',
-        { patterns: [{ group: ['three', 'three/*'], message: 'Only src/render/ imports three.' }] },
-      ],
+      'no-restricted-imports': ['error', { patterns: [THREE_ONLY_IN_RENDER, NO_SCRIPTS_OR_TESTS] }],
     },
+  },
+  {
+    files: ['src/render/**/*.ts', 'bench/**/*.ts'],
+    rules: { 'no-restricted-imports': ['error', { patterns: [NO_SCRIPTS_OR_TESTS] }] },
+  },
+  {
+    files: ['scripts/**/*.ts'],
+    rules: { 'no-restricted-imports': ['error', { patterns: [THREE_ONLY_IN_RENDER, NO_TESTS] }] },
+  },
+  {
+    files: ['tests/**/*.ts'],
+    rules: { 'no-restricted-imports': ['error', { patterns: [THREE_ONLY_IN_RENDER] }] },
   },
   {
     files: ['src/engine/**/*.ts'],
@@ -65,7 +90,8 @@ export default tseslint.config(
         'error',
         {
           patterns: [
-            { group: ['three', 'three/*'], message: 'Only src/render/ imports three.' },
+            THREE_ONLY_IN_RENDER,
+            NO_SCRIPTS_OR_TESTS,
             {
               group: ['node:*', 'fs', 'path', 'os', 'child_process'],
               message: 'src/engine/ is pure: no Node I/O.',

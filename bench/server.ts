@@ -1,12 +1,11 @@
 /**
  * §6 Server: trial-write (PUT) latency p50/p99 and throughput with 200 concurrent simulated participants
  * on loopback, against the real server as `npm start` runs it (a child process), each participant
- * writing its trials one after another — the scenario of tests/server/load.test.ts, whose helpers this
- * reuses, timed here instead of asserted.
+ * writing its trials one after another — the scenario of tests/server/load.test.ts (both drive it with
+ * src/server/harness.ts), timed here instead of asserted.
  */
 import { Agent } from 'node:http';
-import { spawnServer } from '../tests/server/child.js';
-import { cpuMs, createSession, participant, send, tempDir } from '../tests/server/helpers.js';
+import { cpuMs, createSession, participant, send, spawnServer, tempDir } from '../src/server/harness.js';
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
 import { percentile } from './lib/stats.js';

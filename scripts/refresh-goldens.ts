@@ -5,7 +5,7 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { openRenderSession, resolveHeadFile } from '../src/cli/render.js';
-import { GOLDENS, GOLDEN_DIR } from '../tests/e2e/render-fixtures.js';
+import { GOLDENS, GOLDEN_DIR } from './goldens.js';
 
 const head = resolveHeadFile('male');
 const session = await openRenderSession([head]);

@@ -108,7 +108,8 @@ async function main(): Promise<void> {
 }
 
 main().catch((e: unknown) => {
-  const usage = e instanceof TypeError && String((e as NodeJS.ErrnoException).code).startsWith('ERR_PARSE_ARGS');
+  const usage =
+    e instanceof TypeError && String((e as NodeJS.ErrnoException).code).startsWith('ERR_PARSE_ARGS');
   console.error(usage ? `snap-head: ${(e as Error).message}\n${USAGE}` : e);
   process.exit(usage ? 2 : 1);
 });

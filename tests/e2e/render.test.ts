@@ -4,7 +4,7 @@ import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
 import { openRenderSession, resolveHeadFile, type RenderSession } from '../../src/cli/render.js';
-import { GOLDENS, GOLDEN_DIR } from './render-fixtures.js';
+import { GOLDENS, GOLDEN_DIR } from '../../scripts/goldens.js';
 
 let session: RenderSession;
 const male = resolveHeadFile('male');

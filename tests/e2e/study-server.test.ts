@@ -8,7 +8,8 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer, type RunningServer } from '../../src/server/server.js';
 import { DEFAULT_PROTOCOL, type Protocol } from '../../src/study/protocol.js';
 import type { ResultsDocument } from '../../src/study/session.js';
-import { ADMIN, exportAll, tempDir, testConfig } from '../server/helpers.js';
+import { ADMIN, tempDir } from '../../src/server/harness.js';
+import { exportAll, testConfig } from '../server/helpers.js';
 import { buildOnce, launch } from './browser.js';
 
 const root = new URL('../..', import.meta.url).pathname;

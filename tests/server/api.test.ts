@@ -2,7 +2,8 @@ import { readFileSync } from 'node:fs';
 import { afterEach, describe, expect, it } from 'vitest';
 import { ROUTES } from '../../src/server/api.js';
 import { CSV_COLUMNS } from '../../src/server/export.js';
-import { ADMIN, call, createSession, exportAll, exportValidator, participant, startTest } from './helpers.js';
+import { ADMIN, call, createSession, participant } from '../../src/server/harness.js';
+import { exportAll, exportValidator, startTest } from './helpers.js';
 
 let server: Awaited<ReturnType<typeof startTest>> | undefined;
 afterEach(async () => {

@@ -3,7 +3,7 @@ import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
 import { buildReason } from '../../src/server/build.js';
 import { loadConfig } from '../../src/server/config.js';
-import { tempDir } from './helpers.js';
+import { tempDir } from '../../src/server/harness.js';
 
 const cleanups: (() => void)[] = [];
 afterEach(() => cleanups.splice(0).forEach((c) => c()));

@@ -1,6 +1,14 @@
 import { afterAll, describe, expect, it } from 'vitest';
-import { spawnServer, type ChildServer } from './child.js';
-import { ADMIN, call, createSession, exportAll, participant, tempDir } from './helpers.js';
+import {
+  ADMIN,
+  call,
+  createSession,
+  participant,
+  spawnServer,
+  tempDir,
+  type ChildServer,
+} from '../../src/server/harness.js';
+import { exportAll } from './helpers.js';
 import type { TrialRecord } from '../../src/study/session.js';
 
 const CLIENTS = 24;

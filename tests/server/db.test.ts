@@ -1,7 +1,7 @@
 import { afterEach, describe, expect, it } from 'vitest';
 import { openDatabase } from '../../src/server/db.js';
 import { GroupWriter } from '../../src/server/writer.js';
-import { tempDir } from './helpers.js';
+import { tempDir } from '../../src/server/harness.js';
 
 const cleanups: (() => void)[] = [];
 afterEach(() => cleanups.splice(0).forEach((c) => c()));

@@ -1,7 +1,16 @@
 import { Agent } from 'node:http';
 import { afterAll, describe, expect, it } from 'vitest';
-import { spawnServer, type ChildServer } from './child.js';
-import { cpuMs, createSession, exportAll, participant, percentile, send, tempDir } from './helpers.js';
+import { percentile } from '../../bench/lib/stats.js';
+import {
+  cpuMs,
+  createSession,
+  participant,
+  send,
+  spawnServer,
+  tempDir,
+  type ChildServer,
+} from '../../src/server/harness.js';
+import { exportAll } from './helpers.js';
 
 /** 200 simulated participants, each writing its 61 trials one after another, all at once, on loopback. */
 const PARTICIPANTS = 200;

@@ -4,7 +4,8 @@ import { safeEqual, SessionTokens } from '../../src/server/auth.js';
 import { createApp } from '../../src/server/app.js';
 import type { ResultsStore } from '../../src/server/store.js';
 import { RateLimiter } from '../../src/server/ratelimit.js';
-import { call, participant, startTest } from './helpers.js';
+import { call, participant } from '../../src/server/harness.js';
+import { startTest } from './helpers.js';
 
 let server: Awaited<ReturnType<typeof startTest>> | undefined;
 afterEach(async () => {

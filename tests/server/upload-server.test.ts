@@ -3,7 +3,8 @@ import { createRng } from '../../src/engine/index.js';
 import { startServer } from '../../src/server/server.js';
 import { memoryStorage } from '../../src/study/storage.js';
 import { createUploader } from '../../src/study/upload.js';
-import { exportAll, participant, startTest, testConfig } from './helpers.js';
+import { participant } from '../../src/server/harness.js';
+import { exportAll, startTest, testConfig } from './helpers.js';
 
 const cleanups: (() => Promise<void>)[] = [];
 afterAll(async () => {

@@ -1,5 +1,6 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { ADMIN, call, createSession, exportAll, participant, startTest } from './helpers.js';
+import { ADMIN, call, createSession, participant } from '../../src/server/harness.js';
+import { exportAll, startTest } from './helpers.js';
 
 let server: Awaited<ReturnType<typeof startTest>>;
 const p = participant('bad-input');
