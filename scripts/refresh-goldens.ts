@@ -4,7 +4,8 @@
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { openRenderSession, resolveHeadFile } from '../src/cli/render.js';
+import { resolveHeadFile } from '../src/cli/render-batch.js';
+import { openRenderSession } from '../src/cli/render.js';
 import { GOLDENS, GOLDEN_DIR } from './goldens.js';
 
 const head = resolveHeadFile('male');

@@ -10,7 +10,7 @@ import { basename, dirname, join, resolve } from 'node:path';
 import { chromium, type Browser, type Page } from 'playwright-core';
 import { EMOFACE_VERSION } from '../study/session.js';
 import { chromiumLaunchOptions } from './chromium.js';
-import { UsageError, defaultJob, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
+import { UsageError, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
 import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
 import type { PageJob } from './render-page.js';
 
@@ -274,5 +274,3 @@ if (isMain) {
     },
   );
 }
-
-export { defaultJob, expandBatch, resolveHeadFile };

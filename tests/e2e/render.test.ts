@@ -3,7 +3,8 @@ import { join } from 'node:path';
 import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
-import { openRenderSession, resolveHeadFile, type RenderSession } from '../../src/cli/render.js';
+import { resolveHeadFile } from '../../src/cli/render-batch.js';
+import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
 import { GOLDENS, GOLDEN_DIR } from '../../scripts/goldens.js';
 
 let session: RenderSession;
