@@ -1,6 +1,6 @@
 import type Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
-import { canonicalJson } from './canonical.js';
+import { canonicalJson } from '../study/canonical.js';
 import { HttpError } from './http.js';
 import { GroupWriter } from './writer.js';
 

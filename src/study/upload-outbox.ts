@@ -3,6 +3,7 @@
  * session's creation, each trial, the completion — as one JSON document kept in storage, with the
  * requests refused for good. Pure state transitions; upload-queue.ts persists and sends them.
  */
+import { canonicalJson } from './canonical.js';
 import type { KeyValueStorage } from './storage.js';
 
 /** What the server returns when a session is created. */
@@ -70,17 +71,6 @@ export function loadOutbox(storage: KeyValueStorage, key: string): Outbox {
 /** Stores the outbox under `key`; a full storage throws. */
 export function saveOutbox(storage: KeyValueStorage, key: string, s: Outbox): void {
   storage.setItem(key, JSON.stringify(s));
-}
-
-/** JSON with sorted keys, to compare two bodies. */
-export function canonical(value: unknown): string {
-  return JSON.stringify(value, (_k, v: unknown) =>
-    v && typeof v === 'object' && !Array.isArray(v)
-      ? Object.fromEntries(
-          Object.entries(v as Record<string, unknown>).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)),
-        )
-      : v,
-  );
 }
 
 /** Number of requests not yet acknowledged (creation + trials + completion). */
@@ -173,7 +163,7 @@ export function queueTrial(s: Outbox, index: number, trial: unknown): Outbox {
     throw new Error(`enqueueTrial: the session is already completed (trial ${index})`);
   const queued = s.trials[String(index)];
   if (queued !== undefined) {
-    if (canonical(queued) === canonical(trial)) return s;
+    if (canonicalJson(queued) === canonicalJson(trial)) return s;
     throw new Error(`enqueueTrial: trial ${index} is already queued with a different body`);
   }
   const seen = s.seen.includes(index) ? s.seen : [...s.seen, index].sort((a, b) => a - b);
