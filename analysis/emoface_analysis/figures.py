@@ -1,7 +1,8 @@
 """The paper's figures (section 3), one function each: ``f(cells, ax=None, ...) -> Axes``.
 
-``cells`` is the output of :func:`emoface_analysis.analyses.cell_means`. Bars and points are
-means over participants; error bars are 95 % confidence intervals of the mean
+``cells`` is the output of :func:`emoface_analysis.means.cell_means`. Bars and points are
+means over participants, with the analyses' complete-case rule (:mod:`.means`: a participant
+counts only with every cell of the conditions a figure shows); error bars are 95 % confidence intervals of the mean
 (t distribution, n − 1 df). Expressions are in alphabetical order, as in the paper's tables.
 """
 
@@ -17,7 +18,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from .analyses import FACTORS, PROFILE_CONDITIONS  # noqa: E402
+from .factors import DI_CELLS, FACTORS, PROFILE_CONDITIONS  # noqa: E402
+from .means import complete_participants, condition_means, factor_means, profile_means  # noqa: E402
 
 __all__ = [
     "mean_ci",
@@ -40,15 +42,8 @@ RED = "#c0392b"
 BLUE = "#2e6da4"
 LOW_HIGH = {"low": GRAY, "high": RED}
 
-_NON_LABELS = {
-    "participant",
-    "condition_id",
-    "expression",
-    "naturalness",
-    "nrShows",
-    "mean_intensity",
-    "target_intensity",
-}
+#: cell_means columns that are not rating labels.
+_NON_LABELS = {"participant", "condition_id", "expression", "naturalness", "nrShows", "mean_intensity", "target_intensity"}
 
 
 def _labels(cells: pd.DataFrame) -> list[str]:
@@ -76,10 +71,15 @@ def mean_ci(x: Sequence[float] | pd.Series, level: float = 0.95) -> tuple[float,
     return float(a.mean()), float(half)
 
 
-def _pe(cells: pd.DataFrame, conds, cols) -> pd.DataFrame:
-    """participant × expression means over ``conds``."""
-    sub = cells[cells["condition_id"].isin(conds)]
-    return sub.groupby(["participant", "expression"])[cols].mean().reset_index()
+def _pe(cells: pd.DataFrame, cols) -> pd.DataFrame:
+    """participant × expression means over conditions 1–3 (:func:`.means.profile_means`), as columns."""
+    return profile_means(cells, cols).reset_index()
+
+
+def _low_high(cells: pd.DataFrame, cols) -> tuple[tuple[str, pd.DataFrame], ...]:
+    """("low", means), ("high", means): participant × expression means of both intensity levels."""
+    a, b = factor_means(cells, FACTORS["intensity"], cols, by_expression=True)
+    return (("low", a.reset_index()), ("high", b.reset_index()))
 
 
 def _n_note(ax, n: int, extra: str = "") -> None:
@@ -115,13 +115,12 @@ def fig2_distance_intensity(cells: pd.DataFrame, ax=None, label: str = "sad"):
     ax = _ax(ax, (6.5, 4.2))
     cond = {("1 m", "low"): 4, ("1 m", "high"): 1, ("3 m", "low"): 5, ("3 m", "high"): 2}
     xs = {"low": 0, "high": 1}
-    n = 0
+    means = condition_means(cells, tuple(DI_CELLS), [label], by_expression=False)
+    n = len(means[1])
     for dist, color, marker, dx in (("1 m", BLUE, "o", -0.03), ("3 m", RED, "s", 0.03)):
         ms, hs = [], []
         for inten in ("low", "high"):
-            v = cells[cells["condition_id"] == cond[(dist, inten)]].groupby("participant")[label].mean()
-            n = max(n, len(v))
-            m, h = mean_ci(v)
+            m, h = mean_ci(means[cond[(dist, inten)]][label])
             ms.append(m)
             hs.append(h)
         ax.errorbar(
@@ -152,10 +151,8 @@ def fig3_target_low_high(cells: pd.DataFrame, ax=None):
     ax = _ax(ax)
     exprs = _expressions(cells)
     series = {}
-    f = FACTORS["intensity"]
     n = 0
-    for name, conds in (("low", f.a_conditions), ("high", f.b_conditions)):
-        pe = _pe(cells, conds, ["target_intensity"])
+    for name, pe in _low_high(cells, ["target_intensity"]):
         mh = [mean_ci(pe.loc[pe["expression"] == e, "target_intensity"]) for e in exprs]
         n = pe["participant"].nunique()
         series[name] = ([m for m, _ in mh], [h for _, h in mh])
@@ -173,11 +170,9 @@ def fig4_label_low_high(cells: pd.DataFrame, ax=None, label: str = "angry"):
     expression at low (gray) and high (red) intensity, each over both distances."""
     ax = _ax(ax)
     exprs = _expressions(cells)
-    f = FACTORS["intensity"]
     series = {}
     n = 0
-    for name, conds in (("low", f.a_conditions), ("high", f.b_conditions)):
-        pe = _pe(cells, conds, [label])
+    for name, pe in _low_high(cells, [label]):
         mh = [mean_ci(pe.loc[pe["expression"] == e, label]) for e in exprs]
         n = pe["participant"].nunique()
         series[name] = ([m for m, _ in mh], [h for _, h in mh])
@@ -193,7 +188,7 @@ def fig4_label_low_high(cells: pd.DataFrame, ax=None, label: str = "angry"):
 def _single(cells, col, ax, title, ylabel, color=BLUE, ylim=(0, 1)):
     ax = _ax(ax)
     exprs = _expressions(cells)
-    pe = _pe(cells, PROFILE_CONDITIONS, [col])
+    pe = _pe(cells, [col])
     mh = [mean_ci(pe.loc[pe["expression"] == e, col]) for e in exprs]
     _bars(ax, exprs, {col: ([m for m, _ in mh], [h for _, h in mh])}, {col: color})
     if ylim:
@@ -216,7 +211,7 @@ def fig6_target_average(cells: pd.DataFrame, ax=None):
     """
     ax = _ax(ax)
     exprs = _expressions(cells)
-    pe = _pe(cells, PROFILE_CONDITIONS, ["target_intensity", "mean_intensity"])
+    pe = _pe(cells, ["target_intensity", "mean_intensity"])
     series = {}
     for col, name in (("target_intensity", "target intensity"), ("mean_intensity", "average intensity (10 labels)")):
         mh = [mean_ci(pe.loc[pe["expression"] == e, col]) for e in exprs]
@@ -237,7 +232,7 @@ def fig7_profile(cells: pd.DataFrame, expression: str, ax=None):
     """
     ax = _ax(ax, (5.0, 3.2))
     labels = sorted(_labels(cells))
-    pe = _pe(cells, PROFILE_CONDITIONS, labels)
+    pe = _pe(cells, labels)
     pe = pe[pe["expression"] == expression]
     mh = [mean_ci(pe[lab]) for lab in labels]
     colors = [RED if lab == expression else GRAY for lab in labels]
@@ -272,7 +267,7 @@ def fig7_profiles(cells: pd.DataFrame):
             ax.set_ylabel("")
     for ax in axes[len(exprs) :]:
         ax.set_visible(False)
-    n = cells[cells["condition_id"].isin(PROFILE_CONDITIONS)]["participant"].nunique()
+    n = len(complete_participants(cells, PROFILE_CONDITIONS))
     fig.suptitle(
         f"Fig. 7  Rating profile of each expression (red: the target label; n = {n}, conditions 1–3, 95% CI)",
         x=0.01,
@@ -287,7 +282,7 @@ def label_in_expressions(cells: pd.DataFrame, label: str, ax=None, title: str | 
     expression in red."""
     ax = _ax(ax)
     exprs = _expressions(cells)
-    pe = _pe(cells, PROFILE_CONDITIONS, [label])
+    pe = _pe(cells, [label])
     mh = [mean_ci(pe.loc[pe["expression"] == e, label]) for e in exprs]
     x = np.arange(len(exprs))
     ax.bar(
@@ -339,7 +334,7 @@ def confusion_heatmap(cells: pd.DataFrame, ax=None):
     ax = _ax(ax, (7.5, 6.2))
     labels = sorted(_labels(cells))
     exprs = _expressions(cells)
-    pe = _pe(cells, PROFILE_CONDITIONS, labels)
+    pe = _pe(cells, labels)
     m = pe.groupby("expression")[labels].mean().reindex(exprs)
     im = ax.imshow(m.to_numpy(), cmap="Reds", vmin=0, vmax=max(0.6, float(np.nanmax(m.to_numpy()))))
     ax.set_xticks(range(len(labels)), labels, rotation=45, ha="right")

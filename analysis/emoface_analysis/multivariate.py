@@ -6,7 +6,9 @@ import numpy as np
 import pandas as pd
 import pingouin as pg
 
-from .factors import DI_CELLS, FACTORS, _level_means, _pair, _quiet
+from .factors import DI_CELLS, FACTORS
+from .means import condition_means, factor_means
+from .stattools import quiet
 from .tidy import Design
 
 __all__ = ["hotelling_one_sample", "multivariate_tests"]
@@ -25,7 +27,7 @@ def hotelling_one_sample(d: pd.DataFrame) -> dict:
     n, p = x.shape
     if n <= p:
         return dict(T2=np.nan, F=np.nan, df1=p, df2=n - p, p=np.nan, n=n, dropped=",".join(dropped))
-    res = _quiet(pg.multivariate_ttest, x)
+    res = quiet(pg.multivariate_ttest, x)
     return dict(
         T2=float(res["T2"].iloc[0]),
         F=float(res["F"].iloc[0]),
@@ -39,11 +41,7 @@ def hotelling_one_sample(d: pd.DataFrame) -> dict:
 
 def _di_contrasts(cells: pd.DataFrame, outcomes: list[str]) -> dict[str, pd.DataFrame]:
     """Per participant, the 2 × 2 contrasts on means over expressions (level a − level b)."""
-    m = {cid: _level_means(cells, (cid,), outcomes, False) for cid in DI_CELLS}
-    idx = m[1].index
-    for cid in DI_CELLS:
-        idx = idx.intersection(m[cid].index)
-    m = {cid: v.loc[idx] for cid, v in m.items()}
+    m = condition_means(cells, tuple(DI_CELLS), outcomes, by_expression=False)
     return {
         # 1 m − 3 m, averaged over intensity
         "distance": (m[1] + m[4]) / 2 - (m[2] + m[5]) / 2,
@@ -69,7 +67,7 @@ def multivariate_tests(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
     """
     out = []
     for name in ("morphology", "view"):
-        a, b = _pair(cells, FACTORS[name], design.mv_outcomes, by_expression=False)
+        a, b = factor_means(cells, FACTORS[name], design.mv_outcomes, by_expression=False)
         out.append({"effect": name, **hotelling_one_sample(a - b)})
     for name, d in _di_contrasts(cells, design.mv_outcomes).items():
         out.append({"effect": name, **hotelling_one_sample(d)})

@@ -6,19 +6,19 @@ from __future__ import annotations
 import pandas as pd
 import pingouin as pg
 
-from .factors import (
-    DI_CELLS,
-    FACTORS,
-    _level_means,
-    _long_levels,
-    _num,
-    _pair,
-    _paired,
-    _quiet,
-)
+from .factors import DI_CELLS, FACTORS, Factor
+from .means import condition_means, factor_means
+from .stattools import paired_t, pg_value, quiet
 from .tidy import Design
 
 __all__ = ["main_effects", "factorial_effects", "expression_interactions", "paired_tests"]
+
+
+def _long_levels(a: pd.DataFrame, b: pd.DataFrame, factor: Factor, outcome: str) -> pd.DataFrame:
+    # the dv is called "value": pingouin pivots on level names, which may equal an outcome's name
+    la = a[[outcome]].rename(columns={outcome: "value"}).reset_index().assign(**{factor.name: factor.a})
+    lb = b[[outcome]].rename(columns={outcome: "value"}).reset_index().assign(**{factor.name: factor.b})
+    return pd.concat([la, lb], ignore_index=True)
 
 
 def _rm_row(aov: pd.DataFrame, source: str) -> pd.Series:
@@ -37,11 +37,11 @@ def main_effects(cells: pd.DataFrame, design: Design, factor: str) -> pd.DataFra
         effect, outcome, mean_a, mean_b, F, df1, df2, p, n (mean_a/mean_b: level a and b means).
     """
     f = FACTORS[factor]
-    a, b = _pair(cells, f, design.outcomes, by_expression=False)
+    a, b = factor_means(cells, f, design.outcomes, by_expression=False)
     rows = []
     for o in design.outcomes:
         long = _long_levels(a, b, f, o)
-        aov = _quiet(pg.rm_anova, data=long, dv="value", within=f.name, subject="participant", detailed=True)
+        aov = quiet(pg.rm_anova, data=long, dv="value", within=f.name, subject="participant", detailed=True)
         r = _rm_row(aov, f.name)
         err = _rm_row(aov, "Error")
         rows.append(
@@ -50,10 +50,10 @@ def main_effects(cells: pd.DataFrame, design: Design, factor: str) -> pd.DataFra
                 outcome=o,
                 mean_a=float(a[o].mean()),
                 mean_b=float(b[o].mean()),
-                F=_num(r, "F"),
+                F=pg_value(r, "F"),
                 df1=int(r["DF"]),
                 df2=int(err["DF"]),
-                p=_num(r, "p-unc"),
+                p=pg_value(r, "p-unc"),
                 n=len(a),
             )
         )
@@ -72,10 +72,8 @@ def factorial_effects(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
         effect (distance, intensity, distance:intensity), outcome, mean_a, mean_b, F, df1, df2, p, n.
         For the interaction, mean_a/mean_b are the low − high differences at 1 m and at 3 m.
     """
-    m = {cid: _level_means(cells, (cid,), design.outcomes, False) for cid in DI_CELLS}
+    m = condition_means(cells, tuple(DI_CELLS), design.outcomes, by_expression=False)
     idx = m[1].index
-    for cid in DI_CELLS:
-        idx = idx.intersection(m[cid].index)
     rows = []
     for o in design.outcomes:
         long = pd.concat(
@@ -85,7 +83,7 @@ def factorial_effects(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
             ],
             ignore_index=True,
         )
-        aov = _quiet(pg.rm_anova, data=long, dv="value", within=["distance", "intensity"], subject="participant")
+        aov = quiet(pg.rm_anova, data=long, dv="value", within=["distance", "intensity"], subject="participant")
         aov = aov.set_index("Source")
         means = {
             "distance": ((m[1][o] + m[4][o]) / 2, (m[2][o] + m[5][o]) / 2),
@@ -105,10 +103,10 @@ def factorial_effects(cells: pd.DataFrame, design: Design) -> pd.DataFrame:
                     outcome=o,
                     mean_a=float(ma.loc[idx].mean()),
                     mean_b=float(mb.loc[idx].mean()),
-                    F=_num(r, "F"),
+                    F=pg_value(r, "F"),
                     df1=int(r["ddof1"]),
                     df2=int(r["ddof2"]),
-                    p=_num(r, "p-unc"),
+                    p=pg_value(r, "p-unc"),
                     n=len(idx),
                 )
             )
@@ -129,26 +127,26 @@ def expression_interactions(cells: pd.DataFrame, design: Design, factor: str) ->
         p_gg, n.
     """
     f = FACTORS[factor]
-    a, b = _pair(cells, f, design.outcomes, by_expression=True)
+    a, b = factor_means(cells, f, design.outcomes, by_expression=True)
     n = a.index.get_level_values("participant").nunique()
     rows = []
     for o in design.outcomes:
         long = _long_levels(a, b, f, o)
-        aov = _quiet(pg.rm_anova, data=long, dv="value", within=[f.name, "expression"], subject="participant")
+        aov = quiet(pg.rm_anova, data=long, dv="value", within=[f.name, "expression"], subject="participant")
         r = aov.set_index("Source").loc[f"{f.name} * expression"]
-        eps = _num(r, "eps")
+        eps = pg_value(r, "eps")
         rows.append(
             dict(
                 effect=f"{factor}:expression",
                 outcome=o,
-                F=_num(r, "F"),
+                F=pg_value(r, "F"),
                 df1=int(r["ddof1"]),
                 df2=int(r["ddof2"]),
                 eps=eps,
                 df1_gg=float(r["ddof1"]) * eps,
                 df2_gg=float(r["ddof2"]) * eps,
-                p=_num(r, "p-unc"),
-                p_gg=_num(r, "p-GG-corr"),
+                p=pg_value(r, "p-unc"),
+                p_gg=pg_value(r, "p-GG-corr"),
                 n=n,
             )
         )
@@ -164,7 +162,7 @@ def paired_tests(cells: pd.DataFrame, design: Design, factor: str) -> pd.DataFra
         effect, expression, outcome, mean_a, mean_b, t, df, p, dz (Cohen's d of the differences), n.
     """
     f = FACTORS[factor]
-    a, b = _pair(cells, f, design.outcomes, by_expression=True)
+    a, b = factor_means(cells, f, design.outcomes, by_expression=True)
     rows = []
     for e in design.expressions:
         ae, be = a.xs(e, level="expression"), b.xs(e, level="expression")
@@ -176,7 +174,7 @@ def paired_tests(cells: pd.DataFrame, design: Design, factor: str) -> pd.DataFra
                     outcome=o,
                     mean_a=float(ae[o].mean()),
                     mean_b=float(be[o].mean()),
-                    **_paired(ae[o], be[o]),
+                    **paired_t(ae[o], be[o]),
                     n=len(ae),
                 )
             )

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from emoface_analysis.analyses import cell_means  # noqa: E402
+from emoface_analysis.means import cell_means  # noqa: E402
 from emoface_analysis.io import load_inputs  # noqa: E402
 from emoface_analysis.cli import main  # noqa: E402
 from emoface_analysis.tidy import trials_frame  # noqa: E402

@@ -256,10 +256,10 @@ def test_hotelling_equals_statsmodels_manova(fixture_cells, fixture_results):
     import pandas as pd
     from statsmodels.multivariate.manova import MANOVA
 
-    from emoface_analysis.analyses import FACTORS, _pair
+    from emoface_analysis import FACTORS, factor_means
 
     cells, design = fixture_cells
-    a, b = _pair(cells, FACTORS["view"], design.mv_outcomes, by_expression=False)
+    a, b = factor_means(cells, FACTORS["view"], design.mv_outcomes, by_expression=False)
     d = (a - b).reset_index(drop=True)
     m = MANOVA(endog=d.to_numpy(), exog=pd.DataFrame({"const": [1.0] * len(d)}))
     res = m.mv_test().results

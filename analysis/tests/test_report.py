@@ -11,8 +11,8 @@ import pytest
 
 from emoface_analysis import figures as F
 from emoface_analysis.cli import main
-from emoface_analysis.pipeline import paper_values
-from emoface_analysis.report import STATS_KEYS
+from emoface_analysis.paper import paper_values
+from emoface_analysis.registry import stats_keys
 
 FIXTURE = Path(__file__).parent / "fixtures" / "sim19-export.json"
 
@@ -39,7 +39,7 @@ def test_stats_json_keys(report):
     s = json.loads((report / "stats.json").read_text())
     assert s["schema"] == "emoface-analysis-stats/1"
     assert s["n_participants"] == 19 and s["n_trials"] == 1140
-    for k in STATS_KEYS:
+    for k in stats_keys():
         assert k in s, k
     assert len(s["table2"]) == 10 and len(s["table3"]) == 14 and len(s["table4"]) == 10
     assert len(s["expression_pairwise"]) == 3 * 45 and len(s["uniqueness"]) == 90
@@ -166,7 +166,7 @@ def test_analyze_script_runs_the_cli():
 
 
 def test_agreement_with_the_paper(report):
-    from emoface_analysis.pipeline import paper_significant
+    from emoface_analysis.paper import paper_significant
 
     assert [paper_significant(p) for p in ("ns", "<0.05", "<0.02", "<0.001", 0.05, 0.08, None)] == [
         False,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from emoface_analysis.analyses import (
+from emoface_analysis import (
     cell_means,
     factorial_effects,
     main_effects,

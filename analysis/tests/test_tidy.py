@@ -46,7 +46,7 @@ def test_long_frame(fixture_trials):
 
 
 def test_incomplete_participant_is_left_out_only_where_needed(fixture_trials):
-    from emoface_analysis.analyses import cell_means, main_effects, multivariate_tests, table3
+    from emoface_analysis import cell_means, main_effects, multivariate_tests, table3
 
     trials, design = fixture_trials
     gone = (trials["participant"] == "sim-004") & (trials["condition_id"] == 6) & (trials["expression"] == "joy")
