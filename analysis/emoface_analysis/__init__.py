@@ -16,11 +16,9 @@ analysis), :mod:`.registry` (the list of analyses that drives everything), :mod:
 :mod:`.report`, :mod:`.figures`.
 """
 
-__version__ = "0.1.0"
-
-from .factors import DI_CELLS, FACTORS, PROFILE_CONDITIONS, Factor, check_paper_design  # noqa: E402
-from .io import InputError, load_inputs, validate_document  # noqa: E402
-from .means import (  # noqa: E402
+from .factors import DI_CELLS, FACTORS, PROFILE_CONDITIONS, Factor, check_paper_design
+from .io import InputError, load_inputs, validate_document
+from .means import (
     cell_means,
     complete_participants,
     condition_means,
@@ -28,13 +26,13 @@ from .means import (  # noqa: E402
     participant_means,
     profile_means,
 )
-from .multivariate import hotelling_one_sample, multivariate_tests  # noqa: E402
-from .paper import PaperColumns, paper_significant, paper_values, with_paper_values  # noqa: E402
-from .pipeline import Results, run_all  # noqa: E402
-from .registry import ANALYSES, Analysis, Context, Section, register, stats_keys, unregister  # noqa: E402
-from .simulate import Effects, simulate_study  # noqa: E402
-from .stattools import paired_t  # noqa: E402
-from .tables import (  # noqa: E402
+from .multivariate import hotelling_one_sample, multivariate_tests
+from .paper import PaperColumns, paper_significant, paper_values, with_paper_values
+from .pipeline import Results, run_all
+from .registry import ANALYSES, Analysis, Context, Section, register, stats_keys, unregister
+from .simulate import Effects, simulate_study
+from .stattools import paired_t
+from .tables import (
     PAIRWISE_OUTCOMES,
     correlation,
     expression_pairwise,
@@ -45,8 +43,10 @@ from .tables import (  # noqa: E402
     uniqueness,
     uniqueness_summary,
 )
-from .tidy import long_frame, trials_frame  # noqa: E402
-from .univariate import expression_interactions, factorial_effects, main_effects, paired_tests  # noqa: E402
+from .tidy import long_frame, trials_frame
+from .univariate import expression_interactions, factorial_effects, main_effects, paired_tests
+
+__version__ = "0.1.0"
 
 __all__ = [
     "ANALYSES",

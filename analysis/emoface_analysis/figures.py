@@ -43,7 +43,15 @@ BLUE = "#2e6da4"
 LOW_HIGH = {"low": GRAY, "high": RED}
 
 #: cell_means columns that are not rating labels.
-_NON_LABELS = {"participant", "condition_id", "expression", "naturalness", "nrShows", "mean_intensity", "target_intensity"}
+_NON_LABELS = {
+    "participant",
+    "condition_id",
+    "expression",
+    "naturalness",
+    "nrShows",
+    "mean_intensity",
+    "target_intensity",
+}
 
 
 def _labels(cells: pd.DataFrame) -> list[str]:

@@ -156,7 +156,9 @@ ANALYSES: list[Analysis] = [
         Section(
             "Table 2. Target intensity, low vs high intensity",
             "table2",
-            S.table(["expression", "low", "high", "t", "df", "p", "paper_low", "paper_high", "paper_t", "paper_p", "agrees"]),
+            S.table(
+                ["expression", "low", "high", "t", "df", "p", "paper_low", "paper_high", "paper_t", "paper_p", "agrees"]
+            ),
         ),
     ),
     Analysis(
@@ -168,7 +170,19 @@ ANALYSES: list[Analysis] = [
             "Table 3. Effect of expression on every outcome (Greenhouse–Geisser), conditions 1–3",
             "table3",
             S.table(
-                ["outcome", "eps", "df", "error_df", "F", "p", "paper_df", "paper_error_df", "paper_F", "paper_p", "agrees"]
+                [
+                    "outcome",
+                    "eps",
+                    "df",
+                    "error_df",
+                    "F",
+                    "p",
+                    "paper_df",
+                    "paper_error_df",
+                    "paper_F",
+                    "paper_p",
+                    "agrees",
+                ]
             ),
         ),
     ),
@@ -254,9 +268,7 @@ def register(analysis: Analysis, *, after: str | None = None) -> Analysis:
     """
     keys = [a.key for a in ANALYSES]
     if analysis.key in keys or analysis.key in RESERVED_KEYS:
-        raise ValueError(
-            f"analysis key {analysis.key!r} is taken; registered: {keys}, reserved: {list(RESERVED_KEYS)}"
-        )
+        raise ValueError(f"analysis key {analysis.key!r} is taken; registered: {keys}, reserved: {list(RESERVED_KEYS)}")
     if after is None:
         ANALYSES.append(analysis)
     elif after in keys:
@@ -278,4 +290,3 @@ def unregister(key: str) -> Analysis:
 def stats_keys() -> dict[str, str]:
     """stats.json's analysis keys, in order, with what each holds (documented in docs/analysis.md)."""
     return {a.key: a.description for a in ANALYSES}
-

@@ -61,7 +61,6 @@ class Design:
         self.labels = [lab["id"] for lab in protocol["labels"]]
         self.expressions = list(protocol["expressions"])
         self.conditions = {c["id"]: c for c in protocol["conditions"]}
-        self.gains = dict(protocol["gains"])
         self.points = protocol["scale"]["points"]
         self.naturalness_points = protocol["naturalness"]["points"]
         self.outcomes = self.labels + ["naturalness", "nrShows", "mean_intensity", "target_intensity"]

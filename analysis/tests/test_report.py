@@ -22,7 +22,7 @@ def report(report_run):
     return report_run[0]
 
 
-def test_report_files(report, capfd):
+def test_report_files(report):
     for name in ("report.md", "report.html", "stats.json", "trials.csv", "trials-long.csv"):
         assert (report / name).stat().st_size > 0, name
     for stem in F.REPORT_FIGURES:
