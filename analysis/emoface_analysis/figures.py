@@ -84,12 +84,6 @@ def _pe(cells: pd.DataFrame, cols) -> pd.DataFrame:
     return profile_means(cells, cols).reset_index()
 
 
-def _low_high(cells: pd.DataFrame, cols) -> tuple[tuple[str, pd.DataFrame], ...]:
-    """("low", means), ("high", means): participant × expression means of both intensity levels."""
-    a, b = factor_means(cells, FACTORS["intensity"], cols, by_expression=True)
-    return (("low", a.reset_index()), ("high", b.reset_index()))
-
-
 def _n_note(ax, n: int, extra: str = "") -> None:
     ax.set_title(f"n = {n} participants; error bars: 95% CI{extra}", loc="right", fontsize=8, color="#555555")
 
@@ -151,46 +145,39 @@ def fig2_distance_intensity(cells: pd.DataFrame, ax=None, label: str = "sad"):
     return ax
 
 
+def _low_high_bars(cells: pd.DataFrame, col: str, ax, title: str, ylabel: str):
+    """Bars of ``col`` per expression at low (gray) and high (red) intensity, each level over
+    both distances (participants complete in conditions 1, 2, 4, 5)."""
+    ax = _ax(ax)
+    exprs = _expressions(cells)
+    a, b = factor_means(cells, FACTORS["intensity"], [col], by_expression=True)
+    series = {}
+    for name, pe in (("low", a.reset_index()), ("high", b.reset_index())):
+        mh = [mean_ci(pe.loc[pe["expression"] == e, col]) for e in exprs]
+        series[name] = ([m for m, _ in mh], [h for _, h in mh])
+    _bars(ax, exprs, series, LOW_HIGH)
+    ax.set_ylim(0, 1)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, loc="left", fontsize=10)
+    ax.legend(title="intensity", frameon=False, loc="upper left", ncols=2)
+    _n_note(ax, a.index.get_level_values("participant").nunique())
+    return ax
+
+
 def fig3_target_low_high(cells: pd.DataFrame, ax=None):
     """Fig. 3: target intensity per expression at low (gray) and high (red) intensity, 95 % CIs.
 
     Each level averaged over both distances (low: conditions 4, 5; high: 1, 2).
     """
-    ax = _ax(ax)
-    exprs = _expressions(cells)
-    series = {}
-    n = 0
-    for name, pe in _low_high(cells, ["target_intensity"]):
-        mh = [mean_ci(pe.loc[pe["expression"] == e, "target_intensity"]) for e in exprs]
-        n = pe["participant"].nunique()
-        series[name] = ([m for m, _ in mh], [h for _, h in mh])
-    _bars(ax, exprs, series, LOW_HIGH)
-    ax.set_ylim(0, 1)
-    ax.set_ylabel("target intensity (0–1)")
-    ax.set_title("Fig. 3  Target intensity, low vs high intensity", loc="left", fontsize=10)
-    ax.legend(title="intensity", frameon=False, loc="upper left", ncols=2)
-    _n_note(ax, n)
-    return ax
+    title = "Fig. 3  Target intensity, low vs high intensity"
+    return _low_high_bars(cells, "target_intensity", ax, title, "target intensity (0–1)")
 
 
 def fig4_label_low_high(cells: pd.DataFrame, ax=None, label: str = "angry"):
     """Fig. 4: a typical intensity effect: perceived ``label`` (default anger) in every
     expression at low (gray) and high (red) intensity, each over both distances."""
-    ax = _ax(ax)
-    exprs = _expressions(cells)
-    series = {}
-    n = 0
-    for name, pe in _low_high(cells, [label]):
-        mh = [mean_ci(pe.loc[pe["expression"] == e, label]) for e in exprs]
-        n = pe["participant"].nunique()
-        series[name] = ([m for m, _ in mh], [h for _, h in mh])
-    _bars(ax, exprs, series, LOW_HIGH)
-    ax.set_ylim(0, 1)
-    ax.set_ylabel(f"perceived '{label}' (0–1)")
-    ax.set_title(f"Fig. 4  Intensity effect on perceived '{label}'", loc="left", fontsize=10)
-    ax.legend(title="intensity", frameon=False, loc="upper left", ncols=2)
-    _n_note(ax, n)
-    return ax
+    title = f"Fig. 4  Intensity effect on perceived '{label}'"
+    return _low_high_bars(cells, label, ax, title, f"perceived '{label}' (0–1)")
 
 
 def _single(cells, col, ax, title, ylabel, color=BLUE, ylim=(0, 1)):
