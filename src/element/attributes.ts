@@ -7,6 +7,22 @@ import { EmofaceError, resolveTiming, type Intensities, type Timing } from '../e
 /** The built-in heads, shipped in the package under `emoface/heads/<name>.glb`. */
 export const BUILTIN_HEADS = Object.freeze(['male', 'female'] as const);
 
+/** The attributes `<emoface-head>` observes (each reflects a property of the same camelCased name). */
+export const OBSERVED_ATTRIBUTES = Object.freeze([
+  'head',
+  'heads-base',
+  'expression',
+  'intensity',
+  'mood',
+  'mood-gain',
+  'idle',
+  'timing',
+  'view',
+  'distance',
+  'background',
+  'seed',
+] as const);
+
 /** A number attribute: `null` (absent) gives `fallback`; anything else must be a finite number ≥ `min`. */
 export function parseNumber(name: string, value: string | null, fallback: number, min = -Infinity): number {
   if (value === null || value.trim() === '') return fallback;
@@ -115,4 +131,14 @@ export function headUrl(head: string, headsBase: string, baseUrl: string): strin
     return new URL(`${name}.glb`, new URL(base, baseUrl)).href;
   }
   return new URL(name, baseUrl).href;
+}
+
+/**
+ * The accessible name given to an element without its own `aria-label`: e.g. `"male face, joy"`, or
+ * `"face"` for a head given by URL and no expression.
+ */
+export function faceLabel(head: string, expression: string | null): string {
+  const expr = expression ? `, ${expression}` : '';
+  const name = head === 'male' || head === 'female' ? `${head} ` : '';
+  return `${name}face${expr}`;
 }

@@ -1,24 +1,16 @@
 /**
- * `<emoface-head>`: an expressive, emotionally dynamic face as a custom element. Attributes reflect to
- * properties; the emotion model is {@link EmotionModel} from the engine; drawing goes through the page's
- * shared stage (one WebGL renderer for all heads, see stage.ts).
+ * `<emoface-head>`: an expressive, emotionally dynamic face as a custom element. This file is the
+ * element's public face: attributes reflected to properties, methods, and the custom-element callbacks.
+ * The rest lives beside it, one concept each: attribute parsing (attributes.ts), the shadow DOM
+ * (shadow.ts), what the face shows frame by frame (face.ts, the emotion model is {@link EmotionModel}
+ * from the engine), connection and head loading (lifecycle.ts), events (events.ts), and the page's
+ * shared stage that draws every head with one WebGL renderer (stage.ts).
  */
+import type { EmotionModel, Intensities, PAD } from '../engine/index.js';
+import type { ViewSpec } from '../render/index.js';
 import {
-  EmotionModel,
-  IDLE_REST,
-  addScaled,
-  createField,
-  createIdle,
-  type EmotionModelEvent,
-  type FeatureField,
-  type Idle,
-  type IdleState,
-  type Intensities,
-  type PAD,
-  type Timing,
-} from '../engine/index.js';
-import { applyFeatureDisplacements, applyIdle, type HeadRig, type ViewSpec } from '../render/index.js';
-import {
+  OBSERVED_ATTRIBUTES,
+  faceLabel,
   formatMood,
   headUrl,
   parseDistance,
@@ -27,84 +19,19 @@ import {
   parseTiming,
   parseView,
 } from './attributes.js';
-import { loadSharedHead, stage, type StageView } from './stage.js';
+import { asError, expressionEvent, type EmofaceHeadEventMap } from './events.js';
+import { FaceState } from './face.js';
+import { Lifecycle, prefersReducedMotion } from './lifecycle.js';
+import { createShadow } from './shadow.js';
 
-/** `detail` of the `expressionstart` and `expressionend` events. */
-export interface ExpressionEventDetail {
-  /** Canonical expression id, e.g. `joy`. */
-  readonly id: string;
-  /** Target intensity of the event (a gain ≥ 0). */
-  readonly intensity: number;
-  /** The element's model time, seconds since it was connected. */
-  readonly time: number;
-}
-
-/** Events dispatched by `<emoface-head>` (all bubble and cross shadow roots). */
-export interface EmofaceHeadEventMap {
-  /** An emotion event started: `trigger()`, a PAD impulse does not count. */
-  expressionstart: CustomEvent<ExpressionEventDetail>;
-  /** An emotion event's decay reached 0. */
-  expressionend: CustomEvent<ExpressionEventDetail>;
-  /** The head is loaded and shown. */
-  load: CustomEvent<{ readonly url: string }>;
-  /** The head could not be loaded, WebGL is missing, or an attribute value is invalid. */
-  error: CustomEvent<{ readonly error: Error }>;
-}
-
-const OBSERVED = [
-  'head',
-  'heads-base',
-  'expression',
-  'intensity',
-  'mood',
-  'mood-gain',
-  'idle',
-  'timing',
-  'view',
-  'distance',
-  'background',
-  'seed',
-] as const;
+export type { EmofaceHeadEventMap, ExpressionEventDetail } from './events.js';
 
 // Outside browsers (server-side rendering, node) the module still imports; the class is inert there.
 const Base = (typeof HTMLElement === 'undefined' ? class {} : HTMLElement) as typeof HTMLElement;
 
-const STYLE = `
-:host { display: inline-block; position: relative; width: 300px; height: 300px; contain: content; }
-:host([hidden]) { display: none; }
-canvas { display: block; width: 100%; height: 100%; }
-p { position: absolute; inset: auto 0 0 0; margin: 0; padding: 0.25em 0.5em; font: 12px system-ui, sans-serif;
-    color: #fff; background: rgb(0 0 0 / 0.55); }
-p:empty { display: none; }
-`;
-
-let sheet: CSSStyleSheet | null = null;
-
-/**
- * Styles the shadow root with one constructed stylesheet shared by every element: unlike a `<style>`
- * element it is allowed under a strict Content-Security-Policy (`style-src 'self'`, as the app's server
- * sends). Falls back to `<style>` where constructed stylesheets are missing.
- */
-function adoptStyle(root: ShadowRoot): void {
-  if (
-    'adoptedStyleSheets' in root &&
-    typeof CSSStyleSheet === 'function' &&
-    'replaceSync' in CSSStyleSheet.prototype
-  ) {
-    if (!sheet) {
-      sheet = new CSSStyleSheet();
-      sheet.replaceSync(STYLE);
-    }
-    root.adoptedStyleSheets = [sheet];
-    return;
-  }
-  const style = document.createElement('style');
-  style.textContent = STYLE;
-  root.append(style);
-}
-
 let nextSeed = 1;
-let reducedMotion: MediaQueryList | null = null;
+
+const FRONTAL: ViewSpec = { distance: 1, view: 'frontal' };
 
 /**
  * An expressive face. `<emoface-head head="male" expression="joy" intensity="1.2" mood="sad 0.2" idle>`.
@@ -131,74 +58,30 @@ export class EmofaceHeadElement extends Base {
    */
   static headsBase = 'heads/';
 
-  static readonly observedAttributes: readonly string[] = OBSERVED;
+  static readonly observedAttributes: readonly string[] = OBSERVED_ATTRIBUTES;
 
   /** Registers the element as `name` (default `emoface-head`) unless that name is taken. */
   static define(name = 'emoface-head'): void {
     if (typeof customElements !== 'undefined' && !customElements.get(name)) customElements.define(name, this);
   }
 
-  #model: EmotionModel;
-  #unsubscribe: () => void;
-  #idle: Idle | null = null;
-  #idleState: IdleState = IDLE_REST;
-  #clock = 0;
-  readonly #field: FeatureField = createField();
-  #expression: { field: FeatureField; gain: number } | null = null;
-  #timing: Timing | undefined;
-  #head: HeadRig | null = null;
-  #url = '';
-  #ready!: Promise<void>;
-  #settle: { resolve: () => void; reject: (e: Error) => void } | null = null;
-  #visible = true;
-  #connected = false;
-  #canvas: HTMLCanvasElement;
-  #status: HTMLParagraphElement;
-  #resize: ResizeObserver | null = null;
-  #intersect: IntersectionObserver | null = null;
-  #view: StageView;
+  readonly #face = new FaceState((e) => this.dispatchEvent(expressionEvent(e)));
+  readonly #life: Lifecycle;
   #applying = false;
   readonly #autoSeed = nextSeed++;
 
   constructor() {
     super();
-    const root = this.attachShadow({ mode: 'open' });
-    this.#canvas = document.createElement('canvas');
-    this.#canvas.setAttribute('part', 'canvas');
-    this.#status = document.createElement('p');
-    this.#status.setAttribute('role', 'status');
-    this.#status.setAttribute('part', 'status');
-    adoptStyle(root);
-    root.append(this.#canvas, this.#status);
-    this.#model = new EmotionModel();
-    this.#unsubscribe = this.#model.subscribe(this.#onModelEvent);
-    this.#newReady();
-    // eslint-disable-next-line @typescript-eslint/no-this-alias
-    const self = this;
-    this.#view = {
-      canvas: this.#canvas,
-      get visible() {
-        return self.#visible;
-      },
-      get head() {
-        return self.#head;
-      },
-      get view(): ViewSpec {
-        return self.#safe(() => ({ distance: self.distance, view: self.view }), {
-          distance: 1,
-          view: 'frontal',
-        });
-      },
-      get background() {
-        return self.background;
-      },
-      step: (dt) => this.#step(dt),
-      pose: (head) => {
-        applyFeatureDisplacements(head, this.#field);
-        applyIdle(head, this.#idleState);
-      },
-      fail: (error) => this.#fail(error),
-    };
+    this.#life = new Lifecycle({
+      element: this,
+      shadow: createShadow(this),
+      headUrl: () => headUrl(this.head, this.headsBase ?? EmofaceHeadElement.headsBase, document.baseURI),
+      camera: () => this.#safe(() => ({ distance: this.distance, view: this.view }), FRONTAL),
+      background: () => this.background,
+      step: (dt) => this.#face.step(dt),
+      pose: (head) => this.#face.pose(head),
+      onMotionPreference: () => this.#makeIdle(),
+    });
   }
 
   // --- properties reflecting attributes -------------------------------------------------------
@@ -224,7 +107,7 @@ export class EmofaceHeadElement extends Base {
     return this.getAttribute('expression') || null;
   }
   set expression(value: string | null) {
-    if (value) this.#model.expressions.normalise(value); // throws naming the known ids
+    if (value) this.#face.model.expressions.normalise(value); // throws naming the known ids
     this.#reflect('expression', value);
   }
 
@@ -305,17 +188,17 @@ export class EmofaceHeadElement extends Base {
 
   /** The element's emotion model (read `emotions()`, `mood()`, `subscribe()`…). Replaced when `mood-gain` changes. */
   get model(): EmotionModel {
-    return this.#model;
+    return this.#face.model;
   }
 
   /** Resolves when the current head is loaded and shown; rejects when it cannot be. */
   get ready(): Promise<void> {
-    return this.#ready;
+    return this.#life.ready;
   }
 
   /** The URL of the head being shown or loaded. */
   get headUrl(): string {
-    return this.#url;
+    return this.#life.url;
   }
 
   /**
@@ -327,17 +210,17 @@ export class EmofaceHeadElement extends Base {
    * @throws EmofaceError for an unknown label or a bad intensity
    */
   trigger(label: string, intensity = 1): string {
-    return this.#model.trigger(label, intensity, this.#timing ? { timing: this.#timing } : {});
+    return this.#face.trigger(label, intensity);
   }
 
   /** Sets the persistent pleasure-arousal-dominance state (each nominally in [−1, 1]); see docs/engine.md. */
   setPAD(pleasure: number, arousal: number, dominance: number): void {
-    this.#model.setPAD(pleasure, arousal, dominance);
+    this.#face.model.setPAD(pleasure, arousal, dominance);
   }
 
   /** Adds a PAD impulse that follows the event envelope, e.g. `triggerPAD([0.4, 0.2, 0])`. */
   triggerPAD(impulse: PAD): void {
-    this.#model.triggerPAD(impulse, this.#timing ? { timing: this.#timing } : {});
+    this.#face.triggerPAD(impulse);
   }
 
   /**
@@ -345,7 +228,7 @@ export class EmofaceHeadElement extends Base {
    * Reflected to the `mood` attribute.
    */
   setMood(mood: Intensities | string, intensity = 1): void {
-    this.#model.setMood(mood, intensity); // validates
+    this.#face.model.setMood(mood, intensity); // validates
     const record = typeof mood === 'string' ? { [mood]: intensity } : mood;
     this.#applying = true;
     try {
@@ -395,31 +278,14 @@ export class EmofaceHeadElement extends Base {
   // --- lifecycle ------------------------------------------------------------------------------
 
   connectedCallback(): void {
-    this.#connected = true;
     if (!this.hasAttribute('role')) this.setAttribute('role', 'img');
     this.#updateLabel();
-    if (!this.#idle) this.#makeIdle();
-    reducedMotion ??=
-      typeof matchMedia === 'function' ? matchMedia('(prefers-reduced-motion: reduce)') : null;
-    reducedMotion?.addEventListener('change', this.#onMotionPreference);
-    this.#resize = new ResizeObserver(() => this.#fit());
-    this.#resize.observe(this);
-    this.#intersect = new IntersectionObserver((entries) => {
-      for (const e of entries) this.#visible = e.isIntersecting;
-    });
-    this.#intersect.observe(this);
-    this.#fit();
-    if (!this.#url) this.#loadHead();
-    stage().add(this.#view);
+    if (!this.#face.hasIdle) this.#makeIdle();
+    this.#life.connect();
   }
 
   disconnectedCallback(): void {
-    this.#connected = false;
-    stage().remove(this.#view);
-    this.#resize?.disconnect();
-    this.#intersect?.disconnect();
-    this.#resize = this.#intersect = null;
-    reducedMotion?.removeEventListener('change', this.#onMotionPreference);
+    this.#life.disconnect();
   }
 
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
@@ -428,22 +294,22 @@ export class EmofaceHeadElement extends Base {
       switch (name) {
         case 'head':
         case 'heads-base':
-          if (this.#connected || this.#url) this.#loadHead();
+          if (this.#life.connected || this.#life.url) this.#life.load();
           this.#updateLabel();
           break;
         case 'expression':
         case 'intensity':
-          this.#updateExpression();
+          this.#face.setExpression(this.expression, this.intensity);
           this.#updateLabel();
           break;
         case 'mood':
-          if (!this.#applying) this.#model.setMood(parseMood(value));
+          if (!this.#applying) this.#face.model.setMood(parseMood(value));
           break;
         case 'mood-gain':
-          this.#resetModel();
+          this.#face.resetModel(this.moodGain, parseMood(this.getAttribute('mood')));
           break;
         case 'timing':
-          this.#timing = parseTiming(value);
+          this.#face.timing = parseTiming(value);
           break;
         case 'idle':
         case 'seed':
@@ -456,101 +322,19 @@ export class EmofaceHeadElement extends Base {
           break;
       }
     } catch (e) {
-      this.#fail(e instanceof Error ? e : new Error(String(e)));
+      this.#life.fail(asError(e));
     }
   }
 
   // --- internals ------------------------------------------------------------------------------
 
-  #step(dt: number): void {
-    this.#model.update(dt);
-    this.#clock += dt;
-    this.#model.field(this.#field);
-    if (this.#expression) addScaled(this.#field, this.#expression.field, this.#expression.gain);
-    this.#idleState = this.#idle ? this.#idle.sample(this.#clock) : IDLE_REST;
-  }
-
-  #fit(): void {
-    const r = this.getBoundingClientRect();
-    const dpr = typeof devicePixelRatio === 'number' ? devicePixelRatio : 1;
-    const w = Math.max(1, Math.round(r.width * dpr));
-    const h = Math.max(1, Math.round(r.height * dpr));
-    if (this.#canvas.width !== w || this.#canvas.height !== h) {
-      this.#canvas.width = w;
-      this.#canvas.height = h;
-      if (this.#head) stage().draw();
-    }
-  }
-
-  #loadHead(): void {
-    let url: string;
-    try {
-      url = headUrl(this.head, this.headsBase ?? EmofaceHeadElement.headsBase, document.baseURI);
-    } catch (e) {
-      this.#fail(e instanceof Error ? e : new Error(String(e)));
-      return;
-    }
-    if (url === this.#url) return;
-    this.#url = url;
-    if (this.#head || !this.#settle) this.#newReady();
-    this.#status.textContent = 'Loading head…';
-    loadSharedHead(url).then(
-      (head) => {
-        if (url !== this.#url) return;
-        this.#head = head;
-        this.#status.textContent = '';
-        if (this.#connected) stage().draw();
-        this.#settle?.resolve();
-        this.#settle = null;
-        this.dispatchEvent(new CustomEvent('load', { detail: { url } }));
-      },
-      (e: unknown) => {
-        if (url !== this.#url) return;
-        this.#fail(e instanceof Error ? e : new Error(String(e)));
-      },
-    );
-  }
-
-  #newReady(): void {
-    this.#ready = new Promise<void>((resolve, reject) => (this.#settle = { resolve, reject }));
-    this.#ready.catch(() => {}); // reported through the error event; awaiting callers still see it
-  }
-
-  #fail(error: Error): void {
-    this.#status.textContent = error.message;
-    this.#settle?.reject(error);
-    this.#settle = null;
-    console.error(error);
-    this.dispatchEvent(new CustomEvent('error', { detail: { error } }));
-  }
-
-  #updateExpression(): void {
-    const id = this.expression;
-    this.#expression = id ? { field: this.#model.expressions.field(id), gain: this.intensity } : null;
-  }
-
-  #resetModel(): void {
-    this.#unsubscribe();
-    this.#model = new EmotionModel({ mood: { gain: this.moodGain } });
-    this.#unsubscribe = this.#model.subscribe(this.#onModelEvent);
-    this.#model.setMood(parseMood(this.getAttribute('mood')));
-  }
-
   #makeIdle(): void {
-    if (!this.idle) {
-      this.#idle = null;
-      return;
-    }
-    const reduce = reducedMotion?.matches ?? false;
-    // Under prefers-reduced-motion only blinks remain: no gaze shifts, no head motion.
-    this.#idle = createIdle({ seed: this.seed, blink: true, gaze: !reduce, head: !reduce });
+    this.#face.setIdle(this.idle ? { seed: this.seed, reduceMotion: prefersReducedMotion() } : null);
   }
 
   #updateLabel(): void {
     if (this.hasAttribute('aria-label') && !this.dataset.emofaceLabel) return;
-    const expr = this.expression ? `, ${this.expression}` : '';
-    const head = this.head === 'male' || this.head === 'female' ? `${this.head} ` : '';
-    this.setAttribute('aria-label', `${head}face${expr}`);
+    this.setAttribute('aria-label', faceLabel(this.head, this.expression));
     this.dataset.emofaceLabel = 'auto';
   }
 
@@ -567,14 +351,6 @@ export class EmofaceHeadElement extends Base {
     if (value === null) this.removeAttribute(name);
     else this.setAttribute(name, value);
   }
-
-  readonly #onMotionPreference = (): void => this.#makeIdle();
-
-  readonly #onModelEvent = (e: EmotionModelEvent): void => {
-    const type = e.type === 'start' ? 'expressionstart' : 'expressionend';
-    const detail: ExpressionEventDetail = { id: e.id, intensity: e.intensity, time: e.time };
-    this.dispatchEvent(new CustomEvent(type, { detail, bubbles: true, composed: true }));
-  };
 }
 
 declare global {

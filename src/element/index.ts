@@ -4,7 +4,8 @@
  */
 import { EmofaceHeadElement } from './element.js';
 
-export { EmofaceHeadElement, type EmofaceHeadEventMap, type ExpressionEventDetail } from './element.js';
+export { EmofaceHeadElement } from './element.js';
+export type { EmofaceHeadEventMap, ExpressionEventDetail } from './events.js';
 export { BUILTIN_HEADS, formatMood, headUrl, parseMood, parseTiming } from './attributes.js';
 export { SharedStage, loadSharedHead, stage, type StageView } from './stage.js';
 
