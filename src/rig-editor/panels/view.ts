@@ -1,0 +1,113 @@
+/**
+ * The 3D view (`#view`): the head (re-framed whenever it is re-read), the anchor markers, the heat map
+ * and the previewed expression, drawn by src/render's editor view. A click that does not move the mouse
+ * (a drag orbits) places the current anchor.
+ */
+import { FEATURES } from '../../engine/index.js';
+import type { EditorMarker, EditorView } from '../../render/editor.js';
+import { bounds } from '../../rig/mesh.js';
+import type { EditorStore } from '../actions.js';
+import { expressionMix, heatWeights, posedPositions, type BlinkShape } from '../pose.js';
+import { currentFeature, type EditorState } from '../state.js';
+
+/** True when `next` differs from `last` in any entry (`Object.is`); remembers `next`. */
+function differ(): (next: readonly unknown[]) => boolean {
+  let last: readonly unknown[] | null = null;
+  return (next) => {
+    const changed = !last || next.some((d, i) => !Object.is(d, last![i]));
+    last = next;
+    return changed;
+  };
+}
+
+/** Points the camera at the face of the head in `positions` (from +z, a little above the middle). */
+function frameHead(view: EditorView, positions: ArrayLike<number>): void {
+  const { min, max } = bounds(positions);
+  const h = Math.max(max[0] - min[0], max[1] - min[1], max[2] - min[2]);
+  view.frame(
+    [
+      (min[0] + max[0]) / 2,
+      (min[1] + max[1]) / 2 + 0.1 * (max[1] - min[1]),
+      max[2] - 0.3 * (max[2] - min[2]),
+    ],
+    h * 2.6,
+  );
+}
+
+/** Draws the state into `view` after each change that shows, and wires picking and resizing. */
+export function mountView(store: EditorStore, view: EditorView, canvas: HTMLCanvasElement): () => void {
+  const meshesChanged = differ();
+  const markersChanged = differ();
+  const heatChanged = differ();
+  const poseChanged = differ();
+  let blink: { version: number; shape: BlinkShape } | null = null;
+
+  const draw = (s: EditorState): void => {
+    const current = currentFeature(s);
+    const source = s.head?.source ?? null;
+    let dirty = false;
+    if (meshesChanged([source]) && s.head) {
+      const L = s.head;
+      const all = [...L.source.primitives, ...L.source.eyes.left, ...L.source.eyes.right];
+      view.setMeshes(
+        all.map((p) => ({
+          positions: p.positions,
+          indices: p.indices,
+          color: p.color,
+          vertexColors: p.vertexColors,
+        })),
+      );
+      frameHead(view, L.mesh.positions);
+      dirty = true;
+    }
+    if (markersChanged([s.anchors, current])) {
+      const markers: EditorMarker[] = FEATURES.filter((f) => s.anchors[f]).map((f) => ({
+        position: s.anchors[f]!,
+        color: f === current ? 0xffd54a : 0xff2bd6,
+        selected: f === current,
+      }));
+      view.setMarkers(markers);
+      dirty = true;
+    }
+    if (heatChanged([source, s.rigging, s.weightsVersion, s.heat, s.selected]) && source) {
+      heatWeights(source, s.rigging, s.heat, s.selected).forEach((w, i) => view.setHeat(i, w));
+      dirty = true;
+    }
+    if (
+      poseChanged([source, s.rigging, s.weightsVersion, s.intensities, s.blink, s.blinkVersion]) &&
+      source
+    ) {
+      if (s.rigging && s.blink > 0 && blink?.version !== s.blinkVersion)
+        blink = { version: s.blinkVersion, shape: s.rigging.blink() };
+      const disp = s.rigging ? expressionMix(s.intensities) : [];
+      const shape = s.rigging && s.blink > 0 ? blink!.shape : null;
+      posedPositions(source, s.rigging, disp, s.blink, shape).forEach((p, i) => view.setPositions(i, p));
+      dirty = true;
+    }
+    if (dirty) view.render();
+  };
+  draw(store.getState());
+  const off = store.subscribe((s) => draw(s));
+
+  let down: { x: number; y: number } | null = null;
+  canvas.addEventListener('pointerdown', (e) => (down = { x: e.clientX, y: e.clientY }));
+  canvas.addEventListener('pointerup', (e) => {
+    if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < 4) {
+      const head = store.getState().head;
+      const r = canvas.getBoundingClientRect();
+      // Only the rigged primitives are picked: through the eyeballs onto the lids.
+      const hit = head && view.pick(e.clientX - r.left, e.clientY - r.top, head.source.primitives.length);
+      if (hit) store.actions.place(hit.point);
+    }
+    down = null;
+  });
+  const resize = new ResizeObserver(() => {
+    view.setSize(canvas.clientWidth, canvas.clientHeight);
+    view.render();
+  });
+  resize.observe(canvas);
+  return () => {
+    off();
+    resize.disconnect();
+  };
+}
