@@ -1,49 +1,18 @@
 import { defaultExpressions, type ExpressionSet } from '../engine/index.js';
 import { validateProtocol } from '../generated/validators.js';
 import defaultProtocolJson from './protocols/broekens2010.json' with { type: 'json' };
+import type { Protocol, ProtocolCondition } from '../generated/schema-types.js';
 import { formatSchemaErrors } from './schema-errors.js';
 
-/** A condition of a protocol: which head, gain, distance (m) and view. */
-export interface ProtocolCondition {
-  readonly id: number;
-  readonly name?: string;
-  readonly gain: string;
-  readonly head: string;
-  readonly distance: number;
-  readonly view: 'frontal' | 'lateral';
-}
-
-/** A rating scale: number of points and texts for some of them. */
-export interface Scale {
-  readonly points: number;
-  readonly anchors: Readonly<Record<string, string>>;
-  readonly question?: string;
-}
-
-/** A study protocol, valid under schemas/protocol.schema.json and checked for consistency. */
-export interface Protocol {
-  readonly schemaVersion: 'emoface-protocol/1';
-  readonly id: string;
-  readonly version: string;
-  readonly title: string;
-  readonly heads: Readonly<Record<string, string>>;
-  readonly gains: Readonly<Record<string, number>>;
-  readonly timing: { readonly onset: number; readonly hold: number; readonly decay: number };
-  readonly idle: boolean;
-  readonly expressions: readonly string[];
-  readonly conditions: readonly ProtocolCondition[];
-  readonly labels: readonly { readonly id: string; readonly text: string }[];
-  readonly scale: Scale;
-  readonly naturalness: Scale & { readonly question: string };
-  readonly order: {
-    readonly trials: 'random' | 'blocked-latin-square' | 'fixed';
-    readonly labels: 'random' | 'fixed';
-  };
-  readonly practice: readonly { readonly expression: string; readonly conditionId: number }[];
-  readonly screen: { readonly minWidth: number; readonly minHeight: number };
-  readonly completion?: { readonly code?: string; readonly redirectUrl?: string };
-  readonly texts: Readonly<Record<string, string>>;
-}
+export type {
+  NaturalnessScale,
+  PracticeTrial,
+  Protocol,
+  ProtocolCondition,
+  ProtocolLabel,
+  ProtocolTexts,
+  Scale,
+} from '../generated/schema-types.js';
 
 /** Thrown for an invalid protocol; `problems` lists every problem found, one readable line each. */
 export class ProtocolError extends Error {
@@ -56,7 +25,8 @@ export class ProtocolError extends Error {
 }
 
 /**
- * Validates a protocol document: the JSON Schema first, then consistency (conditions name known heads
+ * Validates a protocol document (its type, {@link Protocol}, is generated from
+ * schemas/protocol.schema.json): the JSON Schema first, then consistency (conditions name known heads
  * and gains, expressions are known to the engine, ids are unique, practice trials name real conditions).
  * @throws ProtocolError listing every problem.
  */
@@ -66,7 +36,7 @@ export function parseProtocol(
 ): Protocol {
   const source = options.source ?? 'protocol';
   if (!validateProtocol(doc)) throw new ProtocolError(formatSchemaErrors(validateProtocol.errors), source);
-  const p = doc as Protocol;
+  const p = doc;
   const set = options.expressions ?? defaultExpressions;
   const problems: string[] = [];
   const conditionIds = new Set<number>();

@@ -1,73 +1,24 @@
 import { hashSeed } from '../engine/index.js';
-import { labelOrder, trialOrder, type PlannedTrial } from './order.js';
+import type {
+  Participant,
+  ResultsDocument,
+  TrialCondition,
+  TrialRecord,
+} from '../generated/schema-types.js';
+import { labelOrder, trialOrder } from './order.js';
 import { findCondition, type Protocol } from './protocol.js';
 
 /** The results schema version this runner writes. */
-export const RESULTS_SCHEMA_VERSION = 'emoface-results/1';
+export const RESULTS_SCHEMA_VERSION: ResultsDocument['schemaVersion'] = 'emoface-results/1';
 
-/** What a participant told us, plus URL parameters. */
-export interface Participant {
-  id: string;
-  age?: number | null;
-  gender?: string | null;
-  culture?: string | null;
-  urlParams?: Record<string, string>;
-}
-
-/** One show of a stimulus (first show or replay), as recorded. */
-export interface ShowRecord {
-  startedAt: string;
-  startMs?: number;
-  trigger?: 'auto' | 'replay';
-  onsetMs?: number | null;
-  holdMs?: number | null;
-  decayMs?: number | null;
-  totalMs?: number | null;
-  frames?: number;
-  droppedFrames?: number;
-  refreshHz?: number | null;
-  timingOk?: boolean;
-  interrupted?: boolean;
-}
-
-/** One rated trial, as in schemas/results.schema.json `$defs/trial`. */
-export interface TrialRecord {
-  index: number;
-  practice: boolean;
-  conditionId: number;
-  condition: { head: string; distance: number; view: 'frontal' | 'lateral'; intensity: number };
-  expression: string;
-  ratings: Record<string, number>;
-  naturalness: number;
-  nrShows: number;
-  shows: ShowRecord[];
-  responseTimeMs: number;
-  labelOrder?: string[];
-  savedAt?: string;
-}
-
-/** A results document (schemas/results.schema.json). */
-export interface ResultsDocument {
-  schemaVersion: typeof RESULTS_SCHEMA_VERSION;
-  emofaceVersion: string;
-  protocol: Protocol;
-  participant: Participant;
-  session: {
-    id: string;
-    seed: number;
-    pilot?: boolean;
-    labelOrder: string[];
-    trialOrder: PlannedTrial[];
-    blockOrder?: number[];
-    startedAt: string;
-    completedAt: string | null;
-    userAgent?: string;
-    viewport?: { width: number; height: number };
-    devicePixelRatio?: number;
-    webglRenderer?: string;
-  };
-  trials: TrialRecord[];
-}
+export type {
+  Participant,
+  ResultsDocument,
+  ResultsSession,
+  ShowRecord,
+  TrialCondition,
+  TrialRecord,
+} from '../generated/schema-types.js';
 
 /** A trial to run: its position, whether it is practice, and what to show. */
 export interface TrialPlan {
@@ -149,7 +100,7 @@ export function nextTrial(doc: ResultsDocument): TrialPlan | null {
 }
 
 /** The condition of a planned trial as recorded in the data. */
-export function trialCondition(doc: ResultsDocument, conditionId: number): TrialRecord['condition'] {
+export function trialCondition(doc: ResultsDocument, conditionId: number): TrialCondition {
   const c = findCondition(doc.protocol, conditionId);
   return { head: c.head, distance: c.distance, view: c.view, intensity: doc.protocol.gains[c.gain]! };
 }
