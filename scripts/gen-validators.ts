@@ -164,7 +164,8 @@ export function generateTypes(schemas = readSchemas()): string {
     for (const [ptr, name] of Object.entries(cfg?.names ?? {}))
       named(pointer(schema, ptr), name, schema, cfg?.readonly);
     for (const [def, sub] of Object.entries((schema.$defs ?? {}) as Record<string, Json>)) {
-      if (!roots.some((r) => r.schema === sub)) named(sub, `${prefix}${pascalCase(def)}`, schema, cfg?.readonly);
+      if (!roots.some((r) => r.schema === sub))
+        named(sub, `${prefix}${pascalCase(def)}`, schema, cfg?.readonly);
     }
   }
   for (const [file, name] of [
@@ -241,7 +242,9 @@ export function generateValidatorTypes(m: ValidatorModule): string {
     `// Type guards for ${m.for}.`,
     `import type { ${types} } from './schema-types.js';`,
     m.file === 'validators' ? ERROR_TYPES : "import type { Validator } from './validators.js';",
-    ...m.exports.map((v) => `/** Validates against schemas/${v.ref}. */\nexport const ${v.name}: Validator<${v.type}>;`),
+    ...m.exports.map(
+      (v) => `/** Validates against schemas/${v.ref}. */\nexport const ${v.name}: Validator<${v.type}>;`,
+    ),
     '',
   ].join('\n');
 }

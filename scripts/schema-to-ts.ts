@@ -120,7 +120,10 @@ export class SchemaPrinter {
   }
 
   #isObjectType(s: Record<string, unknown>): boolean {
-    return s.type === 'object' || (s.type === undefined && (s.properties !== undefined || s.required !== undefined));
+    return (
+      s.type === 'object' ||
+      (s.type === undefined && (s.properties !== undefined || s.required !== undefined))
+    );
   }
 
   /** The type of schema `s` at indentation `indent`; `top` when `s` is the named schema being printed. */
@@ -231,7 +234,12 @@ export class SchemaPrinter {
     const ap = s.additionalProperties;
     if (ap !== undefined && ap !== false) {
       lines.push(`${inner}${ro}[k: string]: ${this.#type(ap as SchemaNode, inner)};`);
-    } else if (ap === undefined && s.properties === undefined && s.$ref === undefined && s.allOf === undefined) {
+    } else if (
+      ap === undefined &&
+      s.properties === undefined &&
+      s.$ref === undefined &&
+      s.allOf === undefined
+    ) {
       lines.push(`${inner}${ro}[k: string]: unknown;`);
     }
     if (lines.length === 0) return '{}';

@@ -1,12 +1,15 @@
 /**
  * Batch specs and heads of the render command: resolves head options to files and expands a
- * `--batch spec.json` (schemas/render-batch.schema.json) into named jobs.
+ * `--batch spec.json` (schemas/render-batch.schema.json, type {@link RenderBatchSpec}) into named jobs.
  */
-import Ajv2020 from 'ajv/dist/2020.js';
 import { existsSync, readFileSync, statSync } from 'node:fs';
 import { dirname, join, resolve, basename } from 'node:path';
+import { validateRenderBatch } from '../generated/render-batch-validator.js';
+import type { RenderBatchSpec, RenderOptions, RenderStimulus } from '../generated/schema-types.js';
 import { BUNDLED_PROTOCOLS, ProtocolError, parseProtocol, type Protocol } from '../study/protocol.js';
 import { UsageError, applyOption, type StimulusJob } from './render-args.js';
+
+export type { RenderBatchSpec, RenderOptions, RenderStimulus } from '../generated/schema-types.js';
 
 const ROOT = resolve(import.meta.dirname, '../..');
 const BUILT_IN_HEADS = new Set(['male', 'female']);
@@ -35,8 +38,8 @@ export function resolveHeadFile(head: string, base = process.cwd()): string {
 const CAMEL_TO_FLAG: Record<string, string> = { moodIntensity: 'mood-intensity' };
 
 /** Applies a batch spec's options object (camelCase) onto a job. */
-function applyObject(job: StimulusJob, options: Record<string, unknown>, where: string): void {
-  for (const [key, value] of Object.entries(options)) {
+function applyObject(job: StimulusJob, options: RenderOptions | RenderStimulus, where: string): void {
+  for (const [key, value] of Object.entries(options) as [string, unknown][]) {
     if (key === 'name') continue;
     try {
       if (key === 'idle') job.idle = value as boolean;
@@ -51,18 +54,14 @@ function applyObject(job: StimulusJob, options: Record<string, unknown>, where: 
 /** Reads and expands a batch spec into named jobs. @throws UsageError naming the bad field. */
 export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
   if (!existsSync(specPath)) throw new UsageError(`--batch: no such file ${JSON.stringify(specPath)}`);
-  let spec: { defaults?: Record<string, unknown>; protocol?: string; stimuli?: Record<string, unknown>[] };
+  let json: unknown;
   try {
-    spec = JSON.parse(readFileSync(specPath, 'utf8'));
+    json = JSON.parse(readFileSync(specPath, 'utf8'));
   } catch (err) {
     throw new UsageError(`--batch: ${specPath} is not valid JSON: ${(err as Error).message}`);
   }
-  const ajv = new Ajv2020({ strict: true, strictRequired: false, allErrors: true });
-  const validate = ajv.compile(
-    JSON.parse(readFileSync(join(ROOT, 'schemas/render-batch.schema.json'), 'utf8')),
-  );
-  if (!validate(spec)) {
-    const e = validate.errors![0]!;
+  if (!validateRenderBatch(json)) {
+    const e = validateRenderBatch.errors![0]!;
     const extra =
       e.params && 'unevaluatedProperty' in e.params
         ? ` "${String(e.params.unevaluatedProperty)}"`
@@ -71,6 +70,7 @@ export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
           : '';
     throw new UsageError(`--batch: ${specPath}${e.instancePath || ''}: ${e.message}${extra}`);
   }
+  const spec: RenderBatchSpec = json;
   const base = dirname(resolve(specPath));
   const defaults = { ...cli };
   applyObject(defaults, spec.defaults ?? {}, 'defaults');
@@ -99,7 +99,7 @@ export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
   for (const [i, s] of (spec.stimuli ?? []).entries()) {
     const job = { ...defaults };
     applyObject(job, s, `stimuli[${i}]`);
-    jobs.push({ name: String(s.name), job, headFile: resolveHeadFile(job.head, base) });
+    jobs.push({ name: s.name, job, headFile: resolveHeadFile(job.head, base) });
   }
   const seen = new Set<string>();
   for (const j of jobs) {

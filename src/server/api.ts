@@ -2,7 +2,7 @@ import type { IncomingMessage, ServerResponse } from 'node:http';
 import { bearer, safeEqual, type SessionTokens } from './auth.js';
 import { writeCsvExport, writeJsonExport } from './export.js';
 import { HttpError, readJson, sendJson } from './http.js';
-import type { ResultsStore, SessionCreateBody, TrialBody } from './store.js';
+import type { ResultsStore } from './store.js';
 import { check, type BodyValidators } from './validate.js';
 
 /** Body size limits in bytes, per route. */
@@ -74,11 +74,7 @@ const createSession: Handler = async (ctx, req, res) => {
     throw new HttpError(400, 'validation', 'Idempotency-Key must be 16–128 characters of A–Z a–z 0–9 _ -', [
       { field: 'Idempotency-Key', message: 'must match ^[A-Za-z0-9_-]{16,128}$' },
     ]);
-  const body = check<SessionCreateBody>(
-    ctx.validators.sessionCreate,
-    await readJson(req, LIMITS.sessionCreate),
-    'session',
-  );
+  const body = check(ctx.validators.sessionCreate, await readJson(req, LIMITS.sessionCreate), 'session');
   if (body.session.completedAt !== null)
     throw new HttpError(
       400,
@@ -104,7 +100,7 @@ const putTrial: Handler = async (ctx, req, res, [sessionId, rawIndex]) => {
       [{ field: 'index', message: 'must be an integer ≥ 0' }],
     );
   const index = Number(rawIndex);
-  const trial = check<TrialBody>(ctx.validators.trial, await readJson(req, LIMITS.trial), 'trial');
+  const trial = check(ctx.validators.trial, await readJson(req, LIMITS.trial), 'trial');
   if (trial.index !== index)
     throw new HttpError(400, 'validation', `trial: /index is ${trial.index} but the path says ${index}`, [
       { field: '/index', message: `must equal the index in the path (${index})` },
@@ -116,7 +112,7 @@ const putTrial: Handler = async (ctx, req, res, [sessionId, rawIndex]) => {
 const completeSession: Handler = async (ctx, req, res, [sessionId]) => {
   requireSessionToken(ctx, req, sessionId!);
   const raw = await readJson(req, LIMITS.complete);
-  const body = check<{ completedAt?: string }>(ctx.validators.complete, raw ?? {}, 'complete');
+  const body = check(ctx.validators.complete, raw ?? {}, 'complete');
   const done = await ctx.store.completeSession(sessionId!, body.completedAt);
   sendJson(res, 200, { sessionId, ...done });
 };

@@ -1,27 +1,18 @@
 import type Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
+import type { SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from './canonical.js';
 import { HttpError } from './http.js';
 import { GroupWriter } from './writer.js';
 
-/** A session-create body: a results document (schemas/results.schema.json) without trials. Validated before it gets here. */
-export interface SessionCreateBody {
-  schemaVersion: string;
-  emofaceVersion: string;
-  protocol: { id: string; version: string; practice: unknown[] } & Record<string, unknown>;
-  participant: { id: string } & Record<string, unknown>;
-  session: { id: string; trialOrder: unknown[]; completedAt: string | null; pilot?: boolean } & Record<
-    string,
-    unknown
-  >;
-  trials?: unknown[];
-}
+/**
+ * A session-create body: a results document (schemas/results.schema.json) without trials; its
+ * schema is derived from the results schema (src/server/schemas.ts). Validated before it gets here.
+ */
+export type { SessionCreateBody } from '../generated/schema-types.js';
 
-/** A trial body (results.schema.json `$defs/trial`), validated before it gets here. */
-export interface TrialBody {
-  index: number;
-  [key: string]: unknown;
-}
+/** A trial body: results.schema.json `$defs/trial`, validated before it gets here. */
+export type TrialBody = TrialRecord;
 
 /** A row of the admin session list. */
 export interface SessionSummary {

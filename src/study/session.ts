@@ -1,10 +1,5 @@
 import { hashSeed } from '../engine/index.js';
-import type {
-  Participant,
-  ResultsDocument,
-  TrialCondition,
-  TrialRecord,
-} from '../generated/schema-types.js';
+import type { Participant, ResultsDocument, TrialCondition, TrialRecord } from '../generated/schema-types.js';
 import { labelOrder, trialOrder } from './order.js';
 import { findCondition, type Protocol } from './protocol.js';
 
