@@ -2,9 +2,15 @@
 
 Inputs are results documents (``schemas/results.schema.json``, one per participant session),
 folders of them, or the server's admin export (``schemas/results-export.schema.json``). Every
-document is validated against the repository's schemas (JSON Schema draft 2020-12) before use;
-the schemas are read from the repo's ``schemas/`` folder, which is the single source of truth
-shared with the TypeScript side.
+document is validated against the repository's schemas (JSON Schema draft 2020-12) before use,
+the same files the TypeScript side generates its types and validators from; only what a schema
+cannot say (trials refer to the protocol's conditions, expressions, labels and scale points) is
+checked here.
+
+The schemas are found in this order: ``$EMOFACE_SCHEMAS``; the package's own ``schemas/`` (in a
+checkout a symlink to the repo's ``schemas/``, in an installed wheel a copy made at build time);
+the repo's ``schemas/`` two folders above the package. The paper's protocol likewise comes from
+the package's ``protocols/`` (a symlink to ``src/study/protocols/``).
 """
 
 from __future__ import annotations
@@ -60,33 +66,55 @@ class ResultsDocument:
     data: dict[str, Any]
 
 
+_PACKAGE = Path(__file__).resolve().parent
+SCHEMA_NAMES = ("protocol.schema.json", "results.schema.json", "results-export.schema.json")
+
+
 def _repo_root() -> Path:
     # analysis/emoface_analysis/io.py -> repo root is two folders above the package.
-    return Path(__file__).resolve().parents[2]
+    return _PACKAGE.parents[1]
+
+
+def _first_with(candidates: Iterable[Path], name: str) -> Path | None:
+    return next((d for d in candidates if (d / name).is_file()), None)
 
 
 def schema_dir() -> Path:
     """The folder holding the shared JSON Schemas.
 
-    ``$EMOFACE_SCHEMAS`` overrides it; the default is the repository's ``schemas/``.
+    ``$EMOFACE_SCHEMAS`` overrides it; then the package's ``schemas/`` (shipped in the wheel; a
+    symlink to the repo's ``schemas/`` in a checkout), then the repository's ``schemas/``.
+
+    Raises
+    ------
+    FileNotFoundError
+        Naming every folder looked in.
     """
     env = os.environ.get("EMOFACE_SCHEMAS")
-    d = Path(env) if env else _repo_root() / "schemas"
-    if not (d / "results.schema.json").is_file():
+    candidates = [Path(env)] if env else [_PACKAGE / "schemas", _repo_root() / "schemas"]
+    d = _first_with(candidates, "results.schema.json")
+    if d is None:
         raise FileNotFoundError(
-            f"results.schema.json not found in {d}; run from an emoface checkout or set EMOFACE_SCHEMAS"
+            f"results.schema.json not found in {', '.join(map(str, candidates))}; "
+            "reinstall emoface-analysis or set EMOFACE_SCHEMAS to an emoface checkout's schemas/ folder"
         )
     return d
 
 
 def default_protocol_path() -> Path:
-    """The paper's protocol, ``src/study/protocols/broekens2010.json``."""
-    return _repo_root() / "src" / "study" / "protocols" / "broekens2010.json"
+    """The paper's protocol, ``broekens2010.json`` (``src/study/protocols/`` in the repo)."""
+    candidates = [_PACKAGE / "protocols", _repo_root() / "src" / "study" / "protocols"]
+    d = _first_with(candidates, "broekens2010.json")
+    if d is None:
+        raise FileNotFoundError(f"broekens2010.json not found in {', '.join(map(str, candidates))}")
+    return d / "broekens2010.json"
 
 
 def load_default_protocol() -> dict[str, Any]:
-    """The paper's protocol as a dict (without its ``$schema`` key)."""
-    p = json.loads(default_protocol_path().read_text(encoding="utf-8"))
+    """The paper's protocol as a dict (without its ``$schema`` key), valid under protocol.schema.json."""
+    path = default_protocol_path()
+    p = _read_json(path)
+    _raise_first_error(_validators(str(schema_dir()))["protocol.schema.json"], p, str(path), [])
     p.pop("$schema", None)
     return p
 
@@ -96,7 +124,7 @@ def _validators(directory: str) -> dict[str, Draft202012Validator]:
     d = Path(directory)
     resources = []
     schemas = {}
-    for name in ("protocol.schema.json", "results.schema.json", "results-export.schema.json"):
+    for name in SCHEMA_NAMES:
         schema = json.loads((d / name).read_text(encoding="utf-8"))
         schemas[name] = schema
         res = Resource.from_contents(schema, default_specification=DRAFT202012)
@@ -115,14 +143,24 @@ def _json_path(parts: Iterable[Any]) -> str:
     return out
 
 
+def _short(message: str, limit: int = 300) -> str:
+    """``message`` cut in the middle when longer than ``limit`` characters (jsonschema quotes whole values)."""
+    return message if len(message) <= limit else f"{message[: limit - 60]} … {message[-50:]}"
+
+
 def _raise_first_error(validator: Draft202012Validator, doc: Any, file: str, prefix: list[Any]) -> None:
+    """Raise an :class:`InputError` for the most specific schema error of ``doc``, if any.
+
+    The message is jsonschema's, which quotes the bad value and what is allowed, e.g.
+    ``'5' is not of type 'integer'`` or ``'oblique' is not one of ['frontal', 'lateral']``.
+    """
     errors = sorted(validator.iter_errors(doc), key=lambda e: (len(e.absolute_path), list(map(str, e.absolute_path))))
     if not errors:
         return
     # The deepest error is usually the most specific; report it and count the rest.
     err = max(errors, key=lambda e: len(e.absolute_path))
     more = f" (and {len(errors) - 1} more error(s))" if len(errors) > 1 else ""
-    raise InputError(file, _json_path(prefix + list(err.absolute_path)), err.message + more)
+    raise InputError(file, _json_path(prefix + list(err.absolute_path)), _short(err.message) + more)
 
 
 def _check_consistency(doc: dict[str, Any], file: str, prefix: list[Any]) -> None:

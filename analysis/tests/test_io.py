@@ -4,10 +4,23 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
-from emoface_analysis.io import InputError, load_inputs, validate_document
+import emoface_analysis
+from emoface_analysis.io import (
+    SCHEMA_NAMES,
+    InputError,
+    default_protocol_path,
+    load_inputs,
+    schema_dir,
+    validate_document,
+)
 from emoface_analysis.simulate import simulate_study, write_study
 from emoface_analysis.tidy import trials_frame
 
@@ -129,3 +142,62 @@ def test_bad_date_time(tmp_path, doc):
         load_inputs([_write(tmp_path, bad)])
     assert e.value.path == "$.session.startedAt"
     assert "is not a 'date-time'" in e.value.message
+
+
+def test_bad_enum_value_names_the_value_and_the_allowed_ones(tmp_path, doc):
+    bad = copy.deepcopy(doc)
+    bad["trials"][0]["condition"]["view"] = "oblique"
+    with pytest.raises(InputError) as e:
+        load_inputs([_write(tmp_path, bad)])
+    assert e.value.path == "$.trials[0].condition.view"
+    assert e.value.message == "'oblique' is not one of ['frontal', 'lateral']"
+
+
+def test_a_long_bad_value_is_cut_short(tmp_path, doc):
+    bad = copy.deepcopy(doc)
+    bad["trials"] = {"x": "y" * 5000}
+    with pytest.raises(InputError) as e:
+        load_inputs([_write(tmp_path, bad)])
+    assert e.value.path == "$.trials"
+    assert len(e.value.message) < 400 and "is not of type 'array'" in e.value.message
+
+
+def test_the_schemas_are_the_repos_own(monkeypatch):
+    monkeypatch.delenv("EMOFACE_SCHEMAS", raising=False)
+    repo = Path(__file__).resolve().parents[2]
+    d = schema_dir()
+    for name in SCHEMA_NAMES:
+        assert (d / name).read_bytes() == (repo / "schemas" / name).read_bytes()
+    assert default_protocol_path().read_bytes() == (repo / "src/study/protocols/broekens2010.json").read_bytes()
+
+
+def test_an_installed_copy_outside_the_repo_finds_its_schemas(tmp_path):
+    # A wheel holds copies of the package's schemas/ and protocols/ symlinks: copy the package the same way.
+    pkg = Path(emoface_analysis.__file__).parent
+    site = tmp_path / "site"
+    shutil.copytree(pkg, site / "emoface_analysis", ignore=shutil.ignore_patterns("__pycache__"))
+    assert not (site / "emoface_analysis" / "schemas").is_symlink()
+    env = {k: v for k, v in os.environ.items() if k not in ("EMOFACE_SCHEMAS", "PYTHONPATH")}
+    code = (
+        "import emoface_analysis.io as io; "
+        "print(io.schema_dir()); print(io.default_protocol_path()); "
+        "assert io.load_default_protocol()['id'] == 'broekens2010'"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env={**env, "PYTHONPATH": str(site)},
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 0, r.stderr
+    schemas, protocol = r.stdout.split()
+    assert schemas == str(site / "emoface_analysis" / "schemas")
+    assert protocol == str(site / "emoface_analysis" / "protocols" / "broekens2010.json")
+
+
+def test_missing_schemas_name_where_they_were_looked_for(monkeypatch, tmp_path):
+    monkeypatch.setenv("EMOFACE_SCHEMAS", str(tmp_path))
+    with pytest.raises(FileNotFoundError, match=f"results.schema.json not found in {tmp_path}"):
+        validate_document({"schemaVersion": "emoface-results/1"})

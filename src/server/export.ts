@@ -39,24 +39,6 @@ export function csvCell(value: unknown): string {
   return /[",\r\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
 }
 
-interface ExportTrial {
-  index: number;
-  practice: boolean;
-  conditionId: number;
-  condition: { head: string; distance: number; view: string; intensity: number };
-  expression: string;
-  ratings: Record<string, number>;
-  naturalness: number;
-  nrShows: number;
-  responseTimeMs: number;
-}
-interface ExportDoc {
-  protocol: { id: string; version: string; scale?: { points?: number } };
-  participant: { id: string };
-  session: { id: string; labelOrder: string[]; startedAt: string; completedAt: string | null };
-  trials: ExportTrial[];
-}
-
 /** Streams the JSON export (schemas/results-export.schema.json), one document at a time. */
 export function writeJsonExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
   res.writeHead(200, {
@@ -84,7 +66,7 @@ export function writeCsvExport(res: ServerResponse, store: ResultsStore, exporte
   });
   res.write(CSV_COLUMNS.join(',') + '\r\n');
   for (const { sessionId, doc } of store.documents()) {
-    const d = doc as unknown as ExportDoc;
+    const d = doc;
     const lines: string[] = [];
     for (const t of d.trials) {
       const labels = [
@@ -112,7 +94,7 @@ export function writeCsvExport(res: ServerResponse, store: ResultsStore, exporte
           label,
           pos >= 0 ? pos + 1 : null,
           t.ratings[label],
-          d.protocol.scale?.points,
+          d.protocol.scale.points,
           t.naturalness,
           t.nrShows,
           t.responseTimeMs,

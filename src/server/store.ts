@@ -1,6 +1,6 @@
 import type Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
-import type { SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
+import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from './canonical.js';
 import { HttpError } from './http.js';
 import { GroupWriter } from './writer.js';
@@ -190,11 +190,14 @@ export class ResultsStore {
    * Every session as a results document (schemas/results.schema.json), oldest first: the document
    * sent at creation, `session.completedAt` as completed (or null), and the stored trials in index order.
    */
-  *documents(): Generator<{ sessionId: string; doc: Record<string, unknown> }> {
+  *documents(): Generator<{ sessionId: string; doc: ResultsDocument }> {
     for (const r of this.#q.list.all()) {
-      const doc = JSON.parse(r.doc) as Record<string, unknown> & { session: Record<string, unknown> };
-      doc.session = { ...doc.session, completedAt: r.completed_at };
-      doc.trials = this.#q.trialsOf.all(r.id).map((t) => JSON.parse(t.body) as unknown);
+      const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
+      const doc: ResultsDocument = {
+        ...created,
+        session: { ...created.session, completedAt: r.completed_at },
+        trials: this.#q.trialsOf.all(r.id).map((t) => JSON.parse(t.body) as TrialRecord),
+      };
       yield { sessionId: r.id, doc };
     }
   }
