@@ -16,6 +16,7 @@ import addFormats from 'ajv-formats';
 import standaloneCode from 'ajv/dist/standalone/index.js';
 import { mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { COMPLETE_SCHEMA, SCHEMA_BASE, sessionCreateSchema } from '../src/server/schemas.js';
 import { SchemaPrinter, pascalCase, type NamedSchema } from './schema-to-ts.js';
 
@@ -272,6 +273,6 @@ export function writeGenerated(dir: string): string[] {
 const isMain = process.argv[1] && import.meta.url === new URL(`file://${process.argv[1]}`).href;
 if (isMain) {
   const i = process.argv.indexOf('--out');
-  const dir = i > 0 ? resolve(process.argv[i + 1] ?? '.') : new URL('src/generated/', root).pathname;
+  const dir = i > 0 ? resolve(process.argv[i + 1] ?? '.') : fileURLToPath(new URL('src/generated/', root));
   for (const f of writeGenerated(dir)) console.error(`wrote ${f}`);
 }
