@@ -1,27 +1,18 @@
 import type Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
+import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from '../study/canonical.js';
 import { HttpError } from './http.js';
 import { GroupWriter } from './writer.js';
 
-/** A session-create body: a results document (schemas/results.schema.json) without trials. Validated before it gets here. */
-export interface SessionCreateBody {
-  schemaVersion: string;
-  emofaceVersion: string;
-  protocol: { id: string; version: string; practice: unknown[] } & Record<string, unknown>;
-  participant: { id: string } & Record<string, unknown>;
-  session: { id: string; trialOrder: unknown[]; completedAt: string | null; pilot?: boolean } & Record<
-    string,
-    unknown
-  >;
-  trials?: unknown[];
-}
+/**
+ * A session-create body: a results document (schemas/results.schema.json) without trials; its
+ * schema is derived from the results schema (src/server/schemas.ts). Validated before it gets here.
+ */
+export type { SessionCreateBody } from '../generated/schema-types.js';
 
-/** A trial body (results.schema.json `$defs/trial`), validated before it gets here. */
-export interface TrialBody {
-  index: number;
-  [key: string]: unknown;
-}
+/** A trial body: results.schema.json `$defs/trial`, validated before it gets here. */
+export type TrialBody = TrialRecord;
 
 /** A row of the admin session list. */
 export interface SessionSummary {
@@ -199,11 +190,14 @@ export class ResultsStore {
    * Every session as a results document (schemas/results.schema.json), oldest first: the document
    * sent at creation, `session.completedAt` as completed (or null), and the stored trials in index order.
    */
-  *documents(): Generator<{ sessionId: string; doc: Record<string, unknown> }> {
+  *documents(): Generator<{ sessionId: string; doc: ResultsDocument }> {
     for (const r of this.#q.list.all()) {
-      const doc = JSON.parse(r.doc) as Record<string, unknown> & { session: Record<string, unknown> };
-      doc.session = { ...doc.session, completedAt: r.completed_at };
-      doc.trials = this.#q.trialsOf.all(r.id).map((t) => JSON.parse(t.body) as unknown);
+      const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
+      const doc: ResultsDocument = {
+        ...created,
+        session: { ...created.session, completedAt: r.completed_at },
+        trials: this.#q.trialsOf.all(r.id).map((t) => JSON.parse(t.body) as TrialRecord),
+      };
       yield { sessionId: r.id, doc };
     }
   }

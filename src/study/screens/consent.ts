@@ -8,9 +8,9 @@ import { esc, fromHtml, paragraphs, show } from './html.js';
 export function consentScreen(root: HTMLElement, protocol: Protocol): Promise<void> {
   const t = protocol.texts;
   const el = fromHtml(`<section class="screen" aria-labelledby="h-welcome">
-      <h1 id="h-welcome">${esc(protocol.title)}</h1>${paragraphs(t.welcome!)}${paragraphs(t.consent!)}
-      <label class="consent"><input type="checkbox" name="consent"> ${esc(t.consentCheckbox!)}</label>
-      <button type="button" disabled>${esc(t.continue!)}</button></section>`);
+      <h1 id="h-welcome">${esc(protocol.title)}</h1>${paragraphs(t.welcome)}${paragraphs(t.consent)}
+      <label class="consent"><input type="checkbox" name="consent"> ${esc(t.consentCheckbox)}</label>
+      <button type="button" disabled>${esc(t.continue)}</button></section>`);
   const box = el.querySelector<HTMLInputElement>('input')!;
   const button = el.querySelector('button')!;
   box.addEventListener('change', () => (button.disabled = !box.checked));

@@ -50,8 +50,8 @@ export function mountTrialScreen(root: HTMLElement, o: TrialScreenOptions): Tria
   const { protocol } = o;
   const t = protocol.texts;
   const el = fromHtml(`<section class="trial-screen">
-        <div class="stage"><canvas role="img" aria-label="Stimulus"></canvas><p class="practice-flag" hidden></p><p class="help">${esc(t.trialHelp!)}</p></div>
-        <div class="panel"><div class="ratings"></div><p class="missing-msg" role="alert" hidden>${esc(t.missing!)}</p>
+        <div class="stage"><canvas role="img" aria-label="Stimulus"></canvas><p class="practice-flag" hidden></p><p class="help">${esc(t.trialHelp)}</p></div>
+        <div class="panel"><div class="ratings"></div><p class="missing-msg" role="alert" hidden>${esc(t.missing)}</p>
           <div class="progress"><progress max="${o.realTotal}" value="0" aria-label="Progress"></progress><span class="progress-text"></span></div></div>
       </section>`);
   show(root, el);
@@ -81,7 +81,7 @@ export function mountTrialScreen(root: HTMLElement, o: TrialScreenOptions): Tria
       : `${done + 1} / ${o.realTotal}`;
     const flag = el.querySelector<HTMLElement>('.practice-flag')!;
     flag.hidden = !plan.practice;
-    flag.textContent = t.practice!;
+    flag.textContent = t.practice;
     const missingMsg = el.querySelector<HTMLElement>('.missing-msg')!;
     missingMsg.hidden = true;
     el.dataset.trialIndex = String(plan.index);
