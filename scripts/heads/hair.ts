@@ -4,7 +4,7 @@
  * morph target moves it exactly as it moves the skin there: brows follow the brow anchors, lashes
  * follow the upper lid, including the blink.
  */
-import { castFromFront, vertexNormals } from './geometry.js';
+import { castFromFront, vertexNormals } from '../../src/rig/geometry.js';
 import type { Part } from './base.js';
 import { mulberry32 } from './rng.js';
 

@@ -1,6 +1,8 @@
 /**
- * Step 1 of the paper, "feature instrumentation": 18 anchors on the neutral skin, each with a
- * weighted vertex region (weights in [0, 1], smooth falloff).
+ * Step 1 of the paper, "feature instrumentation", for the MakeHuman heads: the 18 anchors found on the
+ * neutral skin from the CC0 data, and their weighted vertex regions (weights in [0, 1]). The region
+ * maths is the rig library's (src/rig/: `BUNDLED_REGIONS`, `geodesicWeights`, `disjointLids`); what is
+ * MakeHuman-specific stays here: the landmarks and the CC0 bone masks.
  *
  * Method (see docs/heads.md):
  * - Geodesic regions: weight = peak × (1 − (d/R)²)² where d is the distance along the skin from the
@@ -8,89 +10,30 @@
  *   of the mouth for the lip anchors: "lower face" is where the CC0 skin weights of the `jaw` bone and
  *   its descendants sum to ≥ 0.5, so upper- and lower-lip regions cannot overlap.
  * - Brows, cheeks, nostrils and lip corners fade to 0 over the eyelids (their weight is multiplied by
- *   1 − smoothstep(0, 0.5, lid weight)), so they never push the lid margins into the eyeballs.
+ *   1 − smoothstep(0, 0.5, CC0 lid weight)), so they never push the lid margins into the eyeballs; the
+ *   inner brows also fade to 0 at the midline.
  * - Eyelids use the CC0 orbicularis03 (upper) and orbicularis04 (lower) weights made disjoint:
  *   upper = max(0, w03 − w04) / max, lower = max(0, w04 − w03) / max.
  * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
  */
-import { FEATURES } from '../../src/engine/index.js';
-import { adjacency, castFromFront, surfaceDistance, type Adjacency } from './geometry.js';
+import { FEATURES, type FeatureName } from '../../src/engine/index.js';
+import { cleanWeight } from '../../src/rig/falloff.js';
+import { adjacency, castFromFront, type Adjacency } from '../../src/rig/geometry.js';
+import { disjointLids, rotateLids, type LidOpening, type LidWeights } from '../../src/rig/lids.js';
+import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
+import { geodesicWeights, sideOf } from '../../src/rig/weights.js';
 import type { HeadBase, Part } from './base.js';
-
-/** Feature names in Table 1 order: the engine's FEATURES. */
-export const RIG_FEATURES = FEATURES;
-export type RigFeature = (typeof RIG_FEATURES)[number];
-
-/** How an anchor's region weights were made. */
-export type RegionKind = 'geodesic' | 'jaw-bones' | 'lid-bones';
-
-/** Tunable region parameters of one anchor. */
-export interface RegionParams {
-  readonly kind: RegionKind;
-  /** Region radius R along the skin (m), geodesic regions only. */
-  readonly radius?: number;
-  /** Weight at the anchor (0…1]. */
-  readonly peak: number;
-  /** Which side of the mouth the walk may use. */
-  readonly side?: 'upper' | 'lower' | 'both';
-  /** Fade the weight to 0 over the eyelids. */
-  readonly avoidLids?: boolean;
-  /**
-   * Fade the weight to 0 at the midline, smoothly over this distance from it (m), so left and right
-   * regions do not push the midline skin across each other (inner brows in anger).
-   */
-  readonly midlineFade?: number;
-}
-
-/** The region parameters every head uses (the same "vertex weights" for every morphology). */
-export const REGION_PARAMS: Readonly<Record<RigFeature, RegionParams>> = {
-  Jaw: { kind: 'jaw-bones', peak: 1 },
-  Nostrils: { kind: 'geodesic', radius: 0.022, peak: 0.45, side: 'upper', avoidLids: true },
-  LipLowerLeft: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'lower', avoidLids: true },
-  LipLowerRight: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'lower', avoidLids: true },
-  LipUpperLeft: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'upper', avoidLids: true },
-  LipUpperRight: { kind: 'geodesic', radius: 0.02, peak: 1, side: 'upper', avoidLids: true },
-  LipCornerLeft: { kind: 'geodesic', radius: 0.032, peak: 0.85, side: 'both', avoidLids: true },
-  LipCornerRight: { kind: 'geodesic', radius: 0.032, peak: 0.85, side: 'both', avoidLids: true },
-  CheekLeft: { kind: 'geodesic', radius: 0.04, peak: 0.5, side: 'upper', avoidLids: true },
-  CheekRight: { kind: 'geodesic', radius: 0.04, peak: 0.5, side: 'upper', avoidLids: true },
-  LidLowerLeft: { kind: 'lid-bones', peak: 1 },
-  LidLowerRight: { kind: 'lid-bones', peak: 1 },
-  LidUpperLeft: { kind: 'lid-bones', peak: 1 },
-  LidUpperRight: { kind: 'lid-bones', peak: 1 },
-  BrowInnerLeft: {
-    kind: 'geodesic',
-    radius: 0.04,
-    peak: 0.55,
-    side: 'upper',
-    avoidLids: true,
-    midlineFade: 0.016,
-  },
-  BrowInnerRight: {
-    kind: 'geodesic',
-    radius: 0.04,
-    peak: 0.55,
-    side: 'upper',
-    avoidLids: true,
-    midlineFade: 0.016,
-  },
-  BrowOuterLeft: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
-  BrowOuterRight: { kind: 'geodesic', radius: 0.04, peak: 0.55, side: 'upper', avoidLids: true },
-};
-
-/** Weights below this are stored as 0, so the morph targets stay sparse. */
-export const WEIGHT_EPSILON = 0.005;
 
 /** One placed anchor. */
 export interface Anchor {
-  readonly feature: RigFeature;
+  readonly feature: FeatureName;
   /** Skin vertex the anchor sits on (index in the skin primitive). */
   readonly skinVertex: number;
   /** hm08 vertex index of that vertex. */
   readonly hm08Vertex: number;
   /** Anchor position on the neutral mesh (m, head frame). */
   readonly position: readonly [number, number, number];
-  readonly params: RegionParams;
+  readonly params: RegionSettings;
   /** Weight per skin vertex. */
   readonly skinWeights: Float32Array;
   /** Weight per lower-teeth and tongue vertex (Jaw only; zero elsewhere). */
@@ -102,22 +45,8 @@ export interface Anchor {
 export interface Rig {
   readonly anchors: readonly Anchor[];
   /** Disjoint eyelid weights per skin vertex, per eye (used by the anchors and the blink targets). */
-  readonly lids: {
-    readonly upper: { readonly left: Float32Array; readonly right: Float32Array };
-    readonly lower: { readonly left: Float32Array; readonly right: Float32Array };
-  };
+  readonly lids: LidWeights;
   readonly adjacency: Adjacency;
-}
-
-const smoothstep = (a: number, b: number, x: number) => {
-  const t = Math.min(1, Math.max(0, (x - a) / (b - a)));
-  return t * t * (3 - 2 * t);
-};
-
-/** Rounds a weight to float32 and drops it below {@link WEIGHT_EPSILON}. */
-function clean(w: number): number {
-  const c = Math.min(1, Math.max(0, w));
-  return c < WEIGHT_EPSILON ? 0 : c;
 }
 
 function argBest(n: number, score: (v: number) => number): number {
@@ -144,54 +73,23 @@ function frontVertex(skin: Part, x: number, y: number): number {
 }
 
 /**
- * Disjoint, normalised eyelid weights per eye from the CC0 orbicularis03 (upper) / 04 (lower) weights:
- * upper = max(0, w03 − w04) / max w03, lower = max(0, w04 − w03) / max w04, split by the sign of x.
+ * Disjoint, normalised eyelid weights per eye from the CC0 orbicularis03 (upper) / 04 (lower) weights
+ * (src/rig/lids.ts `disjointLids`).
  */
-export function lidWeights(head: HeadBase): Rig['lids'] {
-  const { skin, skinData } = head;
-  const n = skin.source.length;
-  const lidMax = (arr: Float64Array) => arr.reduce((m, w) => Math.max(m, w), 0);
-  const upMax = lidMax(skinData.upperLid),
-    loMax = lidMax(skinData.lowerLid);
-  const make = (upper: boolean, side: 1 | -1) =>
-    Float32Array.from({ length: n }, (_, v) => {
-      if (Math.sign(skin.positions[3 * v]!) !== side) return 0;
-      const u = skinData.upperLid[v]!,
-        l = skinData.lowerLid[v]!;
-      return clean(upper ? (u - l) / upMax : (l - u) / loMax);
-    });
-  return {
-    upper: { left: make(true, 1), right: make(true, -1) },
-    lower: { left: make(false, 1), right: make(false, -1) },
-  };
+export function lidWeights(head: HeadBase): LidWeights {
+  return disjointLids(head.skin.positions, head.skinData.upperLid, head.skinData.lowerLid);
 }
 
 /** Lid rotation (rad, at lid weight 1) applied to the neutral mesh to open the hm08 eyes a little. */
-export const EYE_OPENING = { upper: 0.09, lower: 0.03 } as const;
+export const EYE_OPENING: LidOpening = Object.freeze({ upper: 0.09, lower: 0.03 });
 
 /**
  * Opens the eyes of the neutral mesh: upper-lid vertices rotate up by `upper` × weight and lower-lid
  * vertices down by `lower` × weight about the horizontal axis through the eyeball centre (the hm08
  * default lids cover a third of the iris, which looks sleepy and leaves no room for Table 1's lid moves).
  */
-export function openEyes(head: HeadBase, opening: { upper: number; lower: number } = EYE_OPENING): void {
-  const lids = lidWeights(head);
-  const P = head.skin.positions;
-  for (const side of ['left', 'right'] as const) {
-    const c = head.eyeCentres[side];
-    const up = lids.upper[side],
-      lo = lids.lower[side];
-    for (let v = 0; v < up.length; v++) {
-      const angle = up[v]! > 0 ? -opening.upper * up[v]! : lo[v]! > 0 ? opening.lower * lo[v]! : 0;
-      if (angle === 0) continue;
-      const py = P[3 * v + 1]! - c[1],
-        pz = P[3 * v + 2]! - c[2];
-      const cos = Math.cos(angle),
-        sin = Math.sin(angle);
-      P[3 * v + 1] = c[1] + py * cos - pz * sin;
-      P[3 * v + 2] = c[2] + py * sin + pz * cos;
-    }
-  }
+export function openEyes(head: HeadBase, opening: LidOpening = EYE_OPENING): void {
+  rotateLids(head.skin.positions, lidWeights(head), head.eyeCentres, opening);
 }
 
 /** Places the 18 anchors and computes their regions on the neutral head. */
@@ -208,7 +106,7 @@ export function buildRig(head: HeadBase): Rig {
 
   // Eyelids: disjoint, normalised CC0 weights, split per eye by the sign of x.
   const lids = lidWeights(head);
-  const lidFade = (v: number) => 1 - smoothstep(0, 0.5, skinData.upperLid[v]! + skinData.lowerLid[v]!);
+  const lidWeight = (v: number) => skinData.upperLid[v]! + skinData.lowerLid[v]!;
 
   // Landmarks.
   const cornerL = argBest(n, (v) => (lipsMask(v) ? x(v) : -Infinity));
@@ -250,7 +148,7 @@ export function buildRig(head: HeadBase): Rig {
   const browInner = (side: 1 | -1) => frontVertex(skin, eye(side)[0] - side * 0.013, eye(side)[1] + 0.021);
   const browOuter = (side: 1 | -1) => frontVertex(skin, eye(side)[0] + side * 0.017, eye(side)[1] + 0.021);
 
-  const anchorVertex: Record<RigFeature, number> = {
+  const anchorVertex: Record<FeatureName, number> = {
     Jaw: chin,
     Nostrils: subnasale,
     LipLowerLeft: lipVertex(1, false),
@@ -272,37 +170,28 @@ export function buildRig(head: HeadBase): Rig {
   };
 
   const zeros = (k: number) => new Float32Array(k);
-  const anchors = RIG_FEATURES.map((feature): Anchor => {
-    const params = REGION_PARAMS[feature];
+  const anchors = FEATURES.map((feature): Anchor => {
+    const params = BUNDLED_REGIONS[feature];
     const a = anchorVertex[feature];
     let skinWeights: Float32Array;
     let lowerTeethWeights = zeros(head.lowerTeeth.source.length);
     let tongueWeights = zeros(head.tongue.source.length);
     if (params.kind === 'jaw-bones') {
-      skinWeights = Float32Array.from(skinData.jawInfluence, (w) => clean((params.peak * w) / 0.75));
+      skinWeights = Float32Array.from(skinData.jawInfluence, (w) => cleanWeight((params.peak * w) / 0.75));
       lowerTeethWeights = lowerTeethWeights.fill(params.peak);
       tongueWeights = tongueWeights.fill(params.peak);
     } else if (params.kind === 'lid-bones') {
       const side = feature.endsWith('Left') ? 'left' : 'right';
       const src = feature.startsWith('LidUpper') ? lids.upper[side] : lids.lower[side];
-      skinWeights = Float32Array.from(src, (w) => clean(params.peak * w));
+      skinWeights = Float32Array.from(src, (w) => cleanWeight(params.peak * w));
     } else {
-      const R = params.radius!;
       const allowed =
         params.side === 'upper'
           ? upperFace
           : params.side === 'lower'
             ? (v: number) => !upperFace(v)
             : () => true;
-      const d = surfaceDistance(P, adj, [a], allowed, R);
-      skinWeights = Float32Array.from(d, (dist, v) => {
-        if (!(dist < R)) return 0;
-        const t = dist / R;
-        const fade = params.avoidLids ? lidFade(v) : 1;
-        const sideSign = feature.endsWith('Left') ? 1 : -1;
-        const mid = params.midlineFade !== undefined ? smoothstep(0, params.midlineFade, sideSign * x(v)) : 1;
-        return clean(params.peak * (1 - t * t) ** 2 * fade * mid);
-      });
+      skinWeights = geodesicWeights(P, adj, a, allowed, params, sideOf(feature), lidWeight);
     }
     return {
       feature,

@@ -3,15 +3,15 @@
  * 1 m move of the anchor along that renderer axis: weight × unit axis), 10 expressions at intensity 1
  * (Σ displacement × basis, with the engine's vectors), and Blink.Left / Blink.Right.
  */
+import { BASIS_AXES } from '../../src/render/names.js';
+import { blinkAngles, blinkDeltas, type LidAngles } from '../../src/rig/blink.js';
+import { combineTargets } from '../../src/rig/targets.js';
 import type { HeadBase, Part } from './base.js';
 import type { HairPart } from './hair.js';
 import type { Rig } from './rig.js';
 
 /** A named displacement field per primitive: xyz per vertex, metres. */
 export type TargetSet = Map<string, { skin: Float32Array; hair: Float32Array; mouth: Float32Array }>;
-
-/** The renderer-frame axes in basis-target order. */
-export const AXES = ['x', 'y', 'z'] as const;
 
 /** Engine API the build needs (passed in, so this module does not depend on the engine's location). */
 export interface ExpressionSource {
@@ -50,7 +50,7 @@ export function basisTargets(head: HeadBase, rig: Rig, hair: HairPart): TargetSe
     nLower = head.lowerTeeth.source.length,
     nTongue = head.tongue.source.length;
   for (const anchor of rig.anchors) {
-    AXES.forEach((axis, d) => {
+    BASIS_AXES.forEach((axis, d) => {
       const skin = new Float32Array(3 * nSkin);
       for (let v = 0; v < nSkin; v++) skin[3 * v + d] = anchor.skinWeights[v]!;
       const mouth = new Float32Array(3 * (nUpper + nLower + nTongue));
@@ -62,113 +62,67 @@ export function basisTargets(head: HeadBase, rig: Rig, hair: HairPart): TargetSe
   return set;
 }
 
-/** Expression targets at intensity 1: Σ_feature Σ_axis displacement × basis. */
+/** Expression targets at intensity 1: Σ_feature Σ_axis displacement × basis (src/rig `combineTargets`). */
 export function expressionTargets(basis: TargetSet, source: ExpressionSource): TargetSet {
   const set: TargetSet = new Map();
+  const names = source.features.flatMap((f) => BASIS_AXES.map((axis) => `${f}.${axis}`));
+  const parts = (['skin', 'hair', 'mouth'] as const).map((part) =>
+    names.map((name) => {
+      const b = basis.get(name);
+      if (!b) throw new Error(`missing basis target ${name}`);
+      return b[part];
+    }),
+  );
   for (const id of source.ids) {
     const vectors = source.vectors(id);
-    const first = basis.values().next().value!;
-    const acc = {
-      skin: new Float64Array(first.skin.length),
-      hair: new Float64Array(first.hair.length),
-      mouth: new Float64Array(first.mouth.length),
-    };
-    for (const f of source.features) {
+    const coefficients = source.features.flatMap((f) => {
       const v = vectors[f];
       if (!v) throw new Error(`expression ${id} has no vector for ${f}`);
-      const r = source.toRenderer(v);
-      AXES.forEach((axis, d) => {
-        const k = r[d]!;
-        if (k === 0) return;
-        const b = basis.get(`${f}.${axis}`);
-        if (!b) throw new Error(`missing basis target ${f}.${axis}`);
-        for (const part of ['skin', 'hair', 'mouth'] as const) {
-          const dst = acc[part],
-            src = b[part];
-          for (let i = 0; i < src.length; i++) dst[i]! += k * src[i]!;
-        }
-      });
-    }
-    set.set(id, {
-      skin: Float32Array.from(acc.skin),
-      hair: Float32Array.from(acc.hair),
-      mouth: Float32Array.from(acc.mouth),
+      return [...source.toRenderer(v)];
     });
+    const [skin, hair, mouth] = parts.map((b) => combineTargets(b, coefficients)) as [
+      Float32Array,
+      Float32Array,
+      Float32Array,
+    ];
+    set.set(id, { skin, hair, mouth });
   }
   return set;
 }
 
-/** Blink parameters recorded in the rig JSON. */
-export interface BlinkInfo {
-  /** Upper and lower lid rotation about the eye's x axis at the lid margin (radians). */
-  readonly upperAngle: number;
-  readonly lowerAngle: number;
-}
-
 /**
- * Blink.Left / Blink.Right: the lid vertices rotate about the horizontal axis through the eyeball
- * centre (upper down, lower up) by angle × lid weight, so the margins meet over the cornea; vertices in
- * front of the eye are pushed out a little so the straight-line morph path never cuts into the cornea.
+ * Blink.Left / Blink.Right (src/rig/blink.ts): the lid vertices rotate about the horizontal axis through
+ * the eyeball centre, the angles bringing the lid anchors' margins together (divided by the lid weight at
+ * each anchor), unless `info` gives them.
  */
 export function blinkTargets(
   head: HeadBase,
   rig: Rig,
   hair: HairPart,
-  info: { left?: BlinkInfo; right?: BlinkInfo } = {},
-): { set: TargetSet; info: { left: BlinkInfo; right: BlinkInfo } } {
+  info: { left?: LidAngles; right?: LidAngles } = {},
+): { set: TargetSet; info: { left: LidAngles; right: LidAngles } } {
   const set: TargetSet = new Map();
   const P = head.skin.positions;
-  const n = head.skin.source.length;
   const nMouth = mouthParts(head).reduce((s, p) => s + p.source.length, 0);
-  const result: { left: BlinkInfo; right: BlinkInfo } = {
-    left: { upperAngle: 0, lowerAngle: 0 },
-    right: { upperAngle: 0, lowerAngle: 0 },
-  };
+  const result = {} as { left: LidAngles; right: LidAngles };
   for (const side of ['left', 'right'] as const) {
-    const c = head.eyeCentres[side];
+    const centre = head.eyeCentres[side];
     const up = rig.lids.upper[side],
       lo = rig.lids.lower[side];
-    const elevation = (v: number) => Math.atan2(P[3 * v + 1]! - c[1], P[3 * v + 2]! - c[2]);
-    // Margin elevations at the lid anchors (mid-lid margin vertices); the angles are for weight 1.
     const Side = side === 'left' ? 'Left' : 'Right';
     const anchor = (f: string) => rig.anchors.find((a) => a.feature === f)!;
     const upA = anchor(`LidUpper${Side}`),
       loA = anchor(`LidLower${Side}`);
-    const gap = elevation(upA.skinVertex) - elevation(loA.skinVertex);
-    // The margins meet a fifth of the way down from the upper one, overlapping by 0.03 rad each.
-    const given = info[side];
-    const upperAngle = given?.upperAngle ?? (0.8 * gap + 0.03) / up[upA.skinVertex]!;
-    const lowerAngle = given?.lowerAngle ?? -(0.2 * gap + 0.03) / lo[loA.skinVertex]!;
-    result[side] = { upperAngle, lowerAngle };
-    const clear = head.corneaRadius + 0.0004;
-    const skin = new Float32Array(3 * n);
-    for (let v = 0; v < n; v++) {
-      const w = up[v]! > 0 ? up[v]! : lo[v]!;
-      if (w === 0) continue;
-      const angle = (up[v]! > 0 ? upperAngle : lowerAngle) * w;
-      const py = P[3 * v + 1]! - c[1],
-        pz = P[3 * v + 2]! - c[2];
-      const cos = Math.cos(angle),
-        sin = Math.sin(angle);
-      let ny = py * cos - pz * sin,
-        nz = py * sin + pz * cos;
-      const r = Math.hypot(P[3 * v]! - c[0], py, pz);
-      if (pz > 0 && r > head.eyeRadius) {
-        // Keep the chord's midpoint outside the cornea: scale the end point by s ≥ 1.
-        const q = Math.min(1, clear / r);
-        const s = Math.max(1, -Math.cos(angle) + Math.sqrt(Math.cos(angle) ** 2 - 1 + 4 * q * q));
-        ny *= s;
-        nz *= s;
-        skin[3 * v] = (P[3 * v]! - c[0]) * (s - 1);
-      }
-      skin[3 * v + 1] = ny - py;
-      skin[3 * v + 2] = nz - pz;
-    }
-    set.set(`Blink.${side === 'left' ? 'Left' : 'Right'}`, {
-      skin,
-      hair: hairFromSkin(hair, skin),
-      mouth: new Float32Array(3 * nMouth),
-    });
+    const angles =
+      info[side] ??
+      blinkAngles(upA.position, loA.position, centre, {
+        upper: up[upA.skinVertex]!,
+        lower: lo[loA.skinVertex]!,
+      });
+    result[side] = angles;
+    const eye = { centre, radius: head.eyeRadius, corneaRadius: head.corneaRadius };
+    const skin = blinkDeltas(P, up, lo, eye, angles);
+    set.set(`Blink.${Side}`, { skin, hair: hairFromSkin(hair, skin), mouth: new Float32Array(3 * nMouth) });
   }
   return { set, info: result };
 }

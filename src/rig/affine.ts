@@ -85,12 +85,3 @@ export const fromMat4 = (m: ArrayLike<number>): Affine => [
   m[10]!,
   m[14]!,
 ];
-
-/** The uniform scale factor of `m` (cube root of the determinant's magnitude). */
-export function scaleOf(m: Affine): number {
-  const det =
-    m[0]! * (m[5]! * m[10]! - m[6]! * m[9]!) -
-    m[1]! * (m[4]! * m[10]! - m[6]! * m[8]!) +
-    m[2]! * (m[4]! * m[9]! - m[5]! * m[8]!);
-  return Math.cbrt(Math.abs(det));
-}

@@ -9,7 +9,7 @@
  * Pure: no three.js, no DOM.
  */
 import { FEATURES, type FeatureName } from '../engine/index.js';
-import { castFromFront } from '../../scripts/heads/geometry.js';
+import { castFromFront } from './geometry.js';
 import { bounds, nearestVertex, type WeldedMesh } from './mesh.js';
 import { ANCHOR_TEMPLATE, mirrorFeature } from './params.js';
 import type { AnchorPositions, Vec3 } from './weights.js';

@@ -4,8 +4,10 @@
  */
 import { EXPRESSION_IDS, FEATURES, isFeatureName, type FeatureName } from '../engine/index.js';
 import type { Affine } from './affine.js';
-import { DEFAULT_REGIONS, WEIGHT_EPSILON, type RegionSettings, type RegionSide } from './params.js';
-import { TARGET_NAMES, type LidAngles } from './targets.js';
+import { DEFAULT_REGIONS, asGeodesic, type RegionSettings, type RegionSide } from './params.js';
+import { REQUIRED_TARGETS } from '../render/names.js';
+import type { LidAngles } from './blink.js';
+import { WEIGHT_EPSILON } from './falloff.js';
 import type { AnchorPositions, Vec3 } from './weights.js';
 
 /** `format` of an editor rig file. */
@@ -68,7 +70,7 @@ export function editorRigJson(o: {
     anchors: FEATURES.map((f) => ({
       feature: f,
       position: v6(o.anchors[f]),
-      region: { ...o.regions[f] },
+      region: asGeodesic(o.regions[f]),
       weights: o.fromFile.has(f) ? 'file' : 'geodesic',
       targets: ['x', 'y', 'z'].map((a) => `${f}.${a}`),
     })),
@@ -78,7 +80,7 @@ export function editorRigJson(o: {
       left: ang(o.lidAngles.left),
       right: ang(o.lidAngles.right),
     },
-    targetNames: [...TARGET_NAMES],
+    targetNames: [...REQUIRED_TARGETS],
   };
 }
 
@@ -144,12 +146,14 @@ export function importRig(json: unknown): ImportedRig {
       const side = r['side'] as RegionSide;
       if (!SIDES.includes(side))
         throw new RigFormatError(`rig JSON: anchors[${i}].region.side must be one of ${SIDES.join(', ')}`);
+      const fade = r['midlineFade'];
       regions[f] = {
         radius: num('radius', 1e-4, 1),
         peak: num('peak', 0, 1),
         falloff: num('falloff', 0, 0.95),
         side,
         avoidLids: r['avoidLids'] === true,
+        ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
       };
       if (e['weights'] === 'file') fromFile.add(f);
     } else {
@@ -161,6 +165,7 @@ export function importRig(json: unknown): ImportedRig {
           falloff: 0,
           side: SIDES.includes(r['side'] as RegionSide) ? (r['side'] as RegionSide) : 'both',
           avoidLids: r['avoidLids'] === true,
+          ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
         };
       fromFile.add(f);
     }

@@ -8,7 +8,8 @@
  * per-vertex weights and blink targets as read from the file until a region is edited.
  */
 import { Document, Mesh, type Node, type Primitive } from '@gltf-transform/core';
-import { FEATURES, EXPRESSION_IDS } from '../engine/index.js';
+import { FEATURES } from '../engine/index.js';
+import { REQUIRED_TARGETS } from '../render/names.js';
 import {
   applyDirection,
   applyPoint,
@@ -18,7 +19,7 @@ import {
   translation,
   type Affine,
 } from './affine.js';
-import { TARGET_NAMES, primitiveTargets } from './targets.js';
+import { primitiveTargets } from './targets.js';
 import type { Vec3 } from './weights.js';
 
 /** One rigged primitive as read. */
@@ -240,7 +241,7 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
     const prim = bake(sp, [0, 0, 0]);
     const deltas = primitiveTargets(rig.weights[i]!, rig.blink[i]!);
     deltas.forEach((d, k) => {
-      const t = doc.createPrimitiveTarget(TARGET_NAMES[k]!);
+      const t = doc.createPrimitiveTarget(REQUIRED_TARGETS[k]!);
       t.setAttribute(
         'POSITION',
         doc.createAccessor().setType('VEC3').setArray(d).setSparse(true).setBuffer(buffer),
@@ -249,8 +250,8 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
     });
     faceMesh.addPrimitive(prim);
   });
-  faceMesh.setExtras({ targetNames: [...TARGET_NAMES] });
-  faceMesh.setWeights(new Array(TARGET_NAMES.length).fill(0));
+  faceMesh.setExtras({ targetNames: [...REQUIRED_TARGETS] });
+  faceMesh.setWeights(new Array(REQUIRED_TARGETS.length).fill(0));
 
   const eyeNode = (name: 'EyeLeft' | 'EyeRight', prims: readonly SourcePrimitive[], centre: Vec3) => {
     const node = doc.createNode(name).setTranslation(rel(centre) as [number, number, number]);
@@ -288,6 +289,3 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
   for (const a of root.listAccessors()) if (a.listParents().length <= 1) a.dispose(); // only the root holds it
   return compose(toHead, IDENTITY);
 }
-
-/** The expression ids baked into an exported head, in file order. */
-export const EXPORTED_EXPRESSIONS: readonly string[] = EXPRESSION_IDS;

@@ -3,7 +3,7 @@
  * spread a head over several primitives; the surface walk of the weight computation needs one
  * connected vertex set. Pure: no three.js, no DOM.
  */
-import { adjacency, type Adjacency } from '../../scripts/heads/geometry.js';
+import { adjacency, type Adjacency } from './geometry.js';
 
 /** One primitive's geometry (m, head frame). `indices` null = non-indexed triangles. */
 export interface PrimitiveGeometry {

@@ -1,19 +1,29 @@
 /**
- * The rig editor's data: which features exist, how left and right pair up, the order the editor asks
- * for them, and the default region of each. Pure data; no three.js, no DOM.
+ * The rig's parameters, for the bundled heads' build and the rig editor alike: the one region parameter
+ * type, the bundled heads' regions, the editor's defaults, how left and right pair up, the order the
+ * editor asks for the anchors. Pure data; no three.js, no DOM.
  */
 import { FEATURES, type FeatureName } from '../engine/index.js';
-import { REGION_PARAMS } from '../../scripts/heads/rig.js';
 
 /** Which side of a split line a region may reach (the mouth line; for the lids, the eye line). */
 export type RegionSide = 'upper' | 'lower' | 'both';
 
 /**
- * One region's settings. Weight at surface distance d from the anchor (metres, along mesh edges):
- * `peak` for d ≤ falloff·R, then peak·(1 − t²)² with t = (d − falloff·R) / (R − falloff·R), 0 past R.
- * With `falloff` 0 this is the bundled heads' peak·(1 − (d/R)²)².
+ * How a region's weights are made: `geodesic` from the parameters below (falloff.ts); the bundled heads
+ * take the jaw and the lids from the CC0 skin weights of the jaw hierarchy (`jaw-bones`) and of the
+ * orbicularis bones (`lid-bones`), where only `peak` applies.
+ */
+export type RegionKind = 'geodesic' | 'jaw-bones' | 'lid-bones';
+
+/**
+ * One region's parameters (the one type for the bundled heads and the editor). Weight at surface
+ * distance d from the anchor (metres, along mesh edges): `peak` for d ≤ falloff·R, then
+ * peak·(1 − t²)² with t = (d − falloff·R) / (R − falloff·R), 0 past R; × the lid fade (`avoidLids`) ×
+ * the midline fade (`midlineFade`). With `falloff` 0 this is the bundled heads' peak·(1 − (d/R)²)².
  */
 export interface RegionSettings {
+  /** How the weights are made; absent = `geodesic` (the editor computes only geodesic regions). */
+  readonly kind?: RegionKind;
   /** Region radius R along the surface (m). */
   readonly radius: number;
   /** Weight at the anchor, (0, 1]. */
@@ -24,7 +34,72 @@ export interface RegionSettings {
   readonly side: RegionSide;
   /** Fade to 0 over the eyelid regions (not for the lids themselves). */
   readonly avoidLids: boolean;
+  /**
+   * Fade the weight to 0 at the midline, smoothly over this distance from it (m), so left and right
+   * regions do not push the midline skin across each other (inner brows in anger). Absent = no fade.
+   */
+  readonly midlineFade?: number;
 }
+
+/** A geodesic region of the bundled heads (falloff 0: peak·(1 − (d/R)²)²). */
+const bundled = (
+  radius: number,
+  peak: number,
+  side: RegionSide,
+  midlineFade?: number,
+): RegionSettings => ({
+  kind: 'geodesic',
+  radius,
+  peak,
+  falloff: 0,
+  side,
+  avoidLids: true,
+  ...(midlineFade !== undefined ? { midlineFade } : {}),
+});
+
+/**
+ * The jaw and lids' geodesic stand-ins, for heads without the CC0 bone weights (the editor): jaw 9 cm,
+ * flat to 60 %, lower face; lids 2 cm, flat to 50 %, on their side of the eye line. Their `peak` is the
+ * bundled one (1); the editor's defaults lower the lids' to 0.65 ({@link DEFAULT_REGIONS}).
+ */
+const jaw: RegionSettings = {
+  kind: 'jaw-bones',
+  radius: 0.09,
+  peak: 1,
+  falloff: 0.6,
+  side: 'lower',
+  avoidLids: false,
+};
+const lid = (side: 'upper' | 'lower'): RegionSettings => ({
+  kind: 'lid-bones',
+  radius: 0.02,
+  peak: 1,
+  falloff: 0.5,
+  side,
+  avoidLids: false,
+});
+
+/** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
+export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
+  Jaw: jaw,
+  Nostrils: bundled(0.022, 0.45, 'upper'),
+  LipLowerLeft: bundled(0.02, 1, 'lower'),
+  LipLowerRight: bundled(0.02, 1, 'lower'),
+  LipUpperLeft: bundled(0.02, 1, 'upper'),
+  LipUpperRight: bundled(0.02, 1, 'upper'),
+  LipCornerLeft: bundled(0.032, 0.85, 'both'),
+  LipCornerRight: bundled(0.032, 0.85, 'both'),
+  CheekLeft: bundled(0.04, 0.5, 'upper'),
+  CheekRight: bundled(0.04, 0.5, 'upper'),
+  LidLowerLeft: lid('lower'),
+  LidLowerRight: lid('lower'),
+  LidUpperLeft: lid('upper'),
+  LidUpperRight: lid('upper'),
+  BrowInnerLeft: bundled(0.04, 0.55, 'upper', 0.016),
+  BrowInnerRight: bundled(0.04, 0.55, 'upper', 0.016),
+  BrowOuterLeft: bundled(0.04, 0.55, 'upper'),
+  BrowOuterRight: bundled(0.04, 0.55, 'upper'),
+});
 
 /** The mirror partner of each feature (midline features map to themselves). */
 export function mirrorFeature(f: FeatureName): FeatureName {
@@ -83,40 +158,22 @@ export const ANCHOR_HINTS: Readonly<Record<FeatureName, string>> = {
   BrowOuterRight: 'outer end of the eyebrow',
 };
 
-const fromBundled = (f: FeatureName): RegionSettings => {
-  const p = REGION_PARAMS[f];
-  return {
-    radius: p.radius ?? 0.02,
-    peak: p.peak,
-    falloff: 0,
-    side: p.side ?? 'both',
-    avoidLids: p.avoidLids ?? false,
-  };
-};
+/** A region as the editor computes it: geodesic, without `kind`. */
+export function asGeodesic(r: RegionSettings): RegionSettings {
+  const { kind: _kind, ...rest } = r;
+  return rest;
+}
 
 /**
- * Default regions for a head about 0.25 m tall: the bundled heads' geodesic parameters
- * (scripts/heads/rig.ts `REGION_PARAMS`) where they are geodesic; the jaw and lids, which the bundled
- * heads take from CC0 bone weights, get geodesic stand-ins (jaw: 9 cm, flat to 60 %, lower face; lids:
- * 2 cm, flat to 50 %, on their side of the eye line, peak 0.65: Table 1's lid vectors at 2.4 then narrow
- * the bundled male head's eyes by about 5 mm, as its own rig does, instead of closing them).
+ * Default regions for a head about 0.25 m tall: {@link BUNDLED_REGIONS}, all geodesic (no `kind`; the
+ * jaw and lids by their geodesic stand-ins), with the lids' peak at 0.65: Table 1's lid vectors at 2.4
+ * then narrow the bundled male head's eyes by about 5 mm, as its own rig does, instead of closing them.
  */
 export const DEFAULT_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze(
   Object.fromEntries(
     FEATURES.map((f): [FeatureName, RegionSettings] => {
-      if (f === 'Jaw') return [f, { radius: 0.09, peak: 1, falloff: 0.6, side: 'lower', avoidLids: false }];
-      if (isLid(f))
-        return [
-          f,
-          {
-            radius: 0.02,
-            peak: 0.65,
-            falloff: 0.5,
-            side: f.startsWith('LidUpper') ? 'upper' : 'lower',
-            avoidLids: false,
-          },
-        ];
-      return [f, fromBundled(f)];
+      const r = asGeodesic(BUNDLED_REGIONS[f]);
+      return [f, isLid(f) ? { ...r, peak: 0.65 } : r];
     }),
   ) as Record<FeatureName, RegionSettings>,
 );
@@ -145,6 +202,3 @@ export const ANCHOR_TEMPLATE: Readonly<Record<FeatureName, readonly [number, num
   BrowOuterLeft: [0.05018, 0.02122, 0.009795],
   BrowOuterRight: [-0.05018, 0.02122, 0.009795],
 };
-
-/** Weights below this are stored as 0 (as the bundled heads: < 0.2 mm at intensity 2.4). */
-export const WEIGHT_EPSILON = 0.005;

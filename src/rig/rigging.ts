@@ -6,7 +6,8 @@
 import { FEATURES, type FeatureName } from '../engine/index.js';
 import { bounds, weldPrimitives, type WeldedMesh } from './mesh.js';
 import { DEFAULT_REGIONS, isLid, type RegionSettings } from './params.js';
-import { blinkDeltas, estimateEyes, lidAngles, type LidAngles } from './targets.js';
+import { blinkAngles, blinkDeltas, type Eyeball, type LidAngles } from './blink.js';
+import { estimateEyes } from './targets.js';
 import type { HeadSource, RigOutput } from './gltf.js';
 import { computeWeights, toPrimitive, type AnchorPositions, type RegionMap, type Vec3 } from './weights.js';
 
@@ -99,13 +100,16 @@ export class HeadRigging {
     return { left: est.left, right: est.right, radius: est.radius, from: 'lid anchors' };
   }
 
-  /** Blink angles per eye. */
+  /**
+   * Blink angles per eye (blink.ts `blinkAngles`, the bundled heads' maths), for lid weights ÷ peak, so the
+   * lid weight at each anchor is 1.
+   */
   lidAngles(): { left: LidAngles; right: LidAngles } {
     const e = this.eyes();
     const a = this.anchors;
     return {
-      left: lidAngles(a.LidUpperLeft, a.LidLowerLeft, e.left),
-      right: lidAngles(a.LidUpperRight, a.LidLowerRight, e.right),
+      left: blinkAngles(a.LidUpperLeft, a.LidLowerLeft, e.left),
+      right: blinkAngles(a.LidUpperRight, a.LidLowerRight, e.right),
     };
   }
 
@@ -116,6 +120,8 @@ export class HeadRigging {
     const ang = this.lidAngles();
     const iu = { left: FEATURES.indexOf('LidUpperLeft'), right: FEATURES.indexOf('LidUpperRight') };
     const il = { left: FEATURES.indexOf('LidLowerLeft'), right: FEATURES.indexOf('LidLowerRight') };
+    // The editor has one eye radius: the eyeball's and the cornea's (as the glb's `eyeRadius`).
+    const eye = (centre: Vec3): Eyeball => ({ centre, radius: e.radius, corneaRadius: e.radius });
     return this.source.primitives.map((sp, pi) => {
       if (lidsFromFile && sp.fileBlink) return sp.fileBlink;
       // The blink closes the margins fully whatever the lid peak: weights ÷ peak, clamped to 1.
@@ -128,14 +134,14 @@ export class HeadRigging {
           sp.positions,
           w(iu.left, 'LidUpperLeft'),
           w(il.left, 'LidLowerLeft'),
-          e.left,
+          eye(e.left),
           ang.left,
         ),
         right: blinkDeltas(
           sp.positions,
           w(iu.right, 'LidUpperRight'),
           w(il.right, 'LidLowerRight'),
-          e.right,
+          eye(e.right),
           ang.right,
         ),
       };

@@ -1,16 +1,12 @@
 /**
- * Morph target deltas of a rigged head, as the bundled heads (docs/heads.md): 54 basis targets
- * `<Feature>.<x|y|z>` = weight × unit axis; 10 expressions at intensity 1 = Σ basis × the engine's
- * renderer-frame vectors; `Blink.Left/Right` = the lid regions rotated about the eye's horizontal axis.
- * Pure: no three.js, no DOM.
+ * Morph target deltas of a rigged head, for the bundled heads' build and the rig editor alike
+ * (docs/heads.md): 54 basis targets `<Feature>.<x|y|z>` = weight × unit axis; 10 expressions at
+ * intensity 1 = Σ basis × the engine's renderer-frame vectors ({@link combineTargets}); `Blink.Left/Right`
+ * (blink.ts). The names and their order are src/render/names.ts `REQUIRED_TARGETS`. Pure: no three.js,
+ * no DOM.
  */
-import {
-  EXPRESSION_IDS,
-  FEATURES,
-  expressionVectors,
-  toRendererFrame,
-  type FeatureName,
-} from '../engine/index.js';
+import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../engine/index.js';
+import { BASIS_AXES } from '../render/names.js';
 import type { AnchorPositions, Vec3 } from './weights.js';
 
 /** The renderer-frame displacement (m) of every feature for one expression, 18 × xyz. */
@@ -19,6 +15,27 @@ export function expressionDisplacements(id: string, intensity = 1): Float64Array
   const out = new Float64Array(3 * FEATURES.length);
   FEATURES.forEach((f, i) => out.set(toRendererFrame(vec[f]), 3 * i));
   return out;
+}
+
+/**
+ * Σ_j coefficients[j] × basis[j], accumulated in float64 in basis order (zero coefficients skipped), then
+ * rounded to float32: an expression target from the 54 basis targets and the expression's 18 × xyz
+ * displacements ({@link expressionDisplacements}).
+ * @param basis the basis targets in `REQUIRED_TARGETS` order (xyz per vertex, m per m), all the same length
+ */
+export function combineTargets(
+  basis: readonly ArrayLike<number>[],
+  coefficients: ArrayLike<number>,
+): Float32Array {
+  if (basis.length !== coefficients.length)
+    throw new Error(`combineTargets: ${basis.length} basis targets but ${coefficients.length} coefficients`);
+  const acc = new Float64Array(basis[0]?.length ?? 0);
+  basis.forEach((b, j) => {
+    const k = coefficients[j]!;
+    if (k === 0) return;
+    for (let i = 0; i < b.length; i++) acc[i]! += k * b[i]!;
+  });
+  return Float32Array.from(acc);
 }
 
 /** Per feature (Table 1 order), one weight per vertex of one primitive. */
@@ -77,65 +94,24 @@ export function estimateEyes(a: AnchorPositions): EyeEstimate {
   return { left: L, right: R, radius: 0.016 * scale };
 }
 
-/** Blink rotation angles of one eye (rad): upper > 0 closes downwards, lower < 0 closes upwards. */
-export interface LidAngles {
-  readonly upperAngle: number;
-  readonly lowerAngle: number;
-}
-
 /**
- * Angles that bring both lid anchors to a meeting point a fifth of the way from the lower anchor to the
- * upper (as the bundled heads), about the horizontal axis through the eye centre.
+ * The 54 basis targets of one primitive: for each feature (Table 1 order) and axis, weight × unit axis.
+ * @param vertexCount vertices of the primitive (each weight array has this length)
  */
-export function lidAngles(upper: Vec3, lower: Vec3, centre: Vec3): LidAngles {
-  const phi = (p: Vec3) => Math.atan2(p[1] - centre[1], p[2] - centre[2]);
-  const pu = phi(upper),
-    pl = phi(lower);
-  const pm = pl + 0.2 * (pu - pl);
-  return { upperAngle: Math.max(1e-4, pu - pm), lowerAngle: Math.min(-1e-4, pl - pm) };
+export function basisTargets(weights: FeatureWeights, vertexCount: number): Float32Array[] {
+  return FEATURES.flatMap((_f, i) =>
+    BASIS_AXES.map((_a, d) => {
+      const t = new Float32Array(3 * vertexCount);
+      const w = weights[i]!;
+      for (let v = 0; v < vertexCount; v++) t[3 * v + d] = w[v]!;
+      return t;
+    }),
+  );
 }
 
 /**
- * Blink deltas of one eye for one primitive: each lid vertex rotates about +x through the eye centre by
- * angle × weight, and is pushed outwards by 1/cos(θ/2) so the straight morph path stays out of the
- * eyeball.
- */
-export function blinkDeltas(
-  positions: ArrayLike<number>,
-  upper: Float32Array,
-  lower: Float32Array,
-  centre: Vec3,
-  angles: LidAngles,
-  out: Float32Array = new Float32Array(positions.length),
-): Float32Array {
-  for (let v = 0; v < positions.length / 3; v++) {
-    const wu = upper[v]!,
-      wl = lower[v]!;
-    if (wu === 0 && wl === 0) continue;
-    const th = wu * angles.upperAngle + wl * angles.lowerAngle;
-    const y = positions[3 * v + 1]! - centre[1],
-      z = positions[3 * v + 2]! - centre[2];
-    const c = Math.cos(th),
-      s = Math.sin(th);
-    const k = 1 / Math.cos(th / 2);
-    const ny = (y * c - z * s) * k,
-      nz = (y * s + z * c) * k;
-    out[3 * v + 1]! += ny - y;
-    out[3 * v + 2]! += nz - z;
-  }
-  return out;
-}
-
-/** Names of every target of an exported head, in file order (as src/render/names.ts REQUIRED_TARGETS). */
-export const TARGET_NAMES: readonly string[] = Object.freeze([
-  ...FEATURES.flatMap((f) => ['x', 'y', 'z'].map((a) => `${f}.${a}`)),
-  ...EXPRESSION_IDS,
-  'Blink.Left',
-  'Blink.Right',
-]);
-
-/**
- * All 66 target deltas of one primitive (xyz per vertex, m), in {@link TARGET_NAMES} order.
+ * All 66 target deltas of one primitive (xyz per vertex, m), in src/render/names.ts `REQUIRED_TARGETS`
+ * order.
  * @param blink the two blink deltas (already computed or read from the file)
  */
 export function primitiveTargets(
@@ -143,21 +119,9 @@ export function primitiveTargets(
   blink: { readonly left: Float32Array; readonly right: Float32Array },
 ): Float32Array[] {
   const n = blink.left.length / 3;
-  const out: Float32Array[] = [];
-  FEATURES.forEach((_f: FeatureName, i) => {
-    for (let a = 0; a < 3; a++) {
-      const t = new Float32Array(3 * n);
-      const w = weights[i]!;
-      for (let v = 0; v < n; v++) t[3 * v + a] = w[v]!;
-      out.push(t);
-    }
-  });
-  const zero = new Float32Array(3 * n);
-  for (const id of EXPRESSION_IDS) {
-    const t = new Float32Array(3 * n);
-    deform(t, zero, weights, expressionDisplacements(id));
-    out.push(t);
-  }
+  const basis = basisTargets(weights, n);
+  const out: Float32Array[] = [...basis];
+  for (const id of EXPRESSION_IDS) out.push(combineTargets(basis, expressionDisplacements(id)));
   out.push(blink.left, blink.right);
   return out;
 }

@@ -1,19 +1,22 @@
 /**
  * Step 1 of the paper for any mesh: the weighted vertex region of each of the 18 anchors.
  *
- * Each region is a geodesic falloff around its anchor (distance d along mesh edges, Dijkstra, as the
- * bundled heads: scripts/heads/geometry.ts `surfaceDistance`), confined to one side of a split line:
- * the mouth line (through the lip corners and the middle of the lips) for every feature but the lids,
- * the eye line (midway between the two lid anchors of that eye) for the lids. So upper- and lower-lip
- * regions, and upper- and lower-lid regions, never overlap. Regions with `avoidLids` fade to 0 over the
- * lid regions: 1 − smoothstep(0, 0.5, upper + lower lid weight). Unconnected parts that come within 4 mm of
- * the largest part (brow hairs, lashes, teeth) copy the weights of the vertex where they come closest, so
- * they move rigidly with the skin there (mesh.ts `follow`). Pure: no three.js, no DOM.
+ * {@link geodesicWeights} is the one region formula, used by the bundled heads' build (scripts/heads/
+ * rig.ts) and by the editor's {@link computeWeights}: a falloff (falloff.ts) over the distance d along
+ * mesh edges (Dijkstra, geometry.ts `surfaceDistance`), × the lid fade for `avoidLids` regions, × the
+ * midline fade for regions with `midlineFade`. The editor confines each walk to one side of a split line:
+ * the mouth line (through the lip corners and the middle of the lips) for every feature but the lids, the
+ * eye line (midway between the two lid anchors of that eye) for the lids. So upper- and lower-lip
+ * regions, and upper- and lower-lid regions, never overlap. Its `avoidLids` regions fade over the sum of
+ * its four lid regions. Unconnected parts that come within 4 mm of the largest part (brow hairs, lashes,
+ * teeth) copy the weights of the vertex where they come closest, so they move rigidly with the skin there
+ * (mesh.ts `follow`). Pure: no three.js, no DOM.
  */
 import { FEATURES, type FeatureName } from '../engine/index.js';
-import { surfaceDistance } from '../../scripts/heads/geometry.js';
+import { cleanWeight, falloffWeight, lidFade, midlineFactor } from './falloff.js';
+import { surfaceDistance, type Adjacency } from './geometry.js';
 import { nearestVertex, type WeldedMesh } from './mesh.js';
-import { isLid, WEIGHT_EPSILON, type RegionSettings } from './params.js';
+import { isLid, type RegionSettings } from './params.js';
 
 /** A point in the head frame (m). */
 export type Vec3 = readonly [number, number, number];
@@ -27,26 +30,45 @@ export type RegionMap = Readonly<Record<FeatureName, RegionSettings>>;
 /** Per feature, one weight in [0, 1] per welded vertex. */
 export type WeightMap = Record<FeatureName, Float32Array>;
 
+/** +1 for a feature on the character's left (x > 0), −1 otherwise (the side its midline fade keeps). */
+export const sideOf = (f: FeatureName): 1 | -1 => (f.endsWith('Left') ? 1 : -1);
+
 /**
- * The falloff curve: `peak` up to `falloff·R`, then peak·(1 − t²)², t = (d − falloff·R)/(R − falloff·R),
- * and 0 from R on. Weights below {@link WEIGHT_EPSILON} are 0.
- * @param d surface distance from the anchor (m)
+ * One geodesic region: per vertex, falloff(d) × lid fade × midline fade, cleaned (falloff.ts), where d is
+ * the surface distance from `seed` walking only through `allowed` vertices.
+ * @param positions xyz per vertex (m)
+ * @param side the feature's side ({@link sideOf}), for `midlineFade`
+ * @param lidWeight per vertex, the upper + lower lid weight to fade `avoidLids` regions over; null = no
+ *   fading
+ * @param midlineX x of the midline (m; default 0, the head frame's)
  */
-export function falloffWeight(
-  d: number,
-  region: Pick<RegionSettings, 'radius' | 'peak' | 'falloff'>,
-): number {
-  const R = region.radius;
-  if (!(d < R)) return 0;
-  const inner = Math.min(0.95, Math.max(0, region.falloff)) * R;
-  const t = d <= inner ? 0 : (d - inner) / (R - inner);
-  const w = Math.min(1, Math.max(0, region.peak)) * (1 - t * t) ** 2;
-  return w < WEIGHT_EPSILON ? 0 : w;
+export function geodesicWeights(
+  positions: Float64Array,
+  adj: Adjacency,
+  seed: number,
+  allowed: (v: number) => boolean,
+  region: RegionSettings,
+  side: 1 | -1,
+  lidWeight: ((v: number) => number) | null,
+  midlineX = 0,
+): Float32Array {
+  const d = surfaceDistance(positions, adj, [seed], allowed, region.radius);
+  const fade = region.avoidLids ? lidWeight : null;
+  const mid = region.midlineFade;
+  return Float32Array.from(d, (dist, v) => {
+    const w = falloffWeight(dist, region);
+    if (w === 0) return 0;
+    const f = fade ? lidFade(fade(v)) : 1;
+    const m = mid !== undefined ? midlineFactor(positions[3 * v]! - midlineX, side, mid) : 1;
+    return cleanWeight(w * f * m);
+  });
 }
 
-/** The split lines: mouth line y(x), and the eye line y of each eye (m). */
+/** The split lines: mouth line y(x), the eye line y of each eye, and the midline x (m). */
 export interface SplitLines {
   mouthY(x: number): number;
+  /** x of the midline: midway between the Nostrils and Jaw anchors. */
+  readonly midlineX: number;
   readonly eyeY: { readonly left: number; readonly right: number };
 }
 
@@ -58,6 +80,7 @@ export function splitLines(a: AnchorPositions): SplitLines {
     xr = a.LipCornerRight[0],
     yr = a.LipCornerRight[1];
   return {
+    midlineX: (a.Nostrils[0] + a.Jaw[0]) / 2,
     mouthY(x) {
       if (x >= 0) return xl > 0 ? yMid + (yl - yMid) * Math.min(1, x / xl) : yMid;
       return xr < 0 ? yMid + (yr - yMid) * Math.min(1, x / xr) : yMid;
@@ -68,11 +91,6 @@ export function splitLines(a: AnchorPositions): SplitLines {
     },
   };
 }
-
-const smoothstep = (a: number, b: number, x: number) => {
-  const t = Math.min(1, Math.max(0, (x - a) / (b - a)));
-  return t * t * (3 - 2 * t);
-};
 
 /** Inputs of {@link computeWeights}. */
 export interface WeightInput {
@@ -107,12 +125,8 @@ export function regionWeights(
       ? () => true
       : (v: number) =>
           v === seed || (side === 'upper' ? P[3 * v + 1]! >= splitY(v) : P[3 * v + 1]! < splitY(v));
-  const d = surfaceDistance(P, mesh.adjacency, [seed], allowed, region.radius);
-  const fade = region.avoidLids && lidSum && !isLid(feature);
-  const w = Float32Array.from(d, (dist, v) => {
-    const x = falloffWeight(dist, region) * (fade ? 1 - smoothstep(0, 0.5, lidSum[v]!) : 1);
-    return x < WEIGHT_EPSILON ? 0 : x;
-  });
+  const fade = lidSum && !isLid(feature) ? (v: number) => lidSum[v]! : null;
+  const w = geodesicWeights(P, mesh.adjacency, seed, allowed, region, sideOf(feature), fade, lines.midlineX);
   // Unconnected parts near the skin (brows, lashes, teeth) move with the skin vertex under them.
   const follow = mesh.follow;
   for (let v = 0; v < follow.length; v++) if (follow[v]! >= 0) w[v] = w[follow[v]!]!;

@@ -15,7 +15,6 @@ import { editorRigJson, importRig, RigFormatError } from '../../src/rig/format.j
 import { readHead, writeRiggedHead } from '../../src/rig/gltf.js';
 import { HeadRigging } from '../../src/rig/rigging.js';
 import { compose, translation } from '../../src/rig/affine.js';
-import { TARGET_NAMES } from '../../src/rig/targets.js';
 
 const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
 const read = (name: string) => io.readBinary(new Uint8Array(readFileSync(`public/heads/${name}.glb`)));
@@ -114,7 +113,7 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
     const head = await loadHead(
       bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer,
     );
-    expect(head.targetNames).toEqual([...TARGET_NAMES]);
+    expect(head.targetNames).toEqual([...REQUIRED_TARGETS]);
     expect(head.pivots.eyeLeft.y).toBeCloseTo(0, 6);
     const t = faceTargets(await io.readBinary(bytes));
     const joy = t.get('joy')!;

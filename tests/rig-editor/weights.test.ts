@@ -1,11 +1,11 @@
 import { describe, expect, it } from 'vitest';
 import { FEATURES, type FeatureName } from '../../src/engine/index.js';
 import { weldPrimitives, type PrimitiveGeometry } from '../../src/rig/mesh.js';
-import { DEFAULT_REGIONS, GUIDED_ORDER, WEIGHT_EPSILON, mirrorFeature } from '../../src/rig/params.js';
+import { WEIGHT_EPSILON, falloffWeight } from '../../src/rig/falloff.js';
+import { DEFAULT_REGIONS, GUIDED_ORDER, mirrorFeature } from '../../src/rig/params.js';
 import { mirrorLeftToRight } from '../../src/rig/autoplace.js';
 import {
   computeWeights,
-  falloffWeight,
   splitLines,
   type AnchorPositions,
   type Vec3,

@@ -1,4 +1,7 @@
-/** Small mesh-geometry helpers for the head build: normals, adjacency, geodesic distance, ray casts. */
+/**
+ * Mesh-geometry helpers shared by the rig library, the heads build (scripts/heads/) and the rig editor:
+ * normals, adjacency, geodesic (surface) distance, ray casts from the front. Pure: no three.js, no DOM.
+ */
 
 /** Vertex normals (area-weighted face normals, normalised) for an indexed triangle mesh. */
 export function vertexNormals(positions: Float64Array, indices: Uint32Array): Float64Array {

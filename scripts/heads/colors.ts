@@ -1,0 +1,105 @@
+/** Vertex colours of the skin: base tone, flush, eye sockets, lips, mouth interior, brow and lash shade. */
+import { smoothstep } from '../../src/rig/falloff.js';
+import type { HeadBase } from './base.js';
+import { srgbToLinear, type Rgb } from './eyes.js';
+import type { HairPart } from './hair.js';
+import type { Rig } from './rig.js';
+
+/** The colours of one head (sRGB). */
+export interface SkinPalette {
+  readonly skin: Rgb;
+  readonly lips: Rgb;
+  readonly brow: Rgb;
+}
+
+const lerp = (a: Rgb, b: Rgb, t: number): Rgb => [
+  a[0] + (b[0] - a[0]) * t,
+  a[1] + (b[1] - a[1]) * t,
+  a[2] + (b[2] - a[2]) * t,
+];
+
+const anchorOf = (rig: Rig, feature: string) => rig.anchors.find((a) => a.feature === feature)!;
+
+/** The mouth interior per skin vertex, 0…1, and the mouth corners' mean depth (m). */
+export interface MouthInterior {
+  readonly interior: (v: number) => number;
+  readonly cornerZ: number;
+}
+
+/**
+ * The mouth interior: the CC0 mask, plus any non-lip vertex behind the mouth corners and between them
+ * (the mask misses parts of the mouth bag).
+ */
+export function mouthInterior(head: HeadBase, rig: Rig): MouthInterior {
+  const corners = [anchorOf(rig, 'LipCornerLeft'), anchorOf(rig, 'LipCornerRight')];
+  const mouthY = (corners[0]!.position[1] + corners[1]!.position[1]) / 2;
+  const cornerZ = (corners[0]!.position[2] + corners[1]!.position[2]) / 2;
+  const cornerX = corners[0]!.position[0];
+  const P = head.skin.positions;
+  const interior = (v: number) => {
+    const x = P[3 * v]!,
+      y = P[3 * v + 1]!,
+      z = P[3 * v + 2]!;
+    const inside =
+      Math.abs(x) < cornerX &&
+      Math.abs(y - mouthY) < 0.03 &&
+      z < cornerZ - 0.003 &&
+      head.skinData.lips[v]! < 0.3;
+    return Math.max(head.skinData.insideMouth[v]!, inside ? 1 : 0);
+  };
+  return { interior, cornerZ };
+}
+
+/** Hair roots darken the skin under them: brows a little per hair, lash roots into a lash line. */
+function hairShade(head: HeadBase, hair: HairPart): Float64Array {
+  const shade = new Float64Array(head.skin.source.length);
+  for (let v = 0; v < hair.bindVertices.length / 3; v++) {
+    const lash = hair.kind[v] === 1;
+    for (let k = 0; k < 3; k++)
+      shade[hair.bindVertices[3 * v + k]!]! += (lash ? 0.03 : 0.015) * hair.bindWeights[3 * v + k]!;
+  }
+  return shade;
+}
+
+/**
+ * Linear RGB per skin vertex: the base tone, with subtle variation so the skin does not read as plastic
+ * (flushed cheeks and nose, their anchor regions; slightly darker eye sockets, the CC0 lid weights), the
+ * lips and the mouth interior from the CC0 masks (darker the deeper), and the brow shadow under the hairs.
+ */
+export function skinColors(
+  head: HeadBase,
+  rig: Rig,
+  hair: HairPart,
+  palette: SkinPalette,
+  mouth: MouthInterior,
+): Float32Array {
+  const nSkin = head.skin.source.length;
+  const browShade = hairShade(head, hair);
+  const skinLin = srgbToLinear(palette.skin),
+    lipsLin = srgbToLinear(palette.lips),
+    browLin = srgbToLinear(palette.brow);
+  const mouthLin = srgbToLinear([0.3, 0.1, 0.1]);
+  const throatLin = srgbToLinear([0.08, 0.025, 0.025]);
+  const region = (f: string) => {
+    const a = anchorOf(rig, f);
+    return (v: number) => a.skinWeights[v]! / a.params.peak;
+  };
+  const cheekL = region('CheekLeft'),
+    cheekR = region('CheekRight'),
+    nose = region('Nostrils');
+  const s = palette.skin;
+  const flushLin = srgbToLinear([s[0] * 0.97, s[1] * 0.8, s[2] * 0.78]);
+  const socketLin = srgbToLinear([s[0] * 0.8, s[1] * 0.72, s[2] * 0.7]);
+  const P = head.skin.positions;
+  const colors = new Float32Array(3 * nSkin);
+  for (let v = 0; v < nSkin; v++) {
+    let c = lerp(skinLin, flushLin, 0.35 * Math.max(cheekL(v), cheekR(v)) + 0.25 * nose(v));
+    c = lerp(c, socketLin, 0.5 * Math.min(1, head.skinData.upperLid[v]! + head.skinData.lowerLid[v]!));
+    c = lerp(c, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
+    const depth = smoothstep(0, 0.04, mouth.cornerZ - P[3 * v + 2]!);
+    c = lerp(c, lerp(mouthLin, throatLin, depth), smoothstep(0.2, 0.8, mouth.interior(v)));
+    c = lerp(c, browLin, Math.min(0.45, browShade[v]!));
+    colors.set(c, 3 * v);
+  }
+  return colors;
+}
