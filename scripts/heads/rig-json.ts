@@ -108,7 +108,11 @@ export function rigJson(o: RigJsonInput): object {
       targets: BASIS_AXES.map((x) => `${a.feature}.${x}`),
     })),
     expressions: [...o.expressionIds],
-    blink: { targets: ['Blink.Left', 'Blink.Right'], left: angles(o.blink.left), right: angles(o.blink.right) },
+    blink: {
+      targets: ['Blink.Left', 'Blink.Right'],
+      left: angles(o.blink.left),
+      right: angles(o.blink.right),
+    },
     targetNames: [...o.targetNames],
   };
 }

@@ -1,5 +1,5 @@
 /**
- * The rig editor's rig JSON (schemas/rig-editor.schema.json) and reading either it or a bundled head's
+ * The rig editor's rig JSON (schemas/rig.schema.json, the editor variant) and reading either it or a bundled head's
  * rig (schemas/rig.schema.json) back into anchors and regions. Pure: no three.js, no DOM.
  */
 import { EXPRESSION_IDS, FEATURES, isFeatureName, type FeatureName } from '../engine/index.js';
@@ -56,7 +56,7 @@ export function editorRigJson(o: {
 }): EditorRigJson {
   const ang = (a: LidAngles): LidAngles => ({ upperAngle: r6(a.upperAngle), lowerAngle: r6(a.lowerAngle) });
   return {
-    $schema: 'https://emoface.dev/schemas/rig-editor.schema.json',
+    $schema: 'https://emoface.dev/schemas/rig.schema.json',
     format: RIG_EDITOR_FORMAT,
     head: o.head,
     units: 'm',

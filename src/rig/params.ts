@@ -42,12 +42,7 @@ export interface RegionSettings {
 }
 
 /** A geodesic region of the bundled heads (falloff 0: peak·(1 − (d/R)²)²). */
-const bundled = (
-  radius: number,
-  peak: number,
-  side: RegionSide,
-  midlineFade?: number,
-): RegionSettings => ({
+const bundled = (radius: number, peak: number, side: RegionSide, midlineFade?: number): RegionSettings => ({
   kind: 'geodesic',
   radius,
   peak,
@@ -160,8 +155,14 @@ export const ANCHOR_HINTS: Readonly<Record<FeatureName, string>> = {
 
 /** A region as the editor computes it: geodesic, without `kind`. */
 export function asGeodesic(r: RegionSettings): RegionSettings {
-  const { kind: _kind, ...rest } = r;
-  return rest;
+  return {
+    radius: r.radius,
+    peak: r.peak,
+    falloff: r.falloff,
+    side: r.side,
+    avoidLids: r.avoidLids,
+    ...(r.midlineFade !== undefined ? { midlineFade: r.midlineFade } : {}),
+  };
 }
 
 /**

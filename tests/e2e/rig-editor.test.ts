@@ -114,7 +114,7 @@ describe('rig editor', () => {
 
     const rig = JSON.parse(readFileSync(`${DIR}/plainhead-rigged.rig.json`, 'utf8')) as object;
     const validate = new Ajv2020({ allErrors: true, strict: true }).compile(
-      JSON.parse(readFileSync('schemas/rig-editor.schema.json', 'utf8')) as object,
+      JSON.parse(readFileSync('schemas/rig.schema.json', 'utf8')) as object,
     );
     expect(validate(rig), JSON.stringify(validate.errors)).toBe(true);
 

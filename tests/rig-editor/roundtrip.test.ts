@@ -102,7 +102,7 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
     expect(guess.scale).toBeLessThan(1.1);
   });
 
-  it('exports a head with the renderer’s targets and a rig JSON valid under schemas/rig-editor.schema.json', async () => {
+  it('exports a head with the renderer’s targets and a rig JSON valid under schemas/rig.schema.json', async () => {
     const doc = await stripped();
     const source = readHead(doc, translation(0, 0.5, 0)); // any working frame; the export re-centres on the eyes
     const rigging = new HeadRigging(source, autoPlace(weld(source)).anchors);
@@ -136,9 +136,7 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
       lidAngles: rigging.lidAngles(),
     });
     const ajv = new Ajv2020({ allErrors: true, strict: true });
-    const validate = ajv.compile(
-      JSON.parse(readFileSync('schemas/rig-editor.schema.json', 'utf8')) as object,
-    );
+    const validate = ajv.compile(JSON.parse(readFileSync('schemas/rig.schema.json', 'utf8')) as object);
     expect(validate(json), JSON.stringify(validate.errors)).toBe(true);
     const back = importRig(JSON.parse(JSON.stringify(json)));
     expect(back.kind).toBe('editor');

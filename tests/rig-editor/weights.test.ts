@@ -4,12 +4,7 @@ import { weldPrimitives, type PrimitiveGeometry } from '../../src/rig/mesh.js';
 import { WEIGHT_EPSILON, falloffWeight } from '../../src/rig/falloff.js';
 import { DEFAULT_REGIONS, GUIDED_ORDER, mirrorFeature } from '../../src/rig/params.js';
 import { mirrorLeftToRight } from '../../src/rig/autoplace.js';
-import {
-  computeWeights,
-  splitLines,
-  type AnchorPositions,
-  type Vec3,
-} from '../../src/rig/weights.js';
+import { computeWeights, splitLines, type AnchorPositions, type Vec3 } from '../../src/rig/weights.js';
 
 /** A flat 0.2 × 0.24 m grid in the plane z = 0, 2 mm cells split into two primitives (top and bottom half). */
 function grid(step = 0.002): PrimitiveGeometry[] {

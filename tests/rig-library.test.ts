@@ -1,0 +1,199 @@
+/**
+ * The one rig library (src/rig/) shared by the heads build (scripts/heads/) and the rig editor: the
+ * falloff, the lid and midline fades, the lids, the blink and the target combination. The heads build's
+ * byte-identity is tests/rig-build.test.ts; the editor's own behaviour is tests/rig-editor/.
+ */
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { FEATURES, type FeatureName } from '../src/engine/index.js';
+import { blinkAngles, blinkDeltas } from '../src/rig/blink.js';
+import { WEIGHT_EPSILON, cleanWeight, lidFade, midlineFactor, smoothstep } from '../src/rig/falloff.js';
+import { disjointLids, rotateLids } from '../src/rig/lids.js';
+import { weldPrimitives, nearestVertex, type PrimitiveGeometry } from '../src/rig/mesh.js';
+import { BUNDLED_REGIONS, DEFAULT_REGIONS, type RegionSettings } from '../src/rig/params.js';
+import { importRig } from '../src/rig/format.js';
+import { combineTargets } from '../src/rig/targets.js';
+import { computeWeights, geodesicWeights, type AnchorPositions, type Vec3 } from '../src/rig/weights.js';
+
+/** A flat 0.16 × 0.2 m grid in z = 0 (2 mm cells), x from −0.08 to 0.08, y from −0.12 to 0.08. */
+function grid(): PrimitiveGeometry {
+  const step = 0.002,
+    xs = 80,
+    ys = 100;
+  const positions: number[] = [];
+  const indices: number[] = [];
+  for (let j = 0; j <= ys; j++)
+    for (let i = 0; i <= xs; i++) positions.push(-0.08 + i * step, -0.12 + j * step, 0);
+  const id = (i: number, j: number) => j * (xs + 1) + i;
+  for (let j = 0; j < ys; j++)
+    for (let i = 0; i < xs; i++)
+      indices.push(id(i, j), id(i + 1, j), id(i, j + 1), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+  return { positions, indices };
+}
+
+/** The bundled male's anchors (public/heads/male.rig.json) flattened onto z = 0. */
+function anchors(): AnchorPositions {
+  const rig = JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')) as {
+    anchors: { feature: FeatureName; position: number[] }[];
+  };
+  return Object.fromEntries(
+    rig.anchors.map((a) => [a.feature, [a.position[0]!, a.position[1]!, 0]]),
+  ) as never;
+}
+
+describe('falloff.ts', () => {
+  it('smoothstep is 0 below a, 1 above b, ½ at the middle', () => {
+    expect(smoothstep(0, 0.5, -1)).toBe(0);
+    expect(smoothstep(0, 0.5, 0.25)).toBe(0.5);
+    expect(smoothstep(0, 0.5, 2)).toBe(1);
+  });
+  it('cleanWeight clamps to [0, 1] and drops weights below the epsilon', () => {
+    expect(cleanWeight(1.5)).toBe(1);
+    expect(cleanWeight(-0.2)).toBe(0);
+    expect(cleanWeight(WEIGHT_EPSILON / 2)).toBe(0);
+    expect(cleanWeight(0.3)).toBe(0.3);
+  });
+  it('the lid fade is 1 off the lids and 0 from lid weight 0.5; the midline factor is 0 across the midline', () => {
+    expect(lidFade(0)).toBe(1);
+    expect(lidFade(0.5)).toBe(0);
+    expect(midlineFactor(-0.001, 1, 0.016)).toBe(0);
+    expect(midlineFactor(0.008, 1, 0.016)).toBe(0.5);
+    expect(midlineFactor(-0.02, -1, 0.016)).toBe(1);
+  });
+});
+
+describe('geodesicWeights (the one region formula)', () => {
+  const mesh = weldPrimitives([grid()]);
+  const P = mesh.positions;
+  const n = P.length / 3;
+
+  it('is peak·(1 − (d/R)²)² × lid fade × midline fade, as the bundled heads wrote it out', () => {
+    const region = BUNDLED_REGIONS.BrowInnerLeft; // falloff 0, avoidLids, midlineFade 16 mm
+    const seed = nearestVertex(mesh, [0.016, 0.02, 0]);
+    const lid = (v: number) => Math.max(0, 1 - Math.hypot(P[3 * v]! - 0.03, P[3 * v + 1]!) / 0.02);
+    const w = geodesicWeights(P, mesh.adjacency, seed, () => true, region, 1, lid);
+    // The bundled heads' formula before the library (scripts/heads/rig.ts), on the grid's straight rows.
+    let checked = 0;
+    for (let v = 0; v < n; v++) {
+      const dx = P[3 * v]! - P[3 * seed]!,
+        dy = P[3 * v + 1]! - P[3 * seed + 1]!;
+      if (dy !== 0 || Math.abs(dx) >= region.radius) continue; // edge distance = straight distance on a row
+      const t = Math.abs(dx) / region.radius;
+      const raw =
+        region.peak * (1 - t * t) ** 2 * (1 - smoothstep(0, 0.5, lid(v))) * smoothstep(0, 0.016, P[3 * v]!);
+      expect(w[v]!, `x=${P[3 * v]}`).toBeCloseTo(raw < WEIGHT_EPSILON ? 0 : raw, 6);
+      checked++;
+    }
+    expect(checked).toBeGreaterThan(30);
+    for (let v = 0; v < n; v++) if (P[3 * v]! <= 0) expect(w[v]).toBe(0);
+  });
+
+  it('gives the editor the weights the heads build gets for the same anchors and parameters', () => {
+    const a = anchors();
+    const regions = { ...DEFAULT_REGIONS } as Record<FeatureName, RegionSettings>;
+    for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const)
+      regions[f] = { ...BUNDLED_REGIONS[f], kind: 'geodesic', side: 'both' };
+    const editor = computeWeights({ mesh, anchors: a, regions });
+    const lidSum = new Float32Array(n);
+    for (const f of FEATURES.filter((f) => f.startsWith('Lid')))
+      for (let v = 0; v < n; v++) lidSum[v]! += editor[f]![v]!;
+    for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const) {
+      // The call scripts/heads/rig.ts makes, with the editor's lid weights as the lid weight.
+      const heads = geodesicWeights(
+        P,
+        mesh.adjacency,
+        nearestVertex(mesh, a[f]),
+        () => true,
+        regions[f],
+        1,
+        (v) => lidSum[v]!,
+      );
+      expect(editor[f], f).toEqual(heads);
+      expect(
+        heads.some((w) => w > 0.3),
+        f,
+      ).toBe(true);
+    }
+  });
+
+  it('fades the editor’s default inner brows to 0 at the midline (midlineFade, as the bundled heads)', () => {
+    expect(DEFAULT_REGIONS.BrowInnerLeft.midlineFade).toBe(0.016);
+    const w = computeWeights({ mesh, anchors: anchors(), regions: DEFAULT_REGIONS }, [
+      'BrowInnerLeft',
+      'BrowInnerRight',
+    ]);
+    for (let v = 0; v < n; v++) {
+      if (P[3 * v]! <= 0) expect(w.BrowInnerLeft![v]).toBe(0);
+      if (P[3 * v]! >= 0) expect(w.BrowInnerRight![v]).toBe(0);
+    }
+  });
+
+  it('reads the bundled heads’ midlineFade back into the editor (importRig)', () => {
+    const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
+    expect(rig.regions.BrowInnerLeft.midlineFade).toBe(0.016);
+    expect(rig.regions.BrowOuterLeft.midlineFade).toBeUndefined();
+  });
+});
+
+describe('lids.ts', () => {
+  // Four vertices: two on the left (x > 0), two on the right; raw upper and lower weights overlap.
+  const positions = [0.03, 0.01, 0.02, 0.03, -0.01, 0.02, -0.03, 0.01, 0.02, -0.03, -0.01, 0.02];
+  const lids = disjointLids(positions, [0.8, 0.2, 0.4, 0.1], [0.1, 0.5, 0, 0.6]);
+  it('makes the lids disjoint, normalised by the largest raw weight and split by the sign of x', () => {
+    expect([...lids.upper.left]).toEqual([Math.fround(0.7 / 0.8), 0, 0, 0]);
+    expect([...lids.lower.left]).toEqual([0, Math.fround(0.3 / 0.6), 0, 0]);
+    expect([...lids.upper.right]).toEqual([0, 0, Math.fround(0.4 / 0.8), 0]);
+    expect([...lids.lower.right]).toEqual([0, 0, 0, Math.fround(0.5 / 0.6)]);
+  });
+  it('rotateLids lifts the upper lid and lowers the lower lid about the eye centre, keeping the distance', () => {
+    const P = Float64Array.from(positions);
+    const centre: Vec3 = [0.03, 0, 0];
+    rotateLids(P, lids, { left: centre, right: [-0.03, 0, 0] }, { upper: 0.1, lower: 0.1 });
+    expect(Math.atan2(P[1]!, P[2]!)).toBeGreaterThan(Math.atan2(0.01, 0.02));
+    expect(Math.atan2(P[4]!, P[5]!)).toBeLessThan(Math.atan2(-0.01, 0.02));
+    expect(Math.hypot(P[1]!, P[2]!)).toBeCloseTo(Math.hypot(0.01, 0.02), 12);
+  });
+});
+
+describe('blink.ts', () => {
+  const centre: Vec3 = [0, 0, 0];
+  const upper: Vec3 = [0, Math.sin(0.3) * 0.017, Math.cos(0.3) * 0.017],
+    lower: Vec3 = [0, Math.sin(-0.2) * 0.017, Math.cos(-0.2) * 0.017];
+  it('closes 80 % of the gap with the upper lid and 20 % with the lower, each 0.03 rad past the meeting point', () => {
+    const a = blinkAngles(upper, lower, centre);
+    expect(a.upperAngle).toBeCloseTo(0.8 * 0.5 + 0.03, 12);
+    expect(a.lowerAngle).toBeCloseTo(-(0.2 * 0.5 + 0.03), 12);
+    const half = blinkAngles(upper, lower, centre, { upper: 0.5, lower: 1 });
+    expect(half.upperAngle).toBeCloseTo(2 * a.upperAngle, 12);
+  });
+  it('rotates the anchors to the meeting point and keeps the path outside the cornea', () => {
+    const a = blinkAngles(upper, lower, centre);
+    const d = blinkDeltas(
+      [...upper, ...lower],
+      [1, 0],
+      [0, 1],
+      { centre, radius: 0.012, corneaRadius: 0.0165 },
+      a,
+    );
+    const end = (k: number, p: Vec3) => [p[0] + d[3 * k]!, p[1] + d[3 * k + 1]!, p[2] + d[3 * k + 2]!];
+    const eu = end(0, upper),
+      el = end(1, lower);
+    expect(Math.atan2(eu[1]!, eu[2]!)).toBeCloseTo(0.3 - a.upperAngle, 6);
+    expect(Math.atan2(el[1]!, el[2]!)).toBeCloseTo(-0.2 - a.lowerAngle, 6);
+    for (const [p, e] of [
+      [upper, eu],
+      [lower, el],
+    ] as const) {
+      const mid = p.map((x, k) => (x + e[k]!) / 2);
+      expect(Math.hypot(...mid)).toBeGreaterThanOrEqual(0.0165 + 0.0004 - 1e-9);
+    }
+  });
+});
+
+describe('targets.ts combineTargets', () => {
+  it('sums coefficient × basis in float64 and rounds once to float32', () => {
+    const basis = [Float32Array.of(1, 0, 0.1), Float32Array.of(0, 2, 0.1)];
+    expect([...combineTargets(basis, [0.5, 0.25])]).toEqual([0.5, 0.5, Math.fround(0.75 * Math.fround(0.1))]);
+    expect(() => combineTargets(basis, [1])).toThrow(/2 basis targets but 1 coefficients/);
+  });
+});
