@@ -4,6 +4,7 @@
  * (hair.ts), the skin colours (colors.ts), the morph targets (targets.ts), the Face primitives
  * (primitives.ts), the eyes (eyes.ts), the glb (gltf.ts) and the rig JSON (rig-json.ts).
  */
+import { REQUIRED_TARGETS } from '../../src/render/names.js';
 import { buildHeadBase, type HeadBase, type MacroTarget } from './base.js';
 import { mouthInterior, skinColors } from './colors.js';
 import { buildEye, srgbToLinear, type Rgb } from './eyes.js';
@@ -103,6 +104,10 @@ export async function buildHead(
   const blink = blinkTargets(head, rig, hair);
   const targets: TargetSet = new Map([...basis, ...expr, ...blink.set]);
   const targetNames = [...targets.keys()];
+  if (targetNames.join() !== REQUIRED_TARGETS.join())
+    throw new Error(
+      `${spec.name}: targets ${targetNames.join()} are not src/render/names.ts REQUIRED_TARGETS`,
+    );
 
   const { outer, cavity } = splitSkin(head, mouth.interior);
   const primitives = facePrimitives({

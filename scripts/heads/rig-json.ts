@@ -1,5 +1,5 @@
 /** The bundled head's rig JSON (schemas/rig.schema.json, the bundled variant). */
-import { BASIS_AXES } from '../../src/render/names.js';
+import { BASIS_AXES, BLINK_TARGETS } from '../../src/render/names.js';
 import type { LidAngles } from '../../src/rig/blink.js';
 import { WEIGHT_EPSILON } from '../../src/rig/falloff.js';
 import type { RegionSettings } from '../../src/rig/params.js';
@@ -109,7 +109,7 @@ export function rigJson(o: RigJsonInput): object {
     })),
     expressions: [...o.expressionIds],
     blink: {
-      targets: ['Blink.Left', 'Blink.Right'],
+      targets: [BLINK_TARGETS.left, BLINK_TARGETS.right],
       left: angles(o.blink.left),
       right: angles(o.blink.right),
     },

@@ -3,7 +3,7 @@
  * 1 m move of the anchor along that renderer axis: weight × unit axis), 10 expressions at intensity 1
  * (Σ displacement × basis, with the engine's vectors), and Blink.Left / Blink.Right.
  */
-import { BASIS_AXES } from '../../src/render/names.js';
+import { BASIS_AXES, BLINK_TARGETS } from '../../src/render/names.js';
 import { blinkAngles, blinkDeltas, type LidAngles } from '../../src/rig/blink.js';
 import { combineTargets } from '../../src/rig/targets.js';
 import type { HeadBase, Part } from './base.js';
@@ -122,7 +122,11 @@ export function blinkTargets(
     result[side] = angles;
     const eye = { centre, radius: head.eyeRadius, corneaRadius: head.corneaRadius };
     const skin = blinkDeltas(P, up, lo, eye, angles);
-    set.set(`Blink.${Side}`, { skin, hair: hairFromSkin(hair, skin), mouth: new Float32Array(3 * nMouth) });
+    set.set(BLINK_TARGETS[side], {
+      skin,
+      hair: hairFromSkin(hair, skin),
+      mouth: new Float32Array(3 * nMouth),
+    });
   }
   return { set, info: result };
 }

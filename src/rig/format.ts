@@ -5,7 +5,7 @@
 import { EXPRESSION_IDS, FEATURES, isFeatureName, type FeatureName } from '../engine/index.js';
 import type { Affine } from './affine.js';
 import { DEFAULT_REGIONS, asGeodesic, type RegionSettings, type RegionSide } from './params.js';
-import { REQUIRED_TARGETS } from '../render/names.js';
+import { BASIS_AXES, BLINK_TARGETS, REQUIRED_TARGETS } from '../render/names.js';
 import type { LidAngles } from './blink.js';
 import { WEIGHT_EPSILON } from './falloff.js';
 import type { AnchorPositions, Vec3 } from './weights.js';
@@ -72,11 +72,11 @@ export function editorRigJson(o: {
       position: v6(o.anchors[f]),
       region: asGeodesic(o.regions[f]),
       weights: o.fromFile.has(f) ? 'file' : 'geodesic',
-      targets: ['x', 'y', 'z'].map((a) => `${f}.${a}`),
+      targets: BASIS_AXES.map((a) => `${f}.${a}`),
     })),
     expressions: [...EXPRESSION_IDS],
     blink: {
-      targets: ['Blink.Left', 'Blink.Right'],
+      targets: [BLINK_TARGETS.left, BLINK_TARGETS.right],
       left: ang(o.lidAngles.left),
       right: ang(o.lidAngles.right),
     },

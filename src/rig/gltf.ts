@@ -9,7 +9,7 @@
  */
 import { Document, Mesh, type Node, type Primitive } from '@gltf-transform/core';
 import { FEATURES } from '../engine/index.js';
-import { REQUIRED_TARGETS } from '../render/names.js';
+import { BLINK_TARGETS, REQUIRED_TARGETS } from '../render/names.js';
 import {
   applyDirection,
   applyPoint,
@@ -118,8 +118,8 @@ export function readHead(doc: Document, transform: Affine = IDENTITY): HeadSourc
         });
       }
       let fileBlink: SourcePrimitive['fileBlink'] = null;
-      const bl = target('Blink.Left'),
-        br = target('Blink.Right');
+      const bl = target(BLINK_TARGETS.left),
+        br = target(BLINK_TARGETS.right);
       if (bl && br) {
         const read = (t: typeof bl) => {
           const out = new Float32Array(3 * n);
