@@ -15,7 +15,6 @@ import { editorRigJson, importRig, RigFormatError } from '../../src/rig/format.j
 import { readHead, writeRiggedHead } from '../../src/rig/gltf.js';
 import { HeadRigging } from '../../src/rig/rigging.js';
 import { compose, translation } from '../../src/rig/affine.js';
-import { TARGET_NAMES } from '../../src/rig/targets.js';
 
 const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
 const read = (name: string) => io.readBinary(new Uint8Array(readFileSync(`public/heads/${name}.glb`)));
@@ -103,7 +102,7 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
     expect(guess.scale).toBeLessThan(1.1);
   });
 
-  it('exports a head with the renderer’s targets and a rig JSON valid under schemas/rig-editor.schema.json', async () => {
+  it('exports a head with the renderer’s targets and a rig JSON valid under schemas/rig.schema.json', async () => {
     const doc = await stripped();
     const source = readHead(doc, translation(0, 0.5, 0)); // any working frame; the export re-centres on the eyes
     const rigging = new HeadRigging(source, autoPlace(weld(source)).anchors);
@@ -114,7 +113,7 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
     const head = await loadHead(
       bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer,
     );
-    expect(head.targetNames).toEqual([...TARGET_NAMES]);
+    expect(head.targetNames).toEqual([...REQUIRED_TARGETS]);
     expect(head.pivots.eyeLeft.y).toBeCloseTo(0, 6);
     const t = faceTargets(await io.readBinary(bytes));
     const joy = t.get('joy')!;
@@ -137,9 +136,7 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
       lidAngles: rigging.lidAngles(),
     });
     const ajv = new Ajv2020({ allErrors: true, strict: true });
-    const validate = ajv.compile(
-      JSON.parse(readFileSync('schemas/rig-editor.schema.json', 'utf8')) as object,
-    );
+    const validate = ajv.compile(JSON.parse(readFileSync('schemas/rig.schema.json', 'utf8')) as object);
     expect(validate(json), JSON.stringify(validate.errors)).toBe(true);
     const back = importRig(JSON.parse(JSON.stringify(json)));
     expect(back.kind).toBe('editor');

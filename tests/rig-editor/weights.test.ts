@@ -1,15 +1,10 @@
 import { describe, expect, it } from 'vitest';
 import { FEATURES, type FeatureName } from '../../src/engine/index.js';
 import { weldPrimitives, type PrimitiveGeometry } from '../../src/rig/mesh.js';
-import { DEFAULT_REGIONS, GUIDED_ORDER, WEIGHT_EPSILON, mirrorFeature } from '../../src/rig/params.js';
+import { WEIGHT_EPSILON, falloffWeight } from '../../src/rig/falloff.js';
+import { DEFAULT_REGIONS, GUIDED_ORDER, mirrorFeature } from '../../src/rig/params.js';
 import { mirrorLeftToRight } from '../../src/rig/autoplace.js';
-import {
-  computeWeights,
-  falloffWeight,
-  splitLines,
-  type AnchorPositions,
-  type Vec3,
-} from '../../src/rig/weights.js';
+import { computeWeights, splitLines, type AnchorPositions, type Vec3 } from '../../src/rig/weights.js';
 
 /** A flat 0.2 × 0.24 m grid in the plane z = 0, 2 mm cells split into two primitives (top and bottom half). */
 function grid(step = 0.002): PrimitiveGeometry[] {
