@@ -75,7 +75,6 @@ const TYPE_NAMES: readonly TypeNames[] = [
     names: { '/$defs/options': 'RenderOptions', '/properties/stimuli/items': 'RenderStimulus' },
   },
   { file: 'rig.schema.json', name: 'RigFile', prefix: 'Rig' },
-  { file: 'rig-editor.schema.json', name: 'RigEditorFile', prefix: 'RigEditor' },
 ];
 
 /** One generated validator module: its file name (without .js), ajv options and exports. */

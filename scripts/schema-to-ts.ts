@@ -9,7 +9,8 @@
  * - `items` as `T[]`, `maxItems: 0` as `[]`, and `minItems === maxItems ≤ 4` as a tuple;
  * - `$ref` (local `#/$defs/…` and other schema files by `$id` or relative name) and `allOf` as
  *   intersections, `anyOf`/`oneOf` as unions; an `anyOf` whose branches only list `required` keys
- *   makes those keys required in each branch (`T & ({ a: A } | { b: B })`);
+ *   makes those keys required in each branch (`T & ({ a: A } | { b: B })`); `if`/`then`/`else` with
+ *   both branches as the union `Then | Else` (the `if` itself is left to the validators);
  * - `description` as TSDoc.
  *
  * Keywords that constrain values but not shapes (`minimum`, `pattern`, `format`, `if`/`then`, …) are
@@ -115,7 +116,8 @@ export class SchemaPrinter {
       s.$ref === undefined &&
       s.allOf === undefined &&
       s.anyOf === undefined &&
-      s.oneOf === undefined
+      s.oneOf === undefined &&
+      s.then === undefined
     );
   }
 
@@ -137,8 +139,13 @@ export class SchemaPrinter {
     const parts: string[] = [];
     if (typeof s.$ref === 'string') parts.push(this.#ref(s.$ref, indent));
     for (const sub of (s.allOf as SchemaNode[] | undefined) ?? []) parts.push(this.#type(sub, indent));
-    const own = this.#own(s, indent);
+    const branched = s.then !== undefined && s.else !== undefined;
+    const own = branched && s.properties === undefined ? null : this.#own(s, indent);
     if (own !== null && !(own === '{}' && parts.length > 0)) parts.push(own);
+    if (branched) {
+      const [yes, no] = [s.then, s.else].map((b) => wrap(this.#type(b as SchemaNode, indent)));
+      parts.push(`${yes} | ${no}`);
+    }
     const union = (s.anyOf ?? s.oneOf) as SchemaNode[] | undefined;
     if (union) {
       const requiredOnly = union.every(

@@ -258,73 +258,72 @@ export interface ShowRecord {
   interrupted?: boolean;
 }
 
-/** A head rigged in the rig editor (rig.html): the 18 anchors with their geodesic regions, written next to the exported .glb (whose basis targets hold the weights). The bundled heads' build writes the stricter schemas/rig.schema.json (CC0 provenance, hm08 vertex numbers, bone-derived regions); the editor reads both. Units: metres; frame: head looking along +z, +y up, +x the character's left, origin midway between the eye pivots. See docs/rig-editor.md. */
-export interface RigEditorFile {
-  $schema?: string;
-  format: "emoface-rig-editor/1";
-  head: string;
-  units: "m";
-  frame: string;
-  glb: string;
-  /** Row-major 3 × 4 affine from the source file's scene coordinates to the head frame (the editor's rotation, rescale and origin shift). */
-  sourceTransform: number[];
-  pivots: {
-    neck: RigEditorVec3;
-    eyeLeft: RigEditorVec3;
-    eyeRight: RigEditorVec3;
-  };
-  eyeRadius: number;
-  weightEpsilon: number;
-  anchors: {
-    feature: "Jaw" | "Nostrils" | "LipLowerLeft" | "LipLowerRight" | "LipUpperLeft" | "LipUpperRight" | "LipCornerLeft" | "LipCornerRight" | "CheekLeft" | "CheekRight" | "LidLowerLeft" | "LidLowerRight" | "LidUpperLeft" | "LidUpperRight" | "BrowInnerLeft" | "BrowInnerRight" | "BrowOuterLeft" | "BrowOuterRight";
-    /** Anchor on the neutral surface (m). */
-    position: RigEditorVec3;
-    region: {
-      /** R (m). */
-      radius: number;
-      peak: number;
-      /** Plateau fraction of R at full weight; 0 = peak·(1−(d/R)²)². */
-      falloff: number;
-      side: "upper" | "lower" | "both";
-      avoidLids: boolean;
-    };
-    /** geodesic: computed from the region; file: kept from the source glb's basis targets. */
-    weights: "geodesic" | "file";
-    targets: [string, string, string];
-  }[];
-  expressions: string[];
-  blink: {
-    targets: [string, string];
-    left: RigEditorLidBlink;
-    right: RigEditorLidBlink;
-  };
-  targetNames: string[];
-}
+/** Step 1 of Broekens, Qu & Brinkman (feature instrumentation) for one head: 18 anchors on the neutral mesh with their weighted vertex regions (the weights themselves are the glb's basis morph targets), pivots, blink angles and target names. One schema, two variants told apart by `format`: without it, a bundled head's rig (scripts/build-heads.ts, $defs/bundled); with format emoface-rig-editor/1, a rig editor's rig ($defs/editor). Both share the region parameters ($defs/regionParams), pivots, blink and target names. Units: metres; frame: head looking along +z, +y up, +x the character's left. See docs/heads.md and docs/rig-editor.md. */
+export type RigFile = RigEditor | RigBundled;
 
-export type RigEditorVec3 = [number, number, number];
+export type RigVec3 = [number, number, number];
 
-export interface RigEditorLidBlink {
+export type RigFeature = "Jaw" | "Nostrils" | "LipLowerLeft" | "LipLowerRight" | "LipUpperLeft" | "LipUpperRight" | "LipCornerLeft" | "LipCornerRight" | "CheekLeft" | "CheekRight" | "LidLowerLeft" | "LidLowerRight" | "LidUpperLeft" | "LidUpperRight" | "BrowInnerLeft" | "BrowInnerRight" | "BrowOuterLeft" | "BrowOuterRight";
+
+export interface RigLidBlink {
+  /** Upper-lid rotation about the eye's horizontal axis at full weight (rad, closing). */
   upperAngle: number;
+  /** Lower-lid rotation (rad, negative = up). */
   lowerAngle: number;
 }
 
-/** Step 1 of Broekens, Qu & Brinkman (feature instrumentation) for one head: 18 anchors on the neutral mesh with their weighted vertex regions, pivots and provenance. Written by scripts/build-heads.ts next to the head's .glb; the weights themselves are the glb's basis morph targets. Units: metres; frame: head looking along +z, +y up, +x the character's left. */
-export interface RigFile {
+export interface RigPivots {
+  /** Where the head frame's origin is. */
+  origin?: string;
+  /** Head rotation pivot at the top of the neck (m). */
+  neck: RigVec3;
+  /** Centre of the character's left eyeball (+x), = EyeLeft node origin (m). */
+  eyeLeft: RigVec3;
+  /** Centre of the character's right eyeball (m). */
+  eyeRight: RigVec3;
+}
+
+/** One region's parameters (src/rig/params.ts `RegionSettings`): weight at surface distance d from the anchor = peak for d ≤ falloff·R, then peak·(1−t²)² with t = (d − falloff·R)/(R − falloff·R), 0 past R; × the lid fade (avoidLids) × the midline fade (midlineFade). */
+export interface RigRegionParams {
+  /** How the weights are made: geodesic from these parameters; jaw-bones / lid-bones from the CC0 skin weights (bundled heads; only peak applies). Absent = geodesic. */
+  kind?: "geodesic" | "jaw-bones" | "lid-bones";
+  /** Geodesic radius R (m). */
+  radius?: number;
+  /** Weight at the anchor. */
+  peak?: number;
+  /** Plateau fraction of R at full weight; 0 = peak·(1−(d/R)²)² (the bundled heads). */
+  falloff?: number;
+  /** Which side of the split line (the mouth; for the editor's lids, the eye line) the geodesic walk may use. */
+  side?: "upper" | "lower" | "both";
+  /** Fade to 0 over the eyelids. */
+  avoidLids?: boolean;
+  /** Weight fades to 0 at the midline over this distance (m). */
+  midlineFade?: number;
+}
+
+export interface RigBlink {
+  targets: [string, string];
+  left: RigLidBlink;
+  right: RigLidBlink;
+}
+
+export type RigExpressions = string[];
+
+export type RigTargetNames = string[];
+
+/** Weights below this are stored as 0. */
+export type RigWeightEpsilon = number;
+
+/** A bundled head's rig, written by scripts/build-heads.ts next to the head's .glb: CC0 provenance, hm08 vertex numbers, bone-derived jaw and lid regions. */
+export interface RigBundled {
   $schema?: string;
   head: string;
   description?: string;
   units: "m";
   frame: string;
   glb: string;
-  pivots: {
-    /** Where the head frame's origin is. */
-    origin: string;
-    /** Head rotation pivot at the top of the neck (m). */
-    neck: RigVec3;
-    /** Centre of the character's left eyeball (+x), = EyeLeft node origin (m). */
-    eyeLeft: RigVec3;
-    /** Centre of the character's right eyeball (m). */
-    eyeRight: RigVec3;
+  pivots: RigPivots & {
+    origin: unknown;
   };
   eyeRadius: number;
   corneaRadius?: number;
@@ -346,8 +345,7 @@ export interface RigFile {
     }[];
   };
   method: string;
-  /** Weights below this are stored as 0. */
-  weightEpsilon: number;
+  weightEpsilon: RigWeightEpsilon;
   anchors: {
     feature: RigFeature;
     /** Anchor on the neutral skin (m). */
@@ -356,41 +354,52 @@ export interface RigFile {
     skinVertex: number;
     /** The same vertex in MakeHuman hm08 numbering. */
     hm08Vertex: number;
-    region: {
-      kind: "geodesic" | "jaw-bones" | "lid-bones";
-      /** Weight at the anchor. */
+    region: RigRegionParams & {
       peak: number;
-      /** Geodesic radius R (m): weight = peak·(1−(d/R)²)². */
-      radius?: number;
-      /** Which side of the mouth the geodesic walk may use. */
-      side?: "upper" | "lower" | "both";
-      avoidLids?: boolean;
-      /** Weight fades to 0 at the midline over this distance (m). */
-      midlineFade?: number;
       skinVertexCount: number;
       /** Largest straight-line distance from the anchor to a moved skin vertex (m). */
       extent: number;
+      kind: unknown;
     };
     targets: [string, string, string];
   }[];
-  expressions: string[];
-  blink: {
-    targets: [string, string];
-    left: RigLidBlink;
-    right: RigLidBlink;
-  };
-  targetNames: string[];
+  expressions: RigExpressions;
+  blink: RigBlink;
+  targetNames: RigTargetNames;
 }
 
-export type RigVec3 = [number, number, number];
-
-export type RigFeature = "Jaw" | "Nostrils" | "LipLowerLeft" | "LipLowerRight" | "LipUpperLeft" | "LipUpperRight" | "LipCornerLeft" | "LipCornerRight" | "CheekLeft" | "CheekRight" | "LidLowerLeft" | "LidLowerRight" | "LidUpperLeft" | "LidUpperRight" | "BrowInnerLeft" | "BrowInnerRight" | "BrowOuterLeft" | "BrowOuterRight";
-
-export interface RigLidBlink {
-  /** Upper-lid rotation about the eye's horizontal axis at full weight (rad, closing). */
-  upperAngle: number;
-  /** Lower-lid rotation (rad, negative = up). */
-  lowerAngle: number;
+/** A head rigged in the rig editor (rig.html), written next to the exported .glb: the source transform and, per anchor, whether its weights were computed or kept from the source glb. Origin midway between the eye pivots. */
+export interface RigEditor {
+  $schema?: string;
+  format: "emoface-rig-editor/1";
+  head: string;
+  units: "m";
+  frame: string;
+  glb: string;
+  /** Row-major 3 × 4 affine from the source file's scene coordinates to the head frame (the editor's rotation, rescale and origin shift). */
+  sourceTransform: number[];
+  pivots: RigPivots;
+  eyeRadius: number;
+  weightEpsilon: RigWeightEpsilon;
+  anchors: {
+    feature: RigFeature;
+    /** Anchor on the neutral surface (m). */
+    position: RigVec3;
+    region: RigRegionParams & {
+      kind?: "geodesic";
+      radius: unknown;
+      peak: unknown;
+      falloff: unknown;
+      side: unknown;
+      avoidLids: unknown;
+    };
+    /** geodesic: computed from the region; file: kept from the source glb's basis targets. */
+    weights: "geodesic" | "file";
+    targets: [string, string, string];
+  }[];
+  expressions: RigExpressions;
+  blink: RigBlink;
+  targetNames: RigTargetNames;
 }
 
 /** A results document (schemas/results.schema.json) before its first trial. */

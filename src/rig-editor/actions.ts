@@ -296,8 +296,9 @@ export function createEditorStore(overrides: Partial<EditorState> = {}): EditorS
       const sel = s.selected;
       const partner = mirrorFeature(sel);
       const both = s.mirror && partner !== sel;
-      const regions = { ...s.regions, [sel]: region };
-      if (both) regions[partner] = region;
+      // The form edits only some settings: keep the rest (kind, midlineFade) of each region.
+      const regions = { ...s.regions, [sel]: { ...s.regions[sel], ...region } };
+      if (both) regions[partner] = { ...s.regions[partner], ...region };
       let n: EditorState = { ...s, regions };
       if (n.rigging) {
         n.rigging.regions = { ...regions };

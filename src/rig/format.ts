@@ -3,6 +3,7 @@
  * rig (schemas/rig.schema.json) back into anchors and regions. Pure: no three.js, no DOM.
  */
 import { EXPRESSION_IDS, FEATURES, isFeatureName, type FeatureName } from '../engine/index.js';
+import type { RigEditor } from '../generated/schema-types.js';
 import type { Affine } from './affine.js';
 import { DEFAULT_REGIONS, asGeodesic, type RegionSettings, type RegionSide } from './params.js';
 import { BASIS_AXES, BLINK_TARGETS, REQUIRED_TARGETS } from '../render/names.js';
@@ -13,34 +14,11 @@ import type { AnchorPositions, Vec3 } from './weights.js';
 /** `format` of an editor rig file. */
 export const RIG_EDITOR_FORMAT = 'emoface-rig-editor/1';
 
-/** An editor rig file (all positions in the exported head frame, m). */
-export interface EditorRigJson {
-  $schema: string;
-  format: typeof RIG_EDITOR_FORMAT;
-  head: string;
-  units: 'm';
-  frame: string;
-  glb: string;
-  /** Row-major 3 × 4 affine from the source file's scene (world) coordinates to the head frame. */
-  sourceTransform: number[];
-  pivots: { neck: number[]; eyeLeft: number[]; eyeRight: number[] };
-  eyeRadius: number;
-  weightEpsilon: number;
-  anchors: {
-    feature: FeatureName;
-    position: number[];
-    region: RegionSettings;
-    /** "geodesic": computed from the region; "file": kept from the source glb's basis targets. */
-    weights: 'geodesic' | 'file';
-    targets: string[];
-  }[];
-  expressions: string[];
-  blink: { targets: string[]; left: LidAngles; right: LidAngles };
-  targetNames: string[];
-}
+/** An editor rig file (all positions in the exported head frame, m): the generated type of the schema's editor variant. */
+export type EditorRigJson = RigEditor;
 
 const r6 = (x: number) => Math.round(x * 1e6) / 1e6;
-const v6 = (p: readonly number[]) => p.map(r6);
+const v6 = (p: Vec3): [number, number, number] => [r6(p[0]), r6(p[1]), r6(p[2])];
 
 /** Builds the editor rig JSON. Anchors and pivots are given in the head frame. */
 export function editorRigJson(o: {
@@ -72,7 +50,7 @@ export function editorRigJson(o: {
       position: v6(o.anchors[f]),
       region: asGeodesic(o.regions[f]),
       weights: o.fromFile.has(f) ? 'file' : 'geodesic',
-      targets: BASIS_AXES.map((a) => `${f}.${a}`),
+      targets: [`${f}.${BASIS_AXES[0]}`, `${f}.${BASIS_AXES[1]}`, `${f}.${BASIS_AXES[2]}`],
     })),
     expressions: [...EXPRESSION_IDS],
     blink: {

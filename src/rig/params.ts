@@ -154,7 +154,7 @@ export const ANCHOR_HINTS: Readonly<Record<FeatureName, string>> = {
 };
 
 /** A region as the editor computes it: geodesic, without `kind`. */
-export function asGeodesic(r: RegionSettings): RegionSettings {
+export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?: 'geodesic' } {
   return {
     radius: r.radius,
     peak: r.peak,

@@ -125,6 +125,17 @@ describe('rig editor store, driven like the page', () => {
     expect(s.rigging!.regions.CheekRight).toEqual(wider);
     expect(s.rigging!.welded.CheekLeft.filter((w) => w > 0).length).toBeGreaterThan(before);
 
+    // The region form has no midline-fade field: editing an inner brow keeps its fade.
+    actions.select('BrowInnerLeft');
+    const fade = editor.getState().regions.BrowInnerLeft.midlineFade;
+    expect(fade).toBeGreaterThan(0);
+    const { radius, peak, falloff, side, avoidLids } = editor.getState().regions.BrowInnerLeft;
+    actions.setRegion({ radius: radius * 1.1, peak, falloff, side, avoidLids });
+    expect(editor.getState().regions.BrowInnerLeft.midlineFade).toBe(fade);
+    expect(editor.getState().regions.BrowInnerRight.midlineFade).toBe(fade);
+    expect(editor.getState().regions.BrowInnerLeft.radius).toBeCloseTo(radius * 1.1, 12);
+    actions.select('CheekLeft');
+
     // The preview: joy alone at 2.4 moves the face; the heat map shows the selected region.
     actions.showOnly('joy');
     s = editor.getState();
@@ -142,7 +153,7 @@ describe('rig editor store, driven like the page', () => {
     const json = rigJson(s);
     expect([json.head, json.glb]).toEqual(['plainhead', 'plainhead-rigged.glb']);
     const validate = new Ajv2020({ allErrors: true, strict: true }).compile(
-      JSON.parse(readFileSync('schemas/rig-editor.schema.json', 'utf8')) as object,
+      JSON.parse(readFileSync('schemas/rig.schema.json', 'utf8')) as object,
     );
     expect(validate(json), JSON.stringify(validate.errors)).toBe(true);
     const back = importRig(JSON.parse(JSON.stringify(json)));
