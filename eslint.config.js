@@ -19,6 +19,33 @@ const NO_TESTS = {
   message: 'scripts/ never imports tests/ (arrows point down): move what both need into scripts/ or src/.',
 };
 
+/**
+ * The rooms of src/ and what each may import (docs/architecture.md): engine ← render ← (study,
+ * element, app, rig ← rig-editor) ← cli; the server builds on the study's data contract; generated/
+ * (types and validators from schemas/) is a leaf anyone may use.
+ */
+const LAYERS = {
+  engine: [],
+  generated: [],
+  render: ['engine'],
+  study: ['engine', 'render', 'generated'],
+  element: ['engine', 'render', 'generated'],
+  app: ['engine', 'render', 'generated'],
+  rig: ['engine', 'render', 'generated'],
+  'rig-editor': ['engine', 'render', 'rig', 'generated'],
+  server: ['engine', 'study', 'generated'],
+  cli: ['engine', 'render', 'study', 'rig', 'element', 'server', 'generated'],
+};
+
+/** A relative import into another src/ room that `layer` may not use. */
+function layerRule(layer, allowed) {
+  const others = Object.keys(LAYERS).filter((l) => l !== layer && !allowed.includes(l));
+  return {
+    regex: `^(\\.\\./)+(${others.join('|')})(/|$)`,
+    message: `src/${layer}/ may import only ${allowed.length ? allowed.map((l) => `src/${l}/`).join(', ') : 'nothing else in src/'} (arrows point down; see docs/architecture.md).`,
+  };
+}
+
 const ENGINE_FORBIDDEN_GLOBALS = [
   'window',
   'document',
@@ -63,15 +90,23 @@ export default tseslint.config(
       '@typescript-eslint/no-unused-vars': ['error', { argsIgnorePattern: '^_' }],
     },
   },
-  {
-    files: ['src/**/*.ts'],
-    ignores: ['src/render/**'],
+  ...Object.entries(LAYERS).map(([layer, allowed]) => ({
+    files: [`src/${layer}/**/*.ts`],
     rules: {
-      'no-restricted-imports': ['error', { patterns: [THREE_ONLY_IN_RENDER, NO_SCRIPTS_OR_TESTS] }],
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            ...(layer === 'render' ? [] : [THREE_ONLY_IN_RENDER]),
+            NO_SCRIPTS_OR_TESTS,
+            layerRule(layer, allowed),
+          ],
+        },
+      ],
     },
-  },
+  })),
   {
-    files: ['src/render/**/*.ts', 'bench/**/*.ts'],
+    files: ['bench/**/*.ts'],
     rules: { 'no-restricted-imports': ['error', { patterns: [NO_SCRIPTS_OR_TESTS] }] },
   },
   {
@@ -96,10 +131,7 @@ export default tseslint.config(
               group: ['node:*', 'fs', 'path', 'os', 'child_process'],
               message: 'src/engine/ is pure: no Node I/O.',
             },
-            {
-              group: ['../render/*', '../study/*', '../server/*', '../cli/*'],
-              message: 'src/engine/ depends on nothing else in emoface.',
-            },
+            layerRule('engine', LAYERS.engine),
           ],
         },
       ],

@@ -47,4 +47,38 @@ describe('arrows point down (lint rule)', { timeout: 60_000 }, () => {
     );
     expect(await lint('src/render/__probe__.ts', importing('three'))).toBe('');
   });
+
+  it.each([
+    ['src/engine/__probe__.ts', '../render/index.js'],
+    ['src/render/__probe__.ts', '../study/session.js'],
+    ['src/render/__probe__.ts', '../rig/params.js'],
+    ['src/study/screens/__probe__.ts', '../../rig-editor/store.js'],
+    ['src/rig/__probe__.ts', '../rig-editor/store.js'],
+    ['src/element/__probe__.ts', '../cli/render.js'],
+    ['src/server/__probe__.ts', '../render/index.js'],
+    ['src/study/__probe__.ts', '../server/static.js'],
+  ])('the rooms of src/: %s may not import %s', async (path, from) => {
+    expect(await lint(path, importing(from))).toMatch(/may import only .*arrows point down/);
+  });
+
+  it.each([
+    ['src/render/__probe__.ts', '../engine/index.js'],
+    ['src/study/screens/__probe__.ts', '../../render/index.js'],
+    ['src/study/screens/__probe__.ts', '../html.js'],
+    ['src/rig-editor/panels/__probe__.ts', '../../rig/params.js'],
+    ['src/server/__probe__.ts', '../study/canonical.js'],
+    ['src/cli/__probe__.ts', '../server/static.js'],
+    ['src/rig/__probe__.ts', '../generated/schema-types.js'],
+  ])('the rooms of src/: %s may import %s', async (path, from) => {
+    expect(await lint(path, importing(from))).toBe('');
+  });
+
+  it('keeps the three rule in every room but render', async () => {
+    expect(await lint('src/study/__probe__.ts', importing('three'))).toMatch(
+      /Only src\/render\/ imports three/,
+    );
+    expect(await lint('src/rig/__probe__.ts', importing('three'))).toMatch(
+      /Only src\/render\/ imports three/,
+    );
+  });
 });
