@@ -13,6 +13,7 @@ export default defineConfig({
         index: page('index.html'),
         study: page('study.html'),
         render: page('render.html'),
+        observe: page('observe.html'),
         rig: page('rig.html'),
         agent: page('examples/agent.html'),
         pad: page('examples/pad.html'),

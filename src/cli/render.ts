@@ -14,7 +14,8 @@ import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
 import type { PageJob } from './render-page.js';
 
 const ROOT = resolve(import.meta.dirname, '../..');
-const CHROMIUM_ARGS = [
+/** Chromium's command-line flags for the headless pages (render and observe). */
+export const CHROMIUM_ARGS = [
   '--headless',
   '--no-sandbox',
   '--disable-gpu',
@@ -39,11 +40,16 @@ function newest(paths: string[]): number {
   return t;
 }
 
-/** Builds the app (vite build) when dist/render.html is missing or older than the sources. */
-export function ensureBuild(): void {
-  const page = join(ROOT, 'dist/render.html');
+/**
+ * Builds the app (vite build) when the built page is missing or older than the sources.
+ * @param name the page, relative to dist/ (default `render.html`; the observer uses `observe.html`)
+ */
+export function ensureBuild(name = 'render.html'): void {
+  const page = join(ROOT, 'dist', name);
   const sources = newest(
-    ['src', 'public', 'render.html', 'index.html', 'study.html', 'vite.config.ts'].map((p) => join(ROOT, p)),
+    ['src', 'public', 'render.html', 'observe.html', 'index.html', 'study.html', 'vite.config.ts'].map((p) =>
+      join(ROOT, p),
+    ),
   );
   if (existsSync(page) && statSync(page).mtimeMs >= sources) return;
   log('emoface render: building the app (vite build)…');
