@@ -13,7 +13,6 @@ import {
   markdownTable,
   qualityOf,
   topLabel,
-  type Confusion,
   type Observation,
   type Probabilities,
 } from './observe-confusion.js';
@@ -127,63 +126,57 @@ async function observe(
     return 1;
   }
   const t1 = process.hrtime.bigint();
-  let observed: ObservedImage[];
-  let heatmap: Buffer | null = null;
-  let t2: bigint;
-  let confusion: Confusion;
-  let quality: ReturnType<typeof qualityOf>;
-  const model = session.model;
   try {
-    observed = await observeImages(session, inputs, args.minConfidence, skipped);
-    t2 = process.hrtime.bigint();
-    const c = (confusion = confusionOf(observed));
-    const q = (quality = qualityOf(c));
-    if (c.expressions.length)
-      heatmap = await session.heatmap({
-        title: `Machine observer: ${model.name} ${model.version} (${observed.length} images)`,
-        labels: c.labels,
-        expressions: c.expressions,
-        probabilities: c.probabilities,
-        targets: c.expressions.map((e) => OBSERVER_TARGETS[e].map((t) => c.labels.indexOf(t))),
-        quality: c.expressions.map((e) => q[e]!.quality),
-      });
+    const observed = await observeImages(session, inputs, args.minConfidence, skipped);
+    const t2 = process.hrtime.bigint();
+    if (!observed.length) {
+      say('no face was found in any image; nothing written');
+      return 1;
+    }
+    const model = session.model;
+    const confusion = confusionOf(observed);
+    const quality = qualityOf(confusion);
+    const out = resolve(args.out);
+    mkdirSync(out, { recursive: true });
+    const perImage = seconds(t1, t2) / inputs.length;
+    const json = {
+      model,
+      command: ['npm', 'run', '-s', 'observe', '--', ...argv],
+      timing: { setupSeconds: seconds(t0, t1), secondsPerImage: perImage },
+      images: observed.map(({ file, expression, ...o }) =>
+        expression ? { file, expression, ...o } : { file, ...o },
+      ),
+      skipped,
+      confusion,
+      quality,
+    };
+    writeFileSync(join(out, 'observations.json'), JSON.stringify(json, null, 2) + '\n');
+    const table = confusion.expressions.length
+      ? markdownTable(confusion, quality)
+      : '(no image of a known expression)\n';
+    writeFileSync(join(out, 'observations.md'), report(model, table, observed.length, skipped));
+    if (confusion.expressions.length)
+      writeFileSync(
+        join(out, 'confusion.png'),
+        await session.heatmap({
+          title: `Machine observer: ${model.name} ${model.version} (${observed.length} images)`,
+          labels: confusion.labels,
+          expressions: confusion.expressions,
+          probabilities: confusion.probabilities,
+          targets: confusion.expressions.map((e) =>
+            OBSERVER_TARGETS[e].map((t) => confusion.labels.indexOf(t)),
+          ),
+          quality: confusion.expressions.map((e) => quality[e]!.quality),
+        }),
+      );
+    log(
+      `observed ${observed.length} of ${inputs.length} image(s) in ${seconds(t0, t2).toFixed(1)} s` +
+        ` (${perImage.toFixed(2)} s per image on ${model.backend}) → ${out}`,
+    );
+    return 0;
   } finally {
     await session.close();
   }
-  if (!observed.length) {
-    say('no face was found in any image; nothing written');
-    return 1;
-  }
-  const out = resolve(args.out);
-  mkdirSync(out, { recursive: true });
-  const perImage = seconds(t1, t2) / inputs.length;
-  const json = {
-    model,
-    command: ['npm', 'run', '-s', 'observe', '--', ...argv],
-    timing: { setupSeconds: seconds(t0, t1), secondsPerImage: perImage },
-    images: observed.map(({ file, expression, ...o }) =>
-      expression ? { file, expression, ...o } : { file, ...o },
-    ),
-    skipped,
-    confusion,
-    quality,
-  };
-  writeFileSync(join(out, 'observations.json'), JSON.stringify(json, null, 2) + '\n');
-  writeFileSync(
-    join(out, 'observations.md'),
-    report(
-      model,
-      confusion.expressions.length ? markdownTable(confusion, quality) : '(no image of a known expression)\n',
-      observed.length,
-      skipped,
-    ),
-  );
-  if (heatmap) writeFileSync(join(out, 'confusion.png'), heatmap);
-  log(
-    `observed ${observed.length} of ${inputs.length} image(s) in ${seconds(t0, t2).toFixed(1)} s` +
-      ` (${perImage.toFixed(2)} s per image on ${model.backend}) → ${out}`,
-  );
-  return 0;
 }
 
 /** Runs the command. Returns the exit code. */
