@@ -10,6 +10,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { DEFAULT_PROTOCOL } from '../src/study/protocol.js';
 import type { Figure } from './lib/figures.js';
+import { timedNpmRun, type TimedRun } from './lib/npm-run.js';
 import { ROOT, type BenchOptions } from './lib/context.js';
 import { mean, median, repeat, spread } from './lib/stats.js';
 
@@ -30,21 +31,9 @@ async function render(args: readonly string[]): Promise<{ seconds: number; stder
   }
 }
 
-function renderOnce(args: readonly string[]): Promise<{ seconds: number; stderr: string; rebuilt: boolean }> {
-  return new Promise((resolve, reject) => {
-    const t0 = performance.now();
-    const p = spawn('npm', ['run', '-s', 'render', '--', ...args], {
-      cwd: ROOT,
-      stdio: ['ignore', 'ignore', 'pipe'],
-    });
-    let stderr = '';
-    p.stderr.on('data', (c: Buffer) => (stderr += c.toString()));
-    p.once('exit', (code) => {
-      const seconds = (performance.now() - t0) / 1000;
-      if (code !== 0) reject(new Error(`render ${args.join(' ')} exited ${code}: ${stderr.slice(-500)}`));
-      else resolve({ seconds, stderr, rebuilt: /building the app/.test(stderr) });
-    });
-  });
+async function renderOnce(args: readonly string[]): Promise<TimedRun & { rebuilt: boolean }> {
+  const r = await timedNpmRun('render', args);
+  return { ...r, rebuilt: /building the app/.test(r.stderr) };
 }
 
 export async function benchRender(o: BenchOptions): Promise<Figure[]> {

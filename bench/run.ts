@@ -1,6 +1,6 @@
 /**
  * `npm run bench [-- <name>…] [--quick] [--check]`: runs the benchmarks of issue 8 (all, or the named
- * ones: timing, loading, engine, render, analysis, server), prints every figure beside its goal, and
+ * ones: timing, loading, engine, render, analysis, server, observe), prints every figure beside its goal, and
  * writes bench/results.json (figures of benchmarks not run are kept from the previous file).
  *
  * `--check` compares with the committed bench/results.json instead of overwriting it, and exits 1 when
@@ -15,6 +15,7 @@ import { benchEngine } from './engine.js';
 import { betterOf, met, table, type Figure } from './lib/figures.js';
 import { ROOT, machine, type BenchOptions } from './lib/context.js';
 import { benchLoading } from './loading.js';
+import { benchObserve } from './observe.js';
 import { benchRender } from './render.js';
 import { benchServer } from './server.js';
 import { benchTiming } from './timing.js';
@@ -26,6 +27,7 @@ const BENCHES: Record<string, (o: BenchOptions) => Promise<Figure[]>> = {
   render: benchRender,
   analysis: benchAnalysis,
   server: benchServer,
+  observe: benchObserve,
 };
 
 /** bench/results.json. */
