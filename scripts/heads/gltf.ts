@@ -1,5 +1,6 @@
 /** Writes one head as a glb with glTF Transform: `Face` (all morph targets), `EyeLeft`, `EyeRight`. */
 import { Document, Logger, NodeIO, type Material, type Primitive } from '@gltf-transform/core';
+import { compactNormals } from '../../src/rig/normals.js';
 import type { EyeMesh } from './eyes.js';
 
 /** One primitive of the Face mesh. */
@@ -13,6 +14,8 @@ export interface FacePrimitive {
   readonly material: MaterialSpec;
   /** Displacement per target name (same order for every primitive), xyz per vertex, m. */
   readonly targets: ReadonlyMap<string, Float32Array>;
+  /** Normal delta per target name (per metre for the basis targets, at weight 1 otherwise). */
+  readonly normalTargets: ReadonlyMap<string, Float32Array>;
 }
 
 /** A metallic-roughness material. */
@@ -144,6 +147,21 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     return prim;
   };
 
+  /**
+   * Normalised int8 where every component fits in ±1 (step 1/127: the expressions and blinks), else
+   * sparse float32 with components under 0.05 dropped and 6 bits of mantissa (the basis targets, per
+   * metre: at a 5 cm move that is under 0.15°, and under 0.8 % of the delta).
+   */
+  const normalDelta = (d: Float32Array) => {
+    let max = 0;
+    for (const x of d) max = Math.max(max, Math.abs(x));
+    const acc = doc.createAccessor(max <= 1 ? QUANTIZED : undefined).setType('VEC3');
+    return acc
+      .setArray(max <= 1 ? quantize(d, 127, Int8Array) : compactNormals(d, 0.05, 6))
+      .setSparse(true)
+      .setBuffer(buffer);
+  };
+
   const mesh = doc.createMesh('Face');
   for (const p of head.primitives) {
     const prim = primitive(p.positions, p.normals, p.colors, p.indices, p.material);
@@ -156,7 +174,11 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
         .setArray(quantize(d, 32767, Int16Array))
         .setSparse(true)
         .setBuffer(buffer);
-      prim.addTarget(doc.createPrimitiveTarget(name).setAttribute('POSITION', acc));
+      const nd = p.normalTargets.get(name);
+      if (!nd) throw new Error(`primitive ${p.name} lacks the normals of target ${name}`);
+      prim.addTarget(
+        doc.createPrimitiveTarget(name).setAttribute('POSITION', acc).setAttribute('NORMAL', normalDelta(nd)),
+      );
     }
     mesh.addPrimitive(prim);
   }

@@ -10,6 +10,7 @@ import { mouthInterior, skinColors } from './colors.js';
 import { buildEye, srgbToLinear, type Rgb } from './eyes.js';
 import { writeHeadGlb } from './gltf.js';
 import { buildHair } from './hair.js';
+import { normalTargets } from './normals.js';
 import { facePrimitives, splitSkin } from './primitives.js';
 import { buildRig, openEyes } from './rig.js';
 import { headPivots, rigJson } from './rig-json.js';
@@ -118,6 +119,7 @@ export async function buildHead(
     outer,
     cavity,
     targets,
+    normalTargets: normalTargets(head, hair, targets),
   });
   const eye = eyeMesh(head, spec);
   const glb = await writeHeadGlb({

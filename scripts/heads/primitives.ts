@@ -94,17 +94,21 @@ export interface FaceInput {
   readonly cavity: SkinSubset;
   /** All targets, in file order. */
   readonly targets: TargetSet;
+  /** Their normal deltas (scripts/heads/normals.ts), same names. */
+  readonly normalTargets: TargetSet;
 }
 
 /** The four Face primitives in file order: skin, hair, mouth, cavity. */
 export function facePrimitives(o: FaceInput): FacePrimitive[] {
   const { head, hair, outer, cavity } = o;
-  const pick = (part: 'skin' | 'hair' | 'mouth') => new Map([...o.targets].map(([k, v]) => [k, v[part]]));
+  const pick = (part: 'skin' | 'hair' | 'mouth', set = o.targets) =>
+    new Map([...set].map(([k, v]) => [k, v[part]]));
   const skinMat: MaterialSpec = { name: 'Skin', baseColor: [1, 1, 1, 1], roughness: 0.55 };
   const hairLin = srgbToLinear(o.brow);
   const lashLin = srgbToLinear([0.05, 0.04, 0.035]);
   const skinNormals = f32(vertexNormals(head.skin.positions, head.skin.indices));
   const skinTargets = pick('skin');
+  const skinNormalTargets = pick('skin', o.normalTargets);
   const mouth = mouthGeometry(head);
   return [
     {
@@ -115,6 +119,7 @@ export function facePrimitives(o: FaceInput): FacePrimitive[] {
       indices: outer.indices,
       material: skinMat,
       targets: new Map([...skinTargets].map(([k, d]) => [k, outer.gather(d)])),
+      normalTargets: new Map([...skinNormalTargets].map(([k, d]) => [k, outer.gather(d)])),
     },
     {
       name: 'hair',
@@ -126,12 +131,14 @@ export function facePrimitives(o: FaceInput): FacePrimitive[] {
       indices: Uint16Array.from(hair.indices),
       material: { name: 'Hair', baseColor: [1, 1, 1, 1], roughness: 0.8, doubleSided: true },
       targets: pick('hair'),
+      normalTargets: pick('hair', o.normalTargets),
     },
     {
       name: 'mouth',
       ...mouth,
       material: { name: 'Mouth', baseColor: [1, 1, 1, 1], roughness: 0.75 },
       targets: pick('mouth'),
+      normalTargets: pick('mouth', o.normalTargets),
     },
     {
       name: 'cavity',
@@ -141,6 +148,7 @@ export function facePrimitives(o: FaceInput): FacePrimitive[] {
       indices: cavity.indices,
       material: { name: 'MouthInterior', baseColor: [1, 1, 1, 1], roughness: 1 },
       targets: new Map([...skinTargets].map(([k, d]) => [k, cavity.gather(d)])),
+      normalTargets: new Map([...skinNormalTargets].map(([k, d]) => [k, cavity.gather(d)])),
     },
   ];
 }

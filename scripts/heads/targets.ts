@@ -23,8 +23,8 @@ export interface ExpressionSource {
   toRenderer(v: readonly [number, number, number]): readonly [number, number, number];
 }
 
-/** Moves hair vertices with the skin under their roots. */
-function hairFromSkin(hair: HairPart, skin: Float32Array): Float32Array {
+/** Moves hair vertices (or their normals) with the skin under their roots: the barycentric blend of the skin values. */
+export function hairFromSkin(hair: HairPart, skin: Float32Array): Float32Array {
   const n = hair.source.length;
   const out = new Float32Array(3 * n);
   for (let v = 0; v < n; v++) {
