@@ -19,7 +19,8 @@ const GAIN = 2.4;
 const NECK_CAP_Y = -0.16;
 
 function read(prim: Primitive, attribute: 'POSITION' | 'NORMAL', target: number | null): Float64Array {
-  const acc = target === null ? prim.getAttribute(attribute) : prim.listTargets()[target]!.getAttribute(attribute);
+  const acc =
+    target === null ? prim.getAttribute(attribute) : prim.listTargets()[target]!.getAttribute(attribute);
   if (!acc) throw new Error(`no ${attribute}${target === null ? '' : ` on target ${target}`}`);
   const out = new Float64Array(3 * acc.getCount());
   const e: number[] = [];
@@ -146,7 +147,8 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
     expect(loaded.names).toEqual([...REQUIRED_TARGETS]);
     for (const p of loaded.prims) {
       expect(p.listTargets()).toHaveLength(REQUIRED_TARGETS.length);
-      for (const t of p.listTargets()) expect(t.getAttribute('NORMAL'), REQUIRED_TARGETS.join()).not.toBeNull();
+      for (const t of p.listTargets())
+        expect(t.getAttribute('NORMAL'), REQUIRED_TARGETS.join()).not.toBeNull();
     }
   });
 

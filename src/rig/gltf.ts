@@ -19,6 +19,8 @@ import {
   translation,
   type Affine,
 } from './affine.js';
+import { BASIS_TARGETS } from '../render/names.js';
+import { compactNormals, weldedNormals, type NormalDeltaKind } from './normals.js';
 import { primitiveTargets } from './targets.js';
 import type { Vec3 } from './weights.js';
 
@@ -189,9 +191,11 @@ export interface RigOutput {
 
 /**
  * Rewrites `source.doc` in place as a rigged emoface head: scene → `Head` (extras.emoface: units, frame,
- * pivots, eyeRadius) → `Face` (every rigged primitive, positions and normals baked into the head frame,
- * 66 sparse float targets named in mesh.extras.targetNames), `EyeLeft`, `EyeRight` (eyeball meshes
- * re-centred on the eye pivots, or empty nodes). The head frame is the working frame moved so that the
+ * pivots, eyeRadius) → `Face` (every rigged primitive, positions and normals baked into the head frame —
+ * normals computed over the welded surface where the file has none — and 66 sparse float targets named
+ * in mesh.extras.targetNames, each with POSITION and NORMAL deltas: first order per metre for the basis
+ * targets, exact at weight 1 for the expressions and blinks, src/rig/normals.ts), `EyeLeft`, `EyeRight`
+ * (eyeball meshes re-centred on the eye pivots, or empty nodes). The head frame is the working frame moved so that the
  * origin is midway between the eye pivots. Skins, animations and other scenes are removed.
  * @returns the affine from the working frame to the head frame
  */
@@ -237,15 +241,29 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
   };
 
   const faceMesh = doc.createMesh('Face');
+  const deltas = source.primitives.map((_sp, i) => primitiveTargets(rig.weights[i]!, rig.blink[i]!));
+  // NORMAL deltas over the welded rigged surface (src/rig/normals.ts): no seam where primitives meet.
+  const kinds: NormalDeltaKind[] = REQUIRED_TARGETS.map((_n, k) =>
+    k < BASIS_TARGETS.length ? 'firstOrder' : 'exact',
+  );
+  const normals = weldedNormals(
+    source.primitives.map((sp) => ({ positions: sp.positions, indices: sp.indices })),
+    deltas,
+    kinds,
+  );
+  const sparse = (a: Float32Array) =>
+    doc.createAccessor().setType('VEC3').setArray(a).setSparse(true).setBuffer(buffer);
   source.primitives.forEach((sp, i) => {
     const prim = bake(sp, [0, 0, 0]);
-    const deltas = primitiveTargets(rig.weights[i]!, rig.blink[i]!);
-    deltas.forEach((d, k) => {
-      const t = doc.createPrimitiveTarget(REQUIRED_TARGETS[k]!);
-      t.setAttribute(
-        'POSITION',
-        doc.createAccessor().setType('VEC3').setArray(d).setSparse(true).setBuffer(buffer),
+    if (!prim.getAttribute('NORMAL'))
+      prim.setAttribute(
+        'NORMAL',
+        doc.createAccessor().setType('VEC3').setArray(normals[i]!.normals).setBuffer(buffer),
       );
+    deltas[i]!.forEach((d, k) => {
+      const t = doc.createPrimitiveTarget(REQUIRED_TARGETS[k]!);
+      t.setAttribute('POSITION', sparse(d));
+      t.setAttribute('NORMAL', sparse(compactNormals(normals[i]!.deltas[k]!)));
       prim.addTarget(t);
     });
     faceMesh.addPrimitive(prim);

@@ -193,3 +193,71 @@ export function compactNormals(values: ArrayLike<number>, floor = 1e-4, bits = 1
   }
   return out;
 }
+
+/** One primitive's geometry: xyz per vertex; `indices` null = non-indexed triangles. */
+export interface NormalGeometry {
+  readonly positions: ArrayLike<number>;
+  readonly indices: ArrayLike<number> | null;
+}
+
+/**
+ * Normals and normal deltas of a surface split into primitives (as a glTF file splits a head at
+ * material and UV seams): the primitives are welded (vertices closer than `tolerance`, default 1e-6 m,
+ * become one), the normals computed once over the welded mesh and handed back per primitive, so there is
+ * no seam where primitives meet.
+ * @param targets per primitive, per target: the position deltas (xyz per vertex)
+ * @param kinds per target: `firstOrder` (per unit of weight) or `exact` (at weight 1)
+ * @returns per primitive: its unit base normals and, per target, its normal deltas
+ */
+export function weldedNormals(
+  primitives: readonly NormalGeometry[],
+  targets: readonly (readonly ArrayLike<number>[])[],
+  kinds: readonly NormalDeltaKind[],
+  tolerance = 1e-6,
+): { normals: Float32Array; deltas: Float32Array[] }[] {
+  const keyOf = new Map<string, number>();
+  const pos: number[] = [];
+  const tris: number[] = [];
+  const maps = primitives.map((p) => {
+    const n = Math.floor(p.positions.length / 3);
+    const map = new Uint32Array(n);
+    for (let v = 0; v < n; v++) {
+      const x = p.positions[3 * v]!,
+        y = p.positions[3 * v + 1]!,
+        z = p.positions[3 * v + 2]!;
+      const key = `${Math.round(x / tolerance)},${Math.round(y / tolerance)},${Math.round(z / tolerance)}`;
+      let w = keyOf.get(key);
+      if (w === undefined) {
+        w = pos.length / 3;
+        keyOf.set(key, w);
+        pos.push(x, y, z);
+      }
+      map[v] = w;
+    }
+    const count = p.indices ? p.indices.length : n;
+    for (let t = 0; t + 2 < count; t += 3)
+      for (let k = 0; k < 3; k++) tris.push(map[p.indices ? p.indices[t + k]! : t + k]!);
+    return map;
+  });
+  const positions = Float64Array.from(pos);
+  const indices = Uint32Array.from(tris);
+  const scatter = (welded: Float64Array) =>
+    maps.map((map) => {
+      const out = new Float32Array(3 * map.length);
+      map.forEach((w, v) => out.set(welded.subarray(3 * w, 3 * w + 3), 3 * v));
+      return out;
+    });
+  const base = scatter(areaNormals(positions, indices));
+  const deltas = kinds.map((kind, j) => {
+    const d = new Float64Array(positions.length);
+    // A welded vertex takes the delta of the last primitive that has it (they agree on a rigged head).
+    maps.forEach((map, i) => {
+      const t = targets[i]![j]!;
+      map.forEach((w, v) => {
+        for (let k = 0; k < 3; k++) d[3 * w + k] = t[3 * v + k]!;
+      });
+    });
+    return scatter(targetNormals(positions, indices, d, kind));
+  });
+  return base.map((normals, i) => ({ normals, deltas: deltas.map((d) => d[i]!) }));
+}

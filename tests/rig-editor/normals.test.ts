@@ -1,0 +1,88 @@
+/**
+ * The rig editor's export carries NORMAL deltas on every Face target (src/rig/normals.ts), as the
+ * bundled heads do, and three.js's loader hands them to the renderer (morphAttributes.normal, relative).
+ */
+import { readFileSync } from 'node:fs';
+import { NodeIO, type Document } from '@gltf-transform/core';
+import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+import { describe, expect, it } from 'vitest';
+import { REQUIRED_TARGETS, loadHead } from '../../src/render/index.js';
+import { importRig } from '../../src/rig/format.js';
+import { readHead, writeRiggedHead } from '../../src/rig/gltf.js';
+import { HeadRigging } from '../../src/rig/rigging.js';
+
+const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
+const bundled = () => new Uint8Array(readFileSync('public/heads/male.glb'));
+
+/** Per Face primitive, per target name: the NORMAL delta (xyz per vertex), or null where absent. */
+function normalTargets(doc: Document): Map<string, Float32Array | null>[] {
+  const mesh = doc
+    .getRoot()
+    .listMeshes()
+    .find((m) => m.getName() === 'Face')!;
+  const names = (mesh.getExtras() as { targetNames: string[] }).targetNames;
+  return mesh.listPrimitives().map(
+    (p) =>
+      new Map(
+        names.map((name, k) => {
+          const a = p.listTargets()[k]!.getAttribute('NORMAL');
+          if (!a) return [name, null];
+          const out = new Float32Array(3 * a.getCount());
+          const e = [0, 0, 0];
+          for (let v = 0; v < a.getCount(); v++) out.set(a.getElement(v, e), 3 * v);
+          return [name, out];
+        }),
+      ),
+  );
+}
+
+async function exported(): Promise<Uint8Array> {
+  const doc = await io.readBinary(bundled());
+  const source = readHead(doc);
+  const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')) as unknown);
+  writeRiggedHead(source, new HeadRigging(source, rig.anchors, rig.regions).output());
+  return io.writeBinary(doc);
+}
+
+const buffer = (b: Uint8Array) => b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+
+describe('rig editor export: NORMAL deltas', () => {
+  it('gives every target of every Face primitive a NORMAL delta, as the bundled head has', async () => {
+    const bytes = await exported();
+    const after = normalTargets(await io.readBinary(bytes));
+    const before = normalTargets(await io.readBinary(bundled()));
+    expect(after).toHaveLength(4);
+    for (const prim of after) {
+      expect([...prim.keys()]).toEqual([...REQUIRED_TARGETS]);
+      for (const [name, d] of prim) expect(d, name).not.toBeNull();
+    }
+    // The skin's expression and blink deltas (exact at weight 1) match the bundled head's within its
+    // int8 step and the rounding of the positions the export starts from.
+    for (const name of ['joy', 'angry', 'Blink.Left']) {
+      const a = after[0]!.get(name)!,
+        b = before[0]!.get(name)!;
+      let worst = 0;
+      for (let i = 0; i < a.length; i++) worst = Math.max(worst, Math.abs(a[i]! - b[i]!));
+      expect(worst, name).toBeLessThan(0.05);
+      expect(
+        a.some((x) => Math.abs(x) > 0.1),
+        name,
+      ).toBe(true);
+    }
+  });
+
+  it('reaches three.js: the loaded Face meshes have relative morph normals for all 66 targets', async () => {
+    for (const bytes of [bundled(), await exported()]) {
+      const head = await loadHead(buffer(bytes));
+      for (const m of head.faceMeshes) {
+        const normals = m.geometry.morphAttributes.normal;
+        expect(normals, m.name).toHaveLength(REQUIRED_TARGETS.length);
+        expect(m.geometry.morphTargetsRelative).toBe(true);
+      }
+      const skin = head.faceMeshes[0]!.geometry.morphAttributes.normal![REQUIRED_TARGETS.indexOf('joy')]!;
+      let max = 0;
+      for (let v = 0; v < skin.count; v++) max = Math.max(max, Math.abs(skin.getY(v)));
+      expect(max).toBeGreaterThan(0.1);
+    }
+  });
+});
