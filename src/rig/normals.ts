@@ -52,8 +52,9 @@ export function areaNormals(positions: ArrayLike<number>, indices: ArrayLike<num
 /**
  * Exact normal delta of a morph target at weight 1, with {@link areaNormals}: `λ·n₁ − n₀` per vertex,
  * where n₀ = n(positions), n₁ = n(positions + delta) and λ = 1, except where a vertex turns by more than
- * 60° (a fold): there λ < 1 is the largest that keeps every component within ±1, so normalised-integer
- * storage holds it. Either way `normalize(n₀ + Δn) = n₁` exactly. For the expression and blink targets.
+ * 60°: there λ < 1 is the largest that keeps every component within ±1, so normalised-integer storage
+ * holds it. Either way `normalize(n₀ + Δn) = n₁` exactly — except where no λ ≥ 0.1 does (the vertex
+ * flips, on a fold-over): there `n₁ − n₀` clamped to ±1. For the expression and blink targets.
  * @param delta xyz per vertex, same unit as `positions`
  */
 export function normalDeltas(
@@ -73,7 +74,13 @@ export function normalDeltas(
       if (a > 0) lambda = Math.min(lambda, (1 + b) / a);
       else if (a < 0) lambda = Math.min(lambda, (1 - b) / -a);
     }
-    for (let k = 0; k < 3; k++) n1[i + k] = lambda * n1[i + k]! - n0[i + k]!;
+    // λ → 0 where the vertex flips (its normal opposes a component of n₀ at ±1): no delta in ±1
+    // reaches n₁ there, so the plain difference, clamped.
+    const exact = lambda >= 0.1;
+    for (let k = 0; k < 3; k++) {
+      const d = (exact ? lambda : 1) * n1[i + k]! - n0[i + k]!;
+      n1[i + k] = exact ? d : Math.min(1, Math.max(-1, d));
+    }
   }
   return n1;
 }
