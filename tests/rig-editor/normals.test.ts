@@ -78,6 +78,7 @@ describe('rig editor export: NORMAL deltas', () => {
         const normals = m.geometry.morphAttributes.normal;
         expect(normals, m.name).toHaveLength(REQUIRED_TARGETS.length);
         expect(m.geometry.morphTargetsRelative).toBe(true);
+        expect((m.material as { flatShading?: boolean }).flatShading, m.name).toBe(false); // smooth: uses NORMAL
       }
       const skin = head.faceMeshes[0]!.geometry.morphAttributes.normal![REQUIRED_TARGETS.indexOf('joy')]!;
       let max = 0;
