@@ -121,7 +121,7 @@ describe.each(HEADS)('%s head', (name) => {
     expect(h.rig.pivots.eyeRight[0]).toBeLessThan(-0.02);
   });
 
-  it('basis targets are weight × unit axis with weights in [0, 1]', () => {
+  it("basis targets are weight × unit axis with weights in [0, 1], plus the lip corners' couplings", () => {
     let outside = 0,
       offAxis = 0,
       axisMismatch = 0,
@@ -129,15 +129,19 @@ describe.each(HEADS)('%s head', (name) => {
     for (const prim of PRIMS) {
       for (const f of FEATURES) {
         const w = weights(h, prim, f);
+        // Only the lip corners carry couplings (scripts/heads/rig.ts LIP_COUPLING): outward pull → lips
+        // part (y) and roll (z); upward pull → cheek bunches (z). Their own-axis x component is the weight.
+        const coupled = prim !== 'mouth' && f.startsWith('LipCorner');
         BASIS_AXES.forEach((axis, a) => {
           const d = h.targets.get(prim)!.get(`${f}.${axis}`)!;
           for (let v = 0; v < w.length; v++) {
             for (let c = 0; c < 3; c++) {
               const value = d[3 * v + c]!;
               if (c !== a) {
-                if (value !== 0) offAxis++;
+                if (value !== 0 && !coupled) offAxis++;
                 continue;
               }
+              if (coupled && a !== 0) continue;
               if (value < 0 || value > 1) outside++;
               if (Math.abs(value - w[v]!) > STEP) axisMismatch++;
               if (value > 0) nonZero++;
@@ -148,6 +152,55 @@ describe.each(HEADS)('%s head', (name) => {
     }
     expect({ outside, offAxis, axisMismatch }).toEqual({ outside: 0, offAxis: 0, axisMismatch: 0 });
     expect(nonZero).toBeGreaterThan(1000);
+  });
+
+  it('each anchor vertex moves exactly peak × its Table 1 vector (+ overlapping regions), at 1.2 and 2.4', () => {
+    const skin = h.targets.get('skin')!;
+    // Own response at the anchor vertex: exactly peak × identity (peak 1 but for the inner brows, 0.55).
+    for (const a of h.rig.anchors) {
+      expect(a.region.peak, a.feature).toBe(a.feature.startsWith('BrowInner') ? 0.55 : 1);
+      BASIS_AXES.forEach((axis, k) => {
+        const t = skin.get(`${a.feature}.${axis}`)!;
+        for (let c = 0; c < 3; c++)
+          expect(t[3 * a.skinVertex + c]!, `${a.feature}.${axis}[${c}]`).toBeCloseTo(
+            c === k ? a.region.peak : 0,
+            4,
+          );
+      });
+    }
+    let isolated = 0;
+    for (const id of EXPRESSION_IDS)
+      for (const gain of [1.2, 2.4]) {
+        const vec = expressionVectors(id, gain);
+        for (const a of h.rig.anchors) {
+          const move = [0, 0, 0],
+            own = [0, 0, 0];
+          let overlapped = false;
+          for (const f of FEATURES) {
+            const r = toRendererFrame(vec[f]);
+            BASIS_AXES.forEach((axis, k) => {
+              const t = skin.get(`${f}.${axis}`)!;
+              for (let c = 0; c < 3; c++) {
+                const m = r[k]! * t[3 * a.skinVertex + c]!;
+                move[c]! += m;
+                if (f === a.feature) own[c]! += m;
+                else if (t[3 * a.skinVertex + c] !== 0) overlapped = true;
+              }
+            });
+          }
+          const table1 = toRendererFrame(vec[a.feature as (typeof FEATURES)[number]]);
+          for (let c = 0; c < 3; c++) {
+            // The anchor's own region moves it by exactly peak × Table 1 (to 1e-6 m); where no other region
+            // reaches the anchor vertex, that is the whole move.
+            expect(Math.abs(own[c]! - a.region.peak * table1[c]!), `${id} ${gain} ${a.feature}`).toBeLessThan(
+              1e-6,
+            );
+            if (!overlapped) expect(Math.abs(move[c]! - a.region.peak * table1[c]!)).toBeLessThan(1e-6);
+          }
+          if (!overlapped) isolated++;
+        }
+      }
+    expect(isolated).toBeGreaterThan(0);
   });
 
   it('upper and lower lips never share a vertex, and the mouth is closed in neutral', () => {
@@ -253,7 +306,7 @@ describe.each(HEADS)('%s head', (name) => {
     }
   });
 
-  it('Table 1 at intensity 2.4 folds over few skin triangles (regression guard, measured ≤ 3.2 %)', () => {
+  it('Table 1 at intensity 2.4 folds over few skin triangles (regression guard, measured ≤ 3.4 %)', () => {
     const P = h.positions.get('skin')!,
       I = h.indices.get('skin')!;
     const normal = (D: Float64Array | null, s: number, t: number) => {

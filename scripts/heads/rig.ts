@@ -17,11 +17,13 @@
  * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
  */
 import { FEATURES, type FeatureName } from '../../src/engine/index.js';
-import { cleanWeight } from '../../src/rig/falloff.js';
+import { cleanWeight, exactAtAnchor } from '../../src/rig/falloff.js';
 import { adjacency, castFromFront, type Adjacency } from '../../src/rig/geometry.js';
 import { disjointLids, rotateLids, type LidOpening, type LidWeights } from '../../src/rig/lids.js';
 import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
 import { geodesicWeights, sideOf } from '../../src/rig/weights.js';
+import { lidFade, smoothstep } from '../../src/rig/falloff.js';
+import { bandFade, broadField, type Coupling } from '../../src/rig/response.js';
 import type { HeadBase, Part } from './base.js';
 
 /** One placed anchor. */
@@ -39,6 +41,8 @@ export interface Anchor {
   /** Weight per lower-teeth and tongue vertex (Jaw only; zero elsewhere). */
   readonly lowerTeethWeights: Float32Array;
   readonly tongueWeights: Float32Array;
+  /** Couplings beyond weight × axis (src/rig/response.ts); empty for most features. */
+  readonly couplings: readonly Coupling[];
 }
 
 /** The rig of one head. */
@@ -91,6 +95,24 @@ export const EYE_OPENING: LidOpening = Object.freeze({ upper: 0.09, lower: 0.03 
 export function openEyes(head: HeadBase, opening: LidOpening = EYE_OPENING): void {
   rotateLids(head.skin.positions, lidWeights(head), head.eyeCentres, opening);
 }
+
+/**
+ * How a lip corner's move shapes the lips and cheek beyond weight × axis (src/rig/response.ts), per m of
+ * corner move: pulled outward, the upper lip rises (`upperLift`) and rolls out (`roll`, on the red of
+ * the lip) and the lower lip drops (`lowerDrop`), so a broad smile parts the lips and shows the upper
+ * teeth, and a corner pulled inward presses them; pulled up, the cheek above the corner bunches forward
+ * (`cheekBunch`). Fields: broad falloffs of `radius` (lips, within ~2 cm of the corner's height) and
+ * `cheekRadius` (cheek, above the corner), × (1 − the corner's own weight), so the corner itself moves
+ * exactly its Table 1 displacement.
+ */
+export const LIP_COUPLING = Object.freeze({
+  radius: 0.05,
+  cheekRadius: 0.04,
+  upperLift: 0.35,
+  lowerDrop: 0.25,
+  roll: 0.12,
+  cheekBunch: 0.3,
+});
 
 /** Places the 18 anchors and computes their regions on the neutral head. */
 export function buildRig(head: HeadBase): Rig {
@@ -170,6 +192,32 @@ export function buildRig(head: HeadBase): Rig {
   };
 
   const zeros = (k: number) => new Float32Array(k);
+  const lipCouplings = (feature: FeatureName, a: number, w: Float32Array): Coupling[] => {
+    const s = sideOf(feature);
+    const level = y(a);
+    const fadeLids = (v: number) => lidFade(lidWeight(v));
+    const field = (allowed: (v: number) => boolean, radius: number, mask: (v: number) => number) =>
+      broadField({ positions: P, adjacency: adj, anchor: a, weights: w, allowed, radius, mask });
+    const up = field(upperFace, LIP_COUPLING.radius, (v) => fadeLids(v) * bandFade(y(v), level, 0.01, 0.024));
+    const low = field(
+      (v) => !upperFace(v),
+      LIP_COUPLING.radius,
+      (v) => bandFade(y(v), level, 0.008, 0.02),
+    );
+    const roll = Float32Array.from(up, (f, v) => f * Math.min(1, skinData.lips[v]! * 2));
+    const cheek = field(
+      upperFace,
+      LIP_COUPLING.cheekRadius,
+      (v) => fadeLids(v) * smoothstep(0.004, 0.016, y(v) - level),
+    );
+    const k = LIP_COUPLING;
+    return [
+      { from: 0, to: 1, coefficient: s * k.upperLift, field: up },
+      { from: 0, to: 1, coefficient: -s * k.lowerDrop, field: low },
+      { from: 0, to: 2, coefficient: s * k.roll, field: roll },
+      { from: 1, to: 2, coefficient: k.cheekBunch, field: cheek },
+    ];
+  };
   const anchors = FEATURES.map((feature): Anchor => {
     const params = BUNDLED_REGIONS[feature];
     const a = anchorVertex[feature];
@@ -193,6 +241,7 @@ export function buildRig(head: HeadBase): Rig {
             : () => true;
       skinWeights = geodesicWeights(P, adj, a, allowed, params, sideOf(feature), lidWeight);
     }
+    skinWeights = exactAtAnchor(skinWeights, a, params.peak);
     return {
       feature,
       skinVertex: a,
@@ -202,6 +251,7 @@ export function buildRig(head: HeadBase): Rig {
       skinWeights,
       lowerTeethWeights,
       tongueWeights,
+      couplings: feature.startsWith('LipCorner') ? lipCouplings(feature, a, skinWeights) : [],
     };
   });
   return { anchors, lids, adjacency: adj };

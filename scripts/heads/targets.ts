@@ -5,6 +5,7 @@
  */
 import { BASIS_AXES, BLINK_TARGETS } from '../../src/render/names.js';
 import { blinkAngles, blinkDeltas, type LidAngles } from '../../src/rig/blink.js';
+import { addCouplings, type Axis } from '../../src/rig/response.js';
 import { combineTargets } from '../../src/rig/targets.js';
 import type { HeadBase, Part } from './base.js';
 import type { HairPart } from './hair.js';
@@ -53,6 +54,7 @@ export function basisTargets(head: HeadBase, rig: Rig, hair: HairPart): TargetSe
     BASIS_AXES.forEach((axis, d) => {
       const skin = new Float32Array(3 * nSkin);
       for (let v = 0; v < nSkin; v++) skin[3 * v + d] = anchor.skinWeights[v]!;
+      addCouplings(skin, anchor.couplings, d as Axis);
       const mouth = new Float32Array(3 * (nUpper + nLower + nTongue));
       for (let v = 0; v < nLower; v++) mouth[3 * (nUpper + v) + d] = anchor.lowerTeethWeights[v]!;
       for (let v = 0; v < nTongue; v++) mouth[3 * (nUpper + nLower + v) + d] = anchor.tongueWeights[v]!;

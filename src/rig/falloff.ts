@@ -58,3 +58,19 @@ export function lidFade(lidWeight: number): number {
 export function midlineFactor(x: number, side: 1 | -1, width: number): number {
   return smoothstep(0, width, side * x);
 }
+
+/**
+ * Scales a region so that its anchor vertex has weight exactly `peak` (× peak ÷ the anchor's weight,
+ * clamped to [0, 1], cleaned), whatever the fades (lids, midline) or bone masks left there: with peak 1
+ * the anchor moves exactly its Table 1 displacement. A region that is 0 at its anchor is returned
+ * unchanged.
+ * @param anchor index of the anchor vertex
+ * @param peak the anchor's weight, (0, 1]; default 1
+ */
+export function exactAtAnchor(weights: Float32Array, anchor: number, peak = 1): Float32Array {
+  const a = weights[anchor]!;
+  if (!(a > 0) || a === peak) return weights;
+  const out = Float32Array.from(weights, (w) => cleanWeight((w * peak) / a));
+  out[anchor] = peak;
+  return out;
+}

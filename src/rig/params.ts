@@ -77,23 +77,23 @@ const lid = (side: 'upper' | 'lower'): RegionSettings => ({
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
   Jaw: jaw,
-  Nostrils: bundled(0.022, 0.45, 'upper'),
+  Nostrils: bundled(0.04, 1, 'upper'),
   LipLowerLeft: bundled(0.02, 1, 'lower'),
   LipLowerRight: bundled(0.02, 1, 'lower'),
   LipUpperLeft: bundled(0.02, 1, 'upper'),
   LipUpperRight: bundled(0.02, 1, 'upper'),
-  LipCornerLeft: bundled(0.032, 0.85, 'both'),
-  LipCornerRight: bundled(0.032, 0.85, 'both'),
-  CheekLeft: bundled(0.04, 0.5, 'upper'),
-  CheekRight: bundled(0.04, 0.5, 'upper'),
+  LipCornerLeft: bundled(0.042, 1, 'both'),
+  LipCornerRight: bundled(0.042, 1, 'both'),
+  CheekLeft: bundled(0.045, 1, 'upper'),
+  CheekRight: bundled(0.045, 1, 'upper'),
   LidLowerLeft: lid('lower'),
   LidLowerRight: lid('lower'),
   LidUpperLeft: lid('upper'),
   LidUpperRight: lid('upper'),
   BrowInnerLeft: bundled(0.04, 0.55, 'upper', 0.016),
   BrowInnerRight: bundled(0.04, 0.55, 'upper', 0.016),
-  BrowOuterLeft: bundled(0.04, 0.55, 'upper'),
-  BrowOuterRight: bundled(0.04, 0.55, 'upper'),
+  BrowOuterLeft: bundled(0.045, 1, 'upper'),
+  BrowOuterRight: bundled(0.045, 1, 'upper'),
 });
 
 /** The mirror partner of each feature (midline features map to themselves). */
