@@ -75,10 +75,10 @@ async function load(name: string): Promise<Loaded> {
   return { doc, rig, names, targets, positions, indices };
 }
 
-/** Per-vertex weight of a feature (its .x target's x component). */
+/** Per-vertex weight of a feature (its .y target's y component; no coupling feeds y from y). */
 function weights(h: Loaded, prim: string, feature: string): Float64Array {
-  const d = h.targets.get(prim)!.get(`${feature}.x`)!;
-  return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v]!);
+  const d = h.targets.get(prim)!.get(`${feature}.y`)!;
+  return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v + 1]!);
 }
 const support = (w: Float64Array) => new Set([...w.keys()].filter((v) => w[v]! > 0));
 
@@ -130,7 +130,8 @@ describe.each(HEADS)('%s head', (name) => {
       for (const f of FEATURES) {
         const w = weights(h, prim, f);
         // Only the lip corners carry couplings (scripts/heads/rig.ts LIP_COUPLING): outward pull → lips
-        // part (y) and roll (z); upward pull → cheek bunches (z). Their own-axis x component is the weight.
+        // part (y) and roll (z), the x response fades at the midline; upward pull → cheek bunches (z).
+        // Their .y target's y component is the weight; the .x one's x component is at most the weight.
         const coupled = prim !== 'mouth' && f.startsWith('LipCorner');
         BASIS_AXES.forEach((axis, a) => {
           const d = h.targets.get(prim)!.get(`${f}.${axis}`)!;
@@ -141,8 +142,9 @@ describe.each(HEADS)('%s head', (name) => {
                 if (value !== 0 && !coupled) offAxis++;
                 continue;
               }
-              if (coupled && a !== 0) continue;
               if (value < 0 || value > 1) outside++;
+              if (coupled && a === 0 && value <= w[v]! + STEP) continue;
+              if (coupled && a === 2) continue;
               if (Math.abs(value - w[v]!) > STEP) axisMismatch++;
               if (value > 0) nonZero++;
             }

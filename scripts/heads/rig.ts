@@ -22,7 +22,7 @@ import { adjacency, castFromFront, type Adjacency } from '../../src/rig/geometry
 import { disjointLids, rotateLids, type LidOpening, type LidWeights } from '../../src/rig/lids.js';
 import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
 import { geodesicWeights, sideOf } from '../../src/rig/weights.js';
-import { lidFade, smoothstep } from '../../src/rig/falloff.js';
+import { lidFade, midlineFactor, smoothstep } from '../../src/rig/falloff.js';
 import { bandFade, broadField, type Coupling } from '../../src/rig/response.js';
 import type { HeadBase, Part } from './base.js';
 
@@ -103,15 +103,17 @@ export function openEyes(head: HeadBase, opening: LidOpening = EYE_OPENING): voi
  * teeth, and a corner pulled inward presses them; pulled up, the cheek above the corner bunches forward
  * (`cheekBunch`). Fields: broad falloffs of `radius` (lips, within ~2 cm of the corner's height) and
  * `cheekRadius` (cheek, above the corner), × (1 − the corner's own weight), so the corner itself moves
- * exactly its Table 1 displacement.
+ * exactly its Table 1 displacement. Sideways (x only) the corner's weight fades to 0 at the midline over
+ * `midline` (m).
  */
 export const LIP_COUPLING = Object.freeze({
   radius: 0.05,
   cheekRadius: 0.04,
-  upperLift: 0.35,
-  lowerDrop: 0.25,
-  roll: 0.12,
+  upperLift: 0.5,
+  lowerDrop: 0.3,
+  roll: 0.2,
   cheekBunch: 0.3,
+  midline: 0.02,
 });
 
 /** Places the 18 anchors and computes their regions on the neutral head. */
@@ -211,7 +213,11 @@ export function buildRig(head: HeadBase): Rig {
       (v) => fadeLids(v) * smoothstep(0.004, 0.016, y(v) - level),
     );
     const k = LIP_COUPLING;
+    // Sideways, the corner's own weight fades to 0 at the midline (the x column only), so corners pulled
+    // inward press the lips instead of creasing the philtrum.
+    const medial = Float32Array.from(w, (wv, v) => cleanWeight(wv * (1 - midlineFactor(x(v), s, k.midline))));
     return [
+      { from: 0, to: 0, coefficient: -1, field: medial },
       { from: 0, to: 1, coefficient: s * k.upperLift, field: up },
       { from: 0, to: 1, coefficient: -s * k.lowerDrop, field: low },
       { from: 0, to: 2, coefficient: s * k.roll, field: roll },
