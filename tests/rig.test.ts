@@ -75,10 +75,10 @@ async function load(name: string): Promise<Loaded> {
   return { doc, rig, names, targets, positions, indices };
 }
 
-/** Per-vertex weight of a feature (its .y target's y component; no coupling feeds y from y). */
+/** Per-vertex weight of a feature (its .z target's z component; no coupling starts from z). */
 function weights(h: Loaded, prim: string, feature: string): Float64Array {
-  const d = h.targets.get(prim)!.get(`${feature}.y`)!;
-  return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v + 1]!);
+  const d = h.targets.get(prim)!.get(`${feature}.z`)!;
+  return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v + 2]!);
 }
 const support = (w: Float64Array) => new Set([...w.keys()].filter((v) => w[v]! > 0));
 
@@ -131,7 +131,7 @@ describe.each(HEADS)('%s head', (name) => {
         const w = weights(h, prim, f);
         // Only the lip corners carry couplings (scripts/heads/rig.ts LIP_COUPLING): outward pull → lips
         // part (y) and roll (z), the x response fades at the midline; upward pull → cheek bunches (z).
-        // Their .y target's y component is the weight; the .x one's x component is at most the weight.
+        // Their .z target is weight × z; the .x one's x component is at most the weight.
         const coupled = prim !== 'mouth' && f.startsWith('LipCorner');
         BASIS_AXES.forEach((axis, a) => {
           const d = h.targets.get(prim)!.get(`${f}.${axis}`)!;
@@ -142,9 +142,9 @@ describe.each(HEADS)('%s head', (name) => {
                 if (value !== 0 && !coupled) offAxis++;
                 continue;
               }
+              if (coupled && a === 1) continue; // lips part / close with the corner's rise (not a weight)
               if (value < 0 || value > 1) outside++;
               if (coupled && a === 0 && value <= w[v]! + STEP) continue;
-              if (coupled && a === 2) continue;
               if (Math.abs(value - w[v]!) > STEP) axisMismatch++;
               if (value > 0) nonZero++;
             }
@@ -308,7 +308,7 @@ describe.each(HEADS)('%s head', (name) => {
     }
   });
 
-  it('Table 1 at intensity 2.4 folds over few skin triangles (regression guard, measured ≤ 3.4 %)', () => {
+  it('Table 1 at intensity 2.4 folds over few skin triangles (regression guard, measured ≤ 2.3 %)', () => {
     const P = h.positions.get('skin')!,
       I = h.indices.get('skin')!;
     const normal = (D: Float64Array | null, s: number, t: number) => {
@@ -325,7 +325,7 @@ describe.each(HEADS)('%s head', (name) => {
           b = normal(D, 2.4, t);
         if (a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! < 0) flipped++;
       }
-      expect(flipped / (I.length / 3), id).toBeLessThan(0.035);
+      expect(flipped / (I.length / 3), id).toBeLessThan(0.025);
     }
   });
 

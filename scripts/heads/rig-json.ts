@@ -22,7 +22,7 @@ export function headPivots(head: HeadBase) {
 }
 
 /**
- * A region as the rig JSON records it: its parameters (radius, side, avoidLids and midlineFade for
+ * A region as the rig JSON records it: its parameters (radius, side, avoidLids, midlineFade and falloff for
  * geodesic regions only), how many outer-skin vertices it moves and how far from the anchor they reach.
  */
 function regionJson(a: Anchor, p: RegionSettings, head: HeadBase, onOuter: (v: number) => boolean) {
@@ -43,6 +43,7 @@ function regionJson(a: Anchor, p: RegionSettings, head: HeadBase, onOuter: (v: n
     peak: p.peak,
     ...(geodesic ? { radius: p.radius, side: p.side, avoidLids: p.avoidLids } : {}),
     ...(geodesic && p.midlineFade !== undefined ? { midlineFade: p.midlineFade } : {}),
+    ...(geodesic && p.falloff > 0 ? { falloff: p.falloff } : {}),
     skinVertexCount: moved,
     extent: Number(maxDist.toFixed(6)),
   };

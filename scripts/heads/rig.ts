@@ -100,7 +100,8 @@ export function openEyes(head: HeadBase, opening: LidOpening = EYE_OPENING): voi
  * How a lip corner's move shapes the lips and cheek beyond weight × axis (src/rig/response.ts), per m of
  * corner move: pulled outward, the upper lip rises (`upperLift`) and rolls out (`roll`, on the red of
  * the lip) and the lower lip drops (`lowerDrop`), so a broad smile parts the lips and shows the upper
- * teeth, and a corner pulled inward presses them; pulled up, the cheek above the corner bunches forward
+ * teeth, and a corner pulled inward presses them; pulled up, the lips part a little more (`part`: the
+ * upper lip up, the lower down; pulled down, they close) and the cheek above the corner bunches forward
  * (`cheekBunch`). Fields: broad falloffs of `radius` (lips, within ~2 cm of the corner's height) and
  * `cheekRadius` (cheek, above the corner), × (1 − the corner's own weight), so the corner itself moves
  * exactly its Table 1 displacement. Sideways (x only) the corner's weight fades to 0 at the midline over
@@ -113,8 +114,15 @@ export const LIP_COUPLING = Object.freeze({
   lowerDrop: 0.3,
   roll: 0.2,
   cheekBunch: 0.3,
+  part: 0.12,
   midline: 0.02,
 });
+
+/**
+ * Horizontal distance from the lid anchor (m) over which the lids' weights fade to 0 towards the eye
+ * corners: 1 within the first, 0 beyond the second.
+ */
+export const CANTHUS_FADE: readonly [number, number] = [0.006, 0.016];
 
 /** Places the 18 anchors and computes their regions on the neutral head. */
 export function buildRig(head: HeadBase): Rig {
@@ -221,6 +229,8 @@ export function buildRig(head: HeadBase): Rig {
       { from: 0, to: 1, coefficient: s * k.upperLift, field: up },
       { from: 0, to: 1, coefficient: -s * k.lowerDrop, field: low },
       { from: 0, to: 2, coefficient: s * k.roll, field: roll },
+      { from: 1, to: 1, coefficient: k.part, field: up },
+      { from: 1, to: 1, coefficient: -k.part, field: low },
       { from: 1, to: 2, coefficient: k.cheekBunch, field: cheek },
     ];
   };
@@ -237,7 +247,12 @@ export function buildRig(head: HeadBase): Rig {
     } else if (params.kind === 'lid-bones') {
       const side = feature.endsWith('Left') ? 'left' : 'right';
       const src = feature.startsWith('LidUpper') ? lids.upper[side] : lids.lower[side];
-      skinWeights = Float32Array.from(src, (w) => cleanWeight(params.peak * w));
+      // Towards the eye corners the lid moves less (the canthi stay put), so the lids do not shear the
+      // skin there into folds; the mid-lid margin (the anchor) keeps its weight.
+      const c = x(a);
+      skinWeights = Float32Array.from(src, (w, v) =>
+        cleanWeight(params.peak * w * (1 - smoothstep(CANTHUS_FADE[0], CANTHUS_FADE[1], Math.abs(x(v) - c)))),
+      );
     } else {
       const allowed =
         params.side === 'upper'

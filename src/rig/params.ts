@@ -41,12 +41,18 @@ export interface RegionSettings {
   readonly midlineFade?: number;
 }
 
-/** A geodesic region of the bundled heads (falloff 0: peak·(1 − (d/R)²)²). */
-const bundled = (radius: number, peak: number, side: RegionSide, midlineFade?: number): RegionSettings => ({
+/** A geodesic region of the bundled heads (by default falloff 0: peak·(1 − (d/R)²)²). */
+const bundled = (
+  radius: number,
+  peak: number,
+  side: RegionSide,
+  midlineFade?: number,
+  falloff = 0,
+): RegionSettings => ({
   kind: 'geodesic',
   radius,
   peak,
-  falloff: 0,
+  falloff,
   side,
   avoidLids: true,
   ...(midlineFade !== undefined ? { midlineFade } : {}),
@@ -77,7 +83,7 @@ const lid = (side: 'upper' | 'lower'): RegionSettings => ({
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
   Jaw: jaw,
-  Nostrils: bundled(0.04, 1, 'upper'),
+  Nostrils: bundled(0.05, 1, 'upper', undefined, 0.4),
   LipLowerLeft: bundled(0.02, 1, 'lower'),
   LipLowerRight: bundled(0.02, 1, 'lower'),
   LipUpperLeft: bundled(0.02, 1, 'upper'),
