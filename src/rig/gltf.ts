@@ -9,7 +9,7 @@
  */
 import { Document, Mesh, type Node, type Primitive } from '@gltf-transform/core';
 import { FEATURES } from '../engine/index.js';
-import { BLINK_TARGETS, REQUIRED_TARGETS } from '../render/names.js';
+import { BASIS_TARGETS, BLINK_TARGETS, REQUIRED_TARGETS } from '../render/names.js';
 import {
   applyDirection,
   applyPoint,
@@ -35,6 +35,12 @@ export interface SourcePrimitive {
   readonly vertexColors: Float32Array | null;
   /** Basis weights read from the file (18 arrays), or null when the file has no basis targets. */
   readonly fileWeights: Float32Array[] | null;
+  /**
+   * The file's 54 basis targets (xyz per vertex, m per m; Table 1 order, x y z per feature), or null:
+   * kept as they are for features whose region is not edited, so a response beyond weight × axis (the
+   * bundled heads' lip-corner couplings, src/rig/response.ts) survives a re-export.
+   */
+  readonly fileBasis: Float32Array[] | null;
   /** Blink.Left / Blink.Right deltas read from the file, or null. */
   readonly fileBlink: { readonly left: Float32Array; readonly right: Float32Array } | null;
 }
@@ -117,6 +123,15 @@ export function readHead(doc: Document, transform: Affine = IDENTITY): HeadSourc
           return Float32Array.from({ length: n }, (_, v) => t.getElement(v, e)[0]!);
         });
       }
+      let fileBasis: Float32Array[] | null = null;
+      if (fileWeights && BASIS_TARGETS.every((name) => target(name))) {
+        fileBasis = BASIS_TARGETS.map((name) => {
+          const t = target(name)!;
+          const out = new Float32Array(3 * n);
+          for (let v = 0; v < n; v++) out.set(t.getElement(v, e).slice(0, 3), 3 * v);
+          return out;
+        });
+      }
       let fileBlink: SourcePrimitive['fileBlink'] = null;
       const bl = target(BLINK_TARGETS.left),
         br = target(BLINK_TARGETS.right);
@@ -139,6 +154,7 @@ export function readHead(doc: Document, transform: Affine = IDENTITY): HeadSourc
         color: [f[0]!, f[1]!, f[2]!, f[3]!],
         vertexColors,
         fileWeights,
+        fileBasis,
         fileBlink,
       };
       if (eyeAncestor(node)) {
@@ -180,6 +196,11 @@ function applyDirectionRaw(m: Affine, e: number[], out: Float32Array, o: number)
 export interface RigOutput {
   /** Per rigged primitive (same order as `source.primitives`): 18 weight arrays. */
   readonly weights: readonly (readonly Float32Array[])[];
+  /**
+   * Per rigged primitive, per feature: the file's three basis targets (x, y, z) to write as they are, or
+   * null to write weight × axis (a feature whose region was computed). Absent = all weight × axis.
+   */
+  readonly basis?: readonly (readonly (readonly Float32Array[] | null)[])[];
   /** Per rigged primitive: the blink deltas (working frame, m). */
   readonly blink: readonly { readonly left: Float32Array; readonly right: Float32Array }[];
   /** Pivots in the working frame (m). */
@@ -239,7 +260,7 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
   const faceMesh = doc.createMesh('Face');
   source.primitives.forEach((sp, i) => {
     const prim = bake(sp, [0, 0, 0]);
-    const deltas = primitiveTargets(rig.weights[i]!, rig.blink[i]!);
+    const deltas = primitiveTargets(rig.weights[i]!, rig.blink[i]!, rig.basis?.[i]);
     deltas.forEach((d, k) => {
       const t = doc.createPrimitiveTarget(REQUIRED_TARGETS[k]!);
       t.setAttribute(

@@ -165,6 +165,11 @@ export class HeadRigging {
     const e = this.eyes();
     return {
       weights: this.perPrimitive,
+      basis: this.source.primitives.map((sp) =>
+        FEATURES.map((f, i) =>
+          this.fromFile.has(f) && sp.fileBasis ? sp.fileBasis.slice(3 * i, 3 * i + 3) : null,
+        ),
+      ),
       blink: this.blink(),
       pivots: { neck: this.neck(), eyeLeft: e.left, eyeRight: e.right },
       eyeRadius: e.radius,

@@ -95,12 +95,19 @@ export function estimateEyes(a: AnchorPositions): EyeEstimate {
 }
 
 /**
- * The 54 basis targets of one primitive: for each feature (Table 1 order) and axis, weight × unit axis.
+ * The 54 basis targets of one primitive: for each feature (Table 1 order) and axis, weight × unit axis,
+ * or the given targets of that feature (`given[i]`: its x, y, z targets, e.g. a file's, kept as they are).
  * @param vertexCount vertices of the primitive (each weight array has this length)
  */
-export function basisTargets(weights: FeatureWeights, vertexCount: number): Float32Array[] {
+export function basisTargets(
+  weights: FeatureWeights,
+  vertexCount: number,
+  given?: readonly (readonly Float32Array[] | null)[],
+): Float32Array[] {
   return FEATURES.flatMap((_f, i) =>
     BASIS_AXES.map((_a, d) => {
+      const kept = given?.[i]?.[d];
+      if (kept) return Float32Array.from(kept);
       const t = new Float32Array(3 * vertexCount);
       const w = weights[i]!;
       for (let v = 0; v < vertexCount; v++) t[3 * v + d] = w[v]!;
@@ -113,13 +120,15 @@ export function basisTargets(weights: FeatureWeights, vertexCount: number): Floa
  * All 66 target deltas of one primitive (xyz per vertex, m), in src/render/names.ts `REQUIRED_TARGETS`
  * order.
  * @param blink the two blink deltas (already computed or read from the file)
+ * @param given per feature, basis targets to keep as they are ({@link basisTargets})
  */
 export function primitiveTargets(
   weights: FeatureWeights,
   blink: { readonly left: Float32Array; readonly right: Float32Array },
+  given?: readonly (readonly Float32Array[] | null)[],
 ): Float32Array[] {
   const n = blink.left.length / 3;
-  const basis = basisTargets(weights, n);
+  const basis = basisTargets(weights, n, given);
   const out: Float32Array[] = [...basis];
   for (const id of EXPRESSION_IDS) out.push(combineTargets(basis, expressionDisplacements(id)));
   out.push(blink.left, blink.right);
