@@ -1,7 +1,7 @@
 /**
  * The viewer (index.html): pick a head, drive it with expression sliders, PAD sliders and timed events,
  * watch the emotion model's intensities and mood, toggle idle motion, switch camera presets, show the
- * anchors, take a screenshot.
+ * anchors, switch the light preset (studio / flat), take a screenshot.
  */
 import {
   BASIC_EXPRESSIONS,
@@ -19,6 +19,7 @@ import {
   createAnchorOverlay,
   createFaceRenderer,
   loadHead,
+  parseLightPreset,
   type AnchorOverlay,
   type HeadRig,
 } from '../render/index.js';
@@ -80,6 +81,12 @@ export async function startViewer(): Promise<void> {
     'change',
     (e) => void setHead((e.target as HTMLSelectElement).value),
   );
+  el<HTMLSelectElement>('#light').addEventListener('change', (e) => {
+    const light = parseLightPreset((e.target as HTMLSelectElement).value, 'Light');
+    face.setLight(light);
+    document.body.dataset.light = light;
+  });
+  document.body.dataset.light = face.light;
   const sliderBox = el('#sliders');
   for (const id of IDS) {
     const row = document.createElement('label');

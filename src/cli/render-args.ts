@@ -4,6 +4,7 @@
  */
 import { parseArgs } from 'node:util';
 import { PAPER_TIMING, defaultExpressions } from '../engine/index.js';
+import { DEFAULT_LIGHT, LIGHT_PRESETS, isLightPreset, type LightPresetName } from '../render/light-preset.js';
 import { midHold } from '../study/stimulus.js';
 
 /** Thrown for bad arguments; the CLI prints the message and exits with 2. */
@@ -39,6 +40,8 @@ export interface StimulusJob {
   idle: boolean;
   /** Background colour as 0xRRGGBB. */
   background: number;
+  /** Light preset (default 'studio'; 'flat' is the original look). */
+  light: LightPresetName;
 }
 
 /** Parsed command line. */
@@ -51,11 +54,13 @@ export interface RenderArgs {
   readonly batch: string | null;
   readonly sheet: boolean;
   readonly webm: boolean;
+  /** Names of the stimulus options given on the command line (e.g. `light`), so a batch knows what to keep. */
+  readonly given: ReadonlySet<string>;
 }
 
 export const USAGE = `usage: npm run -s render -- [--head male|female|file.glb] [--expression <id>|neutral] [--intensity 2.4]
   [--mood <id>] [--mood-intensity 1] [--distance 1] [--view frontal|lateral | --yaw <deg>] [--time <s>]
-  [--size 512] [--seed 1] [--no-idle] [--background <colour>] --out <file.png>
+  [--size 512] [--seed 1] [--no-idle] [--background <colour>] [--light studio|flat] --out <file.png>
   sequences: --fps <n> (--duration <s> | --frames <n>) [--webm]   batches: --batch spec.json --out <dir> [--sheet]`;
 
 const NAMED_COLOURS: Readonly<Record<string, number>> = {
@@ -113,6 +118,7 @@ export function defaultJob(): StimulusJob {
     seed: 1,
     idle: true,
     background: 0x808080,
+    light: DEFAULT_LIGHT,
   };
 }
 
@@ -175,6 +181,13 @@ export function applyOption(job: StimulusJob, name: string, value: string | unde
       if (value === undefined) throw new UsageError('--background needs a colour');
       job.background = parseColour(value);
       return true;
+    case 'light':
+      if (!isLightPreset(value))
+        throw new UsageError(
+          `--light must be ${LIGHT_PRESETS.join(' or ')}, got ${JSON.stringify(value ?? '')}`,
+        );
+      job.light = value;
+      return true;
     default:
       return false;
   }
@@ -194,6 +207,7 @@ const FLAGS_WITH_VALUE = [
   'size',
   'seed',
   'background',
+  'light',
   'out',
   'fps',
   'duration',
@@ -231,6 +245,7 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
   let batch: string | null = null;
   let sheet = false;
   let webm = false;
+  const given = new Set<string>();
   for (const t of tokens(argv)) {
     const arg = argv[t.index]!;
     if (t.kind === 'option-terminator') throw new UsageError(`unknown option --\n${USAGE}`);
@@ -258,7 +273,8 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
       if (!value || value.startsWith('--')) throw new UsageError('--batch needs a spec.json path');
       batch = value;
     } else if (name === 'help') throw new UsageError(USAGE);
-    else if (!applyOption(job, name, value)) throw new UsageError(`unknown option --${name}\n${USAGE}`);
+    else if (applyOption(job, name, value)) given.add(name);
+    else throw new UsageError(`unknown option --${name}\n${USAGE}`);
   }
   if (!out)
     throw new UsageError(batch ? '--out <dir> is required with --batch' : '--out <file.png> is required');
@@ -271,5 +287,5 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
   if (sheet && !batch) throw new UsageError('--sheet needs --batch');
   if (!batch && fps === null && !/\.png$/i.test(out))
     throw new UsageError(`--out must end in .png, got ${JSON.stringify(out)}`);
-  return { job, out, fps, duration, frames, batch, sheet, webm };
+  return { job, out, fps, duration, frames, batch, sheet, webm, given };
 }

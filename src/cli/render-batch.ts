@@ -48,8 +48,16 @@ function applyObject(job: StimulusJob, options: Record<string, unknown>, where: 
   }
 }
 
-/** Reads and expands a batch spec into named jobs. @throws UsageError naming the bad field. */
-export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
+/**
+ * Reads and expands a batch spec into named jobs. A protocol's stimuli are lit with the protocol's
+ * `light` unless the command line (`given` has `light`) or the spec's `defaults` name one.
+ * @throws UsageError naming the bad field.
+ */
+export function expandBatch(
+  specPath: string,
+  cli: StimulusJob,
+  given: ReadonlySet<string> = new Set(),
+): NamedJob[] {
   if (!existsSync(specPath)) throw new UsageError(`--batch: no such file ${JSON.stringify(specPath)}`);
   let spec: { defaults?: Record<string, unknown>; protocol?: string; stimuli?: Record<string, unknown>[] };
   try {
@@ -79,8 +87,10 @@ export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
     const protocol = loadProtocol(spec.protocol, base);
     for (const c of protocol.conditions) {
       for (const expression of protocol.expressions) {
+        const keepLight = given.has('light') || spec.defaults?.light !== undefined;
         const job = {
           ...defaults,
+          light: keepLight ? defaults.light : (protocol.light ?? defaults.light),
           expression,
           intensity: protocol.gains[c.gain]!,
           distance: c.distance,

@@ -38,6 +38,7 @@ async function render(job: PageJob): Promise<string> {
     canvas.width = canvas.height = job.size;
   }
   face.setSize(job.size, job.size);
+  face.setLight(job.light);
   face.setHead(head);
   face.setView({ distance: job.distance, yaw: job.yaw * DEG });
   (face.scene.background as { setHex(hex: number): void }).setHex(job.background);

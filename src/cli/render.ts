@@ -175,7 +175,7 @@ export async function main(argv: readonly string[]): Promise<number> {
   try {
     args = parseRenderArgs(argv);
     jobs = args.batch
-      ? expandBatch(args.batch, args.job)
+      ? expandBatch(args.batch, args.job, args.given)
       : [{ name: basename(args.out!, '.png'), job: args.job, headFile: resolveHeadFile(args.job.head) }];
   } catch (err) {
     if (err instanceof UsageError) {

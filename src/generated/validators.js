@@ -4,7 +4,7 @@
 import { fullFormats } from "ajv-formats/dist/formats.js";
 
 export const validateProtocol = validate20;
-const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$"},"additionalProperties":{"type":"string","minLength":1}},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$"},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10}},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"}},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"}},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"},"text":{"type":"string","minLength":1,"maxLength":100}}}},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string"},"conditionId":{"type":"integer","minimum":1}}}},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's)."},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced."}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string"},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1},"consent":{"type":"string","minLength":1},"consentCheckbox":{"type":"string","minLength":1},"continue":{"type":"string","minLength":1},"participantForm":{"type":"string","minLength":1},"screenTooSmall":{"type":"string","minLength":1},"instructions":{"type":"string","minLength":1},"practice":{"type":"string","minLength":1},"trialHelp":{"type":"string","minLength":1},"missing":{"type":"string","minLength":1},"thanks":{"type":"string","minLength":1}}}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string"},"gain":{"type":"string","description":"A key of gains."},"head":{"type":"string","description":"A key of heads."},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string"}},"question":{"type":"string"}},"additionalProperties":false}}};
+const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$"},"additionalProperties":{"type":"string","minLength":1}},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$"},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10}},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"}},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"}},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"},"text":{"type":"string","minLength":1,"maxLength":100}}}},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string"},"conditionId":{"type":"integer","minimum":1}}}},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's)."},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced."}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string"},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1},"consent":{"type":"string","minLength":1},"consentCheckbox":{"type":"string","minLength":1},"continue":{"type":"string","minLength":1},"participantForm":{"type":"string","minLength":1},"screenTooSmall":{"type":"string","minLength":1},"instructions":{"type":"string","minLength":1},"practice":{"type":"string","minLength":1},"trialHelp":{"type":"string","minLength":1},"missing":{"type":"string","minLength":1},"thanks":{"type":"string","minLength":1}}}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string"},"gain":{"type":"string","description":"A key of gains."},"head":{"type":"string","description":"A key of heads."},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string"}},"question":{"type":"string"}},"additionalProperties":false}}};
 const schema32 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string"},"gain":{"type":"string","description":"A key of gains."},"head":{"type":"string","description":"A key of heads."},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
 const schema33 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string"}},"question":{"type":"string"}},"additionalProperties":false};
 const func1 = Object.prototype.hasOwnProperty;
@@ -663,11 +663,10 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data.expressions !== undefined){
-let data14 = data.expressions;
-if(Array.isArray(data14)){
-if(data14.length < 1){
-const err56 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(data.light !== undefined){
+let data14 = data.light;
+if(!((data14 === "studio") || (data14 === "flat"))){
+const err56 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema31.properties.light.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -676,12 +675,12 @@ vErrors.push(err56);
 }
 errors++;
 }
-const len0 = data14.length;
-for(let i0=0; i0<len0; i0++){
-let data15 = data14[i0];
-if(typeof data15 === "string"){
-if(!pattern7.test(data15)){
-const err57 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+}
+if(data.expressions !== undefined){
+let data15 = data.expressions;
+if(Array.isArray(data15)){
+if(data15.length < 1){
+const err57 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -690,9 +689,12 @@ vErrors.push(err57);
 }
 errors++;
 }
-}
-else {
-const err58 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const len0 = data15.length;
+for(let i0=0; i0<len0; i0++){
+let data16 = data15[i0];
+if(typeof data16 === "string"){
+if(!pattern7.test(data16)){
+const err58 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -702,23 +704,34 @@ vErrors.push(err58);
 errors++;
 }
 }
-let i1 = data14.length;
-let j0;
-if(i1 > 1){
-const indices0 = {};
-for(;i1--;){
-let item0 = data14[i1];
-if(typeof item0 !== "string"){
-continue;
-}
-if(typeof indices0[item0] == "number"){
-j0 = indices0[item0];
-const err59 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+else {
+const err59 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err59];
 }
 else {
 vErrors.push(err59);
+}
+errors++;
+}
+}
+let i1 = data15.length;
+let j0;
+if(i1 > 1){
+const indices0 = {};
+for(;i1--;){
+let item0 = data15[i1];
+if(typeof item0 !== "string"){
+continue;
+}
+if(typeof indices0[item0] == "number"){
+j0 = indices0[item0];
+const err60 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+if(vErrors === null){
+vErrors = [err60];
+}
+else {
+vErrors.push(err60);
 }
 errors++;
 break;
@@ -728,21 +741,7 @@ indices0[item0] = i1;
 }
 }
 else {
-const err60 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
-if(vErrors === null){
-vErrors = [err60];
-}
-else {
-vErrors.push(err60);
-}
-errors++;
-}
-}
-if(data.conditions !== undefined){
-let data16 = data.conditions;
-if(Array.isArray(data16)){
-if(data16.length < 1){
-const err61 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+const err61 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -751,12 +750,12 @@ vErrors.push(err61);
 }
 errors++;
 }
-const len1 = data16.length;
-for(let i2=0; i2<len1; i2++){
-let data17 = data16[i2];
-if(data17 && typeof data17 == "object" && !Array.isArray(data17)){
-if(data17.id === undefined){
-const err62 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+}
+if(data.conditions !== undefined){
+let data17 = data.conditions;
+if(Array.isArray(data17)){
+if(data17.length < 1){
+const err62 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -765,8 +764,12 @@ vErrors.push(err62);
 }
 errors++;
 }
-if(data17.gain === undefined){
-const err63 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
+const len1 = data17.length;
+for(let i2=0; i2<len1; i2++){
+let data18 = data17[i2];
+if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
+if(data18.id === undefined){
+const err63 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -775,8 +778,8 @@ vErrors.push(err63);
 }
 errors++;
 }
-if(data17.head === undefined){
-const err64 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
+if(data18.gain === undefined){
+const err64 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -785,8 +788,8 @@ vErrors.push(err64);
 }
 errors++;
 }
-if(data17.distance === undefined){
-const err65 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
+if(data18.head === undefined){
+const err65 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -795,8 +798,8 @@ vErrors.push(err65);
 }
 errors++;
 }
-if(data17.view === undefined){
-const err66 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
+if(data18.distance === undefined){
+const err66 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -805,9 +808,8 @@ vErrors.push(err66);
 }
 errors++;
 }
-for(const key6 in data17){
-if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
-const err67 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
+if(data18.view === undefined){
+const err67 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -816,11 +818,9 @@ vErrors.push(err67);
 }
 errors++;
 }
-}
-if(data17.id !== undefined){
-let data18 = data17.id;
-if(!(((typeof data18 == "number") && (!(data18 % 1) && !isNaN(data18))) && (isFinite(data18)))){
-const err68 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key6 in data18){
+if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
+const err68 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -829,9 +829,11 @@ vErrors.push(err68);
 }
 errors++;
 }
-if((typeof data18 == "number") && (isFinite(data18))){
-if(data18 < 1 || isNaN(data18)){
-const err69 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data18.id !== undefined){
+let data19 = data18.id;
+if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
+const err69 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -840,11 +842,9 @@ vErrors.push(err69);
 }
 errors++;
 }
-}
-}
-if(data17.name !== undefined){
-if(typeof data17.name !== "string"){
-const err70 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 1 || isNaN(data19)){
+const err70 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -854,9 +854,10 @@ vErrors.push(err70);
 errors++;
 }
 }
-if(data17.gain !== undefined){
-if(typeof data17.gain !== "string"){
-const err71 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data18.name !== undefined){
+if(typeof data18.name !== "string"){
+const err71 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -866,9 +867,9 @@ vErrors.push(err71);
 errors++;
 }
 }
-if(data17.head !== undefined){
-if(typeof data17.head !== "string"){
-const err72 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.gain !== undefined){
+if(typeof data18.gain !== "string"){
+const err72 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -878,11 +879,9 @@ vErrors.push(err72);
 errors++;
 }
 }
-if(data17.distance !== undefined){
-let data22 = data17.distance;
-if((typeof data22 == "number") && (isFinite(data22))){
-if(data22 > 20 || isNaN(data22)){
-const err73 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
+if(data18.head !== undefined){
+if(typeof data18.head !== "string"){
+const err73 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -891,8 +890,12 @@ vErrors.push(err73);
 }
 errors++;
 }
-if(data22 <= 0 || isNaN(data22)){
-const err74 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+if(data18.distance !== undefined){
+let data23 = data18.distance;
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 > 20 || isNaN(data23)){
+const err74 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -901,9 +904,8 @@ vErrors.push(err74);
 }
 errors++;
 }
-}
-else {
-const err75 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data23 <= 0 || isNaN(data23)){
+const err75 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -913,10 +915,8 @@ vErrors.push(err75);
 errors++;
 }
 }
-if(data17.view !== undefined){
-let data23 = data17.view;
-if(!((data23 === "frontal") || (data23 === "lateral"))){
-const err76 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
+else {
+const err76 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err76];
 }
@@ -926,9 +926,10 @@ vErrors.push(err76);
 errors++;
 }
 }
-}
-else {
-const err77 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data18.view !== undefined){
+let data24 = data18.view;
+if(!((data24 === "frontal") || (data24 === "lateral"))){
+const err77 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err77];
 }
@@ -940,7 +941,7 @@ errors++;
 }
 }
 else {
-const err78 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err78 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err78];
 }
@@ -950,11 +951,9 @@ vErrors.push(err78);
 errors++;
 }
 }
-if(data.labels !== undefined){
-let data24 = data.labels;
-if(Array.isArray(data24)){
-if(data24.length < 1){
-const err79 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+else {
+const err79 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -963,12 +962,12 @@ vErrors.push(err79);
 }
 errors++;
 }
-const len2 = data24.length;
-for(let i3=0; i3<len2; i3++){
-let data25 = data24[i3];
-if(data25 && typeof data25 == "object" && !Array.isArray(data25)){
-if(data25.id === undefined){
-const err80 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+}
+if(data.labels !== undefined){
+let data25 = data.labels;
+if(Array.isArray(data25)){
+if(data25.length < 1){
+const err80 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -977,8 +976,12 @@ vErrors.push(err80);
 }
 errors++;
 }
-if(data25.text === undefined){
-const err81 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
+const len2 = data25.length;
+for(let i3=0; i3<len2; i3++){
+let data26 = data25[i3];
+if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
+if(data26.id === undefined){
+const err81 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -987,9 +990,8 @@ vErrors.push(err81);
 }
 errors++;
 }
-for(const key7 in data25){
-if(!((key7 === "id") || (key7 === "text"))){
-const err82 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
+if(data26.text === undefined){
+const err82 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -998,12 +1000,9 @@ vErrors.push(err82);
 }
 errors++;
 }
-}
-if(data25.id !== undefined){
-let data26 = data25.id;
-if(typeof data26 === "string"){
-if(!pattern7.test(data26)){
-const err83 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+for(const key7 in data26){
+if(!((key7 === "id") || (key7 === "text"))){
+const err83 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -1013,8 +1012,11 @@ vErrors.push(err83);
 errors++;
 }
 }
-else {
-const err84 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data26.id !== undefined){
+let data27 = data26.id;
+if(typeof data27 === "string"){
+if(!pattern7.test(data27)){
+const err84 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -1024,11 +1026,8 @@ vErrors.push(err84);
 errors++;
 }
 }
-if(data25.text !== undefined){
-let data27 = data25.text;
-if(typeof data27 === "string"){
-if(func2(data27) > 100){
-const err85 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
+else {
+const err85 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err85];
 }
@@ -1037,8 +1036,12 @@ vErrors.push(err85);
 }
 errors++;
 }
-if(func2(data27) < 1){
-const err86 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data26.text !== undefined){
+let data28 = data26.text;
+if(typeof data28 === "string"){
+if(func2(data28) > 100){
+const err86 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
 if(vErrors === null){
 vErrors = [err86];
 }
@@ -1047,9 +1050,8 @@ vErrors.push(err86);
 }
 errors++;
 }
-}
-else {
-const err87 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func2(data28) < 1){
+const err87 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err87];
 }
@@ -1059,9 +1061,8 @@ vErrors.push(err87);
 errors++;
 }
 }
-}
 else {
-const err88 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err88 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err88];
 }
@@ -1073,7 +1074,7 @@ errors++;
 }
 }
 else {
-const err89 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err89 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err89];
 }
@@ -1083,11 +1084,9 @@ vErrors.push(err89);
 errors++;
 }
 }
-if(data.scale !== undefined){
-let data28 = data.scale;
-if(data28 && typeof data28 == "object" && !Array.isArray(data28)){
-if(data28.points === undefined){
-const err90 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+}
+else {
+const err90 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err90];
 }
@@ -1096,8 +1095,12 @@ vErrors.push(err90);
 }
 errors++;
 }
-if(data28.anchors === undefined){
-const err91 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+}
+if(data.scale !== undefined){
+let data29 = data.scale;
+if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
+if(data29.points === undefined){
+const err91 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err91];
 }
@@ -1106,9 +1109,8 @@ vErrors.push(err91);
 }
 errors++;
 }
-for(const key8 in data28){
-if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
-const err92 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+if(data29.anchors === undefined){
+const err92 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err92];
 }
@@ -1117,11 +1119,9 @@ vErrors.push(err92);
 }
 errors++;
 }
-}
-if(data28.points !== undefined){
-let data29 = data28.points;
-if(!(((typeof data29 == "number") && (!(data29 % 1) && !isNaN(data29))) && (isFinite(data29)))){
-const err93 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key8 in data29){
+if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
+const err93 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err93];
 }
@@ -1130,9 +1130,11 @@ vErrors.push(err93);
 }
 errors++;
 }
-if((typeof data29 == "number") && (isFinite(data29))){
-if(data29 > 11 || isNaN(data29)){
-const err94 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+}
+if(data29.points !== undefined){
+let data30 = data29.points;
+if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
+const err94 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err94];
 }
@@ -1141,8 +1143,9 @@ vErrors.push(err94);
 }
 errors++;
 }
-if(data29 < 2 || isNaN(data29)){
-const err95 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+if((typeof data30 == "number") && (isFinite(data30))){
+if(data30 > 11 || isNaN(data30)){
+const err95 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err95];
 }
@@ -1151,16 +1154,8 @@ vErrors.push(err95);
 }
 errors++;
 }
-}
-}
-if(data28.anchors !== undefined){
-let data30 = data28.anchors;
-if(data30 && typeof data30 == "object" && !Array.isArray(data30)){
-for(const key9 in data30){
-const _errs72 = errors;
-if(typeof key9 === "string"){
-if(!pattern9.test(key9)){
-const err96 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
+if(data30 < 2 || isNaN(data30)){
+const err96 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err96];
 }
@@ -1170,9 +1165,15 @@ vErrors.push(err96);
 errors++;
 }
 }
-var valid18 = _errs72 === errors;
-if(!valid18){
-const err97 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
+}
+if(data29.anchors !== undefined){
+let data31 = data29.anchors;
+if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
+for(const key9 in data31){
+const _errs73 = errors;
+if(typeof key9 === "string"){
+if(!pattern9.test(key9)){
+const err97 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
 if(vErrors === null){
 vErrors = [err97];
 }
@@ -1182,9 +1183,9 @@ vErrors.push(err97);
 errors++;
 }
 }
-for(const key10 in data30){
-if(typeof data30[key10] !== "string"){
-const err98 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+var valid18 = _errs73 === errors;
+if(!valid18){
+const err98 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err98];
 }
@@ -1194,9 +1195,9 @@ vErrors.push(err98);
 errors++;
 }
 }
-}
-else {
-const err99 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key10 in data31){
+if(typeof data31[key10] !== "string"){
+const err99 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err99];
 }
@@ -1206,9 +1207,9 @@ vErrors.push(err99);
 errors++;
 }
 }
-if(data28.question !== undefined){
-if(typeof data28.question !== "string"){
-const err100 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+else {
+const err100 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err100];
 }
@@ -1218,9 +1219,9 @@ vErrors.push(err100);
 errors++;
 }
 }
-}
-else {
-const err101 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data29.question !== undefined){
+if(typeof data29.question !== "string"){
+const err101 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err101];
 }
@@ -1230,11 +1231,9 @@ vErrors.push(err101);
 errors++;
 }
 }
-if(data.naturalness !== undefined){
-let data33 = data.naturalness;
-if(data33 && typeof data33 == "object" && !Array.isArray(data33)){
-if(data33.points === undefined){
-const err102 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+}
+else {
+const err102 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err102];
 }
@@ -1243,8 +1242,12 @@ vErrors.push(err102);
 }
 errors++;
 }
-if(data33.anchors === undefined){
-const err103 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+}
+if(data.naturalness !== undefined){
+let data34 = data.naturalness;
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.points === undefined){
+const err103 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err103];
 }
@@ -1253,9 +1256,8 @@ vErrors.push(err103);
 }
 errors++;
 }
-for(const key11 in data33){
-if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
-const err104 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
+if(data34.anchors === undefined){
+const err104 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err104];
 }
@@ -1264,11 +1266,9 @@ vErrors.push(err104);
 }
 errors++;
 }
-}
-if(data33.points !== undefined){
-let data34 = data33.points;
-if(!(((typeof data34 == "number") && (!(data34 % 1) && !isNaN(data34))) && (isFinite(data34)))){
-const err105 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key11 in data34){
+if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
+const err105 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err105];
 }
@@ -1277,9 +1277,11 @@ vErrors.push(err105);
 }
 errors++;
 }
-if((typeof data34 == "number") && (isFinite(data34))){
-if(data34 > 11 || isNaN(data34)){
-const err106 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+}
+if(data34.points !== undefined){
+let data35 = data34.points;
+if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
+const err106 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err106];
 }
@@ -1288,8 +1290,9 @@ vErrors.push(err106);
 }
 errors++;
 }
-if(data34 < 2 || isNaN(data34)){
-const err107 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+if((typeof data35 == "number") && (isFinite(data35))){
+if(data35 > 11 || isNaN(data35)){
+const err107 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err107];
 }
@@ -1298,16 +1301,8 @@ vErrors.push(err107);
 }
 errors++;
 }
-}
-}
-if(data33.anchors !== undefined){
-let data35 = data33.anchors;
-if(data35 && typeof data35 == "object" && !Array.isArray(data35)){
-for(const key12 in data35){
-const _errs86 = errors;
-if(typeof key12 === "string"){
-if(!pattern9.test(key12)){
-const err108 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
+if(data35 < 2 || isNaN(data35)){
+const err108 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err108];
 }
@@ -1317,9 +1312,15 @@ vErrors.push(err108);
 errors++;
 }
 }
-var valid22 = _errs86 === errors;
-if(!valid22){
-const err109 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
+}
+if(data34.anchors !== undefined){
+let data36 = data34.anchors;
+if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
+for(const key12 in data36){
+const _errs87 = errors;
+if(typeof key12 === "string"){
+if(!pattern9.test(key12)){
+const err109 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
 if(vErrors === null){
 vErrors = [err109];
 }
@@ -1329,9 +1330,9 @@ vErrors.push(err109);
 errors++;
 }
 }
-for(const key13 in data35){
-if(typeof data35[key13] !== "string"){
-const err110 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+var valid22 = _errs87 === errors;
+if(!valid22){
+const err110 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err110];
 }
@@ -1341,9 +1342,9 @@ vErrors.push(err110);
 errors++;
 }
 }
-}
-else {
-const err111 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key13 in data36){
+if(typeof data36[key13] !== "string"){
+const err111 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err111];
 }
@@ -1353,9 +1354,9 @@ vErrors.push(err111);
 errors++;
 }
 }
-if(data33.question !== undefined){
-if(typeof data33.question !== "string"){
-const err112 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+else {
+const err112 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err112];
 }
@@ -1365,9 +1366,9 @@ vErrors.push(err112);
 errors++;
 }
 }
-}
-else {
-const err113 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data34.question !== undefined){
+if(typeof data34.question !== "string"){
+const err113 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err113];
 }
@@ -1376,9 +1377,10 @@ vErrors.push(err113);
 }
 errors++;
 }
-if(data33 && typeof data33 == "object" && !Array.isArray(data33)){
-if(data33.question === undefined){
-const err114 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
+}
+}
+else {
+const err114 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err114];
 }
@@ -1387,11 +1389,9 @@ vErrors.push(err114);
 }
 errors++;
 }
-if(data33.question !== undefined){
-let data38 = data33.question;
-if(typeof data38 === "string"){
-if(func2(data38) < 1){
-const err115 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.question === undefined){
+const err115 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
 if(vErrors === null){
 vErrors = [err115];
 }
@@ -1400,9 +1400,11 @@ vErrors.push(err115);
 }
 errors++;
 }
-}
-else {
-const err116 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data34.question !== undefined){
+let data39 = data34.question;
+if(typeof data39 === "string"){
+if(func2(data39) < 1){
+const err116 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err116];
 }
@@ -1412,9 +1414,8 @@ vErrors.push(err116);
 errors++;
 }
 }
-}
 else {
-const err117 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err117 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err117];
 }
@@ -1424,11 +1425,9 @@ vErrors.push(err117);
 errors++;
 }
 }
-if(data.order !== undefined){
-let data39 = data.order;
-if(data39 && typeof data39 == "object" && !Array.isArray(data39)){
-if(data39.trials === undefined){
-const err118 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
+}
+else {
+const err118 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err118];
 }
@@ -1437,8 +1436,12 @@ vErrors.push(err118);
 }
 errors++;
 }
-if(data39.labels === undefined){
-const err119 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
+}
+if(data.order !== undefined){
+let data40 = data.order;
+if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
+if(data40.trials === undefined){
+const err119 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
 if(vErrors === null){
 vErrors = [err119];
 }
@@ -1447,9 +1450,8 @@ vErrors.push(err119);
 }
 errors++;
 }
-for(const key14 in data39){
-if(!((key14 === "trials") || (key14 === "labels"))){
-const err120 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
+if(data40.labels === undefined){
+const err120 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
 if(vErrors === null){
 vErrors = [err120];
 }
@@ -1458,11 +1460,9 @@ vErrors.push(err120);
 }
 errors++;
 }
-}
-if(data39.trials !== undefined){
-let data40 = data39.trials;
-if(!(((data40 === "random") || (data40 === "blocked-latin-square")) || (data40 === "fixed"))){
-const err121 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
+for(const key14 in data40){
+if(!((key14 === "trials") || (key14 === "labels"))){
+const err121 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err121];
 }
@@ -1472,10 +1472,10 @@ vErrors.push(err121);
 errors++;
 }
 }
-if(data39.labels !== undefined){
-let data41 = data39.labels;
-if(!((data41 === "random") || (data41 === "fixed"))){
-const err122 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
+if(data40.trials !== undefined){
+let data41 = data40.trials;
+if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
+const err122 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err122];
 }
@@ -1485,9 +1485,10 @@ vErrors.push(err122);
 errors++;
 }
 }
-}
-else {
-const err123 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data40.labels !== undefined){
+let data42 = data40.labels;
+if(!((data42 === "random") || (data42 === "fixed"))){
+const err123 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err123];
 }
@@ -1497,15 +1498,9 @@ vErrors.push(err123);
 errors++;
 }
 }
-if(data.practice !== undefined){
-let data42 = data.practice;
-if(Array.isArray(data42)){
-const len3 = data42.length;
-for(let i4=0; i4<len3; i4++){
-let data43 = data42[i4];
-if(data43 && typeof data43 == "object" && !Array.isArray(data43)){
-if(data43.expression === undefined){
-const err124 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
+}
+else {
+const err124 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err124];
 }
@@ -1514,8 +1509,16 @@ vErrors.push(err124);
 }
 errors++;
 }
-if(data43.conditionId === undefined){
-const err125 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
+}
+if(data.practice !== undefined){
+let data43 = data.practice;
+if(Array.isArray(data43)){
+const len3 = data43.length;
+for(let i4=0; i4<len3; i4++){
+let data44 = data43[i4];
+if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
+if(data44.expression === undefined){
+const err125 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
 if(vErrors === null){
 vErrors = [err125];
 }
@@ -1524,9 +1527,8 @@ vErrors.push(err125);
 }
 errors++;
 }
-for(const key15 in data43){
-if(!((key15 === "expression") || (key15 === "conditionId"))){
-const err126 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
+if(data44.conditionId === undefined){
+const err126 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
 if(vErrors === null){
 vErrors = [err126];
 }
@@ -1535,10 +1537,9 @@ vErrors.push(err126);
 }
 errors++;
 }
-}
-if(data43.expression !== undefined){
-if(typeof data43.expression !== "string"){
-const err127 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key15 in data44){
+if(!((key15 === "expression") || (key15 === "conditionId"))){
+const err127 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err127];
 }
@@ -1548,10 +1549,9 @@ vErrors.push(err127);
 errors++;
 }
 }
-if(data43.conditionId !== undefined){
-let data45 = data43.conditionId;
-if(!(((typeof data45 == "number") && (!(data45 % 1) && !isNaN(data45))) && (isFinite(data45)))){
-const err128 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data44.expression !== undefined){
+if(typeof data44.expression !== "string"){
+const err128 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err128];
 }
@@ -1560,9 +1560,11 @@ vErrors.push(err128);
 }
 errors++;
 }
-if((typeof data45 == "number") && (isFinite(data45))){
-if(data45 < 1 || isNaN(data45)){
-const err129 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data44.conditionId !== undefined){
+let data46 = data44.conditionId;
+if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
+const err129 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err129];
 }
@@ -1571,11 +1573,9 @@ vErrors.push(err129);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err130 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data46 == "number") && (isFinite(data46))){
+if(data46 < 1 || isNaN(data46)){
+const err130 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err130];
 }
@@ -1586,8 +1586,9 @@ errors++;
 }
 }
 }
+}
 else {
-const err131 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err131 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err131];
 }
@@ -1597,11 +1598,9 @@ vErrors.push(err131);
 errors++;
 }
 }
-if(data.screen !== undefined){
-let data46 = data.screen;
-if(data46 && typeof data46 == "object" && !Array.isArray(data46)){
-if(data46.minWidth === undefined){
-const err132 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
+}
+else {
+const err132 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err132];
 }
@@ -1610,8 +1609,12 @@ vErrors.push(err132);
 }
 errors++;
 }
-if(data46.minHeight === undefined){
-const err133 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
+}
+if(data.screen !== undefined){
+let data47 = data.screen;
+if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
+if(data47.minWidth === undefined){
+const err133 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
 if(vErrors === null){
 vErrors = [err133];
 }
@@ -1620,9 +1623,8 @@ vErrors.push(err133);
 }
 errors++;
 }
-for(const key16 in data46){
-if(!((key16 === "minWidth") || (key16 === "minHeight"))){
-const err134 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
+if(data47.minHeight === undefined){
+const err134 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
 if(vErrors === null){
 vErrors = [err134];
 }
@@ -1631,11 +1633,9 @@ vErrors.push(err134);
 }
 errors++;
 }
-}
-if(data46.minWidth !== undefined){
-let data47 = data46.minWidth;
-if(!(((typeof data47 == "number") && (!(data47 % 1) && !isNaN(data47))) && (isFinite(data47)))){
-const err135 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key16 in data47){
+if(!((key16 === "minWidth") || (key16 === "minHeight"))){
+const err135 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err135];
 }
@@ -1644,9 +1644,11 @@ vErrors.push(err135);
 }
 errors++;
 }
-if((typeof data47 == "number") && (isFinite(data47))){
-if(data47 < 1 || isNaN(data47)){
-const err136 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data47.minWidth !== undefined){
+let data48 = data47.minWidth;
+if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
+const err136 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err136];
 }
@@ -1655,12 +1657,9 @@ vErrors.push(err136);
 }
 errors++;
 }
-}
-}
-if(data46.minHeight !== undefined){
-let data48 = data46.minHeight;
-if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
-const err137 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if((typeof data48 == "number") && (isFinite(data48))){
+if(data48 < 1 || isNaN(data48)){
+const err137 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err137];
 }
@@ -1669,9 +1668,12 @@ vErrors.push(err137);
 }
 errors++;
 }
-if((typeof data48 == "number") && (isFinite(data48))){
-if(data48 < 1 || isNaN(data48)){
-const err138 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+}
+if(data47.minHeight !== undefined){
+let data49 = data47.minHeight;
+if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
+const err138 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err138];
 }
@@ -1680,11 +1682,9 @@ vErrors.push(err138);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err139 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data49 == "number") && (isFinite(data49))){
+if(data49 < 1 || isNaN(data49)){
+const err139 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err139];
 }
@@ -1694,12 +1694,10 @@ vErrors.push(err139);
 errors++;
 }
 }
-if(data.completion !== undefined){
-let data49 = data.completion;
-if(data49 && typeof data49 == "object" && !Array.isArray(data49)){
-for(const key17 in data49){
-if(!((key17 === "code") || (key17 === "redirectUrl"))){
-const err140 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
+}
+}
+else {
+const err140 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err140];
 }
@@ -1709,9 +1707,12 @@ vErrors.push(err140);
 errors++;
 }
 }
-if(data49.code !== undefined){
-if(typeof data49.code !== "string"){
-const err141 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data.completion !== undefined){
+let data50 = data.completion;
+if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
+for(const key17 in data50){
+if(!((key17 === "code") || (key17 === "redirectUrl"))){
+const err141 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err141];
 }
@@ -1721,9 +1722,9 @@ vErrors.push(err141);
 errors++;
 }
 }
-if(data49.redirectUrl !== undefined){
-if(typeof data49.redirectUrl !== "string"){
-const err142 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data50.code !== undefined){
+if(typeof data50.code !== "string"){
+const err142 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err142];
 }
@@ -1733,9 +1734,9 @@ vErrors.push(err142);
 errors++;
 }
 }
-}
-else {
-const err143 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data50.redirectUrl !== undefined){
+if(typeof data50.redirectUrl !== "string"){
+const err143 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err143];
 }
@@ -1745,11 +1746,9 @@ vErrors.push(err143);
 errors++;
 }
 }
-if(data.texts !== undefined){
-let data52 = data.texts;
-if(data52 && typeof data52 == "object" && !Array.isArray(data52)){
-if(data52.welcome === undefined){
-const err144 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
+}
+else {
+const err144 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err144];
 }
@@ -1758,8 +1757,12 @@ vErrors.push(err144);
 }
 errors++;
 }
-if(data52.consent === undefined){
-const err145 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
+}
+if(data.texts !== undefined){
+let data53 = data.texts;
+if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
+if(data53.welcome === undefined){
+const err145 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
 if(vErrors === null){
 vErrors = [err145];
 }
@@ -1768,8 +1771,8 @@ vErrors.push(err145);
 }
 errors++;
 }
-if(data52.consentCheckbox === undefined){
-const err146 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
+if(data53.consent === undefined){
+const err146 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
 if(vErrors === null){
 vErrors = [err146];
 }
@@ -1778,8 +1781,8 @@ vErrors.push(err146);
 }
 errors++;
 }
-if(data52.continue === undefined){
-const err147 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
+if(data53.consentCheckbox === undefined){
+const err147 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
 if(vErrors === null){
 vErrors = [err147];
 }
@@ -1788,8 +1791,8 @@ vErrors.push(err147);
 }
 errors++;
 }
-if(data52.participantForm === undefined){
-const err148 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
+if(data53.continue === undefined){
+const err148 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
 if(vErrors === null){
 vErrors = [err148];
 }
@@ -1798,8 +1801,8 @@ vErrors.push(err148);
 }
 errors++;
 }
-if(data52.screenTooSmall === undefined){
-const err149 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
+if(data53.participantForm === undefined){
+const err149 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
 if(vErrors === null){
 vErrors = [err149];
 }
@@ -1808,8 +1811,8 @@ vErrors.push(err149);
 }
 errors++;
 }
-if(data52.instructions === undefined){
-const err150 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
+if(data53.screenTooSmall === undefined){
+const err150 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
 if(vErrors === null){
 vErrors = [err150];
 }
@@ -1818,8 +1821,8 @@ vErrors.push(err150);
 }
 errors++;
 }
-if(data52.practice === undefined){
-const err151 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
+if(data53.instructions === undefined){
+const err151 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
 if(vErrors === null){
 vErrors = [err151];
 }
@@ -1828,8 +1831,8 @@ vErrors.push(err151);
 }
 errors++;
 }
-if(data52.trialHelp === undefined){
-const err152 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
+if(data53.practice === undefined){
+const err152 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
 if(vErrors === null){
 vErrors = [err152];
 }
@@ -1838,8 +1841,8 @@ vErrors.push(err152);
 }
 errors++;
 }
-if(data52.missing === undefined){
-const err153 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
+if(data53.trialHelp === undefined){
+const err153 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
 if(vErrors === null){
 vErrors = [err153];
 }
@@ -1848,8 +1851,8 @@ vErrors.push(err153);
 }
 errors++;
 }
-if(data52.thanks === undefined){
-const err154 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
+if(data53.missing === undefined){
+const err154 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
 if(vErrors === null){
 vErrors = [err154];
 }
@@ -1858,10 +1861,8 @@ vErrors.push(err154);
 }
 errors++;
 }
-for(const key18 in data52){
-if(!(func1.call(schema31.properties.texts.properties, key18))){
-if(typeof data52[key18] !== "string"){
-const err155 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.thanks === undefined){
+const err155 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
 if(vErrors === null){
 vErrors = [err155];
 }
@@ -1870,13 +1871,10 @@ vErrors.push(err155);
 }
 errors++;
 }
-}
-}
-if(data52.welcome !== undefined){
-let data54 = data52.welcome;
-if(typeof data54 === "string"){
-if(func2(data54) < 1){
-const err156 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+for(const key18 in data53){
+if(!(func1.call(schema31.properties.texts.properties, key18))){
+if(typeof data53[key18] !== "string"){
+const err156 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err156];
 }
@@ -1886,8 +1884,12 @@ vErrors.push(err156);
 errors++;
 }
 }
-else {
-const err157 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data53.welcome !== undefined){
+let data55 = data53.welcome;
+if(typeof data55 === "string"){
+if(func2(data55) < 1){
+const err157 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err157];
 }
@@ -1897,11 +1899,8 @@ vErrors.push(err157);
 errors++;
 }
 }
-if(data52.consent !== undefined){
-let data55 = data52.consent;
-if(typeof data55 === "string"){
-if(func2(data55) < 1){
-const err158 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err158 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err158];
 }
@@ -1911,8 +1910,11 @@ vErrors.push(err158);
 errors++;
 }
 }
-else {
-const err159 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.consent !== undefined){
+let data56 = data53.consent;
+if(typeof data56 === "string"){
+if(func2(data56) < 1){
+const err159 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err159];
 }
@@ -1922,11 +1924,8 @@ vErrors.push(err159);
 errors++;
 }
 }
-if(data52.consentCheckbox !== undefined){
-let data56 = data52.consentCheckbox;
-if(typeof data56 === "string"){
-if(func2(data56) < 1){
-const err160 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err160 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err160];
 }
@@ -1936,8 +1935,11 @@ vErrors.push(err160);
 errors++;
 }
 }
-else {
-const err161 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.consentCheckbox !== undefined){
+let data57 = data53.consentCheckbox;
+if(typeof data57 === "string"){
+if(func2(data57) < 1){
+const err161 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err161];
 }
@@ -1947,11 +1949,8 @@ vErrors.push(err161);
 errors++;
 }
 }
-if(data52.continue !== undefined){
-let data57 = data52.continue;
-if(typeof data57 === "string"){
-if(func2(data57) < 1){
-const err162 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err162 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err162];
 }
@@ -1961,8 +1960,11 @@ vErrors.push(err162);
 errors++;
 }
 }
-else {
-const err163 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.continue !== undefined){
+let data58 = data53.continue;
+if(typeof data58 === "string"){
+if(func2(data58) < 1){
+const err163 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err163];
 }
@@ -1972,11 +1974,8 @@ vErrors.push(err163);
 errors++;
 }
 }
-if(data52.participantForm !== undefined){
-let data58 = data52.participantForm;
-if(typeof data58 === "string"){
-if(func2(data58) < 1){
-const err164 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err164 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err164];
 }
@@ -1986,8 +1985,11 @@ vErrors.push(err164);
 errors++;
 }
 }
-else {
-const err165 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.participantForm !== undefined){
+let data59 = data53.participantForm;
+if(typeof data59 === "string"){
+if(func2(data59) < 1){
+const err165 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err165];
 }
@@ -1997,11 +1999,8 @@ vErrors.push(err165);
 errors++;
 }
 }
-if(data52.screenTooSmall !== undefined){
-let data59 = data52.screenTooSmall;
-if(typeof data59 === "string"){
-if(func2(data59) < 1){
-const err166 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err166 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err166];
 }
@@ -2011,8 +2010,11 @@ vErrors.push(err166);
 errors++;
 }
 }
-else {
-const err167 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.screenTooSmall !== undefined){
+let data60 = data53.screenTooSmall;
+if(typeof data60 === "string"){
+if(func2(data60) < 1){
+const err167 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err167];
 }
@@ -2022,11 +2024,8 @@ vErrors.push(err167);
 errors++;
 }
 }
-if(data52.instructions !== undefined){
-let data60 = data52.instructions;
-if(typeof data60 === "string"){
-if(func2(data60) < 1){
-const err168 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err168 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err168];
 }
@@ -2036,8 +2035,11 @@ vErrors.push(err168);
 errors++;
 }
 }
-else {
-const err169 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.instructions !== undefined){
+let data61 = data53.instructions;
+if(typeof data61 === "string"){
+if(func2(data61) < 1){
+const err169 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err169];
 }
@@ -2047,11 +2049,8 @@ vErrors.push(err169);
 errors++;
 }
 }
-if(data52.practice !== undefined){
-let data61 = data52.practice;
-if(typeof data61 === "string"){
-if(func2(data61) < 1){
-const err170 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err170 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err170];
 }
@@ -2061,8 +2060,11 @@ vErrors.push(err170);
 errors++;
 }
 }
-else {
-const err171 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.practice !== undefined){
+let data62 = data53.practice;
+if(typeof data62 === "string"){
+if(func2(data62) < 1){
+const err171 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err171];
 }
@@ -2072,11 +2074,8 @@ vErrors.push(err171);
 errors++;
 }
 }
-if(data52.trialHelp !== undefined){
-let data62 = data52.trialHelp;
-if(typeof data62 === "string"){
-if(func2(data62) < 1){
-const err172 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err172 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err172];
 }
@@ -2086,8 +2085,11 @@ vErrors.push(err172);
 errors++;
 }
 }
-else {
-const err173 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.trialHelp !== undefined){
+let data63 = data53.trialHelp;
+if(typeof data63 === "string"){
+if(func2(data63) < 1){
+const err173 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err173];
 }
@@ -2097,11 +2099,8 @@ vErrors.push(err173);
 errors++;
 }
 }
-if(data52.missing !== undefined){
-let data63 = data52.missing;
-if(typeof data63 === "string"){
-if(func2(data63) < 1){
-const err174 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err174 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err174];
 }
@@ -2111,8 +2110,11 @@ vErrors.push(err174);
 errors++;
 }
 }
-else {
-const err175 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.missing !== undefined){
+let data64 = data53.missing;
+if(typeof data64 === "string"){
+if(func2(data64) < 1){
+const err175 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err175];
 }
@@ -2122,11 +2124,8 @@ vErrors.push(err175);
 errors++;
 }
 }
-if(data52.thanks !== undefined){
-let data64 = data52.thanks;
-if(typeof data64 === "string"){
-if(func2(data64) < 1){
-const err176 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err176 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err176];
 }
@@ -2136,8 +2135,11 @@ vErrors.push(err176);
 errors++;
 }
 }
-else {
-const err177 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.thanks !== undefined){
+let data65 = data53.thanks;
+if(typeof data65 === "string"){
+if(func2(data65) < 1){
+const err177 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err177];
 }
@@ -2147,9 +2149,8 @@ vErrors.push(err177);
 errors++;
 }
 }
-}
 else {
-const err178 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err178 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err178];
 }
@@ -2161,12 +2162,24 @@ errors++;
 }
 }
 else {
-const err179 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err179];
 }
 else {
 vErrors.push(err179);
+}
+errors++;
+}
+}
+}
+else {
+const err180 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err180];
+}
+else {
+vErrors.push(err180);
 }
 errors++;
 }

@@ -29,5 +29,14 @@ export {
   type ViewSpec,
 } from './view.js';
 export { createDefaultLights } from './lights.js';
+export {
+  DEFAULT_LIGHT,
+  LIGHT_PRESETS,
+  isLightPreset,
+  parseLightPreset,
+  type LightPresetName,
+} from './light-preset.js';
+export { STUDIO, createStudioLights } from './studio.js';
+export { createLightRig, type LightRig } from './light.js';
 export { createFaceRenderer, type FaceRenderer, type FaceRendererOptions } from './renderer.js';
 export { createAnchorOverlay, type AnchorOverlay } from './overlay.js';

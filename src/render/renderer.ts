@@ -1,10 +1,10 @@
 /**
- * `createFaceRenderer`: owns a WebGLRenderer, scene, camera and lights for one canvas, shows one head,
- * and survives WebGL context loss. The caller owns time: call `render()` when something changed.
+ * `createFaceRenderer`: owns a WebGLRenderer, scene, camera and light (a {@link LightPresetName}) for one
+ * canvas, shows one head, and survives WebGL context loss. The caller owns time: call `render()` when
+ * something changed.
  */
 import {
   Color,
-  NeutralToneMapping,
   PerspectiveCamera,
   SRGBColorSpace,
   Scene,
@@ -12,7 +12,8 @@ import {
   WebGLRenderer,
 } from 'three';
 import type { HeadRig } from './head.js';
-import { createDefaultLights } from './lights.js';
+import { createLightRig } from './light.js';
+import type { LightPresetName } from './light-preset.js';
 import { FIELD_OF_VIEW_DEG, VIEW_TARGET, placeCamera, type ViewSpec } from './view.js';
 
 /** Options of {@link createFaceRenderer}. */
@@ -23,6 +24,8 @@ export interface FaceRendererOptions {
   readonly pixelRatio?: number;
   /** MSAA. Default true. */
   readonly antialias?: boolean;
+  /** Light preset: `'studio'` (portrait light, the default) or `'flat'` (the original look). */
+  readonly light?: LightPresetName;
   /** Initial view. Default `{ distance: 1, view: 'frontal' }`. */
   readonly view?: ViewSpec;
   /** Needed for `canvas.toDataURL()` screenshots. Default false. */
@@ -42,6 +45,10 @@ export interface FaceRenderer {
   setHead(head: HeadRig | null): void;
   /** Moves the camera: `{ distance: 1 | 3, view: 'frontal' | 'lateral' }` or `{ distance, yaw }` (m, radians). */
   setView(view: ViewSpec): void;
+  /** Switches the light preset (`'studio'` or `'flat'`). @throws Error naming an unknown preset. */
+  setLight(light: LightPresetName): void;
+  /** The light preset in use. */
+  readonly light: LightPresetName;
   /** Resizes the drawing buffer (CSS pixels) and the camera aspect. */
   setSize(width: number, height: number): void;
   /** Draws one frame (no-op while the context is lost). */
@@ -65,13 +72,11 @@ export function createFaceRenderer(
     preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
   });
   renderer.outputColorSpace = SRGBColorSpace;
-  renderer.toneMapping = NeutralToneMapping;
-  renderer.toneMappingExposure = 1;
   renderer.setPixelRatio(options.pixelRatio ?? (typeof window !== 'undefined' ? window.devicePixelRatio : 1));
 
   const scene = new Scene();
   scene.background = new Color(options.background ?? 0x808080);
-  scene.add(createDefaultLights());
+  const light = createLightRig(renderer, scene, options.light);
   const camera = new PerspectiveCamera(FIELD_OF_VIEW_DEG, 1, 0.01, 10);
   let head: HeadRig | null = null;
   let view: ViewSpec = options.view ?? { distance: 1, view: 'frontal' };
@@ -94,10 +99,19 @@ export function createFaceRenderer(
     get contextLost() {
       return lost;
     },
+    get light() {
+      return light.preset;
+    },
+    setLight(next) {
+      light.set(next);
+    },
     setHead(next) {
       if (head) scene.remove(head.root);
       head = next;
-      if (head) scene.add(head.root);
+      if (head) {
+        light.prepare(head.root);
+        scene.add(head.root);
+      }
       updateCamera();
     },
     setView(next) {
@@ -115,6 +129,7 @@ export function createFaceRenderer(
     dispose() {
       canvas.removeEventListener('webglcontextlost', onLost);
       canvas.removeEventListener('webglcontextrestored', onRestored);
+      light.dispose();
       renderer.dispose();
     },
   };
@@ -126,6 +141,7 @@ export function createFaceRenderer(
   }
   function onRestored(): void {
     lost = false;
+    light.restore();
     // three re-creates its GL state on restore; buffers and programs are re-uploaded on the next draw.
     api.render();
     options.onContextRestored?.();

@@ -10,6 +10,7 @@ import {
   resetHead,
   type FaceRenderer,
   type HeadRig,
+  type LightPresetName,
 } from '../render/index.js';
 import { stimulusField, type StimulusSpec } from './stimulus.js';
 import { measureShow, phaseAt, type FrameSample } from './timing.js';
@@ -21,6 +22,8 @@ export interface StimulusPlayerOptions {
   readonly idle?: boolean;
   /** Seed of the idle motion. */
   readonly seed?: number;
+  /** Light preset (the protocol's `light`). Default 'studio'. */
+  readonly light?: LightPresetName;
   /** Wall clock for `startedAt` (ms since the epoch). Default Date.now. */
   readonly wallClock?: () => number;
   /** requestAnimationFrame; default the window's. */
@@ -75,7 +78,10 @@ export function createStimulusPlayer(
   const raf = options.raf ?? ((cb) => requestAnimationFrame(cb));
   const cancelRaf = options.cancelRaf ?? ((id) => cancelAnimationFrame(id));
   const wall = options.wallClock ?? (() => Date.now());
-  const renderer = createFaceRenderer(canvas, { preserveDrawingBuffer: false });
+  const renderer = createFaceRenderer(canvas, {
+    preserveDrawingBuffer: false,
+    ...(options.light ? { light: options.light } : {}),
+  });
   const field = createField();
   const idle: Idle | null = options.idle === false ? null : createIdle({ seed: options.seed ?? 1 });
   let trial: PlayerTrial | null = null;

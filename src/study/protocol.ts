@@ -1,4 +1,5 @@
 import { defaultExpressions, type ExpressionSet } from '../engine/index.js';
+import type { LightPresetName } from '../render/light-preset.js';
 import { validateProtocol } from '../generated/validators.js';
 import defaultProtocolJson from './protocols/broekens2010.json' with { type: 'json' };
 import { formatSchemaErrors } from './schema-errors.js';
@@ -30,6 +31,8 @@ export interface Protocol {
   readonly gains: Readonly<Record<string, number>>;
   readonly timing: { readonly onset: number; readonly hold: number; readonly decay: number };
   readonly idle: boolean;
+  /** Light preset of the stimuli; absent means 'studio'. */
+  readonly light?: LightPresetName;
   readonly expressions: readonly string[];
   readonly conditions: readonly ProtocolCondition[];
   readonly labels: readonly { readonly id: string; readonly text: string }[];

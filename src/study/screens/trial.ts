@@ -3,7 +3,7 @@
  * and the progress bar. Mounted once for all trials of a session, so one player and one WebGL context
  * serve them all; {@link TrialScreen.run} runs one trial and resolves with what the participant did.
  */
-import type { HeadRig } from '../../render/index.js';
+import { DEFAULT_LIGHT, type HeadRig } from '../../render/index.js';
 import type { StimulusPlayer, StimulusPlayerOptions } from '../player.js';
 import type { Protocol } from '../protocol.js';
 import { createRatingPanel } from '../ratings.js';
@@ -56,7 +56,11 @@ export function mountTrialScreen(root: HTMLElement, o: TrialScreenOptions): Tria
       </section>`);
   show(root, el);
   const canvas = el.querySelector('canvas')!;
-  const player = o.createPlayer(canvas, { idle: protocol.idle, seed: o.seed });
+  const player = o.createPlayer(canvas, {
+    idle: protocol.idle,
+    seed: o.seed,
+    light: protocol.light ?? DEFAULT_LIGHT,
+  });
   const gl = player.renderer.renderer.getContext();
   const dbg = gl.getExtension('WEBGL_debug_renderer_info');
   const webglRenderer = String(

@@ -1,0 +1,103 @@
+/**
+ * `createLightRig`: applies a light preset ({@link LightPresetName}) to one renderer and scene — the
+ * lights, the image-based environment, shadows and tone mapping. `flat` reproduces the original look
+ * exactly; `studio` is the portrait light of ./studio.ts.
+ */
+import {
+  NeutralToneMapping,
+  PCFShadowMap,
+  PMREMGenerator,
+  type Group,
+  type Object3D,
+  type Scene,
+  type Texture,
+  type WebGLRenderer,
+} from 'three';
+import { RoomEnvironment } from 'three/examples/jsm/environments/RoomEnvironment.js';
+import { DEFAULT_LIGHT, parseLightPreset, type LightPresetName } from './light-preset.js';
+import { createDefaultLights } from './lights.js';
+import { STUDIO, createStudioLights } from './studio.js';
+
+/** The light of one renderer and scene. */
+export interface LightRig {
+  /** The preset in use. */
+  readonly preset: LightPresetName;
+  /** Switches the preset (materials recompile on the next frame). @throws Error for an unknown name. */
+  set(preset: LightPresetName): void;
+  /** Marks `object`'s meshes as casting and receiving shadows (only the studio key casts any). */
+  prepare(object: Object3D): void;
+  /** Rebuilds the environment (call after the WebGL context was restored: render targets are lost). */
+  restore(): void;
+  /** Removes the lights and frees the environment. */
+  dispose(): void;
+}
+
+/** Creates the light rig on `renderer` and `scene` with `preset` (default `'studio'`). */
+export function createLightRig(
+  renderer: WebGLRenderer,
+  scene: Scene,
+  preset: LightPresetName = DEFAULT_LIGHT,
+): LightRig {
+  let current: LightPresetName = parseLightPreset(preset);
+  let lights: Group | null = null;
+  let environment: Texture | null = null;
+
+  const studioEnvironment = (): Texture => {
+    if (!environment) {
+      const pmrem = new PMREMGenerator(renderer);
+      const room = new RoomEnvironment();
+      environment = pmrem.fromScene(room, 0.04).texture;
+      room.dispose();
+      pmrem.dispose();
+    }
+    return environment;
+  };
+
+  const apply = () => {
+    if (lights) scene.remove(lights);
+    const studio = current === 'studio';
+    lights = studio ? createStudioLights() : createDefaultLights();
+    scene.add(lights);
+    renderer.toneMapping = NeutralToneMapping;
+    renderer.toneMappingExposure = studio ? STUDIO.exposure : 1;
+    renderer.shadowMap.enabled = studio;
+    renderer.shadowMap.type = PCFShadowMap;
+    renderer.shadowMap.needsUpdate = true;
+    scene.environment = studio ? studioEnvironment() : null;
+    scene.environmentIntensity = studio ? STUDIO.environmentIntensity : 1;
+  };
+  apply();
+
+  return {
+    get preset() {
+      return current;
+    },
+    set(next) {
+      const p = parseLightPreset(next);
+      if (p === current) return;
+      current = p;
+      apply();
+      // Shadow use is part of each material's program; make them recompile.
+      scene.traverse((o) => {
+        const m = (o as { material?: { needsUpdate: boolean } | { needsUpdate: boolean }[] }).material;
+        for (const x of Array.isArray(m) ? m : m ? [m] : []) x.needsUpdate = true;
+      });
+    },
+    restore() {
+      environment?.dispose();
+      environment = null;
+      apply();
+    },
+    prepare(object) {
+      object.traverse((o) => {
+        if ((o as { isMesh?: boolean }).isMesh) o.castShadow = o.receiveShadow = true;
+      });
+    },
+    dispose() {
+      if (lights) scene.remove(lights);
+      lights = null;
+      environment?.dispose();
+      environment = null;
+    },
+  };
+}

@@ -1,0 +1,62 @@
+/**
+ * The `studio` light rig: a portrait light. A warm key from the upper front right (the viewer's right)
+ * casts soft shadows of the head onto itself (under the brows, beside the nose, under the lips and in
+ * the mouth); a cool, weaker fill from the left opens those shadows without removing them; a rim from
+ * behind separates the head from the background. The ambient and the speculars come from the image-based
+ * environment that {@link createLightRig} adds (three's RoomEnvironment, generated locally).
+ * Intensities are in three's physically based units (r155+); directions are fixed in world space, with
+ * the head at the origin (see `VIEW_TARGET`).
+ */
+import { DirectionalLight, Group } from 'three';
+
+/** Studio settings: numbers a reader may want to tune, in one place. */
+export const STUDIO = Object.freeze({
+  /** Key light: colour, intensity, direction (towards the light, from the head). */
+  key: { color: 0xfff0e2, intensity: 2.7, direction: [0.5, 0.65, 0.85] as const },
+  /** Fill light (no shadows). */
+  fill: { color: 0xe3ebff, intensity: 0.55, direction: [-0.9, 0.05, 0.6] as const },
+  /** Rim light from behind (no shadows). */
+  rim: { color: 0xffffff, intensity: 1.4, direction: [-0.25, 0.6, -1] as const },
+  /** Shadow map of the key: size (texels, square), half-width of its frustum (m), PCF radius (texels). */
+  shadow: { mapSize: 512, halfWidth: 0.17, radius: 5, bias: -0.0004, normalBias: 0.003 },
+  /** Image-based environment intensity (scene.environmentIntensity). */
+  environmentIntensity: 0.45,
+  /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
+  exposure: 1,
+});
+
+/** Distance (m) at which the directional lights sit from the head; only the shadow camera cares. */
+const LIGHT_DISTANCE = 1.5;
+
+function directional(spec: { color: number; intensity: number; direction: readonly number[] }) {
+  const l = new DirectionalLight(spec.color, spec.intensity);
+  const [x, y, z] = spec.direction as [number, number, number];
+  l.position.set(x, y, z).normalize().multiplyScalar(LIGHT_DISTANCE);
+  return l;
+}
+
+/** Creates the studio light rig (add the group to the scene). The key casts shadows. */
+export function createStudioLights(): Group {
+  const g = new Group();
+  g.name = 'StudioLights';
+  const key = directional(STUDIO.key);
+  key.name = 'Key';
+  key.castShadow = true;
+  const s = STUDIO.shadow;
+  key.shadow.mapSize.set(s.mapSize, s.mapSize);
+  key.shadow.radius = s.radius;
+  key.shadow.bias = s.bias;
+  key.shadow.normalBias = s.normalBias;
+  const cam = key.shadow.camera;
+  cam.left = cam.bottom = -s.halfWidth;
+  cam.right = cam.top = s.halfWidth;
+  cam.near = LIGHT_DISTANCE - 0.3;
+  cam.far = LIGHT_DISTANCE + 0.3;
+  cam.updateProjectionMatrix();
+  const fill = directional(STUDIO.fill);
+  fill.name = 'Fill';
+  const rim = directional(STUDIO.rim);
+  rim.name = 'Rim';
+  for (const l of [key, fill, rim]) g.add(l);
+  return g;
+}
