@@ -12,15 +12,15 @@ import { DirectionalLight, Group } from 'three';
 /** Studio settings: numbers a reader may want to tune, in one place. */
 export const STUDIO = Object.freeze({
   /** Key light: colour, intensity, direction (towards the light, from the head). */
-  key: { color: 0xfff0e2, intensity: 2.7, direction: [0.5, 0.65, 0.85] as const },
+  key: { color: 0xfff0e2, intensity: 3.0, direction: [0.6, 0.6, 0.55] as const },
   /** Fill light (no shadows). */
-  fill: { color: 0xe3ebff, intensity: 0.55, direction: [-0.9, 0.05, 0.6] as const },
+  fill: { color: 0xe3ebff, intensity: 0.45, direction: [-0.9, 0.05, 0.6] as const },
   /** Rim light from behind (no shadows). */
-  rim: { color: 0xffffff, intensity: 1.4, direction: [-0.25, 0.6, -1] as const },
+  rim: { color: 0xffffff, intensity: 1.2, direction: [-0.25, 0.6, -1] as const },
   /** Shadow map of the key: size (texels, square), half-width of its frustum (m), PCF radius (texels). */
   shadow: { mapSize: 512, halfWidth: 0.17, radius: 5, bias: -0.0004, normalBias: 0.003 },
   /** Image-based environment intensity (scene.environmentIntensity). */
-  environmentIntensity: 0.45,
+  environmentIntensity: 0.15,
   /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
   exposure: 1,
 });
