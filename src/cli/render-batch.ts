@@ -76,7 +76,9 @@ export function expandBatch(
         ? ` "${String(e.params.unevaluatedProperty)}"`
         : e.params && 'additionalProperty' in e.params
           ? ` "${String(e.params.additionalProperty)}"`
-          : '';
+          : e.params && 'allowedValues' in e.params
+            ? ` (${(e.params.allowedValues as unknown[]).map((v) => JSON.stringify(v)).join(', ')})`
+            : '';
     throw new UsageError(`--batch: ${specPath}${e.instancePath || ''}: ${e.message}${extra}`);
   }
   const base = dirname(resolve(specPath));

@@ -14,7 +14,7 @@ const cli = (args: string[], env: NodeJS.ProcessEnv = {}) =>
   });
 
 describe('render arguments', () => {
-  it('defaults: male, neutral, gain 2.4, 1 m frontal, mid-hold (0.55 s), 512 px, seed 1, idle on, grey', () => {
+  it('defaults: male, neutral, gain 2.4, 1 m frontal, mid-hold (0.55 s), 512 px, seed 1, idle on, grey, studio light', () => {
     const a = parseRenderArgs(['--out', 'x.png']);
     expect(a.job).toEqual({
       head: 'male',
@@ -30,6 +30,7 @@ describe('render arguments', () => {
       seed: 1,
       idle: true,
       background: 0x808080,
+      light: 'studio',
     });
   });
 

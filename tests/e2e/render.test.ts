@@ -1,4 +1,6 @@
-import { readFileSync } from 'node:fs';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -169,5 +171,48 @@ describe('render: semantics', () => {
     const m = decode(await still({}));
     const f = decode(await session.render({ ...defaultJob(), size: 256, idle: false }, female));
     expect(diff(m, f)).toBeGreaterThan(2);
+  });
+});
+
+/** Luminance (Rec. 709, 0–255) of the face pixels (those that differ from the grey background). */
+function faceLuminance(img: PNG): { mean: number; p99: number } {
+  const l: number[] = [];
+  for (let i = 0; i < img.data.length; i += 4) {
+    const [r, g, b] = [img.data[i]!, img.data[i + 1]!, img.data[i + 2]!];
+    if (Math.abs(r - 0x80) + Math.abs(g - 0x80) + Math.abs(b - 0x80) <= 12) continue;
+    l.push(0.2126 * r + 0.7152 * g + 0.0722 * b);
+  }
+  l.sort((a, b) => a - b);
+  return { mean: l.reduce((a, b) => a + b, 0) / l.length, p99: l[Math.floor(0.99 * (l.length - 1))]! };
+}
+
+describe('render: light presets', () => {
+  it('--light flat reproduces the look from before the presets (its golden, pixel for pixel)', () => {
+    const out = join(mkdtempSync(join(tmpdir(), 'emoface-light-')), 'flat.png');
+    const root = new URL('../..', import.meta.url).pathname;
+    const r = spawnSync(
+      process.execPath,
+      ['--import', 'tsx', 'src/cli/render.ts', '--light', 'flat', '--no-idle', '--size', '256', '--out', out],
+      { cwd: root, encoding: 'utf8' },
+    );
+    expect(r.status, r.stderr).toBe(0);
+    const got = decode(readFileSync(out));
+    const want = decode(readFileSync(join(GOLDEN_DIR, 'male-neutral-flat.png')));
+    expect(Buffer.compare(got.data, want.data)).toBe(0);
+  });
+
+  it('studio (the default) differs from flat, with natural skin: nothing blown out, mean luminance in a portrait band', async () => {
+    for (const head of [male, female]) {
+      for (const expression of [null, 'joy']) {
+        const job = { ...defaultJob(), size: 256, idle: false, expression };
+        const studio = decode(await session.render(job, head));
+        const flat = decode(await session.render({ ...job, light: 'flat' }, head));
+        expect(diff(studio, flat)).toBeGreaterThan(2);
+        const l = faceLuminance(studio);
+        expect(l.p99).toBeLessThan(250);
+        expect(l.mean).toBeGreaterThan(90);
+        expect(l.mean).toBeLessThan(175);
+      }
+    }
   });
 });

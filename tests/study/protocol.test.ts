@@ -92,4 +92,13 @@ describe('parseProtocol', () => {
     p.expressions = ['joy', 'evil'];
     expect(parseProtocol(p).scale.points).toBe(7);
   });
+
+  it('takes a light preset: studio or flat; absent means studio; anything else names the allowed values', () => {
+    expect(DEFAULT_PROTOCOL.light ?? 'studio').toBe('studio');
+    const p = clone();
+    p.light = 'flat';
+    expect(parseProtocol(p).light).toBe('flat');
+    p.light = 'spot';
+    expect(() => parseProtocol(p)).toThrow('light: must be one of "studio", "flat"');
+  });
 });
