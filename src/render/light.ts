@@ -1,6 +1,6 @@
 /**
  * `createLightRig`: applies a light preset ({@link LightPresetName}) to one renderer and scene — the
- * lights, the image-based environment, shadows and tone mapping. `flat` reproduces the original look
+ * lights, the image-based environment (on glossy materials), shadows and tone mapping. `flat` reproduces the original look
  * exactly; `studio` is the portrait light of ./studio.ts.
  */
 import {
@@ -8,6 +8,7 @@ import {
   PCFShadowMap,
   PMREMGenerator,
   type Group,
+  type MeshStandardMaterial,
   type Object3D,
   type Scene,
   type Texture,
@@ -41,6 +42,8 @@ export function createLightRig(
   let current: LightPresetName = parseLightPreset(preset);
   let lights: Group | null = null;
   let environment: Texture | null = null;
+  /** Glossy materials of the prepared heads: they reflect the environment in studio light. */
+  const glossy = new Set<MeshStandardMaterial>();
 
   const studioEnvironment = (): Texture => {
     if (!environment) {
@@ -63,8 +66,14 @@ export function createLightRig(
     renderer.shadowMap.enabled = studio;
     renderer.shadowMap.type = PCFShadowMap;
     renderer.shadowMap.needsUpdate = true;
-    scene.environment = studio ? studioEnvironment() : null;
-    scene.environmentIntensity = studio ? STUDIO.environmentIntensity : 1;
+    for (const m of glossy) setEnvironment(m);
+  };
+  const setEnvironment = (m: MeshStandardMaterial) => {
+    const env = current === 'studio' ? studioEnvironment() : null;
+    if (m.envMap === env) return;
+    m.envMap = env;
+    m.envMapIntensity = STUDIO.environment.intensity;
+    m.needsUpdate = true;
   };
   apply();
 
@@ -90,10 +99,20 @@ export function createLightRig(
     },
     prepare(object) {
       object.traverse((o) => {
-        if ((o as { isMesh?: boolean }).isMesh) o.castShadow = o.receiveShadow = true;
+        if (!(o as { isMesh?: boolean }).isMesh) return;
+        o.castShadow = o.receiveShadow = true;
+        const materials = (o as { material?: unknown }).material;
+        for (const m of (Array.isArray(materials) ? materials : [materials]) as MeshStandardMaterial[]) {
+          if (m?.isMeshStandardMaterial && m.roughness < STUDIO.environment.maxRoughness) {
+            glossy.add(m);
+            setEnvironment(m);
+          }
+        }
       });
     },
     dispose() {
+      for (const m of glossy) m.envMap = null;
+      glossy.clear();
       if (lights) scene.remove(lights);
       lights = null;
       environment?.dispose();

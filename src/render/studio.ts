@@ -7,7 +7,7 @@
  * Intensities are in three's physically based units (r155+); directions are fixed in world space, with
  * the head at the origin (see `VIEW_TARGET`).
  */
-import { DirectionalLight, Group } from 'three';
+import { DirectionalLight, Group, HemisphereLight } from 'three';
 
 /** Studio settings: numbers a reader may want to tune, in one place. */
 export const STUDIO = Object.freeze({
@@ -19,8 +19,10 @@ export const STUDIO = Object.freeze({
   rim: { color: 0xffffff, intensity: 1.2, direction: [-0.25, 0.6, -1] as const },
   /** Shadow map of the key: size (texels, square), half-width of its frustum (m), PCF radius (texels). */
   shadow: { mapSize: 512, halfWidth: 0.17, radius: 5, bias: -0.0004, normalBias: 0.003 },
-  /** Image-based environment intensity (scene.environmentIntensity). */
-  environmentIntensity: 0.15,
+  /** Ambient: hemisphere light sky and ground colours and intensity. */
+  ambient: { sky: 0xf4f1ec, ground: 0x6b6259, intensity: 0.85 },
+  /** Image-based environment on glossy materials (roughness below `maxRoughness`): intensity. */
+  environment: { intensity: 0.3, maxRoughness: 0.3 },
   /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
   exposure: 1,
 });
@@ -57,6 +59,9 @@ export function createStudioLights(): Group {
   fill.name = 'Fill';
   const rim = directional(STUDIO.rim);
   rim.name = 'Rim';
-  for (const l of [key, fill, rim]) g.add(l);
+  const a = STUDIO.ambient;
+  const ambient = new HemisphereLight(a.sky, a.ground, a.intensity);
+  ambient.name = 'Ambient';
+  for (const l of [ambient, key, fill, rim]) g.add(l);
   return g;
 }
