@@ -3,14 +3,7 @@
  * canvas, shows one head, and survives WebGL context loss. The caller owns time: call `render()` when
  * something changed.
  */
-import {
-  Color,
-  PerspectiveCamera,
-  SRGBColorSpace,
-  Scene,
-  Vector3,
-  WebGLRenderer,
-} from 'three';
+import { Color, PerspectiveCamera, SRGBColorSpace, Scene, Vector3, WebGLRenderer } from 'three';
 import type { HeadRig } from './head.js';
 import { createLightRig } from './light.js';
 import type { LightPresetName } from './light-preset.js';

@@ -1,9 +1,12 @@
 /**
- * The `studio` light rig: a portrait light. A warm key from the upper front right (the viewer's right)
- * casts soft shadows of the head onto itself (under the brows, beside the nose, under the lips and in
- * the mouth); a cool, weaker fill from the left opens those shadows without removing them; a rim from
- * behind separates the head from the background. The ambient and the speculars come from the image-based
- * environment that {@link createLightRig} adds (three's RoomEnvironment, generated locally).
+ * The `studio` light rig: a portrait light. A warm key from the upper front right (the viewer's left in
+ * a frontal view) casts soft shadows of the head onto itself (under the brows, beside the nose, under the
+ * lips and in the mouth); a cool, weaker fill from the other side opens those shadows without removing
+ * them; a rim from behind separates the head from the background; a dim hemisphere light (a bright
+ * ceiling, a darker floor) is the ambient. Speculars (forehead, nose, the eyes' catchlights) come from
+ * the three direction lights: an image-based environment (three's RoomEnvironment through PMREM) was
+ * measured and left out, as on SwiftShader it took about 7 s to prepare on a page's first frame and, on
+ * the skin, added as much frame time as the shadows (see docs/rendering.md, "Light presets").
  * Intensities are in three's physically based units (r155+); directions are fixed in world space, with
  * the head at the origin (see `VIEW_TARGET`).
  */
@@ -21,8 +24,6 @@ export const STUDIO = Object.freeze({
   shadow: { mapSize: 512, halfWidth: 0.17, radius: 5, bias: -0.0004, normalBias: 0.003 },
   /** Ambient: hemisphere light sky and ground colours and intensity. */
   ambient: { sky: 0xf4f1ec, ground: 0x6b6259, intensity: 0.85 },
-  /** Image-based environment on glossy materials (roughness below `maxRoughness`): intensity. */
-  environment: { intensity: 0.3, maxRoughness: 0.3 },
   /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
   exposure: 1,
 });

@@ -55,6 +55,16 @@ describe('viewer', () => {
     // Back to neutral: the same image as before.
     expect(await regionDiff(page, neutral, back, { x0: 0, y0: 0, x1: 1, y1: 1 })).toBeLessThan(0.05);
 
+    // The Light select: flat is the look before the presets (a different image); back to studio, the same.
+    expect(await page.evaluate(() => document.body.dataset.light)).toBe('studio');
+    await page.getByRole('combobox', { name: 'Light' }).selectOption('flat');
+    await page.waitForSelector('body[data-light=flat]');
+    const flat = await shot(page);
+    expect(await regionDiff(page, neutral, flat, { x0: 0, y0: 0, x1: 1, y1: 1 })).toBeGreaterThan(1);
+    await page.getByRole('combobox', { name: 'Light' }).selectOption('studio');
+    const studio = await shot(page);
+    expect(await regionDiff(page, neutral, studio, { x0: 0, y0: 0, x1: 1, y1: 1 })).toBeLessThan(0.05);
+
     // WebGL context loss: the viewer stops drawing, then recovers and redraws the same face.
     await page.evaluate(() => {
       const gl = document.querySelector<HTMLCanvasElement>('#face')!.getContext('webgl2')!;
