@@ -3,7 +3,14 @@
  * lights, shadows and tone mapping. `flat` reproduces the original look exactly; `studio` is the portrait
  * light of ./studio.ts.
  */
-import { NeutralToneMapping, PCFShadowMap, type Group, type Object3D, type Scene, type WebGLRenderer } from 'three';
+import {
+  NeutralToneMapping,
+  PCFShadowMap,
+  type Group,
+  type Object3D,
+  type Scene,
+  type WebGLRenderer,
+} from 'three';
 import { DEFAULT_LIGHT, parseLightPreset, type LightPresetName } from './light-preset.js';
 import { createDefaultLights } from './lights.js';
 import { STUDIO, createStudioLights } from './studio.js';
