@@ -25,7 +25,7 @@ export interface LightRig {
   prepare(object: Object3D): void;
   /** Rebuilds the lights and their shadow maps (call after the WebGL context was restored). */
   restore(): void;
-  /** Removes the lights. */
+  /** Removes the lights and frees their shadow maps. */
   dispose(): void;
 }
 
@@ -37,11 +37,15 @@ export function createLightRig(
 ): LightRig {
   let current: LightPresetName = parseLightPreset(preset);
   let lights: Group | null = null;
+  // One light group per preset, made on first use and kept, so that switching back and forth (several
+  // views with different presets on one renderer) allocates nothing.
+  const groups = new Map<LightPresetName, Group>();
 
   const apply = () => {
     if (lights) scene.remove(lights);
     const studio = current === 'studio';
-    lights = studio ? createStudioLights() : createDefaultLights();
+    lights = groups.get(current) ?? (studio ? createStudioLights() : createDefaultLights());
+    groups.set(current, lights);
     scene.add(lights);
     renderer.toneMapping = NeutralToneMapping;
     renderer.toneMappingExposure = studio ? STUDIO.exposure : 1;
@@ -72,11 +76,22 @@ export function createLightRig(
       });
     },
     restore() {
+      if (lights) scene.remove(lights);
+      lights = null;
+      for (const g of groups.values()) disposeShadows(g);
+      groups.clear();
       apply();
     },
     dispose() {
       if (lights) scene.remove(lights);
       lights = null;
+      for (const g of groups.values()) disposeShadows(g);
+      groups.clear();
     },
   };
+}
+
+/** Frees the shadow maps of a light group's lights. */
+function disposeShadows(group: Group): void {
+  for (const l of group.children) (l as { shadow?: { dispose(): void } }).shadow?.dispose();
 }
