@@ -51,8 +51,16 @@ function applyObject(job: StimulusJob, options: RenderOptions | RenderStimulus, 
   }
 }
 
-/** Reads and expands a batch spec into named jobs. @throws UsageError naming the bad field. */
-export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
+/**
+ * Reads and expands a batch spec into named jobs. A protocol's stimuli are lit with the protocol's
+ * `light` unless the command line (`given` has `light`) or the spec's `defaults` name one.
+ * @throws UsageError naming the bad field.
+ */
+export function expandBatch(
+  specPath: string,
+  cli: StimulusJob,
+  given: ReadonlySet<string> = new Set(),
+): NamedJob[] {
   if (!existsSync(specPath)) throw new UsageError(`--batch: no such file ${JSON.stringify(specPath)}`);
   let json: unknown;
   try {
@@ -67,7 +75,9 @@ export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
         ? ` "${String(e.params.unevaluatedProperty)}"`
         : e.params && 'additionalProperty' in e.params
           ? ` "${String(e.params.additionalProperty)}"`
-          : '';
+          : e.params && 'allowedValues' in e.params
+            ? ` (${(e.params.allowedValues as unknown[]).map((v) => JSON.stringify(v)).join(', ')})`
+            : '';
     throw new UsageError(`--batch: ${specPath}${e.instancePath || ''}: ${e.message}${extra}`);
   }
   const spec: RenderBatchSpec = json;
@@ -79,8 +89,10 @@ export function expandBatch(specPath: string, cli: StimulusJob): NamedJob[] {
     const protocol = loadProtocol(spec.protocol, base);
     for (const c of protocol.conditions) {
       for (const expression of protocol.expressions) {
+        const keepLight = given.has('light') || spec.defaults?.light !== undefined;
         const job = {
           ...defaults,
+          light: keepLight ? defaults.light : (protocol.light ?? defaults.light),
           expression,
           intensity: protocol.gains[c.gain]!,
           distance: c.distance,

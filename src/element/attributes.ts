@@ -3,6 +3,7 @@
  * {@link EmofaceError} that names it and what is allowed.
  */
 import { EmofaceError, resolveTiming, type Intensities, type Timing } from '../engine/index.js';
+import { DEFAULT_LIGHT, LIGHT_PRESETS, isLightPreset, type LightPresetName } from '../render/light-preset.js';
 
 /** The built-in heads, shipped in the package under `emoface/heads/<name>.glb`. */
 export const BUILTIN_HEADS = Object.freeze(['male', 'female'] as const);
@@ -20,6 +21,7 @@ export const OBSERVED_ATTRIBUTES = Object.freeze([
   'view',
   'distance',
   'background',
+  'light',
   'seed',
 ] as const);
 
@@ -110,6 +112,17 @@ export function parseView(value: string | null): 'frontal' | 'lateral' {
     'view',
     value,
     `<emoface-head> attribute view="${value}" must be frontal or lateral`,
+  );
+}
+
+/** The `light` attribute: `studio` (absent or empty) or `flat`. */
+export function parseLight(value: string | null): LightPresetName {
+  if (value === null || value === '') return DEFAULT_LIGHT;
+  if (isLightPreset(value)) return value;
+  throw new EmofaceError(
+    'light',
+    value,
+    `<emoface-head> attribute light="${value}" must be ${LIGHT_PRESETS.join(' or ')}`,
   );
 }
 

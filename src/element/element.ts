@@ -7,13 +7,14 @@
  * shared stage that draws every head with one WebGL renderer (stage.ts).
  */
 import type { EmotionModel, Intensities, PAD } from '../engine/index.js';
-import type { ViewSpec } from '../render/index.js';
+import { DEFAULT_LIGHT, type LightPresetName, type ViewSpec } from '../render/index.js';
 import {
   OBSERVED_ATTRIBUTES,
   faceLabel,
   formatMood,
   headUrl,
   parseDistance,
+  parseLight,
   parseMood,
   parseNumber,
   parseTiming,
@@ -49,6 +50,7 @@ const FRONTAL: ViewSpec = { distance: 1, view: 'frontal' };
  * | `view` | `frontal` or `lateral` | frontal |
  * | `distance` | camera distance, metres | 1 |
  * | `background` | CSS colour | `#808080` |
+ * | `light` | light preset, `studio` or `flat` (docs/rendering.md) | `studio` |
  * | `seed` | seed of the idle motion | 1, 2, 3… in creation order |
  */
 export class EmofaceHeadElement extends Base {
@@ -78,6 +80,7 @@ export class EmofaceHeadElement extends Base {
       headUrl: () => headUrl(this.head, this.headsBase ?? EmofaceHeadElement.headsBase, document.baseURI),
       camera: () => this.#safe(() => ({ distance: this.distance, view: this.view }), FRONTAL),
       background: () => this.background,
+      light: () => this.#safe(() => this.light, DEFAULT_LIGHT),
       step: (dt) => this.#face.step(dt),
       pose: (head) => this.#face.pose(head),
       onMotionPreference: () => this.#makeIdle(),
@@ -174,6 +177,14 @@ export class EmofaceHeadElement extends Base {
   }
   set background(value: string) {
     this.#reflect('background', value || null);
+  }
+
+  /** Light preset: `studio` (portrait light with soft shadows) or `flat` (the original look). Default `studio`. */
+  get light(): LightPresetName {
+    return parseLight(this.getAttribute('light'));
+  }
+  set light(value: LightPresetName) {
+    this.setAttribute('light', parseLight(value));
   }
 
   /** Seed of the idle motion (same seed, same blinks and glances). */

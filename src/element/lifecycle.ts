@@ -4,7 +4,7 @@
  * `ready` promise, the status line, the `load` and `error` events), and failing visibly. It is the
  * element's {@link StageView}: the stage reads it every frame.
  */
-import type { HeadRig, ViewSpec } from '../render/index.js';
+import type { HeadRig, LightPresetName, ViewSpec } from '../render/index.js';
 import { asError } from './events.js';
 import type { HeadShadow } from './shadow.js';
 import { loadSharedHead, stage, type StageView } from './stage.js';
@@ -31,6 +31,8 @@ export interface LifecycleHost {
   camera(): ViewSpec;
   /** The background CSS colour now. */
   background(): string;
+  /** The light preset now; called every frame, so it must not throw. */
+  light(): LightPresetName;
   /** Advances the face by `dt` seconds. */
   step(dt: number): void;
   /** Writes the face into `head`. */
@@ -96,6 +98,11 @@ export class Lifecycle implements StageView {
   /** The element's background colour. */
   get background(): string {
     return this.#host.background();
+  }
+
+  /** The element's light preset. */
+  get light(): LightPresetName {
+    return this.#host.light();
   }
 
   /** Advances the element's face. */

@@ -11,6 +11,7 @@ import {
   loadHead,
   type FaceRenderer,
   type HeadRig,
+  type LightPresetName,
   type ViewSpec,
 } from '../render/index.js';
 
@@ -29,6 +30,8 @@ export interface StageView {
   readonly view: ViewSpec;
   /** CSS colour of the background. */
   readonly background: string;
+  /** Light preset of the view. */
+  readonly light: LightPresetName;
   /** Called when the shared renderer cannot be created (no WebGL). */
   fail(error: Error): void;
 }
@@ -138,6 +141,7 @@ export class SharedStage {
       face.setView(v.view);
       const bg = face.scene.background;
       if (bg && 'setStyle' in bg) bg.setStyle(v.background);
+      if (face.light !== v.light) face.setLight(v.light);
       face.camera.aspect = width / height;
       face.camera.updateProjectionMatrix();
       face.renderer.setViewport(0, 0, width, height);

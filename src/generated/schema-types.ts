@@ -22,6 +22,8 @@ export interface Protocol {
   readonly timing: ProtocolTiming;
   /** Idle blinks, gaze and head motion during trials. */
   readonly idle: boolean;
+  /** Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison). */
+  readonly light?: "studio" | "flat";
   /** Expression ids shown in every condition. */
   readonly expressions: readonly string[];
   readonly conditions: readonly ProtocolCondition[];
@@ -142,6 +144,8 @@ export interface RenderOptions {
   seed?: number;
   idle?: boolean;
   background?: string;
+  /** Light preset: studio (portrait light with soft shadows) or flat (the original look). */
+  light?: "studio" | "flat";
 }
 
 export type RenderStimulus = RenderOptions & {

@@ -132,6 +132,25 @@ describe('examples', () => {
       String(spread),
     ).toBe(true);
 
+    // The light preset: flat differs from the default studio; back to studio looks as before.
+    const first = page.locator('emoface-head').first();
+    await page.evaluate(() => (document.querySelector('emoface-head')!.idle = false));
+    await page.waitForTimeout(1500);
+    const studio = await first.screenshot();
+    const lightAttr = await page.evaluate(() => {
+      const el = document.querySelector('emoface-head')!;
+      el.light = 'flat';
+      return el.getAttribute('light');
+    });
+    expect(lightAttr).toBe('flat');
+    await page.waitForTimeout(300);
+    const flat = await first.screenshot();
+    await page.evaluate(() => (document.querySelector('emoface-head')!.light = 'studio'));
+    await page.waitForTimeout(300);
+    const studioAgain = await first.screenshot();
+    expect(await regionDiff(page, studio, flat, ALL)).toBeGreaterThan(1);
+    expect(await regionDiff(page, studio, studioAgain, ALL)).toBeLessThan(0.3);
+
     // Attributes ⇄ properties.
     const reflected = await page.evaluate(() => {
       const el = document.querySelector('emoface-head')!;

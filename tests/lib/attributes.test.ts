@@ -1,6 +1,14 @@
 import { describe, expect, it } from 'vitest';
 import { EmofaceError } from '../../src/engine/index.js';
-import { formatMood, headUrl, parseDistance, parseMood, parseTiming } from '../../src/element/attributes.js';
+import {
+  OBSERVED_ATTRIBUTES,
+  formatMood,
+  headUrl,
+  parseDistance,
+  parseLight,
+  parseMood,
+  parseTiming,
+} from '../../src/element/attributes.js';
 import { EmofaceHeadElement } from '../../src/element/index.js';
 
 describe('<emoface-head> attribute parsing', () => {
@@ -21,6 +29,15 @@ describe('<emoface-head> attribute parsing', () => {
     expect(() => parseDistance('0')).toThrow(/distance="0" must be a distance in metres > 0/);
     expect(parseDistance(null)).toBe(1);
     expect(() => headUrl(' ', 'heads/', 'http://x/')).toThrow(/male or female or a .glb URL/);
+  });
+
+  it('reads the light preset: studio by default, flat, and names a bad one', () => {
+    expect(OBSERVED_ATTRIBUTES).toContain('light');
+    expect(parseLight(null)).toBe('studio');
+    expect(parseLight('')).toBe('studio');
+    expect(parseLight('flat')).toBe('flat');
+    expect(() => parseLight('spot')).toThrow(EmofaceError);
+    expect(() => parseLight('spot')).toThrow(/light="spot" must be studio or flat/);
   });
 
   it('reads timings', () => {

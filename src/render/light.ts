@@ -1,0 +1,97 @@
+/**
+ * `createLightRig`: applies a light preset ({@link LightPresetName}) to one renderer and scene — the
+ * lights, shadows and tone mapping. `flat` reproduces the original look exactly; `studio` is the portrait
+ * light of ./studio.ts.
+ */
+import {
+  NeutralToneMapping,
+  PCFShadowMap,
+  type Group,
+  type Object3D,
+  type Scene,
+  type WebGLRenderer,
+} from 'three';
+import { DEFAULT_LIGHT, parseLightPreset, type LightPresetName } from './light-preset.js';
+import { createDefaultLights } from './lights.js';
+import { STUDIO, createStudioLights } from './studio.js';
+
+/** The light of one renderer and scene. */
+export interface LightRig {
+  /** The preset in use. */
+  readonly preset: LightPresetName;
+  /** Switches the preset (materials recompile on the next frame). @throws Error for an unknown name. */
+  set(preset: LightPresetName): void;
+  /** Marks `object`'s meshes as casting and receiving shadows (only the studio key casts any). */
+  prepare(object: Object3D): void;
+  /** Rebuilds the lights and their shadow maps (call after the WebGL context was restored). */
+  restore(): void;
+  /** Removes the lights and frees their shadow maps. */
+  dispose(): void;
+}
+
+/** Creates the light rig on `renderer` and `scene` with `preset` (default `'studio'`). */
+export function createLightRig(
+  renderer: WebGLRenderer,
+  scene: Scene,
+  preset: LightPresetName = DEFAULT_LIGHT,
+): LightRig {
+  let current: LightPresetName = parseLightPreset(preset);
+  let lights: Group | null = null;
+  // One light group per preset, made on first use and kept, so that switching back and forth (several
+  // views with different presets on one renderer) allocates nothing.
+  const groups = new Map<LightPresetName, Group>();
+
+  const apply = () => {
+    if (lights) scene.remove(lights);
+    const studio = current === 'studio';
+    lights = groups.get(current) ?? (studio ? createStudioLights() : createDefaultLights());
+    groups.set(current, lights);
+    scene.add(lights);
+    renderer.toneMapping = NeutralToneMapping;
+    renderer.toneMappingExposure = studio ? STUDIO.exposure : 1;
+    renderer.shadowMap.enabled = studio;
+    renderer.shadowMap.type = PCFShadowMap;
+    renderer.shadowMap.needsUpdate = true;
+  };
+  apply();
+
+  return {
+    get preset() {
+      return current;
+    },
+    set(next) {
+      const p = parseLightPreset(next);
+      if (p === current) return;
+      current = p;
+      apply();
+      // Shadow use is part of each material's program; make them recompile.
+      scene.traverse((o) => {
+        const m = (o as { material?: { needsUpdate: boolean } | { needsUpdate: boolean }[] }).material;
+        for (const x of Array.isArray(m) ? m : m ? [m] : []) x.needsUpdate = true;
+      });
+    },
+    prepare(object) {
+      object.traverse((o) => {
+        if ((o as { isMesh?: boolean }).isMesh) o.castShadow = o.receiveShadow = true;
+      });
+    },
+    restore() {
+      if (lights) scene.remove(lights);
+      lights = null;
+      for (const g of groups.values()) disposeShadows(g);
+      groups.clear();
+      apply();
+    },
+    dispose() {
+      if (lights) scene.remove(lights);
+      lights = null;
+      for (const g of groups.values()) disposeShadows(g);
+      groups.clear();
+    },
+  };
+}
+
+/** Frees the shadow maps of a light group's lights. */
+function disposeShadows(group: Group): void {
+  for (const l of group.children) (l as { shadow?: { dispose(): void } }).shadow?.dispose();
+}
