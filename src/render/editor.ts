@@ -23,7 +23,7 @@ import {
   Group,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { createDefaultLights } from './lights.js';
+import { createLightRig } from './light.js';
 
 /** One mesh to show: positions (m, xyz), triangles (null = non-indexed), RGBA base colour. */
 export interface EditorMeshInput {
@@ -94,7 +94,8 @@ export function createEditorView(
   renderer.setPixelRatio(typeof window !== 'undefined' ? window.devicePixelRatio : 1);
   const scene = new Scene();
   scene.background = new Color(0x808080);
-  scene.add(createDefaultLights());
+  // The studio preset every page uses (src/render/light.ts).
+  const light = createLightRig(renderer, scene);
   const axes = new AxesHelper(0.05);
   scene.add(axes);
   const camera = new PerspectiveCamera(25, 1, 0.005, 100);
@@ -141,6 +142,7 @@ export function createEditorView(
         group.add(m);
         return m;
       });
+      light.prepare(group);
     },
     setPositions(i, positions) {
       const m = meshes[i];
@@ -218,6 +220,7 @@ export function createEditorView(
     },
     dispose() {
       controls.dispose();
+      light.dispose();
       renderer.dispose();
     },
   };
