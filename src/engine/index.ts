@@ -65,3 +65,11 @@ export {
   type IdleOptions,
   type IdleState,
 } from './idle.js';
+export {
+  WRINKLE_REGIONS,
+  WRINKLE_SCALE_M,
+  WRINKLE_WEIGHT_COUNT,
+  wrinkleIndex,
+  wrinkleWeights,
+  type WrinkleRegion,
+} from './wrinkles.js';
