@@ -50,6 +50,26 @@ export function mouthInterior(head: HeadBase, rig: Rig): MouthInterior {
   return { interior, cornerZ };
 }
 
+/**
+ * The lip mask softened over the skin's edges (`rounds` of neighbour averaging, each vertex keeping
+ * half its own value), so the vermilion border fades into the skin over a few mm instead of one edge.
+ */
+function softLips(head: HeadBase, rig: Rig, rounds: number): Float64Array {
+  let cur = Float64Array.from(head.skinData.lips, (x) => smoothstep(0.15, 0.85, x));
+  const { start, list } = rig.adjacency;
+  for (let r = 0; r < rounds; r++) {
+    const next = new Float64Array(cur.length);
+    for (let v = 0; v < cur.length; v++) {
+      let sum = 0;
+      for (let k = start[v]!; k < start[v + 1]!; k++) sum += cur[list[k]!]!;
+      const n = start[v + 1]! - start[v]!;
+      next[v] = n > 0 ? 0.5 * cur[v]! + (0.5 * sum) / n : cur[v]!;
+    }
+    cur = next;
+  }
+  return cur;
+}
+
 /** Hair roots darken the skin under them: brows a little per hair, lash roots into a lash line. */
 function hairShade(head: HeadBase, hair: HairPart): Float64Array {
   const shade = new Float64Array(head.skin.source.length);
@@ -64,7 +84,7 @@ function hairShade(head: HeadBase, hair: HairPart): Float64Array {
 /**
  * Linear RGB per skin vertex: the base tone, with subtle variation so the skin does not read as plastic
  * (flushed cheeks and nose, their anchor regions; slightly darker eye sockets, the CC0 lid weights), the
- * lips and the mouth interior from the CC0 masks (darker the deeper), and the brow shadow under the hairs.
+ * lips (their border softened, {@link softLips}) and the mouth interior from the CC0 masks (darker the deeper), and the brow shadow under the hairs.
  */
 export function skinColors(
   head: HeadBase,
@@ -91,11 +111,12 @@ export function skinColors(
   const flushLin = srgbToLinear([s[0] * 0.97, s[1] * 0.8, s[2] * 0.78]);
   const socketLin = srgbToLinear([s[0] * 0.8, s[1] * 0.72, s[2] * 0.7]);
   const P = head.skin.positions;
+  const lips = softLips(head, rig, 2);
   const colors = new Float32Array(3 * nSkin);
   for (let v = 0; v < nSkin; v++) {
     let c = lerp(skinLin, flushLin, 0.35 * Math.max(cheekL(v), cheekR(v)) + 0.25 * nose(v));
     c = lerp(c, socketLin, 0.5 * Math.min(1, head.skinData.upperLid[v]! + head.skinData.lowerLid[v]!));
-    c = lerp(c, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
+    c = lerp(c, lipsLin, lips[v]!);
     const depth = smoothstep(0, 0.04, mouth.cornerZ - P[3 * v + 2]!);
     c = lerp(c, lerp(mouthLin, throatLin, depth), smoothstep(0.2, 0.8, mouth.interior(v)));
     c = lerp(c, browLin, Math.min(0.45, browShade[v]!));

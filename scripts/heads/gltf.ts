@@ -11,6 +11,8 @@ export interface FacePrimitive {
   readonly colors: Float32Array | null;
   readonly indices: Uint16Array | Uint32Array;
   readonly material: MaterialSpec;
+  /** Texture coordinates (two per vertex, 0…1, stored as normalised uint16), or absent for none. */
+  readonly uvs?: Float32Array;
   /** Displacement per target name (same order for every primitive), xyz per vertex, m. */
   readonly targets: ReadonlyMap<string, Float32Array>;
 }
@@ -34,6 +36,8 @@ export interface HeadFile {
   /** Stored as `extras.emoface` on the `Head` node. */
   readonly extras: Record<string, unknown>;
   readonly generator: string;
+  /** Images stored as glTF textures (named; the skin shader finds them by name). */
+  readonly images?: readonly { name: string; mimeType: string; data: Uint8Array }[];
 }
 
 /** Quantisation step of the morph targets (m): normalised int16 over ±1 m (KHR_mesh_quantization). */
@@ -144,9 +148,17 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     return prim;
   };
 
+  for (const im of head.images ?? []) doc.createTexture(im.name).setImage(im.data).setMimeType(im.mimeType);
   const mesh = doc.createMesh('Face');
   for (const p of head.primitives) {
     const prim = primitive(p.positions, p.normals, p.colors, p.indices, p.material);
+    if (p.uvs) {
+      const uv = Uint16Array.from(p.uvs, (x) => Math.round(Math.min(1, Math.max(0, x)) * 65535));
+      prim.setAttribute(
+        'TEXCOORD_0',
+        doc.createAccessor().setType('VEC2').setArray(uv).setNormalized(true).setBuffer(buffer),
+      );
+    }
     for (const name of head.targetNames) {
       const d = p.targets.get(name);
       if (!d) throw new Error(`primitive ${p.name} lacks target ${name}`);

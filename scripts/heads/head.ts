@@ -12,6 +12,7 @@ import { writeHeadGlb } from './gltf.js';
 import { buildHair } from './hair.js';
 import { facePrimitives, splitSkin } from './primitives.js';
 import { buildRig, openEyes } from './rig.js';
+import { skinTextures } from './skin-maps.js';
 import { headPivots, rigJson } from './rig-json.js';
 import type { SourceFiles } from './source.js';
 import {
@@ -120,6 +121,7 @@ export async function buildHead(
     targets,
   });
   const eye = eyeMesh(head, spec);
+  const skin = skinTextures(head, rig, spec.hairSeed);
   const glb = await writeHeadGlb({
     primitives,
     targetNames,
@@ -131,7 +133,9 @@ export async function buildHead(
       frame: 'renderer: +z front, +y up, +x character left',
       pivots: headPivots(head),
       eyeRadius: Number(head.corneaRadius.toFixed(6)),
+      skin: skin.extras,
     },
+    images: skin.images,
     generator: 'emoface scripts/build-heads.ts',
   });
   const rigObject = rigJson({

@@ -7,6 +7,7 @@ import type { HeadBase } from './base.js';
 import { srgbToLinear, type Rgb } from './eyes.js';
 import type { FacePrimitive, MaterialSpec } from './gltf.js';
 import type { HairPart } from './hair.js';
+import { skinUvs } from './skin-uv.js';
 import { mouthParts, type TargetSet } from './targets.js';
 
 const f32 = (a: Float64Array) => Float32Array.from(a);
@@ -112,6 +113,7 @@ export function facePrimitives(o: FaceInput): FacePrimitive[] {
       positions: outer.gather(head.skin.positions),
       normals: outer.gather(skinNormals),
       colors: outer.gather(o.skinColors),
+      uvs: skinUvs(outer.gather(head.skin.positions)),
       indices: outer.indices,
       material: skinMat,
       targets: new Map([...skinTargets].map(([k, d]) => [k, outer.gather(d)])),

@@ -11,7 +11,7 @@ import type { HeadRig } from './head.js';
  * `field` is the engine's packed {@link FeatureField}: 18 features × `[z, x, y]` in Table 1's frame
  * (metres; +z front, +x the character's left, +y down). Each is converted as `toRendererFrame` does,
  * `(x, −y, z)`, inlined here so nothing is allocated; the basis targets are 1 m moves, so the influence
- * is the displacement in metres.
+ * is the displacement in metres. The same field sets the skin's expression wrinkles (`head.skin`).
  */
 export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | ArrayLike<number>): void {
   const inf = head.influences;
@@ -24,6 +24,7 @@ export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | A
     inf[idx[3 * f + 1]!] = -y;
     inf[idx[3 * f + 2]!] = z;
   }
+  head.skin?.update(field);
 }
 
 /**
@@ -41,6 +42,8 @@ export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<s
     head.influences[i] = weights[id]!;
   }
 }
+
+const NO_FIELD: readonly number[] = [];
 
 /** Idle state as plain numbers (radians, renderer frame), matching the engine's `IdleState`. */
 export interface IdleInput {
@@ -68,9 +71,10 @@ export function applyIdle(head: HeadRig, idle: IdleInput): void {
   head.root.rotation.set(idle.headPitch, idle.headYaw, idle.headRoll, 'YXZ');
 }
 
-/** Sets every influence to 0 and the eyes and head to rest. */
+/** Sets every influence and wrinkle to 0 and the eyes and head to rest. */
 export function resetHead(head: HeadRig): void {
   head.influences.fill(0);
+  head.skin?.update(NO_FIELD);
   head.eyes.left.rotation.set(0, 0, 0);
   head.eyes.right.rotation.set(0, 0, 0);
   head.root.rotation.set(0, 0, 0);

@@ -3,6 +3,7 @@
  */
 import { Group, Mesh, Object3D, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
 
 /** Pivots stored in the glb (`Head` node extras), metres, head frame. */
@@ -35,6 +36,8 @@ export interface HeadRig {
   readonly pivots: HeadPivots;
   /** All target names in file order. */
   readonly targetNames: readonly string[];
+  /** The skin's detail and expression wrinkles (absent for heads without skin textures); see skin.ts. */
+  readonly skin?: SkinShading;
 }
 
 /** Thrown when a head file is malformed or lacks a required target. */
@@ -70,7 +73,11 @@ export async function loadHead(source: string | ArrayBuffer): Promise<HeadRig> {
     const where = typeof source === 'string' ? source : `${source.byteLength}-byte buffer`;
     throw new HeadFormatError(`cannot read head ${where}: ${e instanceof Error ? e.message : String(e)}`);
   }
-  return bindHead(gltf.scene);
+  const rig = bindHead(gltf.scene);
+  const extras = (rig.root.getObjectByName(NODE_NAMES.head)?.userData as { emoface?: { skin?: unknown } })
+    .emoface;
+  const skin = await loadSkinShading(gltf.parser, rig.faceMeshes, extras?.skin);
+  return skin ? { ...rig, skin } : rig;
 }
 
 /**

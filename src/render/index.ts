@@ -29,5 +29,6 @@ export {
   type ViewSpec,
 } from './view.js';
 export { createDefaultLights } from './lights.js';
+export { loadSkinShading, setSkinDetail, type SkinLook, type SkinShading } from './skin.js';
 export { createFaceRenderer, type FaceRenderer, type FaceRendererOptions } from './renderer.js';
 export { createAnchorOverlay, type AnchorOverlay } from './overlay.js';

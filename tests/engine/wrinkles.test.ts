@@ -18,7 +18,10 @@ const AXIS = { z: 0, x: 1, y: 2 } as const;
 /** A field with one feature moved along one axis (m). */
 function moved(moves: readonly [FeatureName, keyof typeof AXIS, number][]): Float64Array {
   const f = createField();
-  for (const [name, axis, d] of moves) f[3 * featureIndex(name) + AXIS[axis]] += d;
+  for (const [name, axis, d] of moves) {
+    const i = 3 * featureIndex(name) + AXIS[axis];
+    f[i] = f[i]! + d;
+  }
   return f;
 }
 
