@@ -89,10 +89,10 @@ function glabella(p: P2, m: FaceLandmarks, seed: number): number {
   const side = p[0] >= 0 ? 1 : -1;
   let h = 0;
   for (let k = 0; k < 2; k++) {
-    const s0 = 0.0055 + 0.0045 * k;
+    const s0 = 0.005 + 0.0045 * k;
     const top: P2 = [side * (s0 + 0.002), t0 - 0.011 + 0.004 * k];
     const bottom: P2 = [side * (s0 - 0.0015), t0 + 0.013 - 0.004 * k];
-    h += line(p, top, bottom, 0.0012 - 0.0003 * k, k === 0 ? 1 : 0.6, seed + 7 * k + (side > 0 ? 0 : 3));
+    h += line(p, top, bottom, 0.0017 - 0.0004 * k, k === 0 ? 1 : 0.65, seed + 7 * k + (side > 0 ? 0 : 3));
   }
   return h;
 }

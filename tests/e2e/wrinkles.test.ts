@@ -1,0 +1,99 @@
+/**
+ * Expression wrinkles in real Chromium through the render command: each wrinkle region's crop of a
+ * frontal 1 m render differs from the same head with flat wrinkle maps when, and only when, the
+ * features that drive that region move.
+ */
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { PNG } from 'pngjs';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
+import { resolveHeadFile } from '../../src/cli/render-batch.js';
+import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
+import { writeFlatWrinkleHead } from './flat-wrinkles.js';
+
+type Box = { x0: number; y0: number; x1: number; y1: number };
+const mirror = (b: Box): Box => ({ x0: 1 - b.x1, y0: b.y0, x1: 1 - b.x0, y1: b.y1 });
+
+/** Crops (fractions of a 512 px frontal 1 m render) of each region; "L" is the character's left (image right). */
+const LEFT = {
+  eyeCreases: { x0: 0.6, y0: 0.39, x1: 0.65, y1: 0.45 },
+  nasolabial: { x0: 0.54, y0: 0.52, x1: 0.6, y1: 0.62 },
+};
+const CROPS: Record<string, Box> = {
+  forehead: { x0: 0.4, y0: 0.27, x1: 0.6, y1: 0.34 },
+  glabella: { x0: 0.47, y0: 0.36, x1: 0.53, y1: 0.4 },
+  noseRoot: { x0: 0.47, y0: 0.42, x1: 0.53, y1: 0.47 },
+  eyeCreasesL: LEFT.eyeCreases,
+  eyeCreasesR: mirror(LEFT.eyeCreases),
+  nasolabialL: LEFT.nasolabial,
+  nasolabialR: mirror(LEFT.nasolabial),
+  chin: { x0: 0.47, y0: 0.61, x1: 0.53, y1: 0.67 },
+};
+
+/**
+ * Stimuli and the crops their features should crease (Table 1 at 2.4): surprise raises the brows;
+ * anger lowers and draws them together; disgust raises the nostrils, draws the brows together and
+ * raises the cheeks; joy raises cheeks and lip corners; the surprised MOOD raises the lower lip with
+ * the jaw closed (chin) besides the brows.
+ */
+const CASES: { name: string; job: Partial<StimulusJob>; active: readonly string[] }[] = [
+  { name: 'neutral', job: {}, active: [] },
+  { name: 'surprised', job: { expression: 'surprised' }, active: ['forehead'] },
+  { name: 'angry', job: { expression: 'angry' }, active: ['glabella'] },
+  {
+    name: 'disgusted',
+    job: { expression: 'disgusted' },
+    active: ['glabella', 'noseRoot', 'eyeCreasesL', 'eyeCreasesR', 'nasolabialL', 'nasolabialR'],
+  },
+  {
+    name: 'joy',
+    job: { expression: 'joy' },
+    active: ['eyeCreasesL', 'eyeCreasesR', 'nasolabialL', 'nasolabialR'],
+  },
+  { name: 'surprised mood', job: { mood: 'surprised', moodIntensity: 2.4 }, active: ['forehead', 'chin'] },
+];
+
+/** Mean absolute RGB difference (0–255) inside a box. */
+function diff(a: PNG, b: PNG, box: Box): number {
+  let s = 0,
+    n = 0;
+  for (let y = Math.floor(box.y0 * a.height); y < Math.ceil(box.y1 * a.height); y++)
+    for (let x = Math.floor(box.x0 * a.width); x < Math.ceil(box.x1 * a.width); x++) {
+      const i = 4 * (y * a.width + x);
+      for (let k = 0; k < 3; k++) s += Math.abs(a.data[i + k]! - b.data[i + k]!);
+      n += 3;
+    }
+  return s / n;
+}
+
+let session: RenderSession;
+let dir: string;
+const male = resolveHeadFile('male');
+let flat: string;
+beforeAll(async () => {
+  dir = mkdtempSync(join(tmpdir(), 'emoface-wrinkles-'));
+  flat = join(dir, 'male-flat-wrinkles.glb');
+  writeFlatWrinkleHead(male, flat);
+  session = await openRenderSession([male, flat]);
+}, 180_000);
+afterAll(async () => {
+  await session?.close();
+  if (dir) rmSync(dir, { recursive: true, force: true });
+});
+
+describe('expression wrinkles in the render command', () => {
+  for (const c of CASES) {
+    it(`${c.name}: creases ${c.active.join(', ') || 'nothing'}, and only there`, async () => {
+      const job = { ...defaultJob(), size: 512, idle: false, ...c.job };
+      const a = PNG.sync.read(await session.render(job, male));
+      const b = PNG.sync.read(await session.render(job, flat));
+      for (const [region, box] of Object.entries(CROPS)) {
+        const d = diff(a, b, box);
+        if (c.active.includes(region)) expect(d, `${region} should change`).toBeGreaterThan(0.15);
+        else expect(d, `${region} should not change`).toBe(0);
+      }
+    }, 60_000);
+  }
+});
