@@ -84,7 +84,7 @@ function detailMap(m: FaceLandmarks, n: number, seed: number): Uint8Array {
       const lips = gauss(p, lipsCentre, lipsHalf[0]!, lipsHalf[1]!);
       const perioral = gauss(p, lipsCentre, lipsHalf[0]! * 1.6, lipsHalf[1]! * 2.2);
       const red =
-        0.75 * gauss(q, [m.cheek[0] + 0.004, m.cheek[1] + 0.006], 0.016, 0.014) +
+        0.55 * gauss(q, [m.cheek[0] + 0.004, m.cheek[1] + 0.006], 0.016, 0.014) +
         0.7 * gauss(p, m.nostrils, 0.009, 0.01) +
         0.5 * gauss(q, [Math.abs(m.lipCorner[0]) * 0.62, m.nostrils[1] - 0.003], 0.006, 0.006) +
         0.45 * perioral +

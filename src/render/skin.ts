@@ -33,13 +33,13 @@ export interface SkinLook {
   readonly wrinkleDepth?: number;
   /** How much darker a crease's floor is at full depth, 0…1. Default 0.25. */
   readonly cavity?: number;
-  /** Albedo multiplier where the redness map is 1 (linear RGB). Default [0.93, 0.72, 0.7]. */
+  /** Albedo multiplier where the redness map is 1 (linear RGB). Default [0.95, 0.8, 0.78]. */
   readonly redTint?: readonly [number, number, number];
   /** Mottling amplitude (albedo ±half of it). Default 0.3. */
   readonly mottle?: number;
   /** Pore normal strength. Default 0.8. */
   readonly pores?: number;
-  /** Wrap of the diffuse light per channel (0 = Lambert). Default [0.35, 0.14, 0.08]. */
+  /** Wrap of the diffuse light per channel (0 = Lambert). Default [0.2, 0.07, 0.03]. */
   readonly wrap?: readonly [number, number, number];
 }
 
@@ -73,10 +73,10 @@ interface SkinExtras {
 const DEFAULTS = {
   wrinkleDepth: 1,
   cavity: 0.25,
-  redTint: [0.93, 0.72, 0.7],
+  redTint: [0.95, 0.8, 0.78],
   mottle: 0.3,
   pores: 0.8,
-  wrap: [0.35, 0.14, 0.08],
+  wrap: [0.2, 0.07, 0.03],
 } as const;
 
 async function image(parser: GLTFParser, name: string, repeat: boolean): Promise<Texture> {
