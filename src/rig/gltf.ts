@@ -236,6 +236,13 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
     return prim;
   };
 
+  // A head from the heads build keeps its generated skin textures and uvs (src/render/skin.ts).
+  const skin = (
+    root
+      .listNodes()
+      .find((n) => n.getName() === 'Head')
+      ?.getExtras() as { emoface?: { skin?: unknown } } | undefined
+  )?.emoface?.skin;
   const faceMesh = doc.createMesh('Face');
   source.primitives.forEach((sp, i) => {
     const prim = bake(sp, [0, 0, 0]);
@@ -272,6 +279,7 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
         pivots: { neck: rel(o.neck), eyeLeft: rel(o.eyeLeft), eyeRight: rel(o.eyeRight) },
         eyeRadius: rig.eyeRadius,
         rig: 'emoface rig editor',
+        ...(skin === undefined ? {} : { skin }),
       },
     })
     .addChild(doc.createNode('Face').setMesh(faceMesh))

@@ -70,6 +70,26 @@ describe.each(['male', 'female'])('bundled %s head in the editor', (name) => {
     );
     for (const t of REQUIRED_TARGETS) expect(head.targetNames).toContain(t);
     expect(head.pivots.eyeLeft.x).toBeCloseTo(rigging.eyes().left[0], 5);
+    // The generated skin textures, the skin's uvs and their description survive the export.
+    const out = await io.readBinary(bytes);
+    const names = out
+      .getRoot()
+      .listTextures()
+      .map((t) => t.getName());
+    for (const t of ['SkinDetail', 'SkinPores', 'WrinklesA', 'WrinklesB']) expect(names).toContain(t);
+    const skinPrim = out
+      .getRoot()
+      .listMeshes()
+      .find((m) => m.getName() === 'Face')!
+      .listPrimitives()
+      .find((p) => p.getMaterial()?.getName() === 'Skin')!;
+    expect(skinPrim.getAttribute('TEXCOORD_0')).not.toBeNull();
+    const extras = out
+      .getRoot()
+      .listNodes()
+      .find((n) => n.getName() === 'Head')!
+      .getExtras() as { emoface: { skin?: { textures?: object } } };
+    expect(extras.emoface.skin?.textures).toBeDefined();
   });
 });
 
