@@ -1,7 +1,7 @@
 /**
  * The generated skin textures of a head (CC0 by construction: seeded noise and shapes placed by the
  * head's own anchors, no photographs): a detail map (redness, roughness, mottling), a tiling pore normal
- * map and the two expression wrinkle height maps, encoded (JPEG; the wrinkle heights as PNG, whose
+ * map and the expression wrinkle height map, encoded (JPEG; the wrinkle heights as PNG, whose
  * channels must not bleed into each other), plus the parameters the skin shader needs (stored in the glb
  * as `extras.emoface.skin`).
  */
@@ -11,7 +11,7 @@ import type { HeadBase } from './base.js';
 import { fbm2, hash01 } from './noise.js';
 import type { Rig } from './rig.js';
 import { SKIN_UV, texelMetres, windowMetres } from './skin-uv.js';
-import { WRINKLE_HEIGHT_M, wrinkleMaps, type FaceLandmarks } from './wrinkle-maps.js';
+import { WRINKLE_HEIGHT_M, wrinkleMap, wrinkleSplit, type FaceLandmarks } from './wrinkle-maps.js';
 
 /** Edge of the detail map (texels) over the uv window. */
 export const DETAIL_SIZE = 256;
@@ -178,7 +178,7 @@ function encodePng(rgba: Uint8Array, n: number): Uint8Array {
 /** Builds the skin textures of one head. Deterministic: same head and seed, same bytes. */
 export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextures {
   const m = faceLandmarks(head, rig);
-  const [wa, wb] = wrinkleMaps(m, WRINKLE_SIZE, seed);
+  const wrinkles = wrinkleMap(m, WRINKLE_SIZE, seed);
   const images: SkinImage[] = [
     {
       name: 'SkinDetail',
@@ -186,10 +186,11 @@ export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextur
       data: encodeJpeg(detailMap(m, DETAIL_SIZE, seed), DETAIL_SIZE, 90),
     },
     { name: 'SkinPores', mimeType: 'image/jpeg', data: encodeJpeg(poreMap(PORE_SIZE, seed), PORE_SIZE, 88) },
-    { name: 'WrinklesA', mimeType: 'image/png', data: encodePng(wa, WRINKLE_SIZE) },
-    { name: 'WrinklesB', mimeType: 'image/png', data: encodePng(wb, WRINKLE_SIZE) },
+    { name: 'Wrinkles', mimeType: 'image/png', data: encodePng(wrinkles, WRINKLE_SIZE) },
   ];
   const w = SKIN_UV.window;
+  const split = wrinkleSplit(m);
+  const windowMetres = w.size * SKIN_UV.metresPerUv;
   return {
     images,
     extras: {
@@ -199,10 +200,12 @@ export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextur
       poreTile: PORE_TILE_M,
       wrinkleHeight: WRINKLE_HEIGHT_M,
       wrinkleTexels: WRINKLE_SIZE,
-      textures: { detail: 'SkinDetail', pores: 'SkinPores', wrinklesA: 'WrinklesA', wrinklesB: 'WrinklesB' },
-      wrinkleChannels: [
-        ['forehead', 'glabella', 'noseRoot', 'nasolabial'],
-        ['eyeCreases', 'chin', null, null],
+      textures: { detail: 'SkinDetail', pores: 'SkinPores', wrinkles: 'Wrinkles' },
+      wrinkleChannels: ['forehead|chin', 'glabella|eyeCreases', 'noseRoot', 'nasolabial'],
+      // In window uv: R switches to the chin below v = split[0]; G to the eye creases beyond |u − 0.5| = split[1].
+      wrinkleSplit: [
+        Number(((0.5 + split.splitT / SKIN_UV.metresPerUv - w.v0) / w.size).toFixed(6)),
+        Number((split.splitS / windowMetres).toFixed(6)),
       ],
     },
   };

@@ -112,7 +112,7 @@ function noseRoot(p: P2, m: FaceLandmarks, seed: number): number {
 }
 
 /** The nasolabial fold: a crease from the nose wing past the lip corner, the cheek bulging above it. */
-function nasolabial(p: P2, m: FaceLandmarks): number {
+function nasolabial(p: P2, m: FaceLandmarks, _seed: number): number {
   const q: P2 = [Math.abs(p[0]), p[1]];
   const c = Math.abs(m.lipCorner[0]);
   const ala: P2 = [c * 0.68, m.nostrils[1] - 0.011];
@@ -168,32 +168,36 @@ function chin(p: P2, m: FaceLandmarks, seed: number): number {
 }
 
 /** The wrinkle regions' height functions, in src/engine/wrinkles.ts WRINKLE_REGIONS order. */
-const REGIONS: readonly ((p: P2, m: FaceLandmarks, seed: number) => number)[] = [
-  forehead,
-  glabella,
-  noseRoot,
-  nasolabial,
-  eyeCreases,
-  chin,
-];
+type Height = (p: P2, m: FaceLandmarks, seed: number) => number;
+const REGIONS: readonly Height[] = [forehead, glabella, noseRoot, nasolabial, eyeCreases, chin];
 
 /**
- * The two RGBA wrinkle maps (n × n, 8 bits, 128 = flat): A = forehead, glabella, noseRoot, nasolabial;
- * B = eyeCreases, chin, 0, 0. Row j is v = v0 + (j + 0.5)/n · size (glTF: no flip).
+ * Where two regions share a channel: R holds the forehead above `splitT` and the chin below it; G the
+ * glabella within `splitS` of the midline and the eye creases beyond it (window metres). The regions of
+ * a shared channel are far apart, so one map of 4 channels holds all 6 (half the texture reads).
  */
-export function wrinkleMaps(m: FaceLandmarks, n: number, seed: number): [Uint8Array, Uint8Array] {
-  const a = new Uint8Array(4 * n * n),
-    b = new Uint8Array(4 * n * n);
+export function wrinkleSplit(m: FaceLandmarks): { splitT: number; splitS: number } {
+  return { splitT: m.nostrils[1], splitS: 0.019 };
+}
+
+/**
+ * The RGBA wrinkle map (n × n, 8 bits, 128 = flat): R = forehead | chin, G = glabella | eyeCreases
+ * (split by {@link wrinkleSplit}), B = noseRoot, A = nasolabial. Row j is v = v0 + (j + 0.5)/n · size
+ * (glTF: no flip).
+ */
+export function wrinkleMap(m: FaceLandmarks, n: number, seed: number): Uint8Array {
+  const out = new Uint8Array(4 * n * n);
   const enc = (h: number) => Math.round(128 + 127 * Math.max(-1, Math.min(1, h)));
+  const { splitT, splitS } = wrinkleSplit(m);
+  const [fh, gl, nr, nl, ec, ch] = REGIONS as [Height, Height, Height, Height, Height, Height];
   for (let j = 0; j < n; j++)
     for (let i = 0; i < n; i++) {
       const p = texelMetres(i, j, n);
       const k = 4 * (j * n + i);
-      for (let r = 0; r < 4; r++) a[k + r] = enc(REGIONS[r]!(p, m, seed + 1000 * r));
-      b[k] = enc(REGIONS[4]!(p, m, seed + 4000));
-      b[k + 1] = enc(REGIONS[5]!(p, m, seed + 5000));
-      b[k + 2] = 128;
-      b[k + 3] = 128;
+      out[k] = enc(p[1] < splitT ? fh(p, m, seed) : ch(p, m, seed + 5000));
+      out[k + 1] = enc(Math.abs(p[0]) < splitS ? gl(p, m, seed + 1000) : ec(p, m, seed + 4000));
+      out[k + 2] = enc(nr(p, m, seed + 2000));
+      out[k + 3] = enc(nl(p, m, seed + 3000));
     }
-  return [a, b];
+  return out;
 }

@@ -8,8 +8,8 @@ import { ShaderChunk } from 'three';
 
 /** Declarations added after `#include <common>` of the fragment shader. */
 export const SKIN_FRAGMENT_PARS = /* glsl */ `
-uniform sampler2D emoWrinklesA;
-uniform sampler2D emoWrinklesB;
+uniform sampler2D emoWrinkles;
+uniform vec2 emoSplit;
 uniform vec4 emoWA_L;
 uniform vec4 emoWA_R;
 uniform vec4 emoWB_L;
@@ -21,8 +21,8 @@ uniform vec3 emoRedTint;
 uniform float emoMottle;
 uniform vec3 emoWrap;
 
-float emoHeight( vec2 uv, vec4 wA, vec4 wB ) {
-	return dot( texture2D( emoWrinklesA, uv ) * 2.0 - 1.0, wA ) + dot( texture2D( emoWrinklesB, uv ) * 2.0 - 1.0, wB );
+float emoHeight( vec2 uv, vec4 w ) {
+	return dot( texture2D( emoWrinkles, uv ) * 2.0 - 1.0, w );
 }
 `;
 
@@ -36,13 +36,23 @@ vec4 emoDetail = texture2D( roughnessMap, vRoughnessMapUv );
 float emoLeft = smoothstep( 0.47, 0.53, vRoughnessMapUv.x );
 vec4 emoWA = mix( emoWA_R, emoWA_L, emoLeft );
 vec4 emoWB = mix( emoWB_R, emoWB_L, emoLeft );
-vec2 emoE = vec2( emoTexel, 0.0 );
-float emoHl = emoHeight( vRoughnessMapUv - emoE.xy, emoWA, emoWB );
-float emoHr = emoHeight( vRoughnessMapUv + emoE.xy, emoWA, emoWB );
-float emoHd = emoHeight( vRoughnessMapUv - emoE.yx, emoWA, emoWB );
-float emoHu = emoHeight( vRoughnessMapUv + emoE.yx, emoWA, emoWB );
-vec2 emoGrad = vec2( emoHr - emoHl, emoHu - emoHd ) * emoSlope;
-float emoH = 0.25 * ( emoHl + emoHr + emoHd + emoHu );
+// Shared channels: R is the forehead above emoSplit.x and the chin below; G the glabella near the
+// midline and the eye creases beyond |u − 0.5| = emoSplit.y.
+vec4 emoW = vec4(
+	vRoughnessMapUv.y < emoSplit.x ? emoWA.x : emoWB.y,
+	abs( vRoughnessMapUv.x - 0.5 ) < emoSplit.y ? emoWA.y : emoWB.x,
+	emoWA.z, emoWA.w );
+vec2 emoGrad = vec2( 0.0 );
+float emoH = 0.0;
+if ( dot( emoWA_L + emoWA_R + emoWB_L + emoWB_R, vec4( 1.0 ) ) > 0.0 ) {
+	vec2 emoE = vec2( emoTexel, 0.0 );
+	float emoHl = emoHeight( vRoughnessMapUv - emoE.xy, emoW );
+	float emoHr = emoHeight( vRoughnessMapUv + emoE.xy, emoW );
+	float emoHd = emoHeight( vRoughnessMapUv - emoE.yx, emoW );
+	float emoHu = emoHeight( vRoughnessMapUv + emoE.yx, emoW );
+	emoGrad = vec2( emoHr - emoHl, emoHu - emoHd ) * emoSlope;
+	emoH = 0.25 * ( emoHl + emoHr + emoHd + emoHu );
+}
 diffuseColor.rgb *= mix( vec3( 1.0 ), emoRedTint, emoDetail.r );
 diffuseColor.rgb *= 1.0 + emoMottle * ( emoDetail.b - 0.5 );
 diffuseColor.rgb *= 1.0 - emoCavity * saturate( - emoH );

@@ -11,6 +11,7 @@ import {
   NoColorSpace,
   RepeatWrapping,
   ShaderChunk,
+  Vector2,
   Vector3,
   Vector4,
   type Material,
@@ -67,7 +68,8 @@ interface SkinExtras {
   readonly poreTile: number;
   readonly wrinkleHeight: number;
   readonly wrinkleTexels: number;
-  readonly textures: Readonly<Record<'detail' | 'pores' | 'wrinklesA' | 'wrinklesB', string>>;
+  readonly wrinkleSplit: readonly [number, number];
+  readonly textures: Readonly<Record<'detail' | 'pores' | 'wrinkles', string>>;
 }
 
 const DEFAULTS = {
@@ -90,7 +92,6 @@ async function image(parser: GLTFParser, name: string, repeat: boolean): Promise
   tex.colorSpace = NoColorSpace;
   tex.wrapS = tex.wrapT = repeat ? RepeatWrapping : ClampToEdgeWrapping;
   tex.minFilter = LinearMipmapLinearFilter;
-  tex.anisotropy = 4;
   tex.needsUpdate = true;
   return tex;
 }
@@ -113,11 +114,10 @@ export async function loadSkinShading(
   const ex = extras as SkinExtras | undefined;
   const mesh = faceMeshes.find((m) => (m.material as Material).name === 'Skin');
   if (!ex?.textures || !mesh || !mesh.geometry.getAttribute('uv')) return null;
-  const [detail, pores, wa, wb] = await Promise.all([
+  const [detail, pores, wrinkles] = await Promise.all([
     image(parser, ex.textures.detail, false),
     image(parser, ex.textures.pores, true),
-    image(parser, ex.textures.wrinklesA, false),
-    image(parser, ex.textures.wrinklesB, false),
+    image(parser, ex.textures.wrinkles, false),
   ]);
   const [u0, v0, size] = ex.window;
   detail.repeat.set(1 / size, 1 / size);
@@ -137,8 +137,8 @@ export async function loadSkinShading(
   const rt = look.redTint ?? DEFAULTS.redTint,
     wr = look.wrap ?? DEFAULTS.wrap;
   const uniforms = {
-    emoWrinklesA: { value: wa },
-    emoWrinklesB: { value: wb },
+    emoWrinkles: { value: wrinkles },
+    emoSplit: { value: new Vector2(ex.wrinkleSplit[0], ex.wrinkleSplit[1]) },
     emoWA_L: { value: new Vector4() },
     emoWA_R: { value: new Vector4() },
     emoWB_L: { value: new Vector4() },
@@ -163,7 +163,7 @@ export async function loadSkinShading(
       )
       .replace('#include <lights_physical_pars_fragment>', () => wrappedLightsChunk());
   };
-  mat.customProgramCacheKey = () => 'emoface-skin-1';
+  mat.customProgramCacheKey = () => 'emoface-skin-2';
   mat.needsUpdate = true;
   mesh.material = mat;
 
@@ -185,7 +185,7 @@ export async function loadSkinShading(
     update(field) {
       wrinkleWeights(field, weights);
       const w = weights;
-      // Channels: A = forehead, glabella, noseRoot, nasolabial; B = eyeCreases, chin (see skin-maps.ts).
+      // A = forehead, glabella, noseRoot, nasolabial; B = eyeCreases, chin (channels: skin-shader.ts).
       emoWA_L.value.set(w[0]!, w[2]!, w[4]!, w[6]!);
       emoWA_R.value.set(w[1]!, w[3]!, w[5]!, w[7]!);
       emoWB_L.value.set(w[8]!, w[10]!, 0, 0);

@@ -22,7 +22,7 @@ const LEFT = {
   nasolabial: { x0: 0.54, y0: 0.52, x1: 0.6, y1: 0.62 },
 };
 const CROPS: Record<string, Box> = {
-  forehead: { x0: 0.4, y0: 0.27, x1: 0.6, y1: 0.34 },
+  forehead: { x0: 0.4, y0: 0.27, x1: 0.6, y1: 0.335 },
   glabella: { x0: 0.47, y0: 0.36, x1: 0.53, y1: 0.4 },
   noseRoot: { x0: 0.47, y0: 0.42, x1: 0.53, y1: 0.47 },
   eyeCreasesL: LEFT.eyeCreases,

@@ -76,7 +76,7 @@ describe.each(['male', 'female'])('bundled %s head in the editor', (name) => {
       .getRoot()
       .listTextures()
       .map((t) => t.getName());
-    for (const t of ['SkinDetail', 'SkinPores', 'WrinklesA', 'WrinklesB']) expect(names).toContain(t);
+    for (const t of ['SkinDetail', 'SkinPores', 'Wrinkles']) expect(names).toContain(t);
     const skinPrim = out
       .getRoot()
       .listMeshes()
