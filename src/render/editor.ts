@@ -23,7 +23,9 @@ import {
   Group,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { editorSkin, type EditorSkinInput } from './editor-skin.js';
 import { createDefaultLights } from './lights.js';
+import type { SkinShading } from './skin.js';
 
 /** One mesh to show: positions (m, xyz), triangles (null = non-indexed), RGBA base colour. */
 export interface EditorMeshInput {
@@ -56,6 +58,13 @@ export interface EditorView {
   /** Heat map of weights in [0, 1] on mesh `i` (null = plain colour). */
   setHeat(i: number, weights: Float32Array | null): void;
   setMarkers(markers: readonly EditorMarker[]): void;
+  /**
+   * Shows mesh `i` with the skin detail and expression wrinkles of a head from the heads build (resolves
+   * once the images are decoded); hidden while a heat map is shown.
+   */
+  setSkin(i: number, skin: EditorSkinInput): Promise<void>;
+  /** The wrinkles of a feature field (54 numbers, Table 1 frame `[z, x, y]`, m) on every skin set. */
+  setWrinkles(field: ArrayLike<number>): void;
   /** Points the camera at `target` from +z at `distance` (m). */
   frame(target: readonly [number, number, number], distance: number, yawDeg?: number): void;
   /**
@@ -106,6 +115,9 @@ export function createEditorView(
   scene.add(markers);
   let meshes: Mesh[] = [];
   let bases: Float32Array[] = [];
+  let skins = new Map<Mesh, SkinShading>();
+  const heated = new Set<Mesh>();
+  let wrinkleField: ArrayLike<number> = [];
   const raycaster = new Raycaster();
   const ndc = new Vector2();
   const markerGeometry = new SphereGeometry(1, 12, 8);
@@ -119,6 +131,8 @@ export function createEditorView(
         (m.material as MeshStandardMaterial).dispose();
       }
       group.clear();
+      skins = new Map();
+      heated.clear();
       // glTF base colour factors and COLOR_0 are linear already.
       bases = list.map((l) => {
         const out = new Float32Array(l.positions.length);
@@ -170,6 +184,22 @@ export function createEditorView(
           arr[3 * v + 2] = c.b;
         }
       a.needsUpdate = true;
+      if (weights) heated.add(m);
+      else heated.delete(m);
+      skins.get(m)?.setDetail(!weights);
+    },
+    async setSkin(i, input) {
+      const m = meshes[i];
+      if (!m) return;
+      const skin = await editorSkin(m, input);
+      if (meshes[i] !== m) return; // meshes replaced meanwhile
+      skins.set(m, skin);
+      skin.setDetail(!heated.has(m));
+      skin.update(wrinkleField);
+    },
+    setWrinkles(field) {
+      wrinkleField = field;
+      for (const skin of skins.values()) skin.update(field);
     },
     setMarkers(list) {
       markers.clear();

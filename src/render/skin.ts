@@ -81,18 +81,13 @@ const DEFAULTS = {
   wrap: [0.2, 0.07, 0.03],
 } as const;
 
-async function image(parser: GLTFParser, name: string, repeat: boolean): Promise<Texture> {
+async function image(parser: GLTFParser, name: string): Promise<Texture> {
   const images = (parser.json as { images?: { name?: string }[] }).images ?? [];
   const index = images.findIndex((i) => i.name === name);
   if (index < 0) throw new Error(`head file: extras.emoface.skin names image "${name}", which it lacks`);
   const tex = (await (
     parser as unknown as { loadImageSource(i: number, loader: unknown): Promise<Texture> }
   ).loadImageSource(index, (parser as unknown as { textureLoader: unknown }).textureLoader)) as Texture;
-  tex.flipY = false;
-  tex.colorSpace = NoColorSpace;
-  tex.wrapS = tex.wrapT = repeat ? RepeatWrapping : ClampToEdgeWrapping;
-  tex.minFilter = LinearMipmapLinearFilter;
-  tex.needsUpdate = true;
   return tex;
 }
 
@@ -115,10 +110,43 @@ export async function loadSkinShading(
   const mesh = faceMeshes.find((m) => (m.material as Material).name === 'Skin');
   if (!ex?.textures || !mesh || !mesh.geometry.getAttribute('uv')) return null;
   const [detail, pores, wrinkles] = await Promise.all([
-    image(parser, ex.textures.detail, false),
-    image(parser, ex.textures.pores, true),
-    image(parser, ex.textures.wrinkles, false),
+    image(parser, ex.textures.detail),
+    image(parser, ex.textures.pores),
+    image(parser, ex.textures.wrinkles),
   ]);
+  return skinShadingOn(mesh, { detail, pores, wrinkles }, ex, look);
+}
+
+/** The three decoded skin textures (any colour space; set up by {@link skinShadingOn}). */
+export interface SkinTextureSet {
+  readonly detail: Texture;
+  readonly pores: Texture;
+  readonly wrinkles: Texture;
+}
+
+/**
+ * Puts the detailed skin material on `mesh` (which must have uvs), from decoded textures and the glb's
+ * `extras.emoface.skin`; the mesh's current material becomes {@link SkinShading.plain}.
+ */
+export function skinShadingOn(
+  mesh: Mesh,
+  textures: SkinTextureSet,
+  extras: unknown,
+  look: SkinLook = {},
+): SkinShading {
+  const ex = extras as SkinExtras;
+  const { detail, pores, wrinkles } = textures;
+  for (const [t, repeat] of [
+    [detail, false],
+    [pores, true],
+    [wrinkles, false],
+  ] as const) {
+    t.flipY = false;
+    t.colorSpace = NoColorSpace;
+    t.wrapS = t.wrapT = repeat ? RepeatWrapping : ClampToEdgeWrapping;
+    t.minFilter = LinearMipmapLinearFilter;
+    t.needsUpdate = true;
+  }
   const [u0, v0, size] = ex.window;
   detail.repeat.set(1 / size, 1 / size);
   detail.offset.set(-u0 / size, -v0 / size);

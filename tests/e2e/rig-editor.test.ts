@@ -165,6 +165,11 @@ describe('rig editor', () => {
     const s = await hooks(page, (h) => h.state());
     expect(s.placed).toBe(18);
     expect(s.fromFile).toHaveLength(18);
+    // Without a heat map the preview shows the head's skin detail and expression wrinkles.
+    await page.selectOption('#heat', 'off');
+    await page.click('button[data-expression=surprised]');
+    await page.waitForTimeout(500); // the skin images decode asynchronously
+    await page.screenshot({ path: `${DIR}/rig-editor-bundled-surprised.png` });
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -8,6 +8,7 @@ import type { EditorMarker, EditorView } from '../../render/editor.js';
 import { bounds } from '../../rig/mesh.js';
 import type { EditorStore } from '../actions.js';
 import { expressionMix, heatWeights, posedPositions, type BlinkShape } from '../pose.js';
+import { skinInputs, tableField } from '../skin-input.js';
 import { currentFeature, type EditorState } from '../state.js';
 
 /** True when `next` differs from `last` in any entry (`Object.is`); remembers `next`. */
@@ -58,6 +59,9 @@ export function mountView(store: EditorStore, view: EditorView, canvas: HTMLCanv
         })),
       );
       frameHead(view, L.mesh.positions);
+      skinInputs(L.source).forEach((input, i) => {
+        if (input) void view.setSkin(i, input).then(() => view.render());
+      });
       dirty = true;
     }
     if (markersChanged([s.anchors, current])) {
@@ -82,6 +86,7 @@ export function mountView(store: EditorStore, view: EditorView, canvas: HTMLCanv
       const disp = s.rigging ? expressionMix(s.intensities) : [];
       const shape = s.rigging && s.blink > 0 ? blink!.shape : null;
       posedPositions(source, s.rigging, disp, s.blink, shape).forEach((p, i) => view.setPositions(i, p));
+      view.setWrinkles(tableField(disp));
       dirty = true;
     }
     if (dirty) view.render();
