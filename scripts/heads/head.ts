@@ -13,6 +13,7 @@ import { buildHair } from './hair.js';
 import { normalTargets } from './normals.js';
 import { facePrimitives, splitSkin } from './primitives.js';
 import { buildRig, openEyes } from './rig.js';
+import { skinTextures } from './skin-maps.js';
 import { headPivots, rigJson } from './rig-json.js';
 import type { SourceFiles } from './source.js';
 import {
@@ -122,6 +123,7 @@ export async function buildHead(
     normalTargets: normalTargets(head, hair, targets),
   });
   const eye = eyeMesh(head, spec);
+  const skin = skinTextures(head, rig, spec.hairSeed);
   const glb = await writeHeadGlb({
     primitives,
     targetNames,
@@ -133,7 +135,9 @@ export async function buildHead(
       frame: 'renderer: +z front, +y up, +x character left',
       pivots: headPivots(head),
       eyeRadius: Number(head.corneaRadius.toFixed(6)),
+      skin: skin.extras,
     },
+    images: skin.images,
     generator: 'emoface scripts/build-heads.ts',
   });
   const rigObject = rigJson({

@@ -38,5 +38,6 @@ export {
 } from './light-preset.js';
 export { STUDIO, createStudioLights } from './studio.js';
 export { createLightRig, type LightRig } from './light.js';
+export { loadSkinShading, setSkinDetail, type SkinLook, type SkinShading } from './skin.js';
 export { createFaceRenderer, type FaceRenderer, type FaceRendererOptions } from './renderer.js';
 export { createAnchorOverlay, type AnchorOverlay } from './overlay.js';

@@ -6,6 +6,7 @@
 import { Color, PerspectiveCamera, SRGBColorSpace, Scene, Vector3, WebGLRenderer } from 'three';
 import type { HeadRig } from './head.js';
 import { createLightRig } from './light.js';
+import { setSkinDetail } from './skin.js';
 import type { LightPresetName } from './light-preset.js';
 import { FIELD_OF_VIEW_DEG, VIEW_TARGET, placeCamera, type ViewSpec } from './view.js';
 
@@ -97,12 +98,15 @@ export function createFaceRenderer(
     },
     setLight(next) {
       light.set(next);
+      // `flat` is the whole earlier look: its lights and the plain vertex-colour skin.
+      if (head) setSkinDetail(head, light.preset !== 'flat');
     },
     setHead(next) {
       if (head) scene.remove(head.root);
       head = next;
       if (head) {
         light.prepare(head.root);
+        setSkinDetail(head, light.preset !== 'flat');
         scene.add(head.root);
       }
       updateCamera();
