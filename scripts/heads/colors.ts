@@ -50,6 +50,29 @@ export function mouthInterior(head: HeadBase, rig: Rig): MouthInterior {
   return { interior, cornerZ };
 }
 
+/**
+ * The wet, pink tissue where the lids touch the eyeball, 0…1 per skin vertex: the lid margins (skin
+ * within 2 mm of the cornea sphere, in front of the eye centre) and, strongest, the caruncle at the
+ * inner corner (towards the nose).
+ */
+export function wetMargin(head: HeadBase): (v: number) => number {
+  const P = head.skin.positions;
+  const r = head.corneaRadius;
+  return (v) => {
+    let best = 0;
+    for (const c of [head.eyeCentres.left, head.eyeCentres.right]) {
+      const dx = P[3 * v]! - c[0],
+        dy = P[3 * v + 1]! - c[1],
+        dz = P[3 * v + 2]! - c[2];
+      if (dz <= 0) continue;
+      const near = 1 - smoothstep(0.0005, 0.002, Math.hypot(dx, dy, dz) - r);
+      const medial = smoothstep(0.004, 0.011, -Math.sign(c[0]) * dx);
+      best = Math.max(best, near * (0.35 + 0.55 * medial));
+    }
+    return best;
+  };
+}
+
 /** Hair roots darken the skin under them: brows a little per hair, lash roots into a lash line. */
 function hairShade(head: HeadBase, hair: HairPart): Float64Array {
   const shade = new Float64Array(head.skin.source.length);
@@ -91,10 +114,14 @@ export function skinColors(
   const flushLin = srgbToLinear([s[0] * 0.97, s[1] * 0.8, s[2] * 0.78]);
   const socketLin = srgbToLinear([s[0] * 0.8, s[1] * 0.72, s[2] * 0.7]);
   const P = head.skin.positions;
+  const caruncleLin = srgbToLinear([0.78, 0.45, 0.45]);
+  const lidMargin = wetMargin(head);
   const colors = new Float32Array(3 * nSkin);
   for (let v = 0; v < nSkin; v++) {
     let c = lerp(skinLin, flushLin, 0.35 * Math.max(cheekL(v), cheekR(v)) + 0.25 * nose(v));
-    c = lerp(c, socketLin, 0.5 * Math.min(1, head.skinData.upperLid[v]! + head.skinData.lowerLid[v]!));
+    // Socket shade: mostly above the eye (the brow shades it in ordinary light), little below it.
+    c = lerp(c, socketLin, Math.min(1, 0.5 * head.skinData.upperLid[v]! + 0.15 * head.skinData.lowerLid[v]!));
+    c = lerp(c, caruncleLin, lidMargin(v));
     c = lerp(c, lipsLin, smoothstep(0.15, 0.85, head.skinData.lips[v]!));
     const depth = smoothstep(0, 0.04, mouth.cornerZ - P[3 * v + 2]!);
     c = lerp(c, lerp(mouthLin, throatLin, depth), smoothstep(0.2, 0.8, mouth.interior(v)));

@@ -28,6 +28,24 @@ export interface EyeStyle {
   readonly iris: Rgb;
   readonly irisInner: Rgb;
   readonly sclera: Rgb;
+  /**
+   * Baked shading of the sclera, 0…1 (default 0): how much darker and redder it gets towards the eye
+   * corners (polar angle beyond the iris) and under the upper lid, where the socket and the lid shade it.
+   */
+  readonly scleraShade?: number;
+}
+
+/** The sclera's colour at polar angle `a` from the front and azimuth `phi` (0 = +x, π/2 = up). */
+function scleraAt(style: EyeStyle, aIris: number, a: number, phi: number): Rgb {
+  const k = style.scleraShade ?? 0;
+  if (k === 0) return style.sclera;
+  const t = (a - aIris) / (Math.PI / 2 - aIris);
+  const side = Math.min(1, Math.max(0, t)) ** 1.2;
+  const top = Math.max(0, Math.sin(phi)) ** 2 * Math.min(1, Math.max(0, (a - aIris * 0.6) / aIris));
+  const dark = 1 - k * (0.45 * side + 0.3 * top);
+  const red = k * 0.5 * side;
+  const c = style.sclera;
+  return [c[0] * dark * (1 + 0.15 * red), c[1] * dark * (1 - 0.1 * red), c[2] * dark * (1 - 0.15 * red)];
 }
 
 const SEGMENTS = 40;
@@ -47,18 +65,19 @@ export function buildEye(style: EyeStyle): EyeMesh {
   // edges (two rings at almost the same angle) to keep the edges sharp.
   const black: Rgb = [0.005, 0.005, 0.005];
   const limbus: Rgb = [style.iris[0] * 0.35, style.iris[1] * 0.35, style.iris[2] * 0.35];
-  const rings: [number, Rgb][] = [
+  const rings: [number, Rgb | null][] = [
     [0, black],
     [aPupil * 0.98, black],
     [aPupil * 1.02, style.irisInner],
     [aPupil + (aIris - aPupil) * 0.45, style.iris],
     [aIris * 0.93, style.iris],
     [aIris * 0.985, limbus],
-    [aIris * 1.02, style.sclera],
+    [aIris * 1.02, null],
   ];
+  // Sclera rings (null: coloured per vertex by scleraAt).
   for (let k = 1; k <= 14; k++) {
     const a = aIris * 1.02 + ((Math.PI - aIris * 1.02) * k) / 14;
-    rings.push([a, style.sclera]);
+    rings.push([a, null]);
   }
   const radiusAt = (a: number) => {
     if (a >= aCornea) return style.radius;
@@ -77,7 +96,7 @@ export function buildEye(style: EyeStyle): EyeMesh {
       const dir = [Math.sin(a) * Math.cos(phi), Math.sin(a) * Math.sin(phi), Math.cos(a)];
       pos.push(dir[0]! * r, dir[1]! * r, dir[2]! * r);
       nrm.push(dir[0]!, dir[1]!, dir[2]!);
-      col.push(...c);
+      col.push(...(c ?? scleraAt(style, aIris, a, phi)));
     }
   });
   // Triangles: pole fans at both ends, quads between rings.

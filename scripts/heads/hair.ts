@@ -1,8 +1,8 @@
 /**
- * Eyebrows and upper eyelashes, generated as thin tapered strips (the CC0 data has neither as usable
+ * Eyebrows, upper and lower eyelashes and the upper lash line, generated as thin tapered strips (the CC0 data has neither as usable
  * geometry). Every hair is bound to the skin triangle under its root (barycentric weights), so each
  * morph target moves it exactly as it moves the skin there: brows follow the brow anchors, lashes
- * follow the upper lid, including the blink.
+ * follow the lids, including the blink.
  */
 import { castFromFront, vertexNormals } from '../../src/rig/geometry.js';
 import type { Part } from './base.js';
@@ -129,6 +129,8 @@ export interface HairOptions {
   readonly browHairs: number;
   /** Upper lashes per eye. */
   readonly lashes: number;
+  /** Lower lashes per eye (shorter, finer, pointing down). */
+  readonly lowerLashes: number;
   /** Seed of the hair layout (same seed → same hairs). */
   readonly seed: number;
   /** Brow hair length scale (1 = 7 mm at the inner end). */
@@ -136,7 +138,7 @@ export interface HairOptions {
 }
 
 /**
- * Generates brows and upper lashes for both eyes.
+ * Generates brows, upper lashes with their lash line, and lower lashes for both eyes.
  * @param eyeCentres eyeball centres (m, head frame)
  * @param eyeRadius cornea radius (m), lashes start on the lid margin just in front of it
  */
@@ -185,21 +187,30 @@ export function buildHair(
     // Upper lashes along the lid margin: scan up from the eye centre until the ray meets skin in
     // front of the cornea; that first skin point is the margin.
     out.current = 1;
-    const lashCount = options.lashes;
-    for (let h = 0; h < lashCount; h++) {
-      const s = (h + 0.5 + (rand() - 0.5) * 0.6) / lashCount;
-      const xr = c[0]! + side * (-0.0125 + 0.0265 * s);
-      let root: Root | null = null;
-      for (let yy = c[1]! - 0.004; yy < c[1]! + 0.014; yy += 0.0002) {
+    const margin = (xr: number, dir: 1 | -1): Root | null => {
+      for (let k = 0; k < 90; k++) {
+        const yy = c[1]! + dir * (-0.004 + 0.0002 * k);
         const r = rootAt(skin, normals, xr, yy);
         if (!r) continue;
         const dz = r.point[2] - c[2]!;
         const dist = Math.hypot(r.point[0] - c[0]!, r.point[1] - c[1]!, dz);
-        if (dist > eyeRadius + 0.0002 && r.point[1] > c[1]! - 0.002 && dot(r.normal, [0, -1, 0]) > -0.2) {
-          root = r;
-          break;
-        }
+        // The lower lid lies closer against the eyeball than the upper one.
+        const clear = dir > 0 ? eyeRadius + 0.0002 : eyeRadius - 0.0003;
+        if (
+          dist > clear &&
+          dz > 0 &&
+          dir * (r.point[1] - c[1]!) > -0.002 &&
+          dot(r.normal, [0, -dir, 0]) > -0.2
+        )
+          return r;
       }
+      return null;
+    };
+    const lashCount = options.lashes;
+    for (let h = 0; h < lashCount; h++) {
+      const s = (h + 0.5 + (rand() - 0.5) * 0.6) / lashCount;
+      const xr = c[0]! + side * (-0.0125 + 0.0265 * s);
+      const root = margin(xr, 1);
       if (!root) continue;
       const edge = 1 - Math.abs(2 * s - 1);
       const len = (0.0035 + 0.004 * Math.sqrt(edge)) * (0.85 + 0.3 * rand());
@@ -208,12 +219,42 @@ export function buildHair(
       const pts: V3[] = [0, 0.5, 1].map((f) => {
         const up = (0.1 + 0.9 * f * f) * len * 0.8;
         return [
-          root!.point[0] + fwd[0] * f * len * 0.8,
-          root!.point[1] + up - 0.0003 + 0.0003 * (1 - f),
-          root!.point[2] + 0.0002 + fwd[2] * f * len * 0.65,
+          root.point[0] + fwd[0] * f * len * 0.8,
+          root.point[1] + up - 0.0003 + 0.0003 * (1 - f),
+          root.point[2] + 0.0002 + fwd[2] * f * len * 0.65,
         ];
       });
       out.add(root, pts, [0.00022, 0.00015, 0]);
+    }
+    // The lash line: the roots of a real upper lash row are dense enough to draw a dark line along the
+    // margin; short strips lying along it, each bound to the skin under its start.
+    const lineCount = 30;
+    for (let h = 0; h < lineCount; h++) {
+      const s0 = (h + 0.5) / lineCount;
+      const at = (s: number) => c[0]! + side * (-0.0115 + 0.0245 * s);
+      const a = margin(at(s0), 1),
+        b = margin(at(s0 + 1.6 / lineCount), 1);
+      if (!a || !b) continue;
+      const lift = (p: V3): V3 => [p[0], p[1] + 0.0001, p[2] + 0.00035];
+      const edge = 1 - Math.abs(2 * s0 - 1);
+      // Facing the front (the margin's own normal faces down, which would show the strip edge-on).
+      const facing: Root = { ...a, normal: [0, 0, 1] };
+      out.add(facing, [lift(a.point), lift(b.point)], [0.00018 + 0.00022 * Math.sqrt(edge), 0.00018]);
+    }
+    // Lower lashes: the same scan downwards; fewer, shorter and finer, pointing down and forward.
+    for (let h = 0; h < options.lowerLashes; h++) {
+      const s = (h + 0.5 + (rand() - 0.5) * 0.6) / options.lowerLashes;
+      const xr = c[0]! + side * (-0.008 + 0.021 * s);
+      const root = margin(xr, -1);
+      if (!root) continue;
+      const edge = 1 - Math.abs(2 * s - 1);
+      const len = (0.0018 + 0.0018 * Math.sqrt(edge)) * (0.8 + 0.4 * rand());
+      const pts: V3[] = [0, 0.5, 1].map((f) => [
+        root.point[0] + side * 0.15 * f * len,
+        root.point[1] - (0.15 + 0.85 * f * f) * len * 0.8 + 0.0002 * (1 - f),
+        root.point[2] + 0.0002 + f * len * 0.55,
+      ]);
+      out.add(root, pts, [0.00012, 0.00008, 0]);
     }
   }
   return out.build();

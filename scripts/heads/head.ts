@@ -10,6 +10,7 @@ import { mouthInterior, skinColors } from './colors.js';
 import { buildEye, srgbToLinear, type Rgb } from './eyes.js';
 import { writeHeadGlb } from './gltf.js';
 import { buildHair } from './hair.js';
+import type { LidOpening } from '../../src/rig/lids.js';
 import { facePrimitives, splitSkin } from './primitives.js';
 import { buildRig, openEyes } from './rig.js';
 import { headPivots, rigJson } from './rig-json.js';
@@ -33,6 +34,13 @@ export interface HeadSpec {
   readonly brow: Rgb;
   readonly iris: Rgb;
   readonly irisInner: Rgb;
+  /**
+   * Lid rotation applied to the hm08 neutral (rad at lid weight 1; scripts/heads/rig.ts `openEyes`),
+   * chosen so the resting aperture is an adult's: measured on a 1 m frontal render at the pupil, the
+   * upper lid margin 4 mm above the pupil centre (MRD1; over the top 2 mm of the iris) and the lower
+   * one 5.5 mm below it (MRD2; at the bottom of the iris).
+   */
+  readonly eyeOpening: LidOpening;
   readonly hairSeed: number;
   readonly browHairs: number;
   readonly browLength: number;
@@ -49,6 +57,7 @@ export const HEADS: readonly HeadSpec[] = [
     brow: [0.27, 0.19, 0.13],
     iris: [0.33, 0.42, 0.5],
     irisInner: [0.42, 0.38, 0.24],
+    eyeOpening: { upper: 0.125, lower: -0.02 },
     hairSeed: 1,
     browHairs: 170,
     browLength: 1.1,
@@ -62,6 +71,7 @@ export const HEADS: readonly HeadSpec[] = [
     brow: [0.33, 0.22, 0.15],
     iris: [0.36, 0.24, 0.13],
     irisInner: [0.45, 0.32, 0.15],
+    eyeOpening: { upper: 0.018, lower: -0.01 },
     hairSeed: 2,
     browHairs: 150,
     browLength: 0.9,
@@ -77,7 +87,10 @@ function eyeMesh(head: HeadBase, spec: HeadSpec) {
     pupilRadius: 0.0018,
     iris: srgbToLinear(spec.iris),
     irisInner: srgbToLinear(spec.irisInner),
-    sclera: srgbToLinear([0.9, 0.87, 0.85]),
+    // A real sclera in ordinary light is a light grey-white (L* ≈ 74), not paper white; it darkens and
+    // reddens towards the corners and under the upper lid (scleraShade).
+    sclera: srgbToLinear([0.74, 0.71, 0.68]),
+    scleraShade: 1,
   });
 }
 
@@ -88,11 +101,12 @@ export async function buildHead(
   expressions: ExpressionSource,
 ): Promise<{ glb: Uint8Array; rig: object }> {
   const head = buildHeadBase(files, spec.macroTargets);
-  openEyes(head);
+  openEyes(head, spec.eyeOpening);
   const rig = buildRig(head);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: spec.browHairs,
-    lashes: 48,
+    lashes: 70,
+    lowerLashes: 22,
     seed: spec.hairSeed,
     browLength: spec.browLength,
   });
@@ -138,6 +152,7 @@ export async function buildHead(
     name: spec.name,
     description: spec.description,
     macroTargets: spec.macroTargets,
+    eyeOpening: spec.eyeOpening,
     head,
     rig,
     outerIndex: outer.local,

@@ -2,10 +2,10 @@
 import { BASIS_AXES, BLINK_TARGETS } from '../../src/render/names.js';
 import type { LidAngles } from '../../src/rig/blink.js';
 import { WEIGHT_EPSILON } from '../../src/rig/falloff.js';
+import type { LidOpening } from '../../src/rig/lids.js';
 import type { RegionSettings } from '../../src/rig/params.js';
 import { NECK_CUT_Y, type HeadBase, type MacroTarget } from './base.js';
 import type { Anchor, Rig } from './rig.js';
-import { EYE_OPENING } from './rig.js';
 import { FILES_USED, WHEEL } from './source.js';
 
 /** Rounds to `digits` decimals (default 6). */
@@ -53,6 +53,8 @@ export interface RigJsonInput {
   readonly name: string;
   readonly description: string;
   readonly macroTargets: readonly MacroTarget[];
+  /** The lid rotation that gave the neutral its resting aperture (rad at lid weight 1). */
+  readonly eyeOpening: LidOpening;
   readonly head: HeadBase;
   readonly rig: Rig;
   /** Index in the outer skin primitive per skin vertex (the glb's numbering). */
@@ -87,7 +89,7 @@ export function rigJson(o: RigJsonInput): object {
     eyeRadius: Number(head.eyeRadius.toFixed(6)),
     corneaRadius: Number(head.corneaRadius.toFixed(6)),
     neckCutY: NECK_CUT_Y,
-    eyeOpening: { ...EYE_OPENING },
+    eyeOpening: { upper: o.eyeOpening.upper, lower: o.eyeOpening.lower },
     source: {
       wheel: WHEEL.name,
       version: WHEEL.version,

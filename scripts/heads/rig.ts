@@ -80,15 +80,13 @@ export function lidWeights(head: HeadBase): LidWeights {
   return disjointLids(head.skin.positions, head.skinData.upperLid, head.skinData.lowerLid);
 }
 
-/** Lid rotation (rad, at lid weight 1) applied to the neutral mesh to open the hm08 eyes a little. */
-export const EYE_OPENING: LidOpening = Object.freeze({ upper: 0.09, lower: 0.03 });
-
 /**
- * Opens the eyes of the neutral mesh: upper-lid vertices rotate up by `upper` × weight and lower-lid
- * vertices down by `lower` × weight about the horizontal axis through the eyeball centre (the hm08
- * default lids cover a third of the iris, which looks sleepy and leaves no room for Table 1's lid moves).
+ * Opens or closes the eyes of the neutral mesh to a natural resting aperture: upper-lid vertices rotate
+ * up by `upper` × weight and lower-lid vertices down by `lower` × weight (negative: the other way)
+ * about the horizontal axis through the eyeball centre. The bundled heads' openings are per head
+ * (`HeadSpec.eyeOpening`, scripts/heads/head.ts): hm08's own lids differ between the macro targets.
  */
-export function openEyes(head: HeadBase, opening: LidOpening = EYE_OPENING): void {
+export function openEyes(head: HeadBase, opening: LidOpening): void {
   rotateLids(head.skin.positions, lidWeights(head), head.eyeCentres, opening);
 }
 
