@@ -39,8 +39,10 @@ export interface EyeStyle {
 function scleraAt(style: EyeStyle, aIris: number, a: number, phi: number): Rgb {
   const k = style.scleraShade ?? 0;
   if (k === 0) return style.sclera;
-  const t = (a - aIris) / (Math.PI / 2 - aIris);
-  const side = Math.min(1, Math.max(0, t)) ** 1.2;
+  // The visible sclera lies between the limbus and about 60° from the front; the socket shades it
+  // more the farther it is from the cornea.
+  const t = Math.min(1, Math.max(0, (a - aIris * 1.05) / (1.05 - aIris)));
+  const side = t * t * (3 - 2 * t);
   const top = Math.max(0, Math.sin(phi)) ** 2 * Math.min(1, Math.max(0, (a - aIris * 0.6) / aIris));
   const dark = 1 - k * (0.45 * side + 0.3 * top);
   const red = k * 0.5 * side;
