@@ -2,6 +2,7 @@
  * The four primitives of the `Face` mesh: the outer skin, the brow hairs and lashes, the mouth (upper
  * teeth, lower teeth, tongue) and the mouth interior, each with its morph targets.
  */
+import { smoothstep } from '../../src/rig/falloff.js';
 import { vertexNormals } from '../../src/rig/geometry.js';
 import type { HeadBase } from './base.js';
 import { srgbToLinear, type Rgb } from './eyes.js';
@@ -55,7 +56,12 @@ export function splitSkin(
   return { outer: skinSubset(skinIdx), cavity: skinSubset(cavityTris) };
 }
 
-/** The mouth primitive's geometry: teeth with ivory crowns within 9 mm of the biting edge, gum pink beyond; tongue red. */
+/**
+ * The mouth primitive's geometry: teeth with ivory crowns within 9 mm of the biting edge, gum pink
+ * beyond, both darkening towards the back (to 40 % at 2.5 cm behind the front teeth: the occlusion the
+ * lips and cheeks leave there, as the renderer draws no shadows inside the mouth); the tongue red (a
+ * darker tongue shows the material's grazing-angle sheen as a grey film).
+ */
 function mouthGeometry(head: HeadBase) {
   const parts = mouthParts(head);
   const mouthCount = parts.reduce((s, p) => s + p.source.length, 0);
@@ -67,14 +73,18 @@ function mouthGeometry(head: HeadBase) {
   parts.forEach((p, i) => {
     positions.set(p.positions, 3 * offset);
     normals.set(vertexNormals(p.positions, p.indices), 3 * offset);
-    const ivory = srgbToLinear([0.86, 0.83, 0.76]),
+    const ivory = srgbToLinear([0.9, 0.87, 0.8]),
       gum = srgbToLinear([0.62, 0.3, 0.3]),
       tongue = srgbToLinear([0.55, 0.22, 0.24]);
     const ys = Array.from({ length: p.source.length }, (_, v) => p.positions[3 * v + 1]!);
+    const zs = Array.from({ length: p.source.length }, (_, v) => p.positions[3 * v + 2]!);
     const edge = i === 0 ? Math.min(...ys) : Math.max(...ys);
+    const front = Math.max(...zs);
     for (let v = 0; v < p.source.length; v++) {
       const crown = Math.abs(ys[v]! - edge) < 0.009;
-      colors.set(i === 2 ? tongue : crown ? ivory : gum, 3 * (offset + v));
+      const c = i === 2 ? tongue : crown ? ivory : gum;
+      const shade = i === 2 ? 1 : 1 - 0.6 * smoothstep(0.004, 0.025, front - zs[v]!);
+      colors.set([c[0] * shade, c[1] * shade, c[2] * shade], 3 * (offset + v));
     }
     p.indices.forEach((k) => indices.push(k + offset));
     offset += p.source.length;
