@@ -15,7 +15,7 @@ import { DirectionalLight, Group, HemisphereLight } from 'three';
 /** Studio settings: numbers a reader may want to tune, in one place. */
 export const STUDIO = Object.freeze({
   /** Key light: colour, intensity, direction (towards the light, from the head). */
-  key: { color: 0xfff0e2, intensity: 3.0, direction: [0.6, 0.6, 0.55] as const },
+  key: { color: 0xfff0e2, intensity: 3.0, direction: [0.5, 0.8, 0.5] as const },
   /** Fill light (no shadows). */
   fill: { color: 0xe3ebff, intensity: 0.45, direction: [-0.9, 0.05, 0.6] as const },
   /** Rim light from behind (no shadows). */
