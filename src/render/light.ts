@@ -12,6 +12,7 @@ import {
   type WebGLRenderer,
 } from 'three';
 import { DEFAULT_LIGHT, parseLightPreset, type LightPresetName } from './light-preset.js';
+import { occludeEyes, type EyeOcclusion } from './eye-occlusion.js';
 import { createDefaultLights } from './lights.js';
 import { STUDIO, createStudioLights } from './studio.js';
 
@@ -21,7 +22,10 @@ export interface LightRig {
   readonly preset: LightPresetName;
   /** Switches the preset (materials recompile on the next frame). @throws Error for an unknown name. */
   set(preset: LightPresetName): void;
-  /** Marks `object`'s meshes as casting and receiving shadows (only the studio key casts any). */
+  /**
+   * Marks `object`'s meshes as casting and receiving shadows (only the studio key casts any) and gives its
+   * eyeballs the studio's socket occlusion of the ambient ({@link occludeEyes}).
+   */
   prepare(object: Object3D): void;
   /** Rebuilds the lights and their shadow maps (call after the WebGL context was restored). */
   restore(): void;
@@ -40,6 +44,8 @@ export function createLightRig(
   // One light group per preset, made on first use and kept, so that switching back and forth (several
   // views with different presets on one renderer) allocates nothing.
   const groups = new Map<LightPresetName, Group>();
+  // The eyeballs' socket occlusion of the ambient: studio only (1, no change, in flat).
+  const eyes: EyeOcclusion = { uniform: { value: 1 } };
 
   const apply = () => {
     if (lights) scene.remove(lights);
@@ -49,6 +55,7 @@ export function createLightRig(
     scene.add(lights);
     renderer.toneMapping = NeutralToneMapping;
     renderer.toneMappingExposure = studio ? STUDIO.exposure : 1;
+    eyes.uniform.value = studio ? STUDIO.eyeAmbientOcclusion : 1;
     renderer.shadowMap.enabled = studio;
     renderer.shadowMap.type = PCFShadowMap;
     renderer.shadowMap.needsUpdate = true;
@@ -74,6 +81,7 @@ export function createLightRig(
       object.traverse((o) => {
         if ((o as { isMesh?: boolean }).isMesh) o.castShadow = o.receiveShadow = true;
       });
+      occludeEyes(object, eyes);
     },
     restore() {
       if (lights) scene.remove(lights);

@@ -21,9 +21,14 @@ export const STUDIO = Object.freeze({
   /** Rim light from behind (no shadows). */
   rim: { color: 0xffffff, intensity: 1.2, direction: [-0.25, 0.6, -1] as const },
   /** Shadow map of the key: size (texels, square), half-width of its frustum (m), PCF radius (texels). */
-  shadow: { mapSize: 1024, halfWidth: 0.15, radius: 6, bias: -0.0002, normalBias: 0.0008 },
+  shadow: { mapSize: 768, halfWidth: 0.15, radius: 4.5, bias: -0.0002, normalBias: 0.0008 },
   /** Ambient: hemisphere light sky and ground colours and intensity. */
   ambient: { sky: 0xf4f1ec, ground: 0x6b6259, intensity: 0.85 },
+  /**
+   * Factor on the eyeballs' ambient (hemisphere) light, 0…1: the brow, lids and nose hide about half the
+   * sky from the exposed sclera (./eye-occlusion.ts).
+   */
+  eyeAmbientOcclusion: 0.5,
   /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
   exposure: 1,
 });
