@@ -252,6 +252,8 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
     let brotli = 0;
     let headBytes = 0;
     let headGzip = 0;
+    let headServed = 0;
+    let raw = 0;
     const headFiles: string[] = [];
     for (const req of first.requests) {
       const path = decodeURIComponent(new URL(req.url).pathname);
@@ -263,7 +265,9 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
       }
       const headers = req.bytes - req.body;
       const gz = gzipSync(body, { level: 9 }).length;
+      raw += body.length + headers;
       if (path.endsWith('.glb')) {
+        headServed += req.bytes;
         headBytes += body.length;
         headGzip += gz;
         headFiles.push(join(dist, path));
@@ -286,7 +290,7 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
         value: first.bytes / MB,
         unit: 'MB',
         goal: { op: '<=', value: 1.5 },
-        detail: `${first.requests.length} requests, headers included, ${encoded} of them compressed by the server (Content-Encoding): ${list}; the two heads are ${(headBytes / MB).toFixed(3)} MB uncompressed`,
+        detail: `${first.requests.length} requests, headers included, ${encoded} of them compressed by the server (Content-Encoding), bytes on the wire as Playwright counts them (encoded body + headers): ${list}. The two heads: ${(headServed / MB).toFixed(3)} MB as served, ${(headBytes / MB).toFixed(3)} MB raw; the whole page raw (the same files uncompressed + the same headers) ${(raw / MB).toFixed(3)} MB`,
         digits: 3,
       },
       {
