@@ -146,7 +146,9 @@ async function coldLoad(base: string, id: string): Promise<Load> {
     page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
     const requests: Load['requests'] = [];
     const pending: Promise<void>[] = [];
-    page.on('requestfinished', (req) =>
+    // blob: and data: URLs (the glbs' embedded textures, decoded by the loader) are not transferred.
+    page.on('requestfinished', (req) => {
+      if (/^(blob|data):/.test(req.url())) return;
       pending.push(
         Promise.all([req.sizes(), req.response()]).then(([s, res]) => {
           requests.push({
@@ -156,8 +158,8 @@ async function coldLoad(base: string, id: string): Promise<Load> {
             encoding: res?.headers()['content-encoding'] ?? 'identity',
           });
         }),
-      ),
-    );
+      );
+    });
     await page.goto(`${base}/study.html?pilot=1&participant=${id}`);
     await page.check('input[name=consent]');
     await page.click('button:not([disabled])');
