@@ -46,7 +46,7 @@ export async function benchObserve(o: BenchOptions): Promise<Figure[]> {
     return [
       {
         id: 'observe.batchSeconds',
-        section: '6 observe',
+        section: '9 observe',
         label: `observer: the ${count}-stimulus set, whole command`,
         value: median(runs),
         unit: 's',
