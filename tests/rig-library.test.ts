@@ -133,6 +133,13 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(rig.regions.BrowInnerLeft.midlineFade).toBe(0.016);
     expect(rig.regions.BrowOuterLeft.midlineFade).toBeUndefined();
   });
+
+  it('reads the bundled heads’ falloff plateau back into the editor (importRig)', () => {
+    const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
+    expect(rig.regions.Nostrils.falloff).toBe(BUNDLED_REGIONS.Nostrils.falloff);
+    expect(rig.regions.Nostrils.falloff).toBeGreaterThan(0);
+    expect(rig.regions.CheekLeft.falloff).toBe(0);
+  });
 });
 
 describe('lids.ts', () => {

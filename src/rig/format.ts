@@ -140,7 +140,7 @@ export function importRig(json: unknown): ImportedRig {
         regions[f] = {
           radius: r['radius'],
           peak: r['peak'],
-          falloff: 0,
+          falloff: typeof r['falloff'] === 'number' ? r['falloff'] : 0,
           side: SIDES.includes(r['side'] as RegionSide) ? (r['side'] as RegionSide) : 'both',
           avoidLids: r['avoidLids'] === true,
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
