@@ -173,11 +173,13 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
           )
           .join('\n'),
     );
-    // Issue 14's goal: median ≤ 2°, p99 ≤ 10°. The median holds; the p99 does not yet at the mouth
-    // corners, where two anchors' regions overlap and the skin turns 40–70°: the product of their
+    // Issue 14's goal: median ≤ 2°, p99 ≤ 10°. The median holds; the p99 holds for 6 of 10 expressions
+    // per head, not yet for joy, angry and disgusted (and afraid on the male head) at the mouth corners
+    // and the glabella, where two anchors' regions overlap and the skin turns 40–70°: the product of their
     // displacement gradients (second order) is beyond what linear blending of targets can carry. Guarded
-    // here at 45° (without folded-over triangles, whose recomputed normal is not a surface's).
+    // here at 30° (measured ≤ 25.4°; without folded-over triangles, whose recomputed normal is not a
+    // surface's).
     for (const r of rows) expect(r.median, r.id).toBeLessThanOrEqual(2);
-    for (const r of rows) expect(r.unfolded.p99, r.id).toBeLessThanOrEqual(45);
+    for (const r of rows) expect(r.unfolded.p99, r.id).toBeLessThanOrEqual(30);
   });
 });

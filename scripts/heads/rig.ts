@@ -23,6 +23,7 @@ import { disjointLids, rotateLids, type LidOpening, type LidWeights } from '../.
 import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
 import { geodesicWeights, sideOf } from '../../src/rig/weights.js';
 import { lidFade, midlineFactor, smoothstep } from '../../src/rig/falloff.js';
+import { smoothWeights, type SmoothSettings } from '../../src/rig/smooth.js';
 import { bandFade, broadField, type Coupling } from '../../src/rig/response.js';
 import type { HeadBase, Part } from './base.js';
 
@@ -121,6 +122,35 @@ export const LIP_COUPLING = Object.freeze({
  * corners: 1 within the first, 0 beyond the second.
  */
 export const CANTHUS_FADE: readonly [number, number] = [0.006, 0.016];
+
+/**
+ * Laplacian smoothing of each region's weights after the falloff, the fades and the bone masks (src/rig/
+ * smooth.ts: rounds of a 0.5 step towards the neighbours' mean, the anchor vertex pinned, the region never
+ * growing): the steep gradients where a region fades over the lids, at the midline or at a bone mask's
+ * edge spread out, so at 2.4 the skin between two regions is compressed evenly instead of folding over.
+ * Not for the lip corners (their anchor is at the region's sharpest point, the mouth corner; smoothing
+ * there pinches the skin around it), the nostrils (their plateau carries the upper lip up with the nose),
+ * the inner brows and the lids (smoothed, they fold less but anger and sadness read less well to the
+ * machine observer: the glabella bunches and the lid margins move less sharply).
+ * Rounds count mesh edges (hm08's ≈ 2–4 mm on the face).
+ */
+export const SMOOTHING = Object.freeze({
+  rounds: 60,
+  step: 0.5,
+  unsmoothed: ['LipCorner', 'Nostrils', 'BrowInner', 'LidUpper', 'LidLower'],
+});
+
+/**
+ * The cheeks fade over the eyelids by half their lid weight (from 0 at lid weight 0 to 1 at lid weight 1,
+ * instead of 0.5): the lower lid's skin below the margin yields to the cheek raise, as a real lower lid
+ * does, and the margin itself stays put.
+ */
+export const CHEEK_LID_SCALE = 0.5;
+
+const smoothFor = (f: FeatureName): SmoothSettings => ({
+  rounds: SMOOTHING.unsmoothed.includes(f.replace(/Left$|Right$/, '')) ? 0 : SMOOTHING.rounds,
+  step: SMOOTHING.step,
+});
 
 /** Places the 18 anchors and computes their regions on the neutral head. */
 export function buildRig(head: HeadBase): Rig {
@@ -258,9 +288,19 @@ export function buildRig(head: HeadBase): Rig {
           : params.side === 'lower'
             ? (v: number) => !upperFace(v)
             : () => true;
-      skinWeights = geodesicWeights(P, adj, a, allowed, params, sideOf(feature), lidWeight);
+      const lidScale = feature.startsWith('Cheek') ? CHEEK_LID_SCALE : 1;
+      skinWeights = geodesicWeights(
+        P,
+        adj,
+        a,
+        allowed,
+        params,
+        sideOf(feature),
+        (v) => lidScale * lidWeight(v),
+      );
     }
     skinWeights = exactAtAnchor(skinWeights, a, params.peak);
+    skinWeights = smoothWeights(skinWeights, adj, [a], smoothFor(feature));
     return {
       feature,
       skinVertex: a,
