@@ -177,7 +177,7 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
     // per head, not yet for joy, angry and disgusted (and afraid on the male head) at the mouth corners
     // and the glabella, where two anchors' regions overlap and the skin turns 40–70°: the product of their
     // displacement gradients (second order) is beyond what linear blending of targets can carry. Guarded
-    // here at 30° (measured ≤ 25.4°; without folded-over triangles, whose recomputed normal is not a
+    // here at 30° (measured ≤ 24.5°; without folded-over triangles, whose recomputed normal is not a
     // surface's).
     for (const r of rows) expect(r.median, r.id).toBeLessThanOrEqual(2);
     for (const r of rows) expect(r.unfolded.p99, r.id).toBeLessThanOrEqual(30);

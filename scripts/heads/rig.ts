@@ -131,12 +131,15 @@ export const CANTHUS_FADE: readonly [number, number] = [0.006, 0.016];
  * Not for the lip corners (their anchor is at the region's sharpest point, the mouth corner; smoothing
  * there pinches the skin around it), the nostrils (their plateau carries the upper lip up with the nose),
  * the inner brows and the lids (smoothed, they fold less but anger and sadness read less well to the
- * machine observer: the glabella bunches and the lid margins move less sharply).
+ * machine observer: the glabella bunches and the lid margins move less sharply). The cheeks get only
+ * `cheekRounds`: with the anchor pinned, more rounds lower the rest of the 26 mm joy raise and leave a
+ * cone of skin at the anchor (fewer fold-overs, but a visible crease and no bunching under the eyes).
  * Rounds count mesh edges (hm08's ≈ 2–4 mm on the face).
  */
 export const SMOOTHING = Object.freeze({
   rounds: 60,
   step: 0.5,
+  cheekRounds: 10,
   unsmoothed: ['LipCorner', 'Nostrils', 'BrowInner', 'LidUpper', 'LidLower'],
 });
 
@@ -148,7 +151,11 @@ export const SMOOTHING = Object.freeze({
 export const CHEEK_LID_SCALE = 0.5;
 
 const smoothFor = (f: FeatureName): SmoothSettings => ({
-  rounds: SMOOTHING.unsmoothed.includes(f.replace(/Left$|Right$/, '')) ? 0 : SMOOTHING.rounds,
+  rounds: SMOOTHING.unsmoothed.includes(f.replace(/Left$|Right$/, ''))
+    ? 0
+    : f.startsWith('Cheek')
+      ? SMOOTHING.cheekRounds
+      : SMOOTHING.rounds,
   step: SMOOTHING.step,
 });
 
