@@ -15,6 +15,10 @@
  * - Eyelids use the CC0 orbicularis03 (upper) and orbicularis04 (lower) weights made disjoint:
  *   upper = max(0, w03 − w04) / max, lower = max(0, w04 − w03) / max.
  * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
+ * - Then each region but the lip corners', nostrils', inner brows' and lids' is Laplacian-smoothed with
+ *   its anchor vertex pinned ({@link SMOOTHING}, src/rig/smooth.ts), so it meets its neighbours without
+ *   steep weight gradients (fewer fold-overs at 2.4); the cheeks fade over the lids by half their lid
+ *   weight ({@link CHEEK_LID_SCALE}).
  */
 import { FEATURES, type FeatureName } from '../../src/engine/index.js';
 import { cleanWeight, exactAtAnchor } from '../../src/rig/falloff.js';
