@@ -13,7 +13,13 @@ import { weldPrimitives, nearestVertex, type PrimitiveGeometry } from '../src/ri
 import { BUNDLED_REGIONS, DEFAULT_REGIONS, type RegionSettings } from '../src/rig/params.js';
 import { importRig } from '../src/rig/format.js';
 import { combineTargets } from '../src/rig/targets.js';
-import { computeWeights, geodesicWeights, type AnchorPositions, type Vec3 } from '../src/rig/weights.js';
+import {
+  computeWeights,
+  finishRegion,
+  geodesicWeights,
+  type AnchorPositions,
+  type Vec3,
+} from '../src/rig/weights.js';
 
 /** A flat 0.16 × 0.2 m grid in z = 0 (2 mm cells), x from −0.08 to 0.08, y from −0.12 to 0.08. */
 function grid(): PrimitiveGeometry {
@@ -99,14 +105,21 @@ describe('geodesicWeights (the one region formula)', () => {
       for (let v = 0; v < n; v++) lidSum[v]! += editor[f]![v]!;
     for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const) {
       // The call scripts/heads/rig.ts makes, with the editor's lid weights as the lid weight.
-      const heads = geodesicWeights(
-        P,
+      const seed = nearestVertex(mesh, a[f]);
+      const scale = regions[f].lidFadeScale ?? 1;
+      const heads = finishRegion(
+        geodesicWeights(
+          P,
+          mesh.adjacency,
+          seed,
+          () => true,
+          regions[f],
+          1,
+          (v) => scale * lidSum[v]!,
+        ),
         mesh.adjacency,
-        nearestVertex(mesh, a[f]),
-        () => true,
+        seed,
         regions[f],
-        1,
-        (v) => lidSum[v]!,
       );
       expect(editor[f], f).toEqual(heads);
       expect(
@@ -139,6 +152,28 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(rig.regions.Nostrils.falloff).toBe(BUNDLED_REGIONS.Nostrils.falloff);
     expect(rig.regions.Nostrils.falloff).toBeGreaterThan(0);
     expect(rig.regions.CheekLeft.falloff).toBe(0);
+  });
+
+  it('gives the editor the bundled smoothing: defaults, and read back from a bundled rig (importRig)', () => {
+    expect(DEFAULT_REGIONS.CheekLeft.smoothRounds).toBe(10);
+    expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBe(0.5);
+    expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
+    const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
+    expect(rig.regions.CheekLeft.smoothRounds).toBe(10);
+    expect(rig.regions.CheekLeft.lidFadeScale).toBe(0.5);
+    expect(rig.regions.BrowOuterLeft.smoothRounds).toBe(60);
+    expect(() =>
+      importRig({
+        ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
+        anchors: [
+          {
+            feature: 'Jaw',
+            position: [0, 0, 0],
+            region: { kind: 'geodesic', radius: 0.01, peak: 1, smoothRounds: 1.5 },
+          },
+        ],
+      }),
+    ).toThrow(/smoothRounds = 1.5, expected an integer ≥ 0/);
   });
 });
 

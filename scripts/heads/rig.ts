@@ -16,18 +16,17 @@
  *   upper = max(0, w03 − w04) / max, lower = max(0, w04 − w03) / max.
  * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
  * - Then each region but the lip corners', nostrils', inner brows' and lids' is Laplacian-smoothed with
- *   its anchor vertex pinned ({@link SMOOTHING}, src/rig/smooth.ts), so it meets its neighbours without
- *   steep weight gradients (fewer fold-overs at 2.4); the cheeks fade over the lids by half their lid
- *   weight ({@link CHEEK_LID_SCALE}).
+ *   its anchor vertex pinned (`smoothRounds` in src/rig/params.ts BUNDLED_REGIONS, src/rig/smooth.ts), so
+ *   it meets its neighbours without steep weight gradients (fewer fold-overs at 2.4); the cheeks fade
+ *   over the lids by half their lid weight (`lidFadeScale`).
  */
 import { FEATURES, type FeatureName } from '../../src/engine/index.js';
-import { cleanWeight, exactAtAnchor } from '../../src/rig/falloff.js';
+import { cleanWeight } from '../../src/rig/falloff.js';
 import { adjacency, castFromFront, type Adjacency } from '../../src/rig/geometry.js';
 import { disjointLids, rotateLids, type LidOpening, type LidWeights } from '../../src/rig/lids.js';
 import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
-import { geodesicWeights, sideOf } from '../../src/rig/weights.js';
+import { finishRegion, geodesicWeights, sideOf } from '../../src/rig/weights.js';
 import { lidFade, midlineFactor, smoothstep } from '../../src/rig/falloff.js';
-import { smoothWeights, type SmoothSettings } from '../../src/rig/smooth.js';
 import { bandFade, broadField, type Coupling } from '../../src/rig/response.js';
 import type { HeadBase, Part } from './base.js';
 
@@ -126,42 +125,6 @@ export const LIP_COUPLING = Object.freeze({
  * corners: 1 within the first, 0 beyond the second.
  */
 export const CANTHUS_FADE: readonly [number, number] = [0.006, 0.016];
-
-/**
- * Laplacian smoothing of each region's weights after the falloff, the fades and the bone masks (src/rig/
- * smooth.ts: rounds of a 0.5 step towards the neighbours' mean, the anchor vertex pinned, the region never
- * growing): the steep gradients where a region fades over the lids, at the midline or at a bone mask's
- * edge spread out, so at 2.4 the skin between two regions is compressed evenly instead of folding over.
- * Not for the lip corners (their anchor is at the region's sharpest point, the mouth corner; smoothing
- * there pinches the skin around it), the nostrils (their plateau carries the upper lip up with the nose),
- * the inner brows and the lids (smoothed, they fold less but anger and sadness read less well to the
- * machine observer: the glabella bunches and the lid margins move less sharply). The cheeks get only
- * `cheekRounds`: with the anchor pinned, more rounds lower the rest of the 26 mm joy raise and leave a
- * cone of skin at the anchor (fewer fold-overs, but a visible crease and no bunching under the eyes).
- * Rounds count mesh edges (hm08's ≈ 2–4 mm on the face).
- */
-export const SMOOTHING = Object.freeze({
-  rounds: 60,
-  step: 0.5,
-  cheekRounds: 10,
-  unsmoothed: ['LipCorner', 'Nostrils', 'BrowInner', 'LidUpper', 'LidLower'],
-});
-
-/**
- * The cheeks fade over the eyelids by half their lid weight (from 0 at lid weight 0 to 1 at lid weight 1,
- * instead of 0.5): the lower lid's skin below the margin yields to the cheek raise, as a real lower lid
- * does, and the margin itself stays put.
- */
-export const CHEEK_LID_SCALE = 0.5;
-
-const smoothFor = (f: FeatureName): SmoothSettings => ({
-  rounds: SMOOTHING.unsmoothed.includes(f.replace(/Left$|Right$/, ''))
-    ? 0
-    : f.startsWith('Cheek')
-      ? SMOOTHING.cheekRounds
-      : SMOOTHING.rounds,
-  step: SMOOTHING.step,
-});
 
 /** Places the 18 anchors and computes their regions on the neutral head. */
 export function buildRig(head: HeadBase): Rig {
@@ -299,7 +262,7 @@ export function buildRig(head: HeadBase): Rig {
           : params.side === 'lower'
             ? (v: number) => !upperFace(v)
             : () => true;
-      const lidScale = feature.startsWith('Cheek') ? CHEEK_LID_SCALE : 1;
+      const lidScale = params.lidFadeScale ?? 1;
       skinWeights = geodesicWeights(
         P,
         adj,
@@ -310,8 +273,7 @@ export function buildRig(head: HeadBase): Rig {
         (v) => lidScale * lidWeight(v),
       );
     }
-    skinWeights = exactAtAnchor(skinWeights, a, params.peak);
-    skinWeights = smoothWeights(skinWeights, adj, [a], smoothFor(feature));
+    skinWeights = finishRegion(skinWeights, adj, a, params);
     return {
       feature,
       skinVertex: a,

@@ -287,7 +287,7 @@ export interface RigPivots {
   eyeRight: RigVec3;
 }
 
-/** One region's parameters (src/rig/params.ts `RegionSettings`): weight at surface distance d from the anchor = peak for d ≤ falloff·R, then peak·(1−t²)² with t = (d − falloff·R)/(R − falloff·R), 0 past R; × the lid fade (avoidLids) × the midline fade (midlineFade). */
+/** One region's parameters (src/rig/params.ts `RegionSettings`): weight at surface distance d from the anchor = peak for d ≤ falloff·R, then peak·(1−t²)² with t = (d − falloff·R)/(R − falloff·R), 0 past R; × the lid fade (avoidLids) × the midline fade (midlineFade); then smoothed (smoothRounds). */
 export interface RigRegionParams {
   /** How the weights are made: geodesic from these parameters; jaw-bones / lid-bones from the CC0 skin weights (bundled heads; only peak applies). Absent = geodesic. */
   kind?: "geodesic" | "jaw-bones" | "lid-bones";
@@ -303,6 +303,10 @@ export interface RigRegionParams {
   avoidLids?: boolean;
   /** Weight fades to 0 at the midline over this distance (m). */
   midlineFade?: number;
+  /** Rounds of Laplacian smoothing of the weights with the anchor vertex pinned (src/rig/smooth.ts, step 0.5). Absent = none. */
+  smoothRounds?: number;
+  /** Share of the lid weight the lid fade uses (the cheeks: 0.5). Absent = 1. */
+  lidFadeScale?: number;
 }
 
 export interface RigBlink {
@@ -364,6 +368,8 @@ export interface RigBundled {
       /** Largest straight-line distance from the anchor to a moved skin vertex (m). */
       extent: number;
       kind: unknown;
+      smoothRounds?: unknown;
+      lidFadeScale?: unknown;
     };
     targets: [string, string, string];
   }[];
@@ -396,6 +402,9 @@ export interface RigEditor {
       falloff: unknown;
       side: unknown;
       avoidLids: unknown;
+      midlineFade?: unknown;
+      smoothRounds?: unknown;
+      lidFadeScale?: unknown;
     };
     /** geodesic: computed from the region; file: kept from the source glb's basis targets. */
     weights: "geodesic" | "file";

@@ -62,6 +62,27 @@ export function editorRigJson(o: {
   };
 }
 
+/** A region's smoothing settings as the rig JSON records them (absent: none, full lid fade). */
+function smoothing(
+  r: Record<string, unknown>,
+  i: number,
+): Pick<RegionSettings, 'smoothRounds' | 'lidFadeScale'> {
+  const rounds = r['smoothRounds'];
+  const scale = r['lidFadeScale'];
+  if (rounds !== undefined && !(Number.isInteger(rounds) && (rounds as number) >= 0))
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.smoothRounds = ${JSON.stringify(rounds)}, expected an integer ≥ 0`,
+    );
+  if (scale !== undefined && !(typeof scale === 'number' && scale > 0 && scale <= 1))
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.lidFadeScale = ${JSON.stringify(scale)}, expected 0 < x ≤ 1`,
+    );
+  return {
+    ...(typeof rounds === 'number' && rounds > 0 ? { smoothRounds: rounds } : {}),
+    ...(typeof scale === 'number' ? { lidFadeScale: scale } : {}),
+  };
+}
+
 /** A rig read back for editing. */
 export interface ImportedRig {
   readonly anchors: AnchorPositions;
@@ -132,6 +153,7 @@ export function importRig(json: unknown): ImportedRig {
         side,
         avoidLids: r['avoidLids'] === true,
         ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
+        ...smoothing(r, i),
       };
       if (e['weights'] === 'file') fromFile.add(f);
     } else {
@@ -144,6 +166,7 @@ export function importRig(json: unknown): ImportedRig {
           side: SIDES.includes(r['side'] as RegionSide) ? (r['side'] as RegionSide) : 'both',
           avoidLids: r['avoidLids'] === true,
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
+          ...smoothing(r, i),
         };
       fromFile.add(f);
     }

@@ -39,7 +39,18 @@ export interface RegionSettings {
    * regions do not push the midline skin across each other (inner brows in anger). Absent = no fade.
    */
   readonly midlineFade?: number;
+  /**
+   * Rounds of Laplacian smoothing of the weights with the anchor pinned (src/rig/smooth.ts, step
+   * {@link SMOOTH_STEP}), so the skin between a strongly moved anchor and the region's edge stretches
+   * evenly instead of folding where the falloff or a fade is steep. Absent = none.
+   */
+  readonly smoothRounds?: number;
+  /** The share of the lid weight the lid fade uses, (0, 1] (the cheeks yield less to the lower lid). Absent = 1. */
+  readonly lidFadeScale?: number;
 }
+
+/** Step towards the neighbours' mean per smoothing round ({@link RegionSettings.smoothRounds}). */
+export const SMOOTH_STEP = 0.5;
 
 /** A geodesic region of the bundled heads (by default falloff 0: peak·(1 − (d/R)²)²). */
 const bundled = (
@@ -80,26 +91,41 @@ const lid = (side: 'upper' | 'lower'): RegionSettings => ({
   avoidLids: false,
 });
 
+/**
+ * Smoothing of the bundled regions ({@link RegionSettings.smoothRounds}; rounds count mesh edges, hm08's
+ * ≈ 2–4 mm on the face): 60 for the jaw, lips and outer brows; 10 for the cheeks, which also fade over
+ * the lower lid by half its weight, so the lid's skin below the margin yields to the cheek raise as a
+ * real lower lid does. None for the lip corners (their anchor is the region's sharpest point; smoothing
+ * pinches the skin around it), the nostrils (their plateau carries the upper lip up with the nose), the
+ * inner brows and the lids (smoothed, they fold less but anger and sadness read less well to the
+ * machine observer). See docs/heads.md.
+ */
+const smoothed = (r: RegionSettings, smoothRounds: number, lidFadeScale?: number): RegionSettings => ({
+  ...r,
+  smoothRounds,
+  ...(lidFadeScale !== undefined ? { lidFadeScale } : {}),
+});
+
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
-  Jaw: jaw,
+  Jaw: smoothed(jaw, 60),
   Nostrils: bundled(0.05, 1, 'upper', undefined, 0.4),
-  LipLowerLeft: bundled(0.02, 1, 'lower'),
-  LipLowerRight: bundled(0.02, 1, 'lower'),
-  LipUpperLeft: bundled(0.02, 1, 'upper'),
-  LipUpperRight: bundled(0.02, 1, 'upper'),
+  LipLowerLeft: smoothed(bundled(0.02, 1, 'lower'), 60),
+  LipLowerRight: smoothed(bundled(0.02, 1, 'lower'), 60),
+  LipUpperLeft: smoothed(bundled(0.02, 1, 'upper'), 60),
+  LipUpperRight: smoothed(bundled(0.02, 1, 'upper'), 60),
   LipCornerLeft: bundled(0.042, 1, 'both'),
   LipCornerRight: bundled(0.042, 1, 'both'),
-  CheekLeft: bundled(0.045, 1, 'upper'),
-  CheekRight: bundled(0.045, 1, 'upper'),
+  CheekLeft: smoothed(bundled(0.045, 1, 'upper'), 10, 0.5),
+  CheekRight: smoothed(bundled(0.045, 1, 'upper'), 10, 0.5),
   LidLowerLeft: lid('lower'),
   LidLowerRight: lid('lower'),
   LidUpperLeft: lid('upper'),
   LidUpperRight: lid('upper'),
   BrowInnerLeft: bundled(0.04, 0.55, 'upper', 0.016),
   BrowInnerRight: bundled(0.04, 0.55, 'upper', 0.016),
-  BrowOuterLeft: bundled(0.045, 1, 'upper'),
-  BrowOuterRight: bundled(0.045, 1, 'upper'),
+  BrowOuterLeft: smoothed(bundled(0.045, 1, 'upper'), 60),
+  BrowOuterRight: smoothed(bundled(0.045, 1, 'upper'), 60),
 });
 
 /** The mirror partner of each feature (midline features map to themselves). */
@@ -168,6 +194,8 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     side: r.side,
     avoidLids: r.avoidLids,
     ...(r.midlineFade !== undefined ? { midlineFade: r.midlineFade } : {}),
+    ...(r.smoothRounds ? { smoothRounds: r.smoothRounds } : {}),
+    ...(r.lidFadeScale !== undefined ? { lidFadeScale: r.lidFadeScale } : {}),
   };
 }
 

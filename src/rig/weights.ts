@@ -13,10 +13,11 @@
  * (mesh.ts `follow`). Pure: no three.js, no DOM.
  */
 import { FEATURES, type FeatureName } from '../engine/index.js';
-import { cleanWeight, falloffWeight, lidFade, midlineFactor } from './falloff.js';
+import { cleanWeight, exactAtAnchor, falloffWeight, lidFade, midlineFactor } from './falloff.js';
 import { surfaceDistance, type Adjacency } from './geometry.js';
 import { nearestVertex, type WeldedMesh } from './mesh.js';
-import { isLid, type RegionSettings } from './params.js';
+import { SMOOTH_STEP, isLid, type RegionSettings } from './params.js';
+import { smoothWeights } from './smooth.js';
 
 /** A point in the head frame (m). */
 export type Vec3 = readonly [number, number, number];
@@ -32,6 +33,23 @@ export type WeightMap = Record<FeatureName, Float32Array>;
 
 /** +1 for a feature on the character's left (x > 0), −1 otherwise (the side its midline fade keeps). */
 export const sideOf = (f: FeatureName): 1 | -1 => (f.endsWith('Left') ? 1 : -1);
+
+/**
+ * The last steps of every region, for the bundled heads and the editor alike: the anchor vertex at
+ * exactly the region's peak (so it moves exactly peak × its Table 1 vector), then `smoothRounds` of
+ * smoothing with the anchor pinned (src/rig/smooth.ts).
+ */
+export function finishRegion(
+  weights: Float32Array,
+  adj: Adjacency,
+  anchor: number,
+  region: RegionSettings,
+): Float32Array {
+  return smoothWeights(exactAtAnchor(weights, anchor, region.peak), adj, [anchor], {
+    rounds: region.smoothRounds ?? 0,
+    step: SMOOTH_STEP,
+  });
+}
 
 /**
  * One geodesic region: per vertex, falloff(d) × lid fade × midline fade, cleaned (falloff.ts), where d is
@@ -125,8 +143,14 @@ export function regionWeights(
       ? () => true
       : (v: number) =>
           v === seed || (side === 'upper' ? P[3 * v + 1]! >= splitY(v) : P[3 * v + 1]! < splitY(v));
-  const fade = lidSum && !isLid(feature) ? (v: number) => lidSum[v]! : null;
-  const w = geodesicWeights(P, mesh.adjacency, seed, allowed, region, sideOf(feature), fade, lines.midlineX);
+  const scale = region.lidFadeScale ?? 1;
+  const fade = lidSum && !isLid(feature) ? (v: number) => scale * lidSum[v]! : null;
+  const w = finishRegion(
+    geodesicWeights(P, mesh.adjacency, seed, allowed, region, sideOf(feature), fade, lines.midlineX),
+    mesh.adjacency,
+    seed,
+    region,
+  );
   // Unconnected parts near the skin (brows, lashes, teeth) move with the skin vertex under them.
   const follow = mesh.follow;
   for (let v = 0; v < follow.length; v++) if (follow[v]! >= 0) w[v] = w[follow[v]!]!;
