@@ -3,10 +3,10 @@
  * normals, adjacency, geodesic (surface) distance, ray casts from the front. Pure: no three.js, no DOM.
  */
 
-/** Vertex normals (area-weighted face normals, normalised) for an indexed triangle mesh. */
-export function vertexNormals(positions: Float64Array, indices: Uint32Array): Float64Array {
-  const n = new Float64Array(positions.length);
-  for (let t = 0; t < indices.length; t += 3) {
+/** Unnormalised area-weighted vertex normals (Σ (b − a) × (c − a) over the triangles at each vertex). */
+export function normalSums(positions: ArrayLike<number>, indices: ArrayLike<number>): Float64Array {
+  const m = new Float64Array(positions.length);
+  for (let t = 0; t + 2 < indices.length; t += 3) {
     const a = 3 * indices[t]!,
       b = 3 * indices[t + 1]!,
       c = 3 * indices[t + 2]!;
@@ -20,11 +20,17 @@ export function vertexNormals(positions: Float64Array, indices: Uint32Array): Fl
       ny = uz * vx - ux * vz,
       nz = ux * vy - uy * vx;
     for (const i of [a, b, c]) {
-      n[i]! += nx;
-      n[i + 1]! += ny;
-      n[i + 2]! += nz;
+      m[i]! += nx;
+      m[i + 1]! += ny;
+      m[i + 2]! += nz;
     }
   }
+  return m;
+}
+
+/** Vertex normals (area-weighted face normals, normalised) for an indexed triangle mesh. */
+export function vertexNormals(positions: Float64Array, indices: Uint32Array): Float64Array {
+  const n = normalSums(positions, indices);
   for (let i = 0; i < n.length; i += 3) {
     const l = Math.hypot(n[i]!, n[i + 1]!, n[i + 2]!) || 1;
     n[i]! /= l;

@@ -7,30 +7,7 @@
  * whatever moves them. Pure: no three.js, no DOM.
  */
 
-/** Unnormalised area-weighted vertex normals (Σ (b − a) × (c − a) over the triangles at each vertex). */
-function normalSums(positions: ArrayLike<number>, indices: ArrayLike<number>): Float64Array {
-  const m = new Float64Array(positions.length);
-  for (let t = 0; t + 2 < indices.length; t += 3) {
-    const a = 3 * indices[t]!,
-      b = 3 * indices[t + 1]!,
-      c = 3 * indices[t + 2]!;
-    const ux = positions[b]! - positions[a]!,
-      uy = positions[b + 1]! - positions[a + 1]!,
-      uz = positions[b + 2]! - positions[a + 2]!;
-    const vx = positions[c]! - positions[a]!,
-      vy = positions[c + 1]! - positions[a + 1]!,
-      vz = positions[c + 2]! - positions[a + 2]!;
-    const nx = uy * vz - uz * vy,
-      ny = uz * vx - ux * vz,
-      nz = ux * vy - uy * vx;
-    for (const i of [a, b, c]) {
-      m[i]! += nx;
-      m[i + 1]! += ny;
-      m[i + 2]! += nz;
-    }
-  }
-  return m;
-}
+import { normalSums } from './geometry.js';
 
 /**
  * Unit area-weighted vertex normals of an indexed triangle mesh (a vertex on no triangle gets 0, 0, 0).
