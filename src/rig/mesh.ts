@@ -62,15 +62,22 @@ export function components(vertexCount: number, adj: Adjacency): Int32Array {
   return comp;
 }
 
+/** Vertices welded by position over several primitives: the welded positions and triangles, and per
+ * primitive the welded index of each of its vertices. */
+export interface WeldedSurface {
+  readonly positions: Float64Array;
+  /** Triangles over the welded vertices (those that collapse when welded are dropped). */
+  readonly indices: Uint32Array;
+  /** Per primitive, welded vertex index per primitive vertex. */
+  readonly maps: readonly Uint32Array[];
+}
+
 /**
- * Welds vertices closer than `tolerance` (m; default 1e-6) over all primitives.
+ * Welds vertices closer than `tolerance` (m; default 1e-6) over all primitives (positions rounded to a
+ * grid of that step). Used by {@link weldPrimitives} and by the normals (src/rig/normals.ts).
  * @throws Error when a primitive has no vertices or an index is out of range
  */
-export function weldPrimitives(
-  primitives: readonly PrimitiveGeometry[],
-  tolerance = 1e-6,
-  followDistance = 0.004,
-): WeldedMesh {
+export function weldByPosition(primitives: readonly PrimitiveGeometry[], tolerance = 1e-6): WeldedSurface {
   const keyOf = new Map<string, number>();
   const pos: number[] = [];
   const maps: Uint32Array[] = [];
@@ -105,8 +112,19 @@ export function weldPrimitives(
       if (wa !== wb && wb !== wc && wa !== wc) tris.push(wa, wb, wc);
     }
   });
-  const positions = Float64Array.from(pos);
-  const indices = Uint32Array.from(tris);
+  return { positions: Float64Array.from(pos), indices: Uint32Array.from(tris), maps };
+}
+
+/**
+ * Welds vertices closer than `tolerance` (m; default 1e-6) over all primitives.
+ * @throws Error when a primitive has no vertices or an index is out of range
+ */
+export function weldPrimitives(
+  primitives: readonly PrimitiveGeometry[],
+  tolerance = 1e-6,
+  followDistance = 0.004,
+): WeldedMesh {
+  const { positions, indices, maps } = weldByPosition(primitives, tolerance);
   const n = positions.length / 3;
   const adj = adjacency(n, indices);
   const comp = components(n, adj);

@@ -8,6 +8,7 @@
  */
 
 import { normalSums } from './geometry.js';
+import { weldByPosition, type PrimitiveGeometry } from './mesh.js';
 
 /**
  * Unit area-weighted vertex normals of an indexed triangle mesh (a vertex on no triangle gets 0, 0, 0).
@@ -179,10 +180,7 @@ export function compactNormals(values: ArrayLike<number>, floor = 1e-4, bits = 1
 }
 
 /** One primitive's geometry: xyz per vertex; `indices` null = non-indexed triangles. */
-export interface NormalGeometry {
-  readonly positions: ArrayLike<number>;
-  readonly indices: ArrayLike<number> | null;
-}
+export type NormalGeometry = PrimitiveGeometry;
 
 /**
  * Normals and normal deltas of a surface split into primitives (as a glTF file splits a head at
@@ -199,32 +197,7 @@ export function weldedNormals(
   kinds: readonly NormalDeltaKind[],
   tolerance = 1e-6,
 ): { normals: Float32Array; deltas: Float32Array[] }[] {
-  const keyOf = new Map<string, number>();
-  const pos: number[] = [];
-  const tris: number[] = [];
-  const maps = primitives.map((p) => {
-    const n = Math.floor(p.positions.length / 3);
-    const map = new Uint32Array(n);
-    for (let v = 0; v < n; v++) {
-      const x = p.positions[3 * v]!,
-        y = p.positions[3 * v + 1]!,
-        z = p.positions[3 * v + 2]!;
-      const key = `${Math.round(x / tolerance)},${Math.round(y / tolerance)},${Math.round(z / tolerance)}`;
-      let w = keyOf.get(key);
-      if (w === undefined) {
-        w = pos.length / 3;
-        keyOf.set(key, w);
-        pos.push(x, y, z);
-      }
-      map[v] = w;
-    }
-    const count = p.indices ? p.indices.length : n;
-    for (let t = 0; t + 2 < count; t += 3)
-      for (let k = 0; k < 3; k++) tris.push(map[p.indices ? p.indices[t + k]! : t + k]!);
-    return map;
-  });
-  const positions = Float64Array.from(pos);
-  const indices = Uint32Array.from(tris);
+  const { positions, indices, maps } = weldByPosition(primitives, tolerance);
   const scatter = (welded: Float64Array) =>
     maps.map((map) => {
       const out = new Float32Array(3 * map.length);
