@@ -7,8 +7,8 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
 import { HEADS, buildHead } from './heads/head.js';
+import { ENGINE_EXPRESSIONS } from './heads/targets.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 
 async function main(): Promise<void> {
@@ -21,12 +21,7 @@ async function main(): Promise<void> {
   const outDir = values.out;
   const files = readSourceFiles(loadWheel(values.cache));
   mkdirSync(outDir, { recursive: true });
-  const expressions = {
-    features: FEATURES,
-    ids: EXPRESSION_IDS,
-    vectors: (id: string) => expressionVectors(id, 1),
-    toRenderer: (v: readonly [number, number, number]) => toRendererFrame(v),
-  };
+  const expressions = ENGINE_EXPRESSIONS;
   for (const spec of HEADS) {
     const { glb, rig } = await buildHead(files, spec, expressions);
     writeFileSync(join(outDir, `${spec.name}.glb`), glb);

@@ -5,22 +5,17 @@
  *
  * Usage: [GAIN=2.4] [WHERE=1] tsx scripts/fold-probe.ts [male|female]
  */
-import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
+import { EXPRESSION_IDS } from '../src/engine/index.js';
 import { buildHeadBase } from './heads/base.js';
 import { HEADS } from './heads/head.js';
 import { buildRig, openEyes } from './heads/rig.js';
 import { mouthInterior } from './heads/colors.js';
-import { basisTargets, expressionTargets } from './heads/targets.js';
+import { ENGINE_EXPRESSIONS, basisTargets, expressionTargets } from './heads/targets.js';
 import { buildHair } from './heads/hair.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 
 const files = readSourceFiles(loadWheel('.cache/anny'));
-const expressions = {
-  features: FEATURES,
-  ids: EXPRESSION_IDS,
-  vectors: (id: string) => expressionVectors(id, 1),
-  toRenderer: (v: readonly [number, number, number]) => toRendererFrame(v),
-};
+const expressions = ENGINE_EXPRESSIONS;
 const only = process.argv[2];
 for (const spec of HEADS) {
   if (only && spec.name !== only) continue;

@@ -4,8 +4,8 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
 import { HEADS, buildHead } from '../scripts/heads/head.js';
+import { ENGINE_EXPRESSIONS } from '../scripts/heads/targets.js';
 import { WHEEL, loadWheel, readSourceFiles } from '../scripts/heads/source.js';
 
 const cached = existsSync(`.cache/anny/${WHEEL.name}`);
@@ -13,12 +13,7 @@ const cached = existsSync(`.cache/anny/${WHEEL.name}`);
 describe.skipIf(!cached)('npm run heads', () => {
   it('rebuilds byte-identical glb and rig JSON files', { timeout: 180_000 }, async () => {
     const files = readSourceFiles(loadWheel('.cache/anny'));
-    const expressions = {
-      features: FEATURES,
-      ids: EXPRESSION_IDS,
-      vectors: (id: string) => expressionVectors(id, 1),
-      toRenderer: (v: readonly [number, number, number]) => toRendererFrame(v),
-    };
+    const expressions = ENGINE_EXPRESSIONS;
     for (const spec of HEADS) {
       const { glb, rig } = await buildHead(files, spec, expressions);
       const committed = readFileSync(`public/heads/${spec.name}.glb`);

@@ -3,6 +3,7 @@
  * 1 m move of the anchor along that renderer axis: weight × unit axis), 10 expressions at intensity 1
  * (Σ displacement × basis, with the engine's vectors), and Blink.Left / Blink.Right.
  */
+import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../../src/engine/index.js';
 import { BASIS_AXES, BLINK_TARGETS } from '../../src/render/names.js';
 import { blinkAngles, blinkDeltas, type LidAngles } from '../../src/rig/blink.js';
 import { addCouplings, type Axis } from '../../src/rig/response.js';
@@ -14,7 +15,7 @@ import type { Rig } from './rig.js';
 /** A named displacement field per primitive: xyz per vertex, metres. */
 export type TargetSet = Map<string, { skin: Float32Array; hair: Float32Array; mouth: Float32Array }>;
 
-/** Engine API the build needs (passed in, so this module does not depend on the engine's location). */
+/** Engine API the build needs (passed in, so tests can hand in other expressions). */
 export interface ExpressionSource {
   readonly features: readonly string[];
   readonly ids: readonly string[];
@@ -23,6 +24,14 @@ export interface ExpressionSource {
   /** [z, x, y] → renderer [x, y, z]. */
   toRenderer(v: readonly [number, number, number]): readonly [number, number, number];
 }
+
+/** The engine's features, expression ids and Table 1 vectors at intensity 1: what `npm run heads` bakes. */
+export const ENGINE_EXPRESSIONS: ExpressionSource = {
+  features: FEATURES,
+  ids: EXPRESSION_IDS,
+  vectors: (id) => expressionVectors(id, 1),
+  toRenderer: (v) => toRendererFrame(v),
+};
 
 /** Moves hair vertices (or their normals) with the skin under their roots: the barycentric blend of the skin values. */
 export function hairFromSkin(hair: HairPart, skin: Float32Array): Float32Array {
