@@ -30,14 +30,18 @@ export function normalSums(positions: ArrayLike<number>, indices: ArrayLike<numb
 
 /** Vertex normals (area-weighted face normals, normalised) for an indexed triangle mesh. */
 export function vertexNormals(positions: Float64Array, indices: Uint32Array): Float64Array {
-  const n = normalSums(positions, indices);
-  for (let i = 0; i < n.length; i += 3) {
-    const l = Math.hypot(n[i]!, n[i + 1]!, n[i + 2]!) || 1;
-    n[i]! /= l;
-    n[i + 1]! /= l;
-    n[i + 2]! /= l;
+  return normalizeEach(normalSums(positions, indices));
+}
+
+/** Scales every xyz triple of `v` to unit length in place (zero stays zero); returns `v`. */
+export function normalizeEach(v: Float64Array): Float64Array {
+  for (let i = 0; i < v.length; i += 3) {
+    const l = Math.hypot(v[i]!, v[i + 1]!, v[i + 2]!) || 1;
+    v[i]! /= l;
+    v[i + 1]! /= l;
+    v[i + 2]! /= l;
   }
-  return n;
+  return v;
 }
 
 /** Vertex adjacency in compressed form: neighbours of v are `list[start[v] .. start[v+1])`. */

@@ -7,7 +7,7 @@
  * whatever moves them. Pure: no three.js, no DOM.
  */
 
-import { normalSums } from './geometry.js';
+import { normalSums, normalizeEach } from './geometry.js';
 import { weldByPosition, type PrimitiveGeometry } from './mesh.js';
 
 /**
@@ -149,13 +149,7 @@ export function blendNormals(
     if (w === 0) return;
     for (let i = 0; i < out.length; i++) out[i]! += w * d[i]!;
   });
-  for (let i = 0; i < out.length; i += 3) {
-    const l = Math.hypot(out[i]!, out[i + 1]!, out[i + 2]!) || 1;
-    out[i]! /= l;
-    out[i + 1]! /= l;
-    out[i + 2]! /= l;
-  }
-  return out;
+  return normalizeEach(out);
 }
 
 /**
