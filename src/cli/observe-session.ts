@@ -1,20 +1,16 @@
 /**
- * The Node half of the observer: one headless Chromium page (the render command's launcher and static
- * server) that loads the face-api expression network from its npm package, observes images one by one
- * and draws the heat-map. Nothing is downloaded.
+ * The Node half of the observer: one headless Chromium page (./page-session.ts, as the render
+ * command's) that loads the face-api expression network from its npm package, observes images one by
+ * one and draws the heat-map. Nothing is downloaded.
  */
 import { readFileSync, readdirSync } from 'node:fs';
 import { createRequire } from 'node:module';
-import { dirname, extname, join, resolve } from 'node:path';
-import { chromium, type Browser } from 'playwright-core';
+import { dirname, extname, join } from 'node:path';
 import type { HeatmapData } from './observe-heatmap.js';
 import type { ObserverInfo, ObserverSetup, PageResult } from './observe-page.js';
 import type { ObserverBackend } from './observe-args.js';
-import { startStaticServer } from '../server/static.js';
-import { chromiumLaunchOptions } from './chromium.js';
-import { ensureBuild } from './render.js';
+import { dataUrlBytes, openDistPage } from './page-session.js';
 
-const ROOT = resolve(import.meta.dirname, '../..');
 const require = createRequire(import.meta.url);
 
 /** The package folders holding the model weights and the tfjs WASM binaries. */
@@ -59,8 +55,6 @@ export async function openObserverSession(
   files: readonly string[],
   opts: { backend: ObserverBackend; minConfidence: number },
 ): Promise<ObserverSession> {
-  const launchOptions = chromiumLaunchOptions();
-  ensureBuild('observe.html');
   const faceApiDir = packageDir('@vladmandic/face-api');
   const wasmDir = join(packageDir('@tensorflow/tfjs-backend-wasm'), 'dist');
   const extra = new Map<string, string>();
@@ -70,27 +64,18 @@ export async function openObserverSession(
     extra.set(`/__observer/wasm/${f}`, join(wasmDir, f));
   const imageUrl = (k: number) => `/__observer/images/${k}${extname(files[k]!).toLowerCase()}`;
   files.forEach((f, k) => extra.set(imageUrl(k), f));
-  const server = await startStaticServer(join(ROOT, 'dist'), { extra });
-  let browser: Browser | null = null;
+  const session = await openDistPage('observe.html', { extra });
+  const { page, url: base } = session;
   try {
-    browser = await chromium.launch(launchOptions);
-    const page = await browser.newPage();
-    const errors: string[] = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    await page.goto(`${server.url}/observe.html`);
-    await page.waitForSelector('body[data-ready=true]', { state: 'attached', timeout: 60_000 });
     const setup: ObserverSetup = {
       backend: opts.backend,
-      modelUrl: `${server.url}/__observer/model/`,
-      wasmUrl: `${server.url}/__observer/wasm/`,
+      modelUrl: `${base}/__observer/model/`,
+      wasmUrl: `${base}/__observer/wasm/`,
       minConfidence: opts.minConfidence,
     };
     const info = await page.evaluate((s) => (window as unknown as PageApi).emofaceObserve.setup(s), setup);
     const faceApi = JSON.parse(readFileSync(join(faceApiDir, 'package.json'), 'utf8')) as { version: string };
-    const b = browser;
-    const check = () => {
-      if (errors.length) throw new Error(`the observer page reported: ${errors.join('; ')}`);
-    };
+    const check = () => session.check('observer');
     return {
       model: {
         name: 'face-api FaceExpressionNet (@vladmandic/face-api)',
@@ -98,10 +83,10 @@ export async function openObserverSession(
         detector: `SSD MobileNet v1 (min confidence ${opts.minConfidence}) + 68-point landmarks`,
         backend: info.backend,
         tfjs: info.tfjs,
-        chromium: b.version(),
+        chromium: session.browserVersion,
       },
       async observe(k) {
-        const url = `${server.url}${imageUrl(k)}`;
+        const url = `${base}${imageUrl(k)}`;
         const r = await page.evaluate((u) => (window as unknown as PageApi).emofaceObserve.observe(u), url);
         check();
         return r;
@@ -112,16 +97,12 @@ export async function openObserverSession(
           data,
         );
         check();
-        return Buffer.from(url.slice(url.indexOf(',') + 1), 'base64');
+        return dataUrlBytes(url);
       },
-      async close() {
-        await b.close();
-        await server.close();
-      },
+      close: () => session.close(),
     };
   } catch (err) {
-    await browser?.close();
-    await server.close();
+    await session.close();
     throw err;
   }
 }

@@ -4,52 +4,15 @@
  * See docs/rendering.md. Bad input: a one-line message on stderr, exit 2, nothing written.
  */
 import { createHash } from 'node:crypto';
-import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, readdirSync, statSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
-import { chromium, type Browser, type Page } from 'playwright-core';
 import { EMOFACE_VERSION } from '../study/session.js';
-import { chromiumLaunchOptions } from './chromium.js';
+import { dataUrlBytes, openDistPage } from './page-session.js';
 import { UsageError, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
 import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
 import type { PageJob } from './render-page.js';
 
-const ROOT = resolve(import.meta.dirname, '../..');
-
 const log = (msg: string) => process.stderr.write(`${msg}\n`);
-
-/** Newest modification time (ms) of the files under the given paths. */
-function newest(paths: string[]): number {
-  let t = 0;
-  const walk = (p: string) => {
-    if (!existsSync(p)) return;
-    const s = statSync(p);
-    if (s.isDirectory()) for (const f of readdirSync(p)) walk(join(p, f));
-    else t = Math.max(t, s.mtimeMs);
-  };
-  paths.forEach(walk);
-  return t;
-}
-
-/**
- * Builds the app (vite build) when the built page is missing or older than the sources.
- * @param name the page, relative to dist/ (default `render.html`; the observer uses `observe.html`)
- */
-export function ensureBuild(name = 'render.html'): void {
-  const page = join(ROOT, 'dist', name);
-  const sources = newest(
-    ['src', 'public', 'render.html', 'observe.html', 'index.html', 'study.html', 'vite.config.ts'].map((p) =>
-      join(ROOT, p),
-    ),
-  );
-  if (existsSync(page) && statSync(page).mtimeMs >= sources) return;
-  log('emoface render: building the app (vite build)…');
-  execFileSync(
-    process.execPath,
-    [join(ROOT, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'error'],
-    { cwd: ROOT, stdio: ['ignore', 'ignore', 'inherit'] },
-  );
-}
 
 const sha256 = (file: string) => createHash('sha256').update(readFileSync(file)).digest('hex');
 
@@ -70,9 +33,6 @@ export interface RenderSession {
 
 /** Starts Chromium on the built render page. */
 export async function openRenderSession(headFiles: readonly string[]): Promise<RenderSession> {
-  const launchOptions = chromiumLaunchOptions();
-  ensureBuild();
-  const { startStaticServer } = await import('../server/static.js');
   const urls = new Map<string, string>();
   const extra = new Map<string, string>();
   for (const f of new Set(headFiles)) {
@@ -80,26 +40,22 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
     urls.set(f, path);
     extra.set(path, f);
   }
-  const server = await startStaticServer(join(ROOT, 'dist'), { extra });
-  let browser: Browser | null = null;
+  const session = await openDistPage('render.html', {
+    extra,
+    viewport: { width: 600, height: 600 },
+    consoleErrors: true,
+  });
+  const { page } = session;
   try {
-    browser = await chromium.launch(launchOptions);
-    const page: Page = await browser.newPage({ viewport: { width: 600, height: 600 }, deviceScaleFactor: 1 });
-    const errors: string[] = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
-    await page.goto(`${server.url}/render.html`);
-    await page.waitForSelector('body[data-ready=true]', { timeout: 60_000 });
     const gpu = await page.evaluate(() =>
       (window as unknown as { emofaceRender: { gpu(): string } }).emofaceRender.gpu(),
     );
-    const toBuffer = (url: string) => Buffer.from(url.slice(url.indexOf(',') + 1), 'base64');
-    const b = browser;
+    const toBuffer = dataUrlBytes;
     return {
       gpu,
-      browserVersion: b.version(),
+      browserVersion: session.browserVersion,
       async render(job, headFile) {
-        const pageJob: PageJob = { ...job, headUrl: `${server.url}${urls.get(headFile)}` };
+        const pageJob: PageJob = { ...job, headUrl: `${session.url}${urls.get(headFile)}` };
         delete (pageJob as Partial<StimulusJob>).head;
         const url = await page.evaluate(
           (j) =>
@@ -108,7 +64,7 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
             ).emofaceRender.render(j),
           pageJob,
         );
-        if (errors.length) throw new Error(`the render page reported: ${errors.join('; ')}`);
+        session.check('render');
         return toBuffer(url);
       },
       async sheet(items, columns, cell) {
@@ -150,14 +106,10 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
           ),
         );
       },
-      async close() {
-        await b.close();
-        await server.close();
-      },
+      close: () => session.close(),
     };
   } catch (err) {
-    await browser?.close();
-    await server.close();
+    await session.close();
     throw err;
   }
 }
