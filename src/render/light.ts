@@ -46,6 +46,7 @@ export function createLightRig(
   const groups = new Map<LightPresetName, Group>();
   // The eyeballs' socket occlusion of the ambient: studio only (1, no change, in flat).
   const eyes: EyeOcclusion = { uniform: { value: 1 } };
+  const prepared = new WeakSet<Object3D>();
 
   const apply = () => {
     if (lights) scene.remove(lights);
@@ -78,6 +79,9 @@ export function createLightRig(
       });
     },
     prepare(object) {
+      // Called on every setHead (each view, each frame in <emoface-head>); the work is needed once.
+      if (prepared.has(object)) return;
+      prepared.add(object);
       object.traverse((o) => {
         if ((o as { isMesh?: boolean }).isMesh) o.castShadow = o.receiveShadow = true;
       });
