@@ -31,7 +31,7 @@ export interface EmotionModelEvent {
   readonly id: string;
   /** Model time of the event, seconds. */
   readonly time: number;
-  /** Target intensity of the event (for `start`). */
+  /** Target intensity of the event that starts (`start`) or has just decayed to 0 (`end`), in [0, 1]. */
   readonly intensity: number;
 }
 
@@ -348,8 +348,9 @@ export class EmotionModel {
   #retire(): void {
     for (const s of this.#slots) {
       if (s.event && this.#time >= s.event.end) {
+        const { target } = s.event;
         s.event = null;
-        this.#emit({ type: 'end', id: s.id, time: this.#time, intensity: 0 });
+        this.#emit({ type: 'end', id: s.id, time: this.#time, intensity: target });
       }
     }
     if (this.#impulses.length) this.#impulses = this.#impulses.filter((im) => im.end > this.#time);

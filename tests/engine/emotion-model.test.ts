@@ -73,7 +73,7 @@ describe('EmotionModel — categorical events', () => {
     m.trigger('joy');
     expect(seen).toEqual([
       { type: 'start', id: 'afraid', time: 0, intensity: 0.5 },
-      { type: 'end', id: 'afraid', time: 1, intensity: 0 },
+      { type: 'end', id: 'afraid', time: 1, intensity: 0.5 },
     ]);
   });
 
