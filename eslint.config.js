@@ -34,7 +34,8 @@ const LAYERS = {
   rig: ['engine', 'render', 'generated'],
   'rig-editor': ['engine', 'render', 'rig', 'generated'],
   server: ['engine', 'study', 'generated'],
-  cli: ['engine', 'render', 'study', 'rig', 'element', 'server', 'generated'],
+  jspsych: ['engine', 'render', 'study', 'generated'],
+  cli: ['engine', 'render', 'study', 'rig', 'element', 'server', 'jspsych', 'generated'],
 };
 
 /** A relative import into another src/ room that `layer` may not use. */

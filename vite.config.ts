@@ -18,6 +18,7 @@ export default defineConfig({
         agent: page('examples/agent.html'),
         pad: page('examples/pad.html'),
         heads: page('examples/heads.html'),
+        jspsych: page('examples/jspsych.html'),
       },
     },
   },

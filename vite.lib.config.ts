@@ -21,11 +21,13 @@ export default defineConfig({
         index: src('engine/index.ts'), // emoface: the engine, no three
         three: src('render/index.ts'), // emoface/three
         element: src('element/index.ts'), // emoface/element: registers <emoface-head>
+        jspsych: src('jspsych/index.ts'), // emoface/jspsych: the emoface-trial plugin (jspsych a peer)
       },
       formats: ['es'],
+      cssFileName: 'jspsych', // the only CSS: the jsPsych trial's (emoface/jspsych.css)
     },
     rollupOptions: {
-      external: [/^three($|\/)/],
+      external: [/^three($|\/)/, /^jspsych($|\/)/],
       output: { chunkFileNames: 'chunks/[name]-[hash].js' },
     },
   },

@@ -7,5 +7,8 @@ export default defineConfig({
     testTimeout: 30_000,
     include: ['tests/**/*.test.ts'],
     exclude: ['tests/e2e/**', 'node_modules/**'],
+    // jsPsych's ESM build imports 'seedrandom/lib/alea' without an extension, which node cannot
+    // resolve: let Vite bundle it for the tests (in a page a bundler does the same).
+    server: { deps: { inline: ['jspsych'] } },
   },
 });

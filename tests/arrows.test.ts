@@ -57,6 +57,8 @@ describe('arrows point down (lint rule)', { timeout: 60_000 }, () => {
     ['src/element/__probe__.ts', '../cli/render.js'],
     ['src/server/__probe__.ts', '../render/index.js'],
     ['src/study/__probe__.ts', '../server/static.js'],
+    ['src/study/__probe__.ts', '../jspsych/plugin.js'],
+    ['src/jspsych/__probe__.ts', '../element/index.js'],
   ])('the rooms of src/: %s may not import %s', async (path, from) => {
     expect(await lint(path, importing(from))).toMatch(/may import only .*arrows point down/);
   });
@@ -69,6 +71,7 @@ describe('arrows point down (lint rule)', { timeout: 60_000 }, () => {
     ['src/server/__probe__.ts', '../study/canonical.js'],
     ['src/cli/__probe__.ts', '../server/static.js'],
     ['src/rig/__probe__.ts', '../generated/schema-types.js'],
+    ['src/jspsych/__probe__.ts', '../study/respond.js'],
   ])('the rooms of src/: %s may import %s', async (path, from) => {
     expect(await lint(path, importing(from))).toBe('');
   });

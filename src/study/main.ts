@@ -1,6 +1,7 @@
 import { runStudy, type ResultsSink } from './app.js';
 import { createResultsSink } from './upload.js';
 import './study.css';
+import './trial.css';
 
 /**
  * Uses the results server when the page was served by one (`GET /api/health` answers), unless the URL

@@ -123,7 +123,7 @@ export function createStimulusPlayer(
     applyFeatureDisplacements(head, field);
     if (idle) applyIdle(head, idle.sample((ts - loopStart) / 1000));
     options.onFrame?.(ts, field, phase);
-    renderer.render();
+    if (canvas.isConnected) renderer.render(); // a canvas out of the page (between jsPsych trials) is not drawn
   };
   handle = raf(frame);
 

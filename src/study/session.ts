@@ -156,19 +156,44 @@ export function trialRecord(
   outcome: TrialOutcome,
   savedAt: string,
 ): TrialRecord {
-  const { naturalness, ...ratings } = outcome.values;
+  const { ratings, naturalness, nrShows, shows, responseTimeMs, labelOrder } = outcomeFields(
+    doc.session.labelOrder,
+    outcome,
+  );
   return {
     index: plan.index,
     practice: plan.practice,
     conditionId: plan.conditionId,
     condition: trialCondition(doc, plan.conditionId),
     expression: plan.expression,
-    ratings: Object.fromEntries(doc.session.labelOrder.map((id) => [id, ratings[id]!])),
+    ratings,
+    naturalness,
+    nrShows,
+    shows,
+    responseTimeMs,
+    labelOrder,
+    savedAt,
+  };
+}
+
+/** The fields of a trial record that come from what the participant did. */
+export type OutcomeFields = Required<
+  Pick<TrialRecord, 'ratings' | 'naturalness' | 'nrShows' | 'shows' | 'responseTimeMs' | 'labelOrder'>
+>;
+
+/**
+ * The outcome part of a trial record: the ratings in `labelOrder` (the display order), the
+ * naturalness, the shows and their count, the response time (ms) and the label order. The study's
+ * {@link trialRecord} and the jsPsych plugin's data both come from here.
+ */
+export function outcomeFields(labelOrder: readonly string[], outcome: TrialOutcome): OutcomeFields {
+  const { naturalness, ...ratings } = outcome.values;
+  return {
+    ratings: Object.fromEntries(labelOrder.map((id) => [id, ratings[id]!])),
     naturalness: naturalness!,
     nrShows: outcome.shows.length,
     shows: [...outcome.shows],
     responseTimeMs: outcome.responseTimeMs,
-    labelOrder: [...doc.session.labelOrder],
-    savedAt,
+    labelOrder: [...labelOrder],
   };
 }

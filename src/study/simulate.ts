@@ -1,5 +1,6 @@
 import { createRng, hashSeed, type Rng } from '../engine/index.js';
 import type { Protocol } from './protocol.js';
+import type { ShowRecord } from './session.js';
 import {
   createResults,
   planTrials,
@@ -101,19 +102,9 @@ function simulateTrial(
   }
   const nrShows = 1 + Math.floor(rng() * rng() * 3);
   const responseTimeMs = Math.round(4000 + rng() * 8000);
-  const t = doc.protocol.timing;
-  const shows = Array.from({ length: nrShows }, (_, k) => ({
-    startedAt: new Date(clock + k * 1500).toISOString(),
-    trigger: k === 0 ? ('auto' as const) : ('replay' as const),
-    onsetMs: t.onset * 1000,
-    holdMs: t.hold * 1000,
-    decayMs: t.decay * 1000,
-    totalMs: (t.onset + t.hold + t.decay) * 1000,
-    frames: Math.round((t.onset + t.hold + t.decay) * 60) + 1,
-    droppedFrames: 0,
-    refreshHz: 60,
-    timingOk: true,
-  }));
+  const shows = Array.from({ length: nrShows }, (_, k) =>
+    nominalShow(doc.protocol.timing, new Date(clock + k * 1500).toISOString(), k === 0 ? 'auto' : 'replay'),
+  );
   // Drawn after nrShows and responseTimeMs: the order of the seeded draws is part of the output.
   const naturalness = toPoint(0.55, doc.protocol.naturalness.points);
   return trialRecord(
@@ -122,4 +113,27 @@ function simulateTrial(
     { values: { ...ratings, naturalness }, shows, responseTimeMs },
     new Date(clock + responseTimeMs).toISOString(),
   );
+}
+
+/**
+ * A simulated show that ran exactly to the timing (seconds) at 60 Hz with no dropped frames: what the
+ * simulated participant and the jsPsych plugin's data-only simulation record.
+ */
+export function nominalShow(
+  t: { onset: number; hold: number; decay: number },
+  startedAt: string,
+  trigger: 'auto' | 'replay',
+): ShowRecord {
+  return {
+    startedAt,
+    trigger,
+    onsetMs: t.onset * 1000,
+    holdMs: t.hold * 1000,
+    decayMs: t.decay * 1000,
+    totalMs: (t.onset + t.hold + t.decay) * 1000,
+    frames: Math.round((t.onset + t.hold + t.decay) * 60) + 1,
+    droppedFrames: 0,
+    refreshHz: 60,
+    timingOk: true,
+  };
 }

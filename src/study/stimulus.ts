@@ -1,8 +1,14 @@
 import { blend, envelope, type FeatureField, type Timing } from '../engine/index.js';
 
-/** What one stimulus shows: an expression at a gain with a timing (seconds). */
+/** What one stimulus shows: an expression (or a blend) at a gain with a timing (seconds). */
 export interface StimulusSpec {
+  /** The expression id; with `blend`, only its name in the data. */
   readonly expression: string;
+  /**
+   * Optional blend weights by expression id (e.g. `{ joy: 0.5, angry: 0.5 }`, the paper's evil at 1): the
+   * shown field is the weighted sum of the expressions times the envelope. Default `{ [expression]: 1 }`.
+   */
+  readonly blend?: Readonly<Record<string, number>>;
   /** Intensity gain (the paper: 2.4 high, 1.2 low). */
   readonly intensity: number;
   readonly timing: Timing;
@@ -15,7 +21,11 @@ export interface StimulusSpec {
  */
 export function stimulusField(spec: StimulusSpec, elapsed: number, out: FeatureField): FeatureField {
   const k = envelope(elapsed, spec.intensity, spec.timing);
-  return blend(k === 0 ? {} : { [spec.expression]: k }, { out });
+  if (k === 0) return blend({}, { out });
+  if (!spec.blend) return blend({ [spec.expression]: k }, { out });
+  const weights: Record<string, number> = {};
+  for (const [id, w] of Object.entries(spec.blend)) weights[id] = w * k;
+  return blend(weights, { out });
 }
 
 /** The middle of the hold phase, seconds after the start: where a still image shows the full expression. */

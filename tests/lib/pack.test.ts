@@ -27,6 +27,9 @@ const root = new URL('../..', import.meta.url).pathname;
 const threeVersion = (
   JSON.parse(readFileSync(join(root, 'node_modules/three/package.json'), 'utf8')) as { version: string }
 ).version;
+const jspsychVersion = (
+  JSON.parse(readFileSync(join(root, 'node_modules/jspsych/package.json'), 'utf8')) as { version: string }
+).version;
 let dir = '';
 let tarball = { filename: '', size: 0 };
 
@@ -54,6 +57,7 @@ beforeAll(() => {
       'install',
       join(dir, tarball.filename),
       `three@${threeVersion}`,
+      `jspsych@${jspsychVersion}`,
       '--prefer-offline',
       '--no-audit',
       '--no-fund',
@@ -73,7 +77,10 @@ describe('npm pack → npm install → use', () => {
       'dist-lib/index.js',
       'dist-lib/three.js',
       'dist-lib/element.js',
+      'dist-lib/jspsych.js',
+      'dist-lib/jspsych.css',
       'dist-lib/types/engine/index.d.ts',
+      'dist-lib/types/jspsych/index.d.ts',
     ])
       expect(() => readFileSync(join(pkg, f)), f).not.toThrow();
     expect(readFileSync(join(pkg, 'public/heads/male.glb')).subarray(0, 4).toString()).toBe('glTF');
@@ -111,6 +118,11 @@ describe('npm pack → npm install → use', () => {
       `import { EmotionModel, type PAD } from 'emoface';
 import { loadHead } from 'emoface/three';
 import { EmofaceHeadElement, type ExpressionEventDetail } from 'emoface/element';
+import { EmofaceTrialPlugin, protocolTimeline, type EmofaceTrialData } from 'emoface/jspsych';
+const name: 'emoface-trial' = EmofaceTrialPlugin.info.name;
+const first: EmofaceTrialData | null = null;
+const trials: number = protocolTimeline({ participantId: 'p1', trials: 6 }).trials.length;
+export { name, first, trials };
 const pad: PAD = [0.4, 0.2, 0.1];
 const face: EmofaceHeadElement = document.createElement('emoface-head');
 face.setPAD(...pad);

@@ -5,15 +5,10 @@
  */
 import { DEFAULT_LIGHT, type HeadRig } from '../../render/index.js';
 import type { StimulusPlayer, StimulusPlayerOptions } from '../player.js';
-import type { Protocol } from '../protocol.js';
+import type { Protocol, ProtocolTexts } from '../protocol.js';
 import { createRatingPanel } from '../ratings.js';
-import {
-  trialCondition,
-  type ResultsDocument,
-  type ShowRecord,
-  type TrialOutcome,
-  type TrialPlan,
-} from '../session.js';
+import { respond } from '../respond.js';
+import { trialCondition, type ResultsDocument, type TrialOutcome, type TrialPlan } from '../session.js';
 import { esc, fromHtml, show } from './html.js';
 
 /** Options of {@link mountTrialScreen}. */
@@ -49,13 +44,10 @@ export interface TrialScreen {
 export function mountTrialScreen(root: HTMLElement, o: TrialScreenOptions): TrialScreen {
   const { protocol } = o;
   const t = protocol.texts;
-  const el = fromHtml(`<section class="trial-screen">
-        <div class="stage"><canvas role="img" aria-label="Stimulus"></canvas><p class="practice-flag" hidden></p><p class="help">${esc(t.trialHelp)}</p></div>
-        <div class="panel"><div class="ratings"></div><p class="missing-msg" role="alert" hidden>${esc(t.missing)}</p>
-          <div class="progress"><progress max="${o.realTotal}" value="0" aria-label="Progress"></progress><span class="progress-text"></span></div></div>
-      </section>`);
+  const view = trialView(t, o.realTotal);
+  const el = view.element;
   show(root, el);
-  const canvas = el.querySelector('canvas')!;
+  const canvas = view.canvas;
   const player = o.createPlayer(canvas, {
     idle: protocol.idle,
     seed: o.seed,
@@ -86,51 +78,64 @@ export function mountTrialScreen(root: HTMLElement, o: TrialScreenOptions): Tria
     const flag = el.querySelector<HTMLElement>('.practice-flag')!;
     flag.hidden = !plan.practice;
     flag.textContent = t.practice;
-    const missingMsg = el.querySelector<HTMLElement>('.missing-msg')!;
-    missingMsg.hidden = true;
+    const missingMsg = view.missingMsg;
     el.dataset.trialIndex = String(plan.index);
     el.dataset.expression = plan.expression;
     el.dataset.conditionId = String(plan.conditionId);
 
-    player.setTrial({
-      head,
-      distance: condition.distance,
-      view: condition.view,
-      expression: plan.expression,
-      intensity: condition.intensity,
-      timing: protocol.timing,
-    });
-    const shows: Promise<ShowRecord>[] = [];
-    const firstShowAt = o.clock();
-    shows.push(player.play('auto'));
-    const onContext = (e: MouseEvent) => {
-      e.preventDefault();
-      shows.push(player.play('replay'));
-    };
-    canvas.addEventListener('contextmenu', onContext);
-    panel.focusFirst();
-
-    const keys = root.ownerDocument;
-    return new Promise((resolve) => {
-      const onKey = async (e: KeyboardEvent) => {
-        if (e.key !== ' ' && e.code !== 'Space') return;
-        e.preventDefault();
-        const missing = panel.missing();
-        if (missing.length) {
-          panel.highlight(missing);
-          missingMsg.hidden = false;
-          return;
-        }
-        keys.removeEventListener('keydown', onKey, true);
-        canvas.removeEventListener('contextmenu', onContext);
-        const responseTimeMs = Math.round(o.clock() - firstShowAt);
-        player.stop(); // a show still running is recorded as interrupted
-        const records = await Promise.all(shows);
-        resolve({ values: panel.values(), shows: records, responseTimeMs });
-      };
-      keys.addEventListener('keydown', onKey, true);
+    return respond({
+      canvas,
+      panel,
+      missingMsg,
+      player,
+      trial: {
+        head,
+        distance: condition.distance,
+        view: condition.view,
+        expression: plan.expression,
+        intensity: condition.intensity,
+        timing: protocol.timing,
+      },
+      clock: o.clock,
+      keys: root.ownerDocument,
     });
   }
 
   return { webglRenderer, run, dispose: () => player.dispose() };
+}
+
+/** The elements of a trial view. */
+export interface TrialView {
+  readonly element: HTMLElement;
+  /** The stimulus: an image named "Stimulus". */
+  readonly canvas: HTMLCanvasElement;
+  /** Where the rating panel goes. */
+  readonly ratings: HTMLElement;
+  readonly missingMsg: HTMLElement;
+}
+
+/**
+ * The markup of a trial: the stage (canvas named "Stimulus", practice flag, help line) and the panel
+ * (ratings, the missing message and, when `progressMax` is given, the progress bar). The study's trial
+ * screen and the jsPsych plugin both use it.
+ */
+export function trialView(
+  texts: Pick<ProtocolTexts, 'trialHelp' | 'missing'>,
+  progressMax: number | null,
+): TrialView {
+  const progress =
+    progressMax === null
+      ? ''
+      : `<div class="progress"><progress max="${progressMax}" value="0" aria-label="Progress"></progress><span class="progress-text"></span></div>`;
+  const element = fromHtml(`<section class="trial-screen">
+        <div class="stage"><canvas role="img" aria-label="Stimulus"></canvas><p class="practice-flag" hidden></p><p class="help">${esc(texts.trialHelp)}</p></div>
+        <div class="panel"><div class="ratings"></div><p class="missing-msg" role="alert" hidden>${esc(texts.missing)}</p>
+          ${progress}</div>
+      </section>`);
+  return {
+    element,
+    canvas: element.querySelector('canvas')!,
+    ratings: element.querySelector<HTMLElement>('.ratings')!,
+    missingMsg: element.querySelector<HTMLElement>('.missing-msg')!,
+  };
 }

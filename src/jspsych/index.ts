@@ -1,0 +1,22 @@
+/**
+ * `emoface/jspsych`: the study runner's trial as a jsPsych 8 plugin (`emoface-trial`) and a timeline
+ * helper that expands a protocol in the study's seeded orders. `jspsych` is a peer dependency; the
+ * styles are in `emoface/jspsych.css` (imported here for bundlers).
+ */
+import '../study/trial.css';
+import './jspsych.css';
+
+export {
+  EmofaceTrialError,
+  EmofaceTrialPlugin,
+  checkParameters,
+  type EmofaceTrialData,
+  type EmofaceTrialParameters,
+} from './plugin.js';
+export {
+  protocolTimeline,
+  resolveTimelineProtocol,
+  type EmofaceTimelineTrial,
+  type ProtocolTimeline,
+  type ProtocolTimelineOptions,
+} from './timeline.js';
