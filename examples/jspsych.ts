@@ -11,6 +11,7 @@ import SurveyMultiSelectPlugin from '@jspsych/plugin-survey-multi-select';
 import InstructionsPlugin from '@jspsych/plugin-instructions';
 import 'jspsych/css/jspsych.css';
 import { protocolTimeline } from '../src/jspsych/index.js'; // in your project: from 'emoface/jspsych'
+import '../src/jspsych/styles.css'; // in your project: import 'emoface/jspsych.css'
 import { esc } from '../src/study/screens/html.js';
 
 const params = new URLSearchParams(location.search);

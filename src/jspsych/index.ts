@@ -1,10 +1,9 @@
 /**
  * `emoface/jspsych`: the study runner's trial as a jsPsych 8 plugin (`emoface-trial`) and a timeline
  * helper that expands a protocol in the study's seeded orders. `jspsych` is a peer dependency; the
- * styles are in `emoface/jspsych.css` (imported here for bundlers).
+ * styles are in `emoface/jspsych.css`: import it too.
  */
-import '../study/trial.css';
-import './jspsych.css';
+import './styles.css'; // the library build extracts it to dist-lib/jspsych.css
 
 export {
   EmofaceTrialError,

@@ -4,6 +4,8 @@
  * right-click replays; the accessible names; jsPsych's simulate() (visual and data-only).
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { validateResults } from '../../src/generated/validators.js';
@@ -22,8 +24,8 @@ afterAll(async () => {
   await server?.close();
 });
 
-/** Where the data of the keyboard-only run is kept for the analysis tests (tests/e2e → .cache). */
-const DATA_OUT = new URL('../../.cache/jspsych-e2e/', import.meta.url).pathname;
+/** Where the data of the keyboard-only run is written (read back by the analysis below). */
+const DATA_OUT = join(tmpdir(), `emoface-jspsych-e2e-${process.pid}/`);
 
 type Row = Partial<EmofaceTrialData> & { trial_type: string; emoface_index?: number; [k: string]: unknown };
 
@@ -173,6 +175,14 @@ describe('emoface/jspsych in a jsPsych 8 experiment', () => {
       .getByRole('radio')
       .evaluateAll((rs) => rs.map((r) => r.getAttribute('aria-label')));
     expect(radios).toEqual(['1', '2', '3', '4', '5']);
+    // Styled like study.html (emoface/jspsych.css): the grey stage left of the rating panel.
+    expect(await page.locator('.stage').evaluate((el) => getComputedStyle(el).backgroundColor)).toBe(
+      'rgb(128, 128, 128)',
+    );
+    const [stage, panel] = await Promise.all(
+      ['.stage', '.panel'].map((s) => page.locator(s).evaluate((el) => el.getBoundingClientRect().toJSON())),
+    );
+    expect(panel.left).toBeGreaterThanOrEqual(stage.right - 1);
     await page.waitForTimeout(1500); // the first show ends
     await stimulus.click({ button: 'right' });
     await page.getByRole('radiogroup').first().getByRole('radio').first().focus();
