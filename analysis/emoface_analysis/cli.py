@@ -32,7 +32,7 @@ def _cmd_report(a) -> int:
     from .tidy import trials_frame
 
     say = _progress(a.quiet)
-    docs = load_inputs(a.inputs, progress=say)
+    docs = load_inputs(a.inputs, progress=say, protocols=a.protocol)
     trials, design = trials_frame(docs, progress=say)
     files = write_report(trials, design, a.out, inputs=[str(i) for i in a.inputs], progress=say)
     say(f"done: {Path(a.out) / 'report.html'}")
@@ -44,7 +44,7 @@ def _cmd_report(a) -> int:
 def _cmd_validate(a) -> int:
     from .io import load_inputs
 
-    docs = load_inputs(a.inputs, progress=_progress(a.quiet))
+    docs = load_inputs(a.inputs, progress=_progress(a.quiet), protocols=a.protocol)
     print(f"{len(docs)} valid results document(s)")
     return 0
 
@@ -146,13 +146,19 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="cmd", required=True)
 
     r = sub.add_parser("report", help="write report.md/.html, stats.json, CSVs and figures")
-    r.add_argument("inputs", nargs="+", help="results files, folders of them, or server exports")
+    r.add_argument(
+        "inputs",
+        nargs="+",
+        help="results files, folders of them, server exports, or jsPsych data (JSON, CSV, JATOS .txt/.zip/.jrzip)",
+    )
     r.add_argument("--out", required=True, help="output folder (created)")
+    r.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     r.set_defaults(fn=_cmd_report)
 
     v = sub.add_parser("validate", help="validate inputs against the results schema")
     v.add_argument("inputs", nargs="+")
+    v.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
     v.add_argument("-q", "--quiet", action="store_true")
     v.set_defaults(fn=_cmd_validate)
 

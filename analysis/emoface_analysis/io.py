@@ -1,7 +1,9 @@
 """Reading and validating emoface results documents.
 
 Inputs are results documents (``schemas/results.schema.json``, one per participant session),
-folders of them, or the server's admin export (``schemas/results-export.schema.json``). Every
+folders of them, the server's admin export (``schemas/results-export.schema.json``), or jsPsych
+data with ``emoface-trial`` rows (JSON, CSV, JATOS result files; converted to results documents by
+:mod:`emoface_analysis.jspsych`). Every
 document is validated against the repository's schemas (JSON Schema draft 2020-12) before use,
 the same files the TypeScript side generates its types and validators from; only what a schema
 cannot say (trials refer to the protocol's conditions, expressions, labels and scale points) is
@@ -253,15 +255,28 @@ def _read_json(path: Path) -> Any:
         raise InputError(path, "$", f"not valid JSON: {e.msg} at line {e.lineno} column {e.colno}") from e
 
 
-def load_inputs(inputs: Iterable[str | os.PathLike[str]], progress=None) -> list[ResultsDocument]:
-    """Read results files, folders of them (``*.json``, recursively) and server exports.
+# What a folder is searched for: results documents and exports (.json), and jsPsych data (.json,
+# .csv, JATOS .txt exports and .zip/.jrzip archives; see emoface_analysis.jspsych).
+INPUT_SUFFIXES = (".json", ".csv", ".txt", ".zip", ".jrzip")
+
+
+def load_inputs(
+    inputs: Iterable[str | os.PathLike[str]],
+    progress=None,
+    protocols: Iterable[str | os.PathLike[str]] = (),
+) -> list[ResultsDocument]:
+    """Read results files, folders of them (recursively), server exports and jsPsych data.
 
     Parameters
     ----------
     inputs : iterable of path
-        Files or folders.
+        Files or folders: emoface results documents and server exports (``.json``); jsPsych data
+        with ``emoface-trial`` rows (``.json`` arrays, ``.csv``) and JATOS result files holding it
+        (``.txt``, ``.zip``, ``.jrzip``).
     progress : callable, optional
         Called with a message per file read.
+    protocols : iterable of path, optional
+        Protocol files that jsPsych data may name (the bundled ``broekens2010`` is always known).
 
     Returns
     -------
@@ -278,18 +293,50 @@ def load_inputs(inputs: Iterable[str | os.PathLike[str]], progress=None) -> list
     for inp in inputs:
         p = Path(inp)
         if p.is_dir():
-            found = sorted(q for q in p.rglob("*.json") if q.is_file())
+            found = sorted(q for q in p.rglob("*") if q.is_file() and q.name.lower().endswith(INPUT_SUFFIXES))
             if not found:
-                raise InputError(p, "$", "folder holds no .json files")
+                raise InputError(p, "$", f"folder holds no {', '.join(INPUT_SUFFIXES)} files")
             files.extend(found)
         elif p.is_file():
             files.append(p)
         else:
             raise InputError(p, "$", "no such file or folder")
+    known: dict[str, dict[str, Any]] | None = None
+
+    def jspsych_docs(sets) -> list[ResultsDocument]:
+        nonlocal known
+        from .jspsych import jspsych_documents
+
+        if known is None:
+            known = {}
+            default = load_default_protocol()
+            known[default["id"]] = default
+            for pf in protocols:
+                proto = _read_json(Path(pf))
+                _raise_first_error(_validators(str(schema_dir()))["protocol.schema.json"], proto, str(pf), [])
+                proto.pop("$schema", None)
+                known[proto["id"]] = proto
+        out = []
+        for src, d in jspsych_documents(sets, known, progress=progress):
+            r = validate_document(d, src)
+            out.extend(r if isinstance(r, list) else [r])
+        return out
+
     docs: list[ResultsDocument] = []
     for f in files:
-        r = validate_document(_read_json(f), f)
-        got = r if isinstance(r, list) else [r]
+        if f.suffix.lower() == ".json":
+            parsed = _read_json(f)
+            from .jspsych import is_jspsych_rows
+
+            if is_jspsych_rows(parsed):
+                got = jspsych_docs([(str(f), parsed)])
+            else:
+                r = validate_document(parsed, f)
+                got = r if isinstance(r, list) else [r]
+        else:
+            from .jspsych import read_jspsych_file
+
+            got = jspsych_docs(read_jspsych_file(f))
         if progress:
             progress(f"read {f} ({len(got)} session{'s' if len(got) != 1 else ''})")
         docs.extend(got)

@@ -3,7 +3,8 @@
  * same participant gets the same trials and the same data as in study.html; keyboard-only completion;
  * right-click replays; the accessible names; jsPsych's simulate() (visual and data-only).
  */
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
@@ -82,6 +83,17 @@ describe('emoface/jspsych in a jsPsych 8 experiment', () => {
       );
       expect(errors, errors.join('\n')).toEqual([]);
       await page.close();
+      // The analysis reads this run's JSON and CSV (when its venv is set up; the committed fixtures of
+      // analysis/tests/test_jspsych.py come from the same page: tests/e2e/make-jspsych-fixtures.ts).
+      const python = new URL('../../analysis/.venv/bin/python', import.meta.url).pathname;
+      if (existsSync(python))
+        for (const f of ['keyboard.json', 'keyboard.csv'])
+          expect(
+            execFileSync(python, ['-m', 'emoface_analysis.cli', 'validate', '-q', `${DATA_OUT}${f}`], {
+              cwd: new URL('../../analysis/', import.meta.url).pathname,
+              encoding: 'utf8',
+            }),
+          ).toBe('1 valid results document(s)\n');
 
       // study.html: the same participant, the same keys.
       const study = await browser.newPage({ viewport: { width: 1100, height: 800 } });
