@@ -1,4 +1,4 @@
-"""Command line: ``emoface-analysis report|validate|simulate|power``.
+"""Command line: ``emoface-analysis report|validate|export|simulate|power``.
 
 Progress goes to stderr; results to files (report) or stdout (power, validate).
 """
@@ -46,6 +46,19 @@ def _cmd_validate(a) -> int:
 
     docs = load_inputs(a.inputs, progress=_progress(a.quiet), protocols=a.protocol)
     print(f"{len(docs)} valid results document(s)")
+    return 0
+
+
+def _cmd_export(a) -> int:
+    from .io import load_inputs
+    from .psychds import write_psychds
+
+    say = _progress(a.quiet)
+    docs = load_inputs(a.inputs, progress=say, protocols=a.protocol)
+    written = write_psychds(docs, a.psych_ds, exported_at=a.exported_at)
+    say(f"wrote a Psych-DS dataset of {len(docs)} session(s) to {a.psych_ds}")
+    for p in written:
+        print(p)
     return 0
 
 
@@ -161,6 +174,16 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
     v.add_argument("-q", "--quiet", action="store_true")
     v.set_defaults(fn=_cmd_validate)
+
+    x = sub.add_parser("export", help="write the inputs as a Psych-DS dataset (the server's export.psychds.zip)")
+    x.add_argument("inputs", nargs="+", help="results files, folders, server exports or jsPsych data")
+    x.add_argument(
+        "--psych-ds", required=True, metavar="OUT", help="output folder, or a .zip (one dataset folder inside)"
+    )
+    x.add_argument("--exported-at", help="ISO time recorded as the export's (default now)")
+    x.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
+    x.add_argument("-q", "--quiet", action="store_true")
+    x.set_defaults(fn=_cmd_export)
 
     s = sub.add_parser("simulate", help="write synthetic participants' results documents")
     s.add_argument("--n", type=int, default=19, help="participants (default 19, as in the paper)")

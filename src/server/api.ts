@@ -1,6 +1,7 @@
 import type { IncomingMessage, ServerResponse } from 'node:http';
 import { bearer, safeEqual, type SessionTokens } from './auth.js';
 import { writeCsvExport, writeJsonExport } from './export.js';
+import { writePsychDsExport } from './psychds.js';
 import { HttpError, readJson, sendJson } from './http.js';
 import type { ResultsStore } from './store.js';
 import { check, type BodyValidators } from './validate.js';
@@ -132,6 +133,11 @@ const exportCsv: Handler = async (ctx, req, res) => {
   writeCsvExport(res, ctx.store, ctx.now().toISOString());
 };
 
+const exportPsychDs: Handler = async (ctx, req, res) => {
+  requireAdmin(ctx, req);
+  writePsychDsExport(res, ctx.store, ctx.now().toISOString());
+};
+
 const openapi: Handler = async (ctx, _req, res) => {
   res.writeHead(200, { 'Content-Type': 'application/json; charset=utf-8', 'Cache-Control': 'no-cache' });
   res.end(ctx.openapi);
@@ -157,6 +163,7 @@ export const ROUTES: readonly Route[] = [
   { method: 'GET', pattern: /^\/api\/admin\/sessions$/, handler: listSessions },
   { method: 'GET', pattern: /^\/api\/admin\/export\.json$/, handler: exportJson },
   { method: 'GET', pattern: /^\/api\/admin\/export\.csv$/, handler: exportCsv },
+  { method: 'GET', pattern: /^\/api\/admin\/export\.psychds\.zip$/, handler: exportPsychDs },
   { method: 'GET', pattern: /^\/api\/openapi\.json$/, handler: openapi },
   { method: 'GET', pattern: /^\/api\/schemas\/([a-z0-9.-]+\.json)$/, handler: schema },
   { method: 'GET', pattern: /^\/api\/health$/, handler: health },
