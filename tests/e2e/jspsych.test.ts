@@ -4,7 +4,7 @@
  * right-click replays; the accessible names; jsPsych's simulate() (visual and data-only).
  */
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Browser, Page } from 'playwright-core';
@@ -23,6 +23,7 @@ beforeAll(async () => {
 afterAll(async () => {
   await browser?.close();
   await server?.close();
+  rmSync(DATA_OUT, { recursive: true, force: true });
 });
 
 /** Where the data of the keyboard-only run is written (read back by the analysis below). */
