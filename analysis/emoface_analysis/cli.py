@@ -1,4 +1,4 @@
-"""Command line: ``emoface-analysis report|validate|simulate|power``.
+"""Command line: ``emoface-analysis report|validate|export|simulate|power``.
 
 Progress goes to stderr; results to files (report) or stdout (power, validate).
 """
@@ -32,7 +32,7 @@ def _cmd_report(a) -> int:
     from .tidy import trials_frame
 
     say = _progress(a.quiet)
-    docs = load_inputs(a.inputs, progress=say)
+    docs = load_inputs(a.inputs, progress=say, protocols=a.protocol)
     trials, design = trials_frame(docs, progress=say)
     files = write_report(trials, design, a.out, inputs=[str(i) for i in a.inputs], progress=say)
     say(f"done: {Path(a.out) / 'report.html'}")
@@ -44,8 +44,21 @@ def _cmd_report(a) -> int:
 def _cmd_validate(a) -> int:
     from .io import load_inputs
 
-    docs = load_inputs(a.inputs, progress=_progress(a.quiet))
+    docs = load_inputs(a.inputs, progress=_progress(a.quiet), protocols=a.protocol)
     print(f"{len(docs)} valid results document(s)")
+    return 0
+
+
+def _cmd_export(a) -> int:
+    from .io import load_inputs
+    from .psychds import write_psychds
+
+    say = _progress(a.quiet)
+    docs = load_inputs(a.inputs, progress=say, protocols=a.protocol)
+    written = write_psychds(docs, a.psych_ds, exported_at=a.exported_at)
+    say(f"wrote a Psych-DS dataset of {len(docs)} session(s) to {a.psych_ds}")
+    for p in written:
+        print(p)
     return 0
 
 
@@ -146,15 +159,31 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="cmd", required=True)
 
     r = sub.add_parser("report", help="write report.md/.html, stats.json, CSVs and figures")
-    r.add_argument("inputs", nargs="+", help="results files, folders of them, or server exports")
+    r.add_argument(
+        "inputs",
+        nargs="+",
+        help="results files, folders of them, server exports, or jsPsych data (JSON, CSV, JATOS .txt/.zip/.jrzip)",
+    )
     r.add_argument("--out", required=True, help="output folder (created)")
+    r.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     r.set_defaults(fn=_cmd_report)
 
     v = sub.add_parser("validate", help="validate inputs against the results schema")
     v.add_argument("inputs", nargs="+")
+    v.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
     v.add_argument("-q", "--quiet", action="store_true")
     v.set_defaults(fn=_cmd_validate)
+
+    x = sub.add_parser("export", help="write the inputs as a Psych-DS dataset (the server's export.psychds.zip)")
+    x.add_argument("inputs", nargs="+", help="results files, folders, server exports or jsPsych data")
+    x.add_argument(
+        "--psych-ds", required=True, metavar="OUT", help="output folder, or a .zip (one dataset folder inside)"
+    )
+    x.add_argument("--exported-at", help="ISO time recorded as the export's (default now)")
+    x.add_argument("--protocol", action="append", default=[], help="a protocol file jsPsych data may name")
+    x.add_argument("-q", "--quiet", action="store_true")
+    x.set_defaults(fn=_cmd_export)
 
     s = sub.add_parser("simulate", help="write synthetic participants' results documents")
     s.add_argument("--n", type=int, default=19, help="participants (default 19, as in the paper)")
