@@ -4,9 +4,9 @@
 import { fullFormats } from "ajv-formats/dist/formats.js";
 
 export const validateProtocol = validate20;
-const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$"},"additionalProperties":{"type":"string","minLength":1}},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$"},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10}},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"}},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"}},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"},"text":{"type":"string","minLength":1,"maxLength":100}}}},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string"},"conditionId":{"type":"integer","minimum":1}}}},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's)."},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced."}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string"},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1},"consent":{"type":"string","minLength":1},"consentCheckbox":{"type":"string","minLength":1},"continue":{"type":"string","minLength":1},"participantForm":{"type":"string","minLength":1},"screenTooSmall":{"type":"string","minLength":1},"instructions":{"type":"string","minLength":1},"practice":{"type":"string","minLength":1},"trialHelp":{"type":"string","minLength":1},"missing":{"type":"string","minLength":1},"thanks":{"type":"string","minLength":1}}}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string"},"gain":{"type":"string","description":"A key of gains."},"head":{"type":"string","description":"A key of heads."},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string"}},"question":{"type":"string"}},"additionalProperties":false}}};
-const schema32 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string"},"gain":{"type":"string","description":"A key of gains."},"head":{"type":"string","description":"A key of heads."},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
-const schema33 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string"}},"question":{"type":"string"}},"additionalProperties":false};
+const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"string","minLength":1,"maxLength":2000},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false}}};
+const schema32 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
+const schema33 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false};
 const func1 = Object.prototype.hasOwnProperty;
 const func2 = (s) => { let n = 0; for (const _ of s) n++; return n; };
 const pattern4 = new RegExp("^[a-z0-9][a-z0-9_-]{0,63}$", "u");
@@ -330,8 +330,8 @@ errors++;
 if(data.heads !== undefined){
 let data5 = data.heads;
 if(data5 && typeof data5 == "object" && !Array.isArray(data5)){
-if(Object.keys(data5).length < 1){
-const err28 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+if(Object.keys(data5).length > 50){
+const err28 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
 if(vErrors === null){
 vErrors = [err28];
 }
@@ -340,11 +340,8 @@ vErrors.push(err28);
 }
 errors++;
 }
-for(const key1 in data5){
-const _errs13 = errors;
-if(typeof key1 === "string"){
-if(!pattern5.test(key1)){
-const err29 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key1};
+if(Object.keys(data5).length < 1){
+const err29 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err29];
 }
@@ -353,10 +350,11 @@ vErrors.push(err29);
 }
 errors++;
 }
-}
-var valid1 = _errs13 === errors;
-if(!valid1){
-const err30 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/propertyNames",keyword:"propertyNames",params:{propertyName: key1},message:"property name must be valid"};
+for(const key1 in data5){
+const _errs13 = errors;
+if(typeof key1 === "string"){
+if(func2(key1) > 64){
+const err30 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key1};
 if(vErrors === null){
 vErrors = [err30];
 }
@@ -365,12 +363,8 @@ vErrors.push(err30);
 }
 errors++;
 }
-}
-for(const key2 in data5){
-let data6 = data5[key2];
-if(typeof data6 === "string"){
-if(func2(data6) < 1){
-const err31 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(!pattern5.test(key1)){
+const err31 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key1};
 if(vErrors === null){
 vErrors = [err31];
 }
@@ -380,8 +374,9 @@ vErrors.push(err31);
 errors++;
 }
 }
-else {
-const err32 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+var valid1 = _errs13 === errors;
+if(!valid1){
+const err32 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/propertyNames",keyword:"propertyNames",params:{propertyName: key1},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err32];
 }
@@ -391,9 +386,11 @@ vErrors.push(err32);
 errors++;
 }
 }
-}
-else {
-const err33 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key2 in data5){
+let data6 = data5[key2];
+if(typeof data6 === "string"){
+if(func2(data6) > 2000){
+const err33 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
 if(vErrors === null){
 vErrors = [err33];
 }
@@ -402,12 +399,8 @@ vErrors.push(err33);
 }
 errors++;
 }
-}
-if(data.gains !== undefined){
-let data7 = data.gains;
-if(data7 && typeof data7 == "object" && !Array.isArray(data7)){
-if(Object.keys(data7).length < 1){
-const err34 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+if(func2(data6) < 1){
+const err34 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err34];
 }
@@ -416,11 +409,9 @@ vErrors.push(err34);
 }
 errors++;
 }
-for(const key3 in data7){
-const _errs19 = errors;
-if(typeof key3 === "string"){
-if(!pattern5.test(key3)){
-const err35 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key3};
+}
+else {
+const err35 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err35];
 }
@@ -430,9 +421,9 @@ vErrors.push(err35);
 errors++;
 }
 }
-var valid3 = _errs19 === errors;
-if(!valid3){
-const err36 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames",keyword:"propertyNames",params:{propertyName: key3},message:"property name must be valid"};
+}
+else {
+const err36 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err36];
 }
@@ -442,11 +433,11 @@ vErrors.push(err36);
 errors++;
 }
 }
-for(const key4 in data7){
-let data8 = data7[key4];
-if((typeof data8 == "number") && (isFinite(data8))){
-if(data8 > 10 || isNaN(data8)){
-const err37 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data.gains !== undefined){
+let data7 = data.gains;
+if(data7 && typeof data7 == "object" && !Array.isArray(data7)){
+if(Object.keys(data7).length > 50){
+const err37 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
 if(vErrors === null){
 vErrors = [err37];
 }
@@ -455,8 +446,8 @@ vErrors.push(err37);
 }
 errors++;
 }
-if(data8 <= 0 || isNaN(data8)){
-const err38 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(Object.keys(data7).length < 1){
+const err38 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err38];
 }
@@ -465,9 +456,11 @@ vErrors.push(err38);
 }
 errors++;
 }
-}
-else {
-const err39 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
+for(const key3 in data7){
+const _errs19 = errors;
+if(typeof key3 === "string"){
+if(func2(key3) > 64){
+const err39 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key3};
 if(vErrors === null){
 vErrors = [err39];
 }
@@ -476,10 +469,8 @@ vErrors.push(err39);
 }
 errors++;
 }
-}
-}
-else {
-const err40 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(!pattern5.test(key3)){
+const err40 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key3};
 if(vErrors === null){
 vErrors = [err40];
 }
@@ -489,11 +480,9 @@ vErrors.push(err40);
 errors++;
 }
 }
-if(data.timing !== undefined){
-let data9 = data.timing;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(data9.onset === undefined){
-const err41 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "onset"},message:"must have required property '"+"onset"+"'"};
+var valid3 = _errs19 === errors;
+if(!valid3){
+const err41 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames",keyword:"propertyNames",params:{propertyName: key3},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err41];
 }
@@ -502,8 +491,12 @@ vErrors.push(err41);
 }
 errors++;
 }
-if(data9.hold === undefined){
-const err42 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "hold"},message:"must have required property '"+"hold"+"'"};
+}
+for(const key4 in data7){
+let data8 = data7[key4];
+if((typeof data8 == "number") && (isFinite(data8))){
+if(data8 > 10 || isNaN(data8)){
+const err42 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err42];
 }
@@ -512,8 +505,8 @@ vErrors.push(err42);
 }
 errors++;
 }
-if(data9.decay === undefined){
-const err43 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "decay"},message:"must have required property '"+"decay"+"'"};
+if(data8 <= 0 || isNaN(data8)){
+const err43 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -522,9 +515,9 @@ vErrors.push(err43);
 }
 errors++;
 }
-for(const key5 in data9){
-if(!(((key5 === "onset") || (key5 === "hold")) || (key5 === "decay"))){
-const err44 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
+}
+else {
+const err44 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -534,11 +527,9 @@ vErrors.push(err44);
 errors++;
 }
 }
-if(data9.onset !== undefined){
-let data10 = data9.onset;
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 10 || isNaN(data10)){
-const err45 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+}
+else {
+const err45 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -547,8 +538,12 @@ vErrors.push(err45);
 }
 errors++;
 }
-if(data10 < 0 || isNaN(data10)){
-const err46 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data.timing !== undefined){
+let data9 = data.timing;
+if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
+if(data9.onset === undefined){
+const err46 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "onset"},message:"must have required property '"+"onset"+"'"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -557,9 +552,8 @@ vErrors.push(err46);
 }
 errors++;
 }
-}
-else {
-const err47 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data9.hold === undefined){
+const err47 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "hold"},message:"must have required property '"+"hold"+"'"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -568,12 +562,8 @@ vErrors.push(err47);
 }
 errors++;
 }
-}
-if(data9.hold !== undefined){
-let data11 = data9.hold;
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 10 || isNaN(data11)){
-const err48 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data9.decay === undefined){
+const err48 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "decay"},message:"must have required property '"+"decay"+"'"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -582,8 +572,9 @@ vErrors.push(err48);
 }
 errors++;
 }
-if(data11 < 0 || isNaN(data11)){
-const err49 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+for(const key5 in data9){
+if(!(((key5 === "onset") || (key5 === "hold")) || (key5 === "decay"))){
+const err49 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -593,8 +584,11 @@ vErrors.push(err49);
 errors++;
 }
 }
-else {
-const err50 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data9.onset !== undefined){
+let data10 = data9.onset;
+if((typeof data10 == "number") && (isFinite(data10))){
+if(data10 > 10 || isNaN(data10)){
+const err50 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -603,12 +597,8 @@ vErrors.push(err50);
 }
 errors++;
 }
-}
-if(data9.decay !== undefined){
-let data12 = data9.decay;
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 > 10 || isNaN(data12)){
-const err51 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data10 < 0 || isNaN(data10)){
+const err51 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -617,8 +607,9 @@ vErrors.push(err51);
 }
 errors++;
 }
-if(data12 < 0 || isNaN(data12)){
-const err52 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+else {
+const err52 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -628,8 +619,11 @@ vErrors.push(err52);
 errors++;
 }
 }
-else {
-const err53 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data9.hold !== undefined){
+let data11 = data9.hold;
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 10 || isNaN(data11)){
+const err53 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -638,10 +632,8 @@ vErrors.push(err53);
 }
 errors++;
 }
-}
-}
-else {
-const err54 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data11 < 0 || isNaN(data11)){
+const err54 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -651,9 +643,8 @@ vErrors.push(err54);
 errors++;
 }
 }
-if(data.idle !== undefined){
-if(typeof data.idle !== "boolean"){
-const err55 = {instancePath:instancePath+"/idle",schemaPath:"#/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+else {
+const err55 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -663,10 +654,11 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data.light !== undefined){
-let data14 = data.light;
-if(!((data14 === "studio") || (data14 === "flat"))){
-const err56 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema31.properties.light.enum},message:"must be equal to one of the allowed values"};
+if(data9.decay !== undefined){
+let data12 = data9.decay;
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 10 || isNaN(data12)){
+const err56 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -675,12 +667,8 @@ vErrors.push(err56);
 }
 errors++;
 }
-}
-if(data.expressions !== undefined){
-let data15 = data.expressions;
-if(Array.isArray(data15)){
-if(data15.length < 1){
-const err57 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(data12 < 0 || isNaN(data12)){
+const err57 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -689,12 +677,9 @@ vErrors.push(err57);
 }
 errors++;
 }
-const len0 = data15.length;
-for(let i0=0; i0<len0; i0++){
-let data16 = data15[i0];
-if(typeof data16 === "string"){
-if(!pattern7.test(data16)){
-const err58 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+}
+else {
+const err58 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -704,13 +689,98 @@ vErrors.push(err58);
 errors++;
 }
 }
+}
 else {
-const err59 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err59 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err59];
 }
 else {
 vErrors.push(err59);
+}
+errors++;
+}
+}
+if(data.idle !== undefined){
+if(typeof data.idle !== "boolean"){
+const err60 = {instancePath:instancePath+"/idle",schemaPath:"#/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(vErrors === null){
+vErrors = [err60];
+}
+else {
+vErrors.push(err60);
+}
+errors++;
+}
+}
+if(data.light !== undefined){
+let data14 = data.light;
+if(!((data14 === "studio") || (data14 === "flat"))){
+const err61 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema31.properties.light.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err61];
+}
+else {
+vErrors.push(err61);
+}
+errors++;
+}
+}
+if(data.expressions !== undefined){
+let data15 = data.expressions;
+if(Array.isArray(data15)){
+if(data15.length > 100){
+const err62 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(vErrors === null){
+vErrors = [err62];
+}
+else {
+vErrors.push(err62);
+}
+errors++;
+}
+if(data15.length < 1){
+const err63 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err63];
+}
+else {
+vErrors.push(err63);
+}
+errors++;
+}
+const len0 = data15.length;
+for(let i0=0; i0<len0; i0++){
+let data16 = data15[i0];
+if(typeof data16 === "string"){
+if(func2(data16) > 64){
+const err64 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err64];
+}
+else {
+vErrors.push(err64);
+}
+errors++;
+}
+if(!pattern7.test(data16)){
+const err65 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err65];
+}
+else {
+vErrors.push(err65);
+}
+errors++;
+}
+}
+else {
+const err66 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err66];
+}
+else {
+vErrors.push(err66);
 }
 errors++;
 }
@@ -726,12 +796,12 @@ continue;
 }
 if(typeof indices0[item0] == "number"){
 j0 = indices0[item0];
-const err60 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+const err67 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
 if(vErrors === null){
-vErrors = [err60];
+vErrors = [err67];
 }
 else {
-vErrors.push(err60);
+vErrors.push(err67);
 }
 errors++;
 break;
@@ -741,86 +811,7 @@ indices0[item0] = i1;
 }
 }
 else {
-const err61 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
-if(vErrors === null){
-vErrors = [err61];
-}
-else {
-vErrors.push(err61);
-}
-errors++;
-}
-}
-if(data.conditions !== undefined){
-let data17 = data.conditions;
-if(Array.isArray(data17)){
-if(data17.length < 1){
-const err62 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
-if(vErrors === null){
-vErrors = [err62];
-}
-else {
-vErrors.push(err62);
-}
-errors++;
-}
-const len1 = data17.length;
-for(let i2=0; i2<len1; i2++){
-let data18 = data17[i2];
-if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
-if(data18.id === undefined){
-const err63 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
-if(vErrors === null){
-vErrors = [err63];
-}
-else {
-vErrors.push(err63);
-}
-errors++;
-}
-if(data18.gain === undefined){
-const err64 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
-if(vErrors === null){
-vErrors = [err64];
-}
-else {
-vErrors.push(err64);
-}
-errors++;
-}
-if(data18.head === undefined){
-const err65 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
-if(vErrors === null){
-vErrors = [err65];
-}
-else {
-vErrors.push(err65);
-}
-errors++;
-}
-if(data18.distance === undefined){
-const err66 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
-if(vErrors === null){
-vErrors = [err66];
-}
-else {
-vErrors.push(err66);
-}
-errors++;
-}
-if(data18.view === undefined){
-const err67 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
-if(vErrors === null){
-vErrors = [err67];
-}
-else {
-vErrors.push(err67);
-}
-errors++;
-}
-for(const key6 in data18){
-if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
-const err68 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
+const err68 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -830,10 +821,11 @@ vErrors.push(err68);
 errors++;
 }
 }
-if(data18.id !== undefined){
-let data19 = data18.id;
-if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
-const err69 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data.conditions !== undefined){
+let data17 = data.conditions;
+if(Array.isArray(data17)){
+if(data17.length > 100){
+const err69 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -842,9 +834,8 @@ vErrors.push(err69);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 1 || isNaN(data19)){
-const err70 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if(data17.length < 1){
+const err70 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -853,11 +844,12 @@ vErrors.push(err70);
 }
 errors++;
 }
-}
-}
-if(data18.name !== undefined){
-if(typeof data18.name !== "string"){
-const err71 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const len1 = data17.length;
+for(let i2=0; i2<len1; i2++){
+let data18 = data17[i2];
+if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
+if(data18.id === undefined){
+const err71 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -866,10 +858,8 @@ vErrors.push(err71);
 }
 errors++;
 }
-}
-if(data18.gain !== undefined){
-if(typeof data18.gain !== "string"){
-const err72 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.gain === undefined){
+const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -878,10 +868,8 @@ vErrors.push(err72);
 }
 errors++;
 }
-}
-if(data18.head !== undefined){
-if(typeof data18.head !== "string"){
-const err73 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.head === undefined){
+const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -890,12 +878,8 @@ vErrors.push(err73);
 }
 errors++;
 }
-}
-if(data18.distance !== undefined){
-let data23 = data18.distance;
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 > 20 || isNaN(data23)){
-const err74 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
+if(data18.distance === undefined){
+const err74 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -904,8 +888,8 @@ vErrors.push(err74);
 }
 errors++;
 }
-if(data23 <= 0 || isNaN(data23)){
-const err75 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(data18.view === undefined){
+const err75 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -914,9 +898,9 @@ vErrors.push(err75);
 }
 errors++;
 }
-}
-else {
-const err76 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+for(const key6 in data18){
+if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
+const err76 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err76];
 }
@@ -926,10 +910,10 @@ vErrors.push(err76);
 errors++;
 }
 }
-if(data18.view !== undefined){
-let data24 = data18.view;
-if(!((data24 === "frontal") || (data24 === "lateral"))){
-const err77 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
+if(data18.id !== undefined){
+let data19 = data18.id;
+if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
+const err77 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err77];
 }
@@ -938,10 +922,9 @@ vErrors.push(err77);
 }
 errors++;
 }
-}
-}
-else {
-const err78 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 1 || isNaN(data19)){
+const err78 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err78];
 }
@@ -952,8 +935,11 @@ errors++;
 }
 }
 }
-else {
-const err79 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(data18.name !== undefined){
+let data20 = data18.name;
+if(typeof data20 === "string"){
+if(func2(data20) > 200){
+const err79 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -963,11 +949,8 @@ vErrors.push(err79);
 errors++;
 }
 }
-if(data.labels !== undefined){
-let data25 = data.labels;
-if(Array.isArray(data25)){
-if(data25.length < 1){
-const err80 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+else {
+const err80 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -976,12 +959,12 @@ vErrors.push(err80);
 }
 errors++;
 }
-const len2 = data25.length;
-for(let i3=0; i3<len2; i3++){
-let data26 = data25[i3];
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.id === undefined){
-const err81 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+}
+if(data18.gain !== undefined){
+let data21 = data18.gain;
+if(typeof data21 === "string"){
+if(func2(data21) > 64){
+const err81 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -990,8 +973,9 @@ vErrors.push(err81);
 }
 errors++;
 }
-if(data26.text === undefined){
-const err82 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
+}
+else {
+const err82 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -1000,9 +984,12 @@ vErrors.push(err82);
 }
 errors++;
 }
-for(const key7 in data26){
-if(!((key7 === "id") || (key7 === "text"))){
-const err83 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
+}
+if(data18.head !== undefined){
+let data22 = data18.head;
+if(typeof data22 === "string"){
+if(func2(data22) > 64){
+const err83 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -1012,11 +999,8 @@ vErrors.push(err83);
 errors++;
 }
 }
-if(data26.id !== undefined){
-let data27 = data26.id;
-if(typeof data27 === "string"){
-if(!pattern7.test(data27)){
-const err84 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+else {
+const err84 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -1026,8 +1010,11 @@ vErrors.push(err84);
 errors++;
 }
 }
-else {
-const err85 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.distance !== undefined){
+let data23 = data18.distance;
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 > 20 || isNaN(data23)){
+const err85 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err85];
 }
@@ -1036,12 +1023,8 @@ vErrors.push(err85);
 }
 errors++;
 }
-}
-if(data26.text !== undefined){
-let data28 = data26.text;
-if(typeof data28 === "string"){
-if(func2(data28) > 100){
-const err86 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
+if(data23 <= 0 || isNaN(data23)){
+const err86 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err86];
 }
@@ -1050,8 +1033,9 @@ vErrors.push(err86);
 }
 errors++;
 }
-if(func2(data28) < 1){
-const err87 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+else {
+const err87 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err87];
 }
@@ -1061,8 +1045,10 @@ vErrors.push(err87);
 errors++;
 }
 }
-else {
-const err88 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.view !== undefined){
+let data24 = data18.view;
+if(!((data24 === "frontal") || (data24 === "lateral"))){
+const err88 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err88];
 }
@@ -1074,7 +1060,7 @@ errors++;
 }
 }
 else {
-const err89 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err89 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err89];
 }
@@ -1086,7 +1072,7 @@ errors++;
 }
 }
 else {
-const err90 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err90 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err90];
 }
@@ -1096,11 +1082,11 @@ vErrors.push(err90);
 errors++;
 }
 }
-if(data.scale !== undefined){
-let data29 = data.scale;
-if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
-if(data29.points === undefined){
-const err91 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+if(data.labels !== undefined){
+let data25 = data.labels;
+if(Array.isArray(data25)){
+if(data25.length > 100){
+const err91 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err91];
 }
@@ -1109,8 +1095,8 @@ vErrors.push(err91);
 }
 errors++;
 }
-if(data29.anchors === undefined){
-const err92 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+if(data25.length < 1){
+const err92 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err92];
 }
@@ -1119,9 +1105,12 @@ vErrors.push(err92);
 }
 errors++;
 }
-for(const key8 in data29){
-if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
-const err93 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+const len2 = data25.length;
+for(let i3=0; i3<len2; i3++){
+let data26 = data25[i3];
+if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
+if(data26.id === undefined){
+const err93 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err93];
 }
@@ -1130,11 +1119,8 @@ vErrors.push(err93);
 }
 errors++;
 }
-}
-if(data29.points !== undefined){
-let data30 = data29.points;
-if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
-const err94 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data26.text === undefined){
+const err94 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
 if(vErrors === null){
 vErrors = [err94];
 }
@@ -1143,9 +1129,9 @@ vErrors.push(err94);
 }
 errors++;
 }
-if((typeof data30 == "number") && (isFinite(data30))){
-if(data30 > 11 || isNaN(data30)){
-const err95 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key7 in data26){
+if(!((key7 === "id") || (key7 === "text"))){
+const err95 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err95];
 }
@@ -1154,8 +1140,12 @@ vErrors.push(err95);
 }
 errors++;
 }
-if(data30 < 2 || isNaN(data30)){
-const err96 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+}
+if(data26.id !== undefined){
+let data27 = data26.id;
+if(typeof data27 === "string"){
+if(func2(data27) > 64){
+const err96 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err96];
 }
@@ -1164,16 +1154,8 @@ vErrors.push(err96);
 }
 errors++;
 }
-}
-}
-if(data29.anchors !== undefined){
-let data31 = data29.anchors;
-if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
-for(const key9 in data31){
-const _errs73 = errors;
-if(typeof key9 === "string"){
-if(!pattern9.test(key9)){
-const err97 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
+if(!pattern7.test(data27)){
+const err97 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err97];
 }
@@ -1183,9 +1165,8 @@ vErrors.push(err97);
 errors++;
 }
 }
-var valid18 = _errs73 === errors;
-if(!valid18){
-const err98 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
+else {
+const err98 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err98];
 }
@@ -1195,9 +1176,11 @@ vErrors.push(err98);
 errors++;
 }
 }
-for(const key10 in data31){
-if(typeof data31[key10] !== "string"){
-const err99 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data26.text !== undefined){
+let data28 = data26.text;
+if(typeof data28 === "string"){
+if(func2(data28) > 100){
+const err99 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
 if(vErrors === null){
 vErrors = [err99];
 }
@@ -1206,10 +1189,8 @@ vErrors.push(err99);
 }
 errors++;
 }
-}
-}
-else {
-const err100 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(func2(data28) < 1){
+const err100 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err100];
 }
@@ -1219,9 +1200,8 @@ vErrors.push(err100);
 errors++;
 }
 }
-if(data29.question !== undefined){
-if(typeof data29.question !== "string"){
-const err101 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+else {
+const err101 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err101];
 }
@@ -1233,7 +1213,7 @@ errors++;
 }
 }
 else {
-const err102 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err102 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err102];
 }
@@ -1243,11 +1223,9 @@ vErrors.push(err102);
 errors++;
 }
 }
-if(data.naturalness !== undefined){
-let data34 = data.naturalness;
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.points === undefined){
-const err103 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+}
+else {
+const err103 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err103];
 }
@@ -1256,8 +1234,12 @@ vErrors.push(err103);
 }
 errors++;
 }
-if(data34.anchors === undefined){
-const err104 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+}
+if(data.scale !== undefined){
+let data29 = data.scale;
+if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
+if(data29.points === undefined){
+const err104 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err104];
 }
@@ -1266,9 +1248,8 @@ vErrors.push(err104);
 }
 errors++;
 }
-for(const key11 in data34){
-if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
-const err105 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
+if(data29.anchors === undefined){
+const err105 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err105];
 }
@@ -1277,11 +1258,9 @@ vErrors.push(err105);
 }
 errors++;
 }
-}
-if(data34.points !== undefined){
-let data35 = data34.points;
-if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
-const err106 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key8 in data29){
+if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
+const err106 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err106];
 }
@@ -1290,9 +1269,11 @@ vErrors.push(err106);
 }
 errors++;
 }
-if((typeof data35 == "number") && (isFinite(data35))){
-if(data35 > 11 || isNaN(data35)){
-const err107 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+}
+if(data29.points !== undefined){
+let data30 = data29.points;
+if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
+const err107 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err107];
 }
@@ -1301,8 +1282,9 @@ vErrors.push(err107);
 }
 errors++;
 }
-if(data35 < 2 || isNaN(data35)){
-const err108 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+if((typeof data30 == "number") && (isFinite(data30))){
+if(data30 > 11 || isNaN(data30)){
+const err108 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err108];
 }
@@ -1311,16 +1293,8 @@ vErrors.push(err108);
 }
 errors++;
 }
-}
-}
-if(data34.anchors !== undefined){
-let data36 = data34.anchors;
-if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
-for(const key12 in data36){
-const _errs87 = errors;
-if(typeof key12 === "string"){
-if(!pattern9.test(key12)){
-const err109 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
+if(data30 < 2 || isNaN(data30)){
+const err109 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err109];
 }
@@ -1330,9 +1304,12 @@ vErrors.push(err109);
 errors++;
 }
 }
-var valid22 = _errs87 === errors;
-if(!valid22){
-const err110 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
+}
+if(data29.anchors !== undefined){
+let data31 = data29.anchors;
+if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
+if(Object.keys(data31).length > 11){
+const err110 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err110];
 }
@@ -1341,10 +1318,11 @@ vErrors.push(err110);
 }
 errors++;
 }
-}
-for(const key13 in data36){
-if(typeof data36[key13] !== "string"){
-const err111 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key9 in data31){
+const _errs73 = errors;
+if(typeof key9 === "string"){
+if(!pattern9.test(key9)){
+const err111 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
 if(vErrors === null){
 vErrors = [err111];
 }
@@ -1354,9 +1332,9 @@ vErrors.push(err111);
 errors++;
 }
 }
-}
-else {
-const err112 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+var valid18 = _errs73 === errors;
+if(!valid18){
+const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err112];
 }
@@ -1366,9 +1344,11 @@ vErrors.push(err112);
 errors++;
 }
 }
-if(data34.question !== undefined){
-if(typeof data34.question !== "string"){
-const err113 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key10 in data31){
+let data32 = data31[key10];
+if(typeof data32 === "string"){
+if(func2(data32) > 200){
+const err113 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err113];
 }
@@ -1378,9 +1358,8 @@ vErrors.push(err113);
 errors++;
 }
 }
-}
 else {
-const err114 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err114 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err114];
 }
@@ -1389,9 +1368,10 @@ vErrors.push(err114);
 }
 errors++;
 }
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.question === undefined){
-const err115 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
+}
+}
+else {
+const err115 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err115];
 }
@@ -1400,11 +1380,12 @@ vErrors.push(err115);
 }
 errors++;
 }
-if(data34.question !== undefined){
-let data39 = data34.question;
-if(typeof data39 === "string"){
-if(func2(data39) < 1){
-const err116 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data29.question !== undefined){
+let data33 = data29.question;
+if(typeof data33 === "string"){
+if(func2(data33) > 1000){
+const err116 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err116];
 }
@@ -1415,7 +1396,7 @@ errors++;
 }
 }
 else {
-const err117 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err117 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err117];
 }
@@ -1427,7 +1408,7 @@ errors++;
 }
 }
 else {
-const err118 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err118 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err118];
 }
@@ -1437,11 +1418,11 @@ vErrors.push(err118);
 errors++;
 }
 }
-if(data.order !== undefined){
-let data40 = data.order;
-if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
-if(data40.trials === undefined){
-const err119 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
+if(data.naturalness !== undefined){
+let data34 = data.naturalness;
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.points === undefined){
+const err119 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err119];
 }
@@ -1450,8 +1431,8 @@ vErrors.push(err119);
 }
 errors++;
 }
-if(data40.labels === undefined){
-const err120 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
+if(data34.anchors === undefined){
+const err120 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err120];
 }
@@ -1460,9 +1441,9 @@ vErrors.push(err120);
 }
 errors++;
 }
-for(const key14 in data40){
-if(!((key14 === "trials") || (key14 === "labels"))){
-const err121 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
+for(const key11 in data34){
+if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
+const err121 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err121];
 }
@@ -1472,10 +1453,10 @@ vErrors.push(err121);
 errors++;
 }
 }
-if(data40.trials !== undefined){
-let data41 = data40.trials;
-if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
-const err122 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
+if(data34.points !== undefined){
+let data35 = data34.points;
+if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
+const err122 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err122];
 }
@@ -1484,11 +1465,9 @@ vErrors.push(err122);
 }
 errors++;
 }
-}
-if(data40.labels !== undefined){
-let data42 = data40.labels;
-if(!((data42 === "random") || (data42 === "fixed"))){
-const err123 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
+if((typeof data35 == "number") && (isFinite(data35))){
+if(data35 > 11 || isNaN(data35)){
+const err123 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err123];
 }
@@ -1497,10 +1476,8 @@ vErrors.push(err123);
 }
 errors++;
 }
-}
-}
-else {
-const err124 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data35 < 2 || isNaN(data35)){
+const err124 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err124];
 }
@@ -1510,15 +1487,12 @@ vErrors.push(err124);
 errors++;
 }
 }
-if(data.practice !== undefined){
-let data43 = data.practice;
-if(Array.isArray(data43)){
-const len3 = data43.length;
-for(let i4=0; i4<len3; i4++){
-let data44 = data43[i4];
-if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
-if(data44.expression === undefined){
-const err125 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
+}
+if(data34.anchors !== undefined){
+let data36 = data34.anchors;
+if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
+if(Object.keys(data36).length > 11){
+const err125 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err125];
 }
@@ -1527,8 +1501,11 @@ vErrors.push(err125);
 }
 errors++;
 }
-if(data44.conditionId === undefined){
-const err126 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
+for(const key12 in data36){
+const _errs87 = errors;
+if(typeof key12 === "string"){
+if(!pattern9.test(key12)){
+const err126 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
 if(vErrors === null){
 vErrors = [err126];
 }
@@ -1537,9 +1514,10 @@ vErrors.push(err126);
 }
 errors++;
 }
-for(const key15 in data44){
-if(!((key15 === "expression") || (key15 === "conditionId"))){
-const err127 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
+}
+var valid22 = _errs87 === errors;
+if(!valid22){
+const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err127];
 }
@@ -1549,9 +1527,11 @@ vErrors.push(err127);
 errors++;
 }
 }
-if(data44.expression !== undefined){
-if(typeof data44.expression !== "string"){
-const err128 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key13 in data36){
+let data37 = data36[key13];
+if(typeof data37 === "string"){
+if(func2(data37) > 200){
+const err128 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err128];
 }
@@ -1561,10 +1541,8 @@ vErrors.push(err128);
 errors++;
 }
 }
-if(data44.conditionId !== undefined){
-let data46 = data44.conditionId;
-if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
-const err129 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+else {
+const err129 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err129];
 }
@@ -1573,9 +1551,10 @@ vErrors.push(err129);
 }
 errors++;
 }
-if((typeof data46 == "number") && (isFinite(data46))){
-if(data46 < 1 || isNaN(data46)){
-const err130 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+}
+else {
+const err130 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err130];
 }
@@ -1585,10 +1564,11 @@ vErrors.push(err130);
 errors++;
 }
 }
-}
-}
-else {
-const err131 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data34.question !== undefined){
+let data38 = data34.question;
+if(typeof data38 === "string"){
+if(func2(data38) > 1000){
+const err131 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err131];
 }
@@ -1598,9 +1578,8 @@ vErrors.push(err131);
 errors++;
 }
 }
-}
 else {
-const err132 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err132];
 }
@@ -1610,11 +1589,9 @@ vErrors.push(err132);
 errors++;
 }
 }
-if(data.screen !== undefined){
-let data47 = data.screen;
-if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
-if(data47.minWidth === undefined){
-const err133 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
+}
+else {
+const err133 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err133];
 }
@@ -1623,8 +1600,9 @@ vErrors.push(err133);
 }
 errors++;
 }
-if(data47.minHeight === undefined){
-const err134 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.question === undefined){
+const err134 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
 if(vErrors === null){
 vErrors = [err134];
 }
@@ -1633,9 +1611,11 @@ vErrors.push(err134);
 }
 errors++;
 }
-for(const key16 in data47){
-if(!((key16 === "minWidth") || (key16 === "minHeight"))){
-const err135 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
+if(data34.question !== undefined){
+let data39 = data34.question;
+if(typeof data39 === "string"){
+if(func2(data39) > 1000){
+const err135 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err135];
 }
@@ -1644,11 +1624,8 @@ vErrors.push(err135);
 }
 errors++;
 }
-}
-if(data47.minWidth !== undefined){
-let data48 = data47.minWidth;
-if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
-const err136 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(func2(data39) < 1){
+const err136 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err136];
 }
@@ -1657,9 +1634,9 @@ vErrors.push(err136);
 }
 errors++;
 }
-if((typeof data48 == "number") && (isFinite(data48))){
-if(data48 < 1 || isNaN(data48)){
-const err137 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+else {
+const err137 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err137];
 }
@@ -1670,10 +1647,8 @@ errors++;
 }
 }
 }
-if(data47.minHeight !== undefined){
-let data49 = data47.minHeight;
-if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
-const err138 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+else {
+const err138 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err138];
 }
@@ -1682,9 +1657,12 @@ vErrors.push(err138);
 }
 errors++;
 }
-if((typeof data49 == "number") && (isFinite(data49))){
-if(data49 < 1 || isNaN(data49)){
-const err139 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data.order !== undefined){
+let data40 = data.order;
+if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
+if(data40.trials === undefined){
+const err139 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
 if(vErrors === null){
 vErrors = [err139];
 }
@@ -1693,11 +1671,8 @@ vErrors.push(err139);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err140 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data40.labels === undefined){
+const err140 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
 if(vErrors === null){
 vErrors = [err140];
 }
@@ -1706,13 +1681,9 @@ vErrors.push(err140);
 }
 errors++;
 }
-}
-if(data.completion !== undefined){
-let data50 = data.completion;
-if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
-for(const key17 in data50){
-if(!((key17 === "code") || (key17 === "redirectUrl"))){
-const err141 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
+for(const key14 in data40){
+if(!((key14 === "trials") || (key14 === "labels"))){
+const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err141];
 }
@@ -1722,9 +1693,10 @@ vErrors.push(err141);
 errors++;
 }
 }
-if(data50.code !== undefined){
-if(typeof data50.code !== "string"){
-const err142 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data40.trials !== undefined){
+let data41 = data40.trials;
+if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
+const err142 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err142];
 }
@@ -1734,9 +1706,10 @@ vErrors.push(err142);
 errors++;
 }
 }
-if(data50.redirectUrl !== undefined){
-if(typeof data50.redirectUrl !== "string"){
-const err143 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data40.labels !== undefined){
+let data42 = data40.labels;
+if(!((data42 === "random") || (data42 === "fixed"))){
+const err143 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err143];
 }
@@ -1748,7 +1721,7 @@ errors++;
 }
 }
 else {
-const err144 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err144 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err144];
 }
@@ -1758,11 +1731,11 @@ vErrors.push(err144);
 errors++;
 }
 }
-if(data.texts !== undefined){
-let data53 = data.texts;
-if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
-if(data53.welcome === undefined){
-const err145 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
+if(data.practice !== undefined){
+let data43 = data.practice;
+if(Array.isArray(data43)){
+if(data43.length > 100){
+const err145 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err145];
 }
@@ -1771,8 +1744,12 @@ vErrors.push(err145);
 }
 errors++;
 }
-if(data53.consent === undefined){
-const err146 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
+const len3 = data43.length;
+for(let i4=0; i4<len3; i4++){
+let data44 = data43[i4];
+if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
+if(data44.expression === undefined){
+const err146 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
 if(vErrors === null){
 vErrors = [err146];
 }
@@ -1781,8 +1758,8 @@ vErrors.push(err146);
 }
 errors++;
 }
-if(data53.consentCheckbox === undefined){
-const err147 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
+if(data44.conditionId === undefined){
+const err147 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
 if(vErrors === null){
 vErrors = [err147];
 }
@@ -1791,8 +1768,9 @@ vErrors.push(err147);
 }
 errors++;
 }
-if(data53.continue === undefined){
-const err148 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
+for(const key15 in data44){
+if(!((key15 === "expression") || (key15 === "conditionId"))){
+const err148 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err148];
 }
@@ -1801,8 +1779,12 @@ vErrors.push(err148);
 }
 errors++;
 }
-if(data53.participantForm === undefined){
-const err149 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
+}
+if(data44.expression !== undefined){
+let data45 = data44.expression;
+if(typeof data45 === "string"){
+if(func2(data45) > 64){
+const err149 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err149];
 }
@@ -1811,8 +1793,9 @@ vErrors.push(err149);
 }
 errors++;
 }
-if(data53.screenTooSmall === undefined){
-const err150 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
+}
+else {
+const err150 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err150];
 }
@@ -1821,8 +1804,11 @@ vErrors.push(err150);
 }
 errors++;
 }
-if(data53.instructions === undefined){
-const err151 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
+}
+if(data44.conditionId !== undefined){
+let data46 = data44.conditionId;
+if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
+const err151 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err151];
 }
@@ -1831,8 +1817,9 @@ vErrors.push(err151);
 }
 errors++;
 }
-if(data53.practice === undefined){
-const err152 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
+if((typeof data46 == "number") && (isFinite(data46))){
+if(data46 < 1 || isNaN(data46)){
+const err152 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err152];
 }
@@ -1841,8 +1828,11 @@ vErrors.push(err152);
 }
 errors++;
 }
-if(data53.trialHelp === undefined){
-const err153 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
+}
+}
+}
+else {
+const err153 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err153];
 }
@@ -1851,8 +1841,10 @@ vErrors.push(err153);
 }
 errors++;
 }
-if(data53.missing === undefined){
-const err154 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
+}
+}
+else {
+const err154 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err154];
 }
@@ -1861,8 +1853,12 @@ vErrors.push(err154);
 }
 errors++;
 }
-if(data53.thanks === undefined){
-const err155 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
+}
+if(data.screen !== undefined){
+let data47 = data.screen;
+if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
+if(data47.minWidth === undefined){
+const err155 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
 if(vErrors === null){
 vErrors = [err155];
 }
@@ -1871,10 +1867,8 @@ vErrors.push(err155);
 }
 errors++;
 }
-for(const key18 in data53){
-if(!(func1.call(schema31.properties.texts.properties, key18))){
-if(typeof data53[key18] !== "string"){
-const err156 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data47.minHeight === undefined){
+const err156 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
 if(vErrors === null){
 vErrors = [err156];
 }
@@ -1883,13 +1877,9 @@ vErrors.push(err156);
 }
 errors++;
 }
-}
-}
-if(data53.welcome !== undefined){
-let data55 = data53.welcome;
-if(typeof data55 === "string"){
-if(func2(data55) < 1){
-const err157 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+for(const key16 in data47){
+if(!((key16 === "minWidth") || (key16 === "minHeight"))){
+const err157 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err157];
 }
@@ -1899,8 +1889,10 @@ vErrors.push(err157);
 errors++;
 }
 }
-else {
-const err158 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data47.minWidth !== undefined){
+let data48 = data47.minWidth;
+if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
+const err158 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err158];
 }
@@ -1909,12 +1901,9 @@ vErrors.push(err158);
 }
 errors++;
 }
-}
-if(data53.consent !== undefined){
-let data56 = data53.consent;
-if(typeof data56 === "string"){
-if(func2(data56) < 1){
-const err159 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if((typeof data48 == "number") && (isFinite(data48))){
+if(data48 < 1 || isNaN(data48)){
+const err159 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err159];
 }
@@ -1924,8 +1913,11 @@ vErrors.push(err159);
 errors++;
 }
 }
-else {
-const err160 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data47.minHeight !== undefined){
+let data49 = data47.minHeight;
+if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
+const err160 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err160];
 }
@@ -1934,12 +1926,9 @@ vErrors.push(err160);
 }
 errors++;
 }
-}
-if(data53.consentCheckbox !== undefined){
-let data57 = data53.consentCheckbox;
-if(typeof data57 === "string"){
-if(func2(data57) < 1){
-const err161 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if((typeof data49 == "number") && (isFinite(data49))){
+if(data49 < 1 || isNaN(data49)){
+const err161 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err161];
 }
@@ -1949,8 +1938,10 @@ vErrors.push(err161);
 errors++;
 }
 }
+}
+}
 else {
-const err162 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err162 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err162];
 }
@@ -1960,11 +1951,12 @@ vErrors.push(err162);
 errors++;
 }
 }
-if(data53.continue !== undefined){
-let data58 = data53.continue;
-if(typeof data58 === "string"){
-if(func2(data58) < 1){
-const err163 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data.completion !== undefined){
+let data50 = data.completion;
+if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
+for(const key17 in data50){
+if(!((key17 === "code") || (key17 === "redirectUrl"))){
+const err163 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err163];
 }
@@ -1974,8 +1966,11 @@ vErrors.push(err163);
 errors++;
 }
 }
-else {
-const err164 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data50.code !== undefined){
+let data51 = data50.code;
+if(typeof data51 === "string"){
+if(func2(data51) > 200){
+const err164 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err164];
 }
@@ -1985,11 +1980,8 @@ vErrors.push(err164);
 errors++;
 }
 }
-if(data53.participantForm !== undefined){
-let data59 = data53.participantForm;
-if(typeof data59 === "string"){
-if(func2(data59) < 1){
-const err165 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err165 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err165];
 }
@@ -1999,8 +1991,11 @@ vErrors.push(err165);
 errors++;
 }
 }
-else {
-const err166 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data50.redirectUrl !== undefined){
+let data52 = data50.redirectUrl;
+if(typeof data52 === "string"){
+if(func2(data52) > 2000){
+const err166 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
 if(vErrors === null){
 vErrors = [err166];
 }
@@ -2010,11 +2005,8 @@ vErrors.push(err166);
 errors++;
 }
 }
-if(data53.screenTooSmall !== undefined){
-let data60 = data53.screenTooSmall;
-if(typeof data60 === "string"){
-if(func2(data60) < 1){
-const err167 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err167 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err167];
 }
@@ -2024,8 +2016,9 @@ vErrors.push(err167);
 errors++;
 }
 }
+}
 else {
-const err168 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err168 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err168];
 }
@@ -2035,11 +2028,11 @@ vErrors.push(err168);
 errors++;
 }
 }
-if(data53.instructions !== undefined){
-let data61 = data53.instructions;
-if(typeof data61 === "string"){
-if(func2(data61) < 1){
-const err169 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data.texts !== undefined){
+let data53 = data.texts;
+if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
+if(Object.keys(data53).length > 100){
+const err169 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err169];
 }
@@ -2048,9 +2041,8 @@ vErrors.push(err169);
 }
 errors++;
 }
-}
-else {
-const err170 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.welcome === undefined){
+const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
 if(vErrors === null){
 vErrors = [err170];
 }
@@ -2059,12 +2051,8 @@ vErrors.push(err170);
 }
 errors++;
 }
-}
-if(data53.practice !== undefined){
-let data62 = data53.practice;
-if(typeof data62 === "string"){
-if(func2(data62) < 1){
-const err171 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data53.consent === undefined){
+const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
 if(vErrors === null){
 vErrors = [err171];
 }
@@ -2073,9 +2061,8 @@ vErrors.push(err171);
 }
 errors++;
 }
-}
-else {
-const err172 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.consentCheckbox === undefined){
+const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
 if(vErrors === null){
 vErrors = [err172];
 }
@@ -2084,12 +2071,8 @@ vErrors.push(err172);
 }
 errors++;
 }
-}
-if(data53.trialHelp !== undefined){
-let data63 = data53.trialHelp;
-if(typeof data63 === "string"){
-if(func2(data63) < 1){
-const err173 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data53.continue === undefined){
+const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
 if(vErrors === null){
 vErrors = [err173];
 }
@@ -2098,9 +2081,8 @@ vErrors.push(err173);
 }
 errors++;
 }
-}
-else {
-const err174 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.participantForm === undefined){
+const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
 if(vErrors === null){
 vErrors = [err174];
 }
@@ -2109,12 +2091,8 @@ vErrors.push(err174);
 }
 errors++;
 }
-}
-if(data53.missing !== undefined){
-let data64 = data53.missing;
-if(typeof data64 === "string"){
-if(func2(data64) < 1){
-const err175 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data53.screenTooSmall === undefined){
+const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
 if(vErrors === null){
 vErrors = [err175];
 }
@@ -2123,9 +2101,8 @@ vErrors.push(err175);
 }
 errors++;
 }
-}
-else {
-const err176 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.instructions === undefined){
+const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
 if(vErrors === null){
 vErrors = [err176];
 }
@@ -2134,12 +2111,8 @@ vErrors.push(err176);
 }
 errors++;
 }
-}
-if(data53.thanks !== undefined){
-let data65 = data53.thanks;
-if(typeof data65 === "string"){
-if(func2(data65) < 1){
-const err177 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data53.practice === undefined){
+const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
 if(vErrors === null){
 vErrors = [err177];
 }
@@ -2148,9 +2121,8 @@ vErrors.push(err177);
 }
 errors++;
 }
-}
-else {
-const err178 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.trialHelp === undefined){
+const err178 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
 if(vErrors === null){
 vErrors = [err178];
 }
@@ -2159,10 +2131,8 @@ vErrors.push(err178);
 }
 errors++;
 }
-}
-}
-else {
-const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data53.missing === undefined){
+const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
 if(vErrors === null){
 vErrors = [err179];
 }
@@ -2171,15 +2141,448 @@ vErrors.push(err179);
 }
 errors++;
 }
-}
-}
-else {
-const err180 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data53.thanks === undefined){
+const err180 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
 if(vErrors === null){
 vErrors = [err180];
 }
 else {
 vErrors.push(err180);
+}
+errors++;
+}
+for(const key18 in data53){
+if(!(func1.call(schema31.properties.texts.properties, key18))){
+let data54 = data53[key18];
+if(typeof data54 === "string"){
+if(func2(data54) > 20000){
+const err181 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err181];
+}
+else {
+vErrors.push(err181);
+}
+errors++;
+}
+}
+else {
+const err182 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err182];
+}
+else {
+vErrors.push(err182);
+}
+errors++;
+}
+}
+}
+if(data53.welcome !== undefined){
+let data55 = data53.welcome;
+if(typeof data55 === "string"){
+if(func2(data55) > 20000){
+const err183 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err183];
+}
+else {
+vErrors.push(err183);
+}
+errors++;
+}
+if(func2(data55) < 1){
+const err184 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err184];
+}
+else {
+vErrors.push(err184);
+}
+errors++;
+}
+}
+else {
+const err185 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err185];
+}
+else {
+vErrors.push(err185);
+}
+errors++;
+}
+}
+if(data53.consent !== undefined){
+let data56 = data53.consent;
+if(typeof data56 === "string"){
+if(func2(data56) > 20000){
+const err186 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err186];
+}
+else {
+vErrors.push(err186);
+}
+errors++;
+}
+if(func2(data56) < 1){
+const err187 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err187];
+}
+else {
+vErrors.push(err187);
+}
+errors++;
+}
+}
+else {
+const err188 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err188];
+}
+else {
+vErrors.push(err188);
+}
+errors++;
+}
+}
+if(data53.consentCheckbox !== undefined){
+let data57 = data53.consentCheckbox;
+if(typeof data57 === "string"){
+if(func2(data57) > 20000){
+const err189 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err189];
+}
+else {
+vErrors.push(err189);
+}
+errors++;
+}
+if(func2(data57) < 1){
+const err190 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err190];
+}
+else {
+vErrors.push(err190);
+}
+errors++;
+}
+}
+else {
+const err191 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err191];
+}
+else {
+vErrors.push(err191);
+}
+errors++;
+}
+}
+if(data53.continue !== undefined){
+let data58 = data53.continue;
+if(typeof data58 === "string"){
+if(func2(data58) > 20000){
+const err192 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err192];
+}
+else {
+vErrors.push(err192);
+}
+errors++;
+}
+if(func2(data58) < 1){
+const err193 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err193];
+}
+else {
+vErrors.push(err193);
+}
+errors++;
+}
+}
+else {
+const err194 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err194];
+}
+else {
+vErrors.push(err194);
+}
+errors++;
+}
+}
+if(data53.participantForm !== undefined){
+let data59 = data53.participantForm;
+if(typeof data59 === "string"){
+if(func2(data59) > 20000){
+const err195 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err195];
+}
+else {
+vErrors.push(err195);
+}
+errors++;
+}
+if(func2(data59) < 1){
+const err196 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err196];
+}
+else {
+vErrors.push(err196);
+}
+errors++;
+}
+}
+else {
+const err197 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err197];
+}
+else {
+vErrors.push(err197);
+}
+errors++;
+}
+}
+if(data53.screenTooSmall !== undefined){
+let data60 = data53.screenTooSmall;
+if(typeof data60 === "string"){
+if(func2(data60) > 20000){
+const err198 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err198];
+}
+else {
+vErrors.push(err198);
+}
+errors++;
+}
+if(func2(data60) < 1){
+const err199 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err199];
+}
+else {
+vErrors.push(err199);
+}
+errors++;
+}
+}
+else {
+const err200 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err200];
+}
+else {
+vErrors.push(err200);
+}
+errors++;
+}
+}
+if(data53.instructions !== undefined){
+let data61 = data53.instructions;
+if(typeof data61 === "string"){
+if(func2(data61) > 20000){
+const err201 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err201];
+}
+else {
+vErrors.push(err201);
+}
+errors++;
+}
+if(func2(data61) < 1){
+const err202 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err202];
+}
+else {
+vErrors.push(err202);
+}
+errors++;
+}
+}
+else {
+const err203 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err203];
+}
+else {
+vErrors.push(err203);
+}
+errors++;
+}
+}
+if(data53.practice !== undefined){
+let data62 = data53.practice;
+if(typeof data62 === "string"){
+if(func2(data62) > 20000){
+const err204 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err204];
+}
+else {
+vErrors.push(err204);
+}
+errors++;
+}
+if(func2(data62) < 1){
+const err205 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err205];
+}
+else {
+vErrors.push(err205);
+}
+errors++;
+}
+}
+else {
+const err206 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err206];
+}
+else {
+vErrors.push(err206);
+}
+errors++;
+}
+}
+if(data53.trialHelp !== undefined){
+let data63 = data53.trialHelp;
+if(typeof data63 === "string"){
+if(func2(data63) > 20000){
+const err207 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err207];
+}
+else {
+vErrors.push(err207);
+}
+errors++;
+}
+if(func2(data63) < 1){
+const err208 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err208];
+}
+else {
+vErrors.push(err208);
+}
+errors++;
+}
+}
+else {
+const err209 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err209];
+}
+else {
+vErrors.push(err209);
+}
+errors++;
+}
+}
+if(data53.missing !== undefined){
+let data64 = data53.missing;
+if(typeof data64 === "string"){
+if(func2(data64) > 20000){
+const err210 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err210];
+}
+else {
+vErrors.push(err210);
+}
+errors++;
+}
+if(func2(data64) < 1){
+const err211 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err211];
+}
+else {
+vErrors.push(err211);
+}
+errors++;
+}
+}
+else {
+const err212 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err212];
+}
+else {
+vErrors.push(err212);
+}
+errors++;
+}
+}
+if(data53.thanks !== undefined){
+let data65 = data53.thanks;
+if(typeof data65 === "string"){
+if(func2(data65) > 20000){
+const err213 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(vErrors === null){
+vErrors = [err213];
+}
+else {
+vErrors.push(err213);
+}
+errors++;
+}
+if(func2(data65) < 1){
+const err214 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err214];
+}
+else {
+vErrors.push(err214);
+}
+errors++;
+}
+}
+else {
+const err215 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err215];
+}
+else {
+vErrors.push(err215);
+}
+errors++;
+}
+}
+}
+else {
+const err216 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err216];
+}
+else {
+vErrors.push(err216);
+}
+errors++;
+}
+}
+}
+else {
+const err217 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err217];
+}
+else {
+vErrors.push(err217);
 }
 errors++;
 }
@@ -2189,9 +2592,9 @@ return errors === 0;
 validate20.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
 export const validateResults = validate21;
-const schema35 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/results.schema.json","title":"emoface study results: one document per participant session","description":"Written by the study runner (src/study), stored by the results server (src/server), read by the analysis package (analysis/). Ratings are raw scale points (1 … points); the analysis rescales them.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session","trials"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string"},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials."},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string"}}}},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square."},"startedAt":{"type":"string","format":"date-time"},"completedAt":{"type":["string","null"],"format":"date-time"},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":10000,"items":{"$ref":"#/$defs/trial"}}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included."},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string"},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres"},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with."}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays."},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted."},"labelOrder":{"type":"array","items":{"type":"string"},"description":"The label order shown in this trial (equals session.labelOrder)."},"savedAt":{"type":"string","format":"date-time"}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time"},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}}}};
-const schema36 = {"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included."},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string"},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres"},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with."}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$"},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays."},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted."},"labelOrder":{"type":"array","items":{"type":"string"},"description":"The label order shown in this trial (equals session.labelOrder)."},"savedAt":{"type":"string","format":"date-time"}}};
-const schema37 = {"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time"},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}};
+const schema35 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/results.schema.json","title":"emoface study results: one document per participant session","description":"Written by the study runner (src/study), stored by the results server (src/server), read by the analysis package (analysis/). Ratings are raw scale points (1 … points); the analysis rescales them.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session","trials"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials.","maxItems":100},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string","maxLength":64}}},"maxItems":10000},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square.","maxItems":100},"startedAt":{"type":"string","format":"date-time","maxLength":64},"completedAt":{"type":["string","null"],"format":"date-time","maxLength":64},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":10000,"items":{"$ref":"#/$defs/trial"}}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}}}};
+const schema36 = {"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}};
+const schema37 = {"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}};
 const formats0 = fullFormats["date-time"];
 
 function validate23(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
@@ -2330,8 +2733,8 @@ vErrors.push(err11);
 errors++;
 }
 if((typeof data0 == "number") && (isFinite(data0))){
-if(data0 < 0 || isNaN(data0)){
-const err12 = {instancePath:instancePath+"/index",schemaPath:"#/properties/index/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data0 > 10099 || isNaN(data0)){
+const err12 = {instancePath:instancePath+"/index",schemaPath:"#/properties/index/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10099},message:"must be <= 10099"};
 if(vErrors === null){
 vErrors = [err12];
 }
@@ -2340,11 +2743,8 @@ vErrors.push(err12);
 }
 errors++;
 }
-}
-}
-if(data.practice !== undefined){
-if(typeof data.practice !== "boolean"){
-const err13 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(data0 < 0 || isNaN(data0)){
+const err13 = {instancePath:instancePath+"/index",schemaPath:"#/properties/index/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err13];
 }
@@ -2354,10 +2754,10 @@ vErrors.push(err13);
 errors++;
 }
 }
-if(data.conditionId !== undefined){
-let data2 = data.conditionId;
-if(!(((typeof data2 == "number") && (!(data2 % 1) && !isNaN(data2))) && (isFinite(data2)))){
-const err14 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data.practice !== undefined){
+if(typeof data.practice !== "boolean"){
+const err14 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err14];
 }
@@ -2366,14 +2766,27 @@ vErrors.push(err14);
 }
 errors++;
 }
-if((typeof data2 == "number") && (isFinite(data2))){
-if(data2 < 1 || isNaN(data2)){
-const err15 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data.conditionId !== undefined){
+let data2 = data.conditionId;
+if(!(((typeof data2 == "number") && (!(data2 % 1) && !isNaN(data2))) && (isFinite(data2)))){
+const err15 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err15];
 }
 else {
 vErrors.push(err15);
+}
+errors++;
+}
+if((typeof data2 == "number") && (isFinite(data2))){
+if(data2 < 1 || isNaN(data2)){
+const err16 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if(vErrors === null){
+vErrors = [err16];
+}
+else {
+vErrors.push(err16);
 }
 errors++;
 }
@@ -2383,17 +2796,7 @@ if(data.condition !== undefined){
 let data3 = data.condition;
 if(data3 && typeof data3 == "object" && !Array.isArray(data3)){
 if(data3.head === undefined){
-const err16 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
-if(vErrors === null){
-vErrors = [err16];
-}
-else {
-vErrors.push(err16);
-}
-errors++;
-}
-if(data3.distance === undefined){
-const err17 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
+const err17 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
 if(vErrors === null){
 vErrors = [err17];
 }
@@ -2402,8 +2805,8 @@ vErrors.push(err17);
 }
 errors++;
 }
-if(data3.view === undefined){
-const err18 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
+if(data3.distance === undefined){
+const err18 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err18];
 }
@@ -2412,8 +2815,8 @@ vErrors.push(err18);
 }
 errors++;
 }
-if(data3.intensity === undefined){
-const err19 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "intensity"},message:"must have required property '"+"intensity"+"'"};
+if(data3.view === undefined){
+const err19 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err19];
 }
@@ -2422,9 +2825,8 @@ vErrors.push(err19);
 }
 errors++;
 }
-for(const key1 in data3){
-if(!((((key1 === "head") || (key1 === "distance")) || (key1 === "view")) || (key1 === "intensity"))){
-const err20 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key1},message:"must NOT have additional properties"};
+if(data3.intensity === undefined){
+const err20 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "intensity"},message:"must have required property '"+"intensity"+"'"};
 if(vErrors === null){
 vErrors = [err20];
 }
@@ -2433,10 +2835,9 @@ vErrors.push(err20);
 }
 errors++;
 }
-}
-if(data3.head !== undefined){
-if(typeof data3.head !== "string"){
-const err21 = {instancePath:instancePath+"/condition/head",schemaPath:"#/properties/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key1 in data3){
+if(!((((key1 === "head") || (key1 === "distance")) || (key1 === "view")) || (key1 === "intensity"))){
+const err21 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key1},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err21];
 }
@@ -2446,11 +2847,11 @@ vErrors.push(err21);
 errors++;
 }
 }
-if(data3.distance !== undefined){
-let data5 = data3.distance;
-if((typeof data5 == "number") && (isFinite(data5))){
-if(data5 <= 0 || isNaN(data5)){
-const err22 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(data3.head !== undefined){
+let data4 = data3.head;
+if(typeof data4 === "string"){
+if(func2(data4) > 64){
+const err22 = {instancePath:instancePath+"/condition/head",schemaPath:"#/properties/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err22];
 }
@@ -2461,7 +2862,7 @@ errors++;
 }
 }
 else {
-const err23 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err23 = {instancePath:instancePath+"/condition/head",schemaPath:"#/properties/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err23];
 }
@@ -2471,10 +2872,11 @@ vErrors.push(err23);
 errors++;
 }
 }
-if(data3.view !== undefined){
-let data6 = data3.view;
-if(!((data6 === "frontal") || (data6 === "lateral"))){
-const err24 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema36.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
+if(data3.distance !== undefined){
+let data5 = data3.distance;
+if((typeof data5 == "number") && (isFinite(data5))){
+if(data5 > 20 || isNaN(data5)){
+const err24 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err24];
 }
@@ -2483,12 +2885,8 @@ vErrors.push(err24);
 }
 errors++;
 }
-}
-if(data3.intensity !== undefined){
-let data7 = data3.intensity;
-if((typeof data7 == "number") && (isFinite(data7))){
-if(data7 <= 0 || isNaN(data7)){
-const err25 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(data5 <= 0 || isNaN(data5)){
+const err25 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err25];
 }
@@ -2499,7 +2897,7 @@ errors++;
 }
 }
 else {
-const err26 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err26 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err26];
 }
@@ -2509,9 +2907,10 @@ vErrors.push(err26);
 errors++;
 }
 }
-}
-else {
-const err27 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data3.view !== undefined){
+let data6 = data3.view;
+if(!((data6 === "frontal") || (data6 === "lateral"))){
+const err27 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema36.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err27];
 }
@@ -2521,11 +2920,11 @@ vErrors.push(err27);
 errors++;
 }
 }
-if(data.expression !== undefined){
-let data8 = data.expression;
-if(typeof data8 === "string"){
-if(!pattern7.test(data8)){
-const err28 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+if(data3.intensity !== undefined){
+let data7 = data3.intensity;
+if((typeof data7 == "number") && (isFinite(data7))){
+if(data7 > 10 || isNaN(data7)){
+const err28 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err28];
 }
@@ -2534,9 +2933,8 @@ vErrors.push(err28);
 }
 errors++;
 }
-}
-else {
-const err29 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data7 <= 0 || isNaN(data7)){
+const err29 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err29];
 }
@@ -2546,11 +2944,8 @@ vErrors.push(err29);
 errors++;
 }
 }
-if(data.ratings !== undefined){
-let data9 = data.ratings;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(Object.keys(data9).length > 100){
-const err30 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
+else {
+const err30 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err30];
 }
@@ -2559,8 +2954,10 @@ vErrors.push(err30);
 }
 errors++;
 }
-if(Object.keys(data9).length < 1){
-const err31 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+}
+}
+else {
+const err31 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err31];
 }
@@ -2569,10 +2966,12 @@ vErrors.push(err31);
 }
 errors++;
 }
-for(const key2 in data9){
-let data10 = data9[key2];
-if(!(((typeof data10 == "number") && (!(data10 % 1) && !isNaN(data10))) && (isFinite(data10)))){
-const err32 = {instancePath:instancePath+"/ratings/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data.expression !== undefined){
+let data8 = data.expression;
+if(typeof data8 === "string"){
+if(func2(data8) > 64){
+const err32 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err32];
 }
@@ -2581,9 +2980,8 @@ vErrors.push(err32);
 }
 errors++;
 }
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 11 || isNaN(data10)){
-const err33 = {instancePath:instancePath+"/ratings/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+if(!pattern7.test(data8)){
+const err33 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err33];
 }
@@ -2592,8 +2990,9 @@ vErrors.push(err33);
 }
 errors++;
 }
-if(data10 < 1 || isNaN(data10)){
-const err34 = {instancePath:instancePath+"/ratings/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+else {
+const err34 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err34];
 }
@@ -2603,10 +3002,11 @@ vErrors.push(err34);
 errors++;
 }
 }
-}
-}
-else {
-const err35 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data.ratings !== undefined){
+let data9 = data.ratings;
+if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
+if(Object.keys(data9).length > 100){
+const err35 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err35];
 }
@@ -2615,11 +3015,8 @@ vErrors.push(err35);
 }
 errors++;
 }
-}
-if(data.naturalness !== undefined){
-let data11 = data.naturalness;
-if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
-const err36 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(Object.keys(data9).length < 1){
+const err36 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err36];
 }
@@ -2628,9 +3025,11 @@ vErrors.push(err36);
 }
 errors++;
 }
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 11 || isNaN(data11)){
-const err37 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key2 in data9){
+const _errs22 = errors;
+if(typeof key2 === "string"){
+if(func2(key2) > 64){
+const err37 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key2};
 if(vErrors === null){
 vErrors = [err37];
 }
@@ -2639,8 +3038,10 @@ vErrors.push(err37);
 }
 errors++;
 }
-if(data11 < 1 || isNaN(data11)){
-const err38 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+var valid2 = _errs22 === errors;
+if(!valid2){
+const err38 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames",keyword:"propertyNames",params:{propertyName: key2},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err38];
 }
@@ -2650,11 +3051,10 @@ vErrors.push(err38);
 errors++;
 }
 }
-}
-if(data.nrShows !== undefined){
-let data12 = data.nrShows;
-if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
-const err39 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key3 in data9){
+let data10 = data9[key3];
+if(!(((typeof data10 == "number") && (!(data10 % 1) && !isNaN(data10))) && (isFinite(data10)))){
+const err39 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err39];
 }
@@ -2663,9 +3063,9 @@ vErrors.push(err39);
 }
 errors++;
 }
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 < 1 || isNaN(data12)){
-const err40 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if((typeof data10 == "number") && (isFinite(data10))){
+if(data10 > 11 || isNaN(data10)){
+const err40 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err40];
 }
@@ -2674,13 +3074,8 @@ vErrors.push(err40);
 }
 errors++;
 }
-}
-}
-if(data.shows !== undefined){
-let data13 = data.shows;
-if(Array.isArray(data13)){
-if(data13.length > 1000){
-const err41 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/maxItems",keyword:"maxItems",params:{limit: 1000},message:"must NOT have more than 1000 items"};
+if(data10 < 1 || isNaN(data10)){
+const err41 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err41];
 }
@@ -2689,8 +3084,11 @@ vErrors.push(err41);
 }
 errors++;
 }
-if(data13.length < 1){
-const err42 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+}
+}
+else {
+const err42 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err42];
 }
@@ -2699,12 +3097,11 @@ vErrors.push(err42);
 }
 errors++;
 }
-const len0 = data13.length;
-for(let i0=0; i0<len0; i0++){
-let data14 = data13[i0];
-if(data14 && typeof data14 == "object" && !Array.isArray(data14)){
-if(data14.startedAt === undefined){
-const err43 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/required",keyword:"required",params:{missingProperty: "startedAt"},message:"must have required property '"+"startedAt"+"'"};
+}
+if(data.naturalness !== undefined){
+let data11 = data.naturalness;
+if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
+const err43 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -2713,9 +3110,9 @@ vErrors.push(err43);
 }
 errors++;
 }
-for(const key3 in data14){
-if(!(func1.call(schema37.properties, key3))){
-const err44 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key3},message:"must NOT have additional properties"};
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 11 || isNaN(data11)){
+const err44 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -2724,12 +3121,8 @@ vErrors.push(err44);
 }
 errors++;
 }
-}
-if(data14.startedAt !== undefined){
-let data15 = data14.startedAt;
-if(typeof data15 === "string"){
-if(!(formats0.validate(data15))){
-const err45 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if(data11 < 1 || isNaN(data11)){
+const err45 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -2739,8 +3132,11 @@ vErrors.push(err45);
 errors++;
 }
 }
-else {
-const err46 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data.nrShows !== undefined){
+let data12 = data.nrShows;
+if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
+const err46 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -2749,11 +3145,9 @@ vErrors.push(err46);
 }
 errors++;
 }
-}
-if(data14.startMs !== undefined){
-let data16 = data14.startMs;
-if(!((typeof data16 == "number") && (isFinite(data16)))){
-const err47 = {instancePath:instancePath+"/shows/" + i0+"/startMs",schemaPath:"#/$defs/show/properties/startMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 1000 || isNaN(data12)){
+const err47 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/maximum",keyword:"maximum",params:{comparison: "<=", limit: 1000},message:"must be <= 1000"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -2762,11 +3156,8 @@ vErrors.push(err47);
 }
 errors++;
 }
-}
-if(data14.trigger !== undefined){
-let data17 = data14.trigger;
-if(!((data17 === "auto") || (data17 === "replay"))){
-const err48 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema37.properties.trigger.enum},message:"must be equal to one of the allowed values"};
+if(data12 < 1 || isNaN(data12)){
+const err48 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -2776,10 +3167,12 @@ vErrors.push(err48);
 errors++;
 }
 }
-if(data14.onsetMs !== undefined){
-let data18 = data14.onsetMs;
-if((!((typeof data18 == "number") && (isFinite(data18)))) && (data18 !== null)){
-const err49 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema37.properties.onsetMs.type},message:"must be number,null"};
+}
+if(data.shows !== undefined){
+let data13 = data.shows;
+if(Array.isArray(data13)){
+if(data13.length > 1000){
+const err49 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/maxItems",keyword:"maxItems",params:{limit: 1000},message:"must NOT have more than 1000 items"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -2788,9 +3181,8 @@ vErrors.push(err49);
 }
 errors++;
 }
-if((typeof data18 == "number") && (isFinite(data18))){
-if(data18 < 0 || isNaN(data18)){
-const err50 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data13.length < 1){
+const err50 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -2799,12 +3191,12 @@ vErrors.push(err50);
 }
 errors++;
 }
-}
-}
-if(data14.holdMs !== undefined){
-let data19 = data14.holdMs;
-if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
-const err51 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema37.properties.holdMs.type},message:"must be number,null"};
+const len0 = data13.length;
+for(let i0=0; i0<len0; i0++){
+let data14 = data13[i0];
+if(data14 && typeof data14 == "object" && !Array.isArray(data14)){
+if(data14.startedAt === undefined){
+const err51 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/required",keyword:"required",params:{missingProperty: "startedAt"},message:"must have required property '"+"startedAt"+"'"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -2813,9 +3205,9 @@ vErrors.push(err51);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 0 || isNaN(data19)){
-const err52 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+for(const key4 in data14){
+if(!(func1.call(schema37.properties, key4))){
+const err52 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -2825,11 +3217,11 @@ vErrors.push(err52);
 errors++;
 }
 }
-}
-if(data14.decayMs !== undefined){
-let data20 = data14.decayMs;
-if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
-const err53 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema37.properties.decayMs.type},message:"must be number,null"};
+if(data14.startedAt !== undefined){
+let data15 = data14.startedAt;
+if(typeof data15 === "string"){
+if(func2(data15) > 64){
+const err53 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -2838,9 +3230,8 @@ vErrors.push(err53);
 }
 errors++;
 }
-if((typeof data20 == "number") && (isFinite(data20))){
-if(data20 < 0 || isNaN(data20)){
-const err54 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(!(formats0.validate(data15))){
+const err54 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -2850,11 +3241,8 @@ vErrors.push(err54);
 errors++;
 }
 }
-}
-if(data14.totalMs !== undefined){
-let data21 = data14.totalMs;
-if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
-const err55 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema37.properties.totalMs.type},message:"must be number,null"};
+else {
+const err55 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -2863,9 +3251,11 @@ vErrors.push(err55);
 }
 errors++;
 }
-if((typeof data21 == "number") && (isFinite(data21))){
-if(data21 < 0 || isNaN(data21)){
-const err56 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data14.startMs !== undefined){
+let data16 = data14.startMs;
+if(!((typeof data16 == "number") && (isFinite(data16)))){
+const err56 = {instancePath:instancePath+"/shows/" + i0+"/startMs",schemaPath:"#/$defs/show/properties/startMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -2875,11 +3265,10 @@ vErrors.push(err56);
 errors++;
 }
 }
-}
-if(data14.frames !== undefined){
-let data22 = data14.frames;
-if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
-const err57 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data14.trigger !== undefined){
+let data17 = data14.trigger;
+if(!((data17 === "auto") || (data17 === "replay"))){
+const err57 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema37.properties.trigger.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -2888,9 +3277,11 @@ vErrors.push(err57);
 }
 errors++;
 }
-if((typeof data22 == "number") && (isFinite(data22))){
-if(data22 < 0 || isNaN(data22)){
-const err58 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data14.onsetMs !== undefined){
+let data18 = data14.onsetMs;
+if((!((typeof data18 == "number") && (isFinite(data18)))) && (data18 !== null)){
+const err58 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema37.properties.onsetMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -2899,12 +3290,9 @@ vErrors.push(err58);
 }
 errors++;
 }
-}
-}
-if(data14.droppedFrames !== undefined){
-let data23 = data14.droppedFrames;
-if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
-const err59 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if((typeof data18 == "number") && (isFinite(data18))){
+if(data18 < 0 || isNaN(data18)){
+const err59 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err59];
 }
@@ -2913,9 +3301,12 @@ vErrors.push(err59);
 }
 errors++;
 }
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 < 0 || isNaN(data23)){
-const err60 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+}
+if(data14.holdMs !== undefined){
+let data19 = data14.holdMs;
+if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
+const err60 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema37.properties.holdMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -2924,12 +3315,9 @@ vErrors.push(err60);
 }
 errors++;
 }
-}
-}
-if(data14.refreshHz !== undefined){
-let data24 = data14.refreshHz;
-if((!((typeof data24 == "number") && (isFinite(data24)))) && (data24 !== null)){
-const err61 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema37.properties.refreshHz.type},message:"must be number,null"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 0 || isNaN(data19)){
+const err61 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -2938,9 +3326,12 @@ vErrors.push(err61);
 }
 errors++;
 }
-if((typeof data24 == "number") && (isFinite(data24))){
-if(data24 < 0 || isNaN(data24)){
-const err62 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+}
+if(data14.decayMs !== undefined){
+let data20 = data14.decayMs;
+if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
+const err62 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema37.properties.decayMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -2949,11 +3340,9 @@ vErrors.push(err62);
 }
 errors++;
 }
-}
-}
-if(data14.timingOk !== undefined){
-if(typeof data14.timingOk !== "boolean"){
-const err63 = {instancePath:instancePath+"/shows/" + i0+"/timingOk",schemaPath:"#/$defs/show/properties/timingOk/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if((typeof data20 == "number") && (isFinite(data20))){
+if(data20 < 0 || isNaN(data20)){
+const err63 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -2963,9 +3352,11 @@ vErrors.push(err63);
 errors++;
 }
 }
-if(data14.interrupted !== undefined){
-if(typeof data14.interrupted !== "boolean"){
-const err64 = {instancePath:instancePath+"/shows/" + i0+"/interrupted",schemaPath:"#/$defs/show/properties/interrupted/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+}
+if(data14.totalMs !== undefined){
+let data21 = data14.totalMs;
+if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
+const err64 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema37.properties.totalMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -2974,10 +3365,9 @@ vErrors.push(err64);
 }
 errors++;
 }
-}
-}
-else {
-const err65 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data21 == "number") && (isFinite(data21))){
+if(data21 < 0 || isNaN(data21)){
+const err65 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -2988,8 +3378,10 @@ errors++;
 }
 }
 }
-else {
-const err66 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(data14.frames !== undefined){
+let data22 = data14.frames;
+if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
+const err66 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -2998,12 +3390,9 @@ vErrors.push(err66);
 }
 errors++;
 }
-}
-if(data.responseTimeMs !== undefined){
-let data27 = data.responseTimeMs;
-if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 < 0 || isNaN(data27)){
-const err67 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if((typeof data22 == "number") && (isFinite(data22))){
+if(data22 < 0 || isNaN(data22)){
+const err67 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -3013,8 +3402,11 @@ vErrors.push(err67);
 errors++;
 }
 }
-else {
-const err68 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
+}
+if(data14.droppedFrames !== undefined){
+let data23 = data14.droppedFrames;
+if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
+const err68 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -3023,14 +3415,9 @@ vErrors.push(err68);
 }
 errors++;
 }
-}
-if(data.labelOrder !== undefined){
-let data28 = data.labelOrder;
-if(Array.isArray(data28)){
-const len1 = data28.length;
-for(let i1=0; i1<len1; i1++){
-if(typeof data28[i1] !== "string"){
-const err69 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 < 0 || isNaN(data23)){
+const err69 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -3041,8 +3428,10 @@ errors++;
 }
 }
 }
-else {
-const err70 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(data14.refreshHz !== undefined){
+let data24 = data14.refreshHz;
+if((!((typeof data24 == "number") && (isFinite(data24)))) && (data24 !== null)){
+const err70 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema37.properties.refreshHz.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -3051,12 +3440,9 @@ vErrors.push(err70);
 }
 errors++;
 }
-}
-if(data.savedAt !== undefined){
-let data30 = data.savedAt;
-if(typeof data30 === "string"){
-if(!(formats0.validate(data30))){
-const err71 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if((typeof data24 == "number") && (isFinite(data24))){
+if(data24 < 0 || isNaN(data24)){
+const err71 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -3066,8 +3452,10 @@ vErrors.push(err71);
 errors++;
 }
 }
-else {
-const err72 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data14.timingOk !== undefined){
+if(typeof data14.timingOk !== "boolean"){
+const err72 = {instancePath:instancePath+"/shows/" + i0+"/timingOk",schemaPath:"#/$defs/show/properties/timingOk/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -3077,14 +3465,171 @@ vErrors.push(err72);
 errors++;
 }
 }
-}
-else {
-const err73 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data14.interrupted !== undefined){
+if(typeof data14.interrupted !== "boolean"){
+const err73 = {instancePath:instancePath+"/shows/" + i0+"/interrupted",schemaPath:"#/$defs/show/properties/interrupted/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err73];
 }
 else {
 vErrors.push(err73);
+}
+errors++;
+}
+}
+}
+else {
+const err74 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err74];
+}
+else {
+vErrors.push(err74);
+}
+errors++;
+}
+}
+}
+else {
+const err75 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err75];
+}
+else {
+vErrors.push(err75);
+}
+errors++;
+}
+}
+if(data.responseTimeMs !== undefined){
+let data27 = data.responseTimeMs;
+if((typeof data27 == "number") && (isFinite(data27))){
+if(data27 > 86400000 || isNaN(data27)){
+const err76 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/maximum",keyword:"maximum",params:{comparison: "<=", limit: 86400000},message:"must be <= 86400000"};
+if(vErrors === null){
+vErrors = [err76];
+}
+else {
+vErrors.push(err76);
+}
+errors++;
+}
+if(data27 < 0 || isNaN(data27)){
+const err77 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err77];
+}
+else {
+vErrors.push(err77);
+}
+errors++;
+}
+}
+else {
+const err78 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err78];
+}
+else {
+vErrors.push(err78);
+}
+errors++;
+}
+}
+if(data.labelOrder !== undefined){
+let data28 = data.labelOrder;
+if(Array.isArray(data28)){
+if(data28.length > 100){
+const err79 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(vErrors === null){
+vErrors = [err79];
+}
+else {
+vErrors.push(err79);
+}
+errors++;
+}
+const len1 = data28.length;
+for(let i1=0; i1<len1; i1++){
+let data29 = data28[i1];
+if(typeof data29 === "string"){
+if(func2(data29) > 64){
+const err80 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err80];
+}
+else {
+vErrors.push(err80);
+}
+errors++;
+}
+}
+else {
+const err81 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err81];
+}
+else {
+vErrors.push(err81);
+}
+errors++;
+}
+}
+}
+else {
+const err82 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err82];
+}
+else {
+vErrors.push(err82);
+}
+errors++;
+}
+}
+if(data.savedAt !== undefined){
+let data30 = data.savedAt;
+if(typeof data30 === "string"){
+if(func2(data30) > 64){
+const err83 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err83];
+}
+else {
+vErrors.push(err83);
+}
+errors++;
+}
+if(!(formats0.validate(data30))){
+const err84 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if(vErrors === null){
+vErrors = [err84];
+}
+else {
+vErrors.push(err84);
+}
+errors++;
+}
+}
+else {
+const err85 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err85];
+}
+else {
+vErrors.push(err85);
+}
+errors++;
+}
+}
+}
+else {
+const err86 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err86];
+}
+else {
+vErrors.push(err86);
 }
 errors++;
 }
@@ -3610,8 +4155,8 @@ errors++;
 if(data11.labelOrder !== undefined){
 let data15 = data11.labelOrder;
 if(Array.isArray(data15)){
-if(data15.length < 1){
-const err43 = {instancePath:instancePath+"/session/labelOrder",schemaPath:"#/properties/session/properties/labelOrder/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(data15.length > 100){
+const err43 = {instancePath:instancePath+"/session/labelOrder",schemaPath:"#/properties/session/properties/labelOrder/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -3620,10 +4165,8 @@ vErrors.push(err43);
 }
 errors++;
 }
-const len0 = data15.length;
-for(let i0=0; i0<len0; i0++){
-if(typeof data15[i0] !== "string"){
-const err44 = {instancePath:instancePath+"/session/labelOrder/" + i0,schemaPath:"#/properties/session/properties/labelOrder/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data15.length < 1){
+const err44 = {instancePath:instancePath+"/session/labelOrder",schemaPath:"#/properties/session/properties/labelOrder/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -3632,10 +4175,12 @@ vErrors.push(err44);
 }
 errors++;
 }
-}
-}
-else {
-const err45 = {instancePath:instancePath+"/session/labelOrder",schemaPath:"#/properties/session/properties/labelOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const len0 = data15.length;
+for(let i0=0; i0<len0; i0++){
+let data16 = data15[i0];
+if(typeof data16 === "string"){
+if(func2(data16) > 64){
+const err45 = {instancePath:instancePath+"/session/labelOrder/" + i0,schemaPath:"#/properties/session/properties/labelOrder/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -3645,15 +4190,8 @@ vErrors.push(err45);
 errors++;
 }
 }
-if(data11.trialOrder !== undefined){
-let data17 = data11.trialOrder;
-if(Array.isArray(data17)){
-const len1 = data17.length;
-for(let i1=0; i1<len1; i1++){
-let data18 = data17[i1];
-if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
-if(data18.conditionId === undefined){
-const err46 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
+else {
+const err46 = {instancePath:instancePath+"/session/labelOrder/" + i0,schemaPath:"#/properties/session/properties/labelOrder/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -3662,8 +4200,10 @@ vErrors.push(err46);
 }
 errors++;
 }
-if(data18.expression === undefined){
-const err47 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
+}
+}
+else {
+const err47 = {instancePath:instancePath+"/session/labelOrder",schemaPath:"#/properties/session/properties/labelOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -3672,9 +4212,12 @@ vErrors.push(err47);
 }
 errors++;
 }
-for(const key4 in data18){
-if(!((key4 === "conditionId") || (key4 === "expression"))){
-const err48 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
+}
+if(data11.trialOrder !== undefined){
+let data17 = data11.trialOrder;
+if(Array.isArray(data17)){
+if(data17.length > 10000){
+const err48 = {instancePath:instancePath+"/session/trialOrder",schemaPath:"#/properties/session/properties/trialOrder/maxItems",keyword:"maxItems",params:{limit: 10000},message:"must NOT have more than 10000 items"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -3683,11 +4226,12 @@ vErrors.push(err48);
 }
 errors++;
 }
-}
-if(data18.conditionId !== undefined){
-let data19 = data18.conditionId;
-if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
-const err49 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/conditionId",schemaPath:"#/properties/session/properties/trialOrder/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+const len1 = data17.length;
+for(let i1=0; i1<len1; i1++){
+let data18 = data17[i1];
+if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
+if(data18.conditionId === undefined){
+const err49 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -3696,9 +4240,8 @@ vErrors.push(err49);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 1 || isNaN(data19)){
-const err50 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/conditionId",schemaPath:"#/properties/session/properties/trialOrder/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if(data18.expression === undefined){
+const err50 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -3707,11 +4250,9 @@ vErrors.push(err50);
 }
 errors++;
 }
-}
-}
-if(data18.expression !== undefined){
-if(typeof data18.expression !== "string"){
-const err51 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/expression",schemaPath:"#/properties/session/properties/trialOrder/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key4 in data18){
+if(!((key4 === "conditionId") || (key4 === "expression"))){
+const err51 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -3721,9 +4262,10 @@ vErrors.push(err51);
 errors++;
 }
 }
-}
-else {
-const err52 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data18.conditionId !== undefined){
+let data19 = data18.conditionId;
+if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
+const err52 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/conditionId",schemaPath:"#/properties/session/properties/trialOrder/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -3732,10 +4274,9 @@ vErrors.push(err52);
 }
 errors++;
 }
-}
-}
-else {
-const err53 = {instancePath:instancePath+"/session/trialOrder",schemaPath:"#/properties/session/properties/trialOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 1 || isNaN(data19)){
+const err53 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/conditionId",schemaPath:"#/properties/session/properties/trialOrder/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -3745,14 +4286,12 @@ vErrors.push(err53);
 errors++;
 }
 }
-if(data11.blockOrder !== undefined){
-let data21 = data11.blockOrder;
-if(Array.isArray(data21)){
-const len2 = data21.length;
-for(let i2=0; i2<len2; i2++){
-let data22 = data21[i2];
-if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
-const err54 = {instancePath:instancePath+"/session/blockOrder/" + i2,schemaPath:"#/properties/session/properties/blockOrder/items/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data18.expression !== undefined){
+let data20 = data18.expression;
+if(typeof data20 === "string"){
+if(func2(data20) > 64){
+const err54 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/expression",schemaPath:"#/properties/session/properties/trialOrder/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -3761,9 +4300,9 @@ vErrors.push(err54);
 }
 errors++;
 }
-if((typeof data22 == "number") && (isFinite(data22))){
-if(data22 < 1 || isNaN(data22)){
-const err55 = {instancePath:instancePath+"/session/blockOrder/" + i2,schemaPath:"#/properties/session/properties/blockOrder/items/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+else {
+const err55 = {instancePath:instancePath+"/session/trialOrder/" + i1+"/expression",schemaPath:"#/properties/session/properties/trialOrder/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -3774,9 +4313,8 @@ errors++;
 }
 }
 }
-}
 else {
-const err56 = {instancePath:instancePath+"/session/blockOrder",schemaPath:"#/properties/session/properties/blockOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err56 = {instancePath:instancePath+"/session/trialOrder/" + i1,schemaPath:"#/properties/session/properties/trialOrder/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -3786,11 +4324,9 @@ vErrors.push(err56);
 errors++;
 }
 }
-if(data11.startedAt !== undefined){
-let data23 = data11.startedAt;
-if(typeof data23 === "string"){
-if(!(formats0.validate(data23))){
-const err57 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+}
+else {
+const err57 = {instancePath:instancePath+"/session/trialOrder",schemaPath:"#/properties/session/properties/trialOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -3800,8 +4336,11 @@ vErrors.push(err57);
 errors++;
 }
 }
-else {
-const err58 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data11.blockOrder !== undefined){
+let data21 = data11.blockOrder;
+if(Array.isArray(data21)){
+if(data21.length > 100){
+const err58 = {instancePath:instancePath+"/session/blockOrder",schemaPath:"#/properties/session/properties/blockOrder/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -3810,11 +4349,11 @@ vErrors.push(err58);
 }
 errors++;
 }
-}
-if(data11.completedAt !== undefined){
-let data24 = data11.completedAt;
-if((typeof data24 !== "string") && (data24 !== null)){
-const err59 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/type",keyword:"type",params:{type: schema35.properties.session.properties.completedAt.type},message:"must be string,null"};
+const len2 = data21.length;
+for(let i2=0; i2<len2; i2++){
+let data22 = data21[i2];
+if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
+const err59 = {instancePath:instancePath+"/session/blockOrder/" + i2,schemaPath:"#/properties/session/properties/blockOrder/items/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err59];
 }
@@ -3823,9 +4362,9 @@ vErrors.push(err59);
 }
 errors++;
 }
-if(typeof data24 === "string"){
-if(!(formats0.validate(data24))){
-const err60 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if((typeof data22 == "number") && (isFinite(data22))){
+if(data22 < 1 || isNaN(data22)){
+const err60 = {instancePath:instancePath+"/session/blockOrder/" + i2,schemaPath:"#/properties/session/properties/blockOrder/items/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -3836,11 +4375,9 @@ errors++;
 }
 }
 }
-if(data11.userAgent !== undefined){
-let data25 = data11.userAgent;
-if(typeof data25 === "string"){
-if(func2(data25) > 1000){
-const err61 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+}
+else {
+const err61 = {instancePath:instancePath+"/session/blockOrder",schemaPath:"#/properties/session/properties/blockOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -3850,8 +4387,11 @@ vErrors.push(err61);
 errors++;
 }
 }
-else {
-const err62 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data11.startedAt !== undefined){
+let data23 = data11.startedAt;
+if(typeof data23 === "string"){
+if(func2(data23) > 64){
+const err62 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -3860,12 +4400,8 @@ vErrors.push(err62);
 }
 errors++;
 }
-}
-if(data11.viewport !== undefined){
-let data26 = data11.viewport;
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.width === undefined){
-const err63 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "width"},message:"must have required property '"+"width"+"'"};
+if(!(formats0.validate(data23))){
+const err63 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -3874,8 +4410,9 @@ vErrors.push(err63);
 }
 errors++;
 }
-if(data26.height === undefined){
-const err64 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "height"},message:"must have required property '"+"height"+"'"};
+}
+else {
+const err64 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -3884,9 +4421,11 @@ vErrors.push(err64);
 }
 errors++;
 }
-for(const key5 in data26){
-if(!((key5 === "width") || (key5 === "height"))){
-const err65 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
+}
+if(data11.completedAt !== undefined){
+let data24 = data11.completedAt;
+if((typeof data24 !== "string") && (data24 !== null)){
+const err65 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/type",keyword:"type",params:{type: schema35.properties.session.properties.completedAt.type},message:"must be string,null"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -3895,12 +4434,9 @@ vErrors.push(err65);
 }
 errors++;
 }
-}
-if(data26.width !== undefined){
-let data27 = data26.width;
-if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 < 0 || isNaN(data27)){
-const err66 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(typeof data24 === "string"){
+if(func2(data24) > 64){
+const err66 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -3909,9 +4445,8 @@ vErrors.push(err66);
 }
 errors++;
 }
-}
-else {
-const err67 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(!(formats0.validate(data24))){
+const err67 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -3921,11 +4456,12 @@ vErrors.push(err67);
 errors++;
 }
 }
-if(data26.height !== undefined){
-let data28 = data26.height;
-if((typeof data28 == "number") && (isFinite(data28))){
-if(data28 < 0 || isNaN(data28)){
-const err68 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data11.userAgent !== undefined){
+let data25 = data11.userAgent;
+if(typeof data25 === "string"){
+if(func2(data25) > 1000){
+const err68 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -3936,7 +4472,7 @@ errors++;
 }
 }
 else {
-const err69 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err69 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -3946,9 +4482,11 @@ vErrors.push(err69);
 errors++;
 }
 }
-}
-else {
-const err70 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data11.viewport !== undefined){
+let data26 = data11.viewport;
+if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
+if(data26.width === undefined){
+const err70 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "width"},message:"must have required property '"+"width"+"'"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -3957,12 +4495,8 @@ vErrors.push(err70);
 }
 errors++;
 }
-}
-if(data11.devicePixelRatio !== undefined){
-let data29 = data11.devicePixelRatio;
-if((typeof data29 == "number") && (isFinite(data29))){
-if(data29 <= 0 || isNaN(data29)){
-const err71 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(data26.height === undefined){
+const err71 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "height"},message:"must have required property '"+"height"+"'"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -3971,9 +4505,9 @@ vErrors.push(err71);
 }
 errors++;
 }
-}
-else {
-const err72 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/type",keyword:"type",params:{type: "number"},message:"must be number"};
+for(const key5 in data26){
+if(!((key5 === "width") || (key5 === "height"))){
+const err72 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -3983,11 +4517,11 @@ vErrors.push(err72);
 errors++;
 }
 }
-if(data11.webglRenderer !== undefined){
-let data30 = data11.webglRenderer;
-if(typeof data30 === "string"){
-if(func2(data30) > 500){
-const err73 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/maxLength",keyword:"maxLength",params:{limit: 500},message:"must NOT have more than 500 characters"};
+if(data26.width !== undefined){
+let data27 = data26.width;
+if((typeof data27 == "number") && (isFinite(data27))){
+if(data27 < 0 || isNaN(data27)){
+const err73 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -3998,7 +4532,7 @@ errors++;
 }
 }
 else {
-const err74 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err74 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -4008,9 +4542,11 @@ vErrors.push(err74);
 errors++;
 }
 }
-}
-else {
-const err75 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data26.height !== undefined){
+let data28 = data26.height;
+if((typeof data28 == "number") && (isFinite(data28))){
+if(data28 < 0 || isNaN(data28)){
+const err75 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -4020,16 +4556,101 @@ vErrors.push(err75);
 errors++;
 }
 }
-if(data.trials !== undefined){
-let data31 = data.trials;
-if(Array.isArray(data31)){
-if(data31.length > 10000){
-const err76 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/maxItems",keyword:"maxItems",params:{limit: 10000},message:"must NOT have more than 10000 items"};
+else {
+const err76 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err76];
 }
 else {
 vErrors.push(err76);
+}
+errors++;
+}
+}
+}
+else {
+const err77 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err77];
+}
+else {
+vErrors.push(err77);
+}
+errors++;
+}
+}
+if(data11.devicePixelRatio !== undefined){
+let data29 = data11.devicePixelRatio;
+if((typeof data29 == "number") && (isFinite(data29))){
+if(data29 <= 0 || isNaN(data29)){
+const err78 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(vErrors === null){
+vErrors = [err78];
+}
+else {
+vErrors.push(err78);
+}
+errors++;
+}
+}
+else {
+const err79 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err79];
+}
+else {
+vErrors.push(err79);
+}
+errors++;
+}
+}
+if(data11.webglRenderer !== undefined){
+let data30 = data11.webglRenderer;
+if(typeof data30 === "string"){
+if(func2(data30) > 500){
+const err80 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/maxLength",keyword:"maxLength",params:{limit: 500},message:"must NOT have more than 500 characters"};
+if(vErrors === null){
+vErrors = [err80];
+}
+else {
+vErrors.push(err80);
+}
+errors++;
+}
+}
+else {
+const err81 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err81];
+}
+else {
+vErrors.push(err81);
+}
+errors++;
+}
+}
+}
+else {
+const err82 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err82];
+}
+else {
+vErrors.push(err82);
+}
+errors++;
+}
+}
+if(data.trials !== undefined){
+let data31 = data.trials;
+if(Array.isArray(data31)){
+if(data31.length > 10000){
+const err83 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/maxItems",keyword:"maxItems",params:{limit: 10000},message:"must NOT have more than 10000 items"};
+if(vErrors === null){
+vErrors = [err83];
+}
+else {
+vErrors.push(err83);
 }
 errors++;
 }
@@ -4042,24 +4663,24 @@ errors = vErrors.length;
 }
 }
 else {
-const err77 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err84 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
-vErrors = [err77];
+vErrors = [err84];
 }
 else {
-vErrors.push(err77);
+vErrors.push(err84);
 }
 errors++;
 }
 }
 }
 else {
-const err78 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err85 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
-vErrors = [err78];
+vErrors = [err85];
 }
 else {
-vErrors.push(err78);
+vErrors.push(err85);
 }
 errors++;
 }
@@ -4206,8 +4827,8 @@ vErrors.push(err11);
 errors++;
 }
 if((typeof data0 == "number") && (isFinite(data0))){
-if(data0 < 0 || isNaN(data0)){
-const err12 = {instancePath:instancePath+"/index",schemaPath:"#/properties/index/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data0 > 10099 || isNaN(data0)){
+const err12 = {instancePath:instancePath+"/index",schemaPath:"#/properties/index/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10099},message:"must be <= 10099"};
 if(vErrors === null){
 vErrors = [err12];
 }
@@ -4216,11 +4837,8 @@ vErrors.push(err12);
 }
 errors++;
 }
-}
-}
-if(data.practice !== undefined){
-if(typeof data.practice !== "boolean"){
-const err13 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(data0 < 0 || isNaN(data0)){
+const err13 = {instancePath:instancePath+"/index",schemaPath:"#/properties/index/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err13];
 }
@@ -4230,10 +4848,10 @@ vErrors.push(err13);
 errors++;
 }
 }
-if(data.conditionId !== undefined){
-let data2 = data.conditionId;
-if(!(((typeof data2 == "number") && (!(data2 % 1) && !isNaN(data2))) && (isFinite(data2)))){
-const err14 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data.practice !== undefined){
+if(typeof data.practice !== "boolean"){
+const err14 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err14];
 }
@@ -4242,14 +4860,27 @@ vErrors.push(err14);
 }
 errors++;
 }
-if((typeof data2 == "number") && (isFinite(data2))){
-if(data2 < 1 || isNaN(data2)){
-const err15 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data.conditionId !== undefined){
+let data2 = data.conditionId;
+if(!(((typeof data2 == "number") && (!(data2 % 1) && !isNaN(data2))) && (isFinite(data2)))){
+const err15 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err15];
 }
 else {
 vErrors.push(err15);
+}
+errors++;
+}
+if((typeof data2 == "number") && (isFinite(data2))){
+if(data2 < 1 || isNaN(data2)){
+const err16 = {instancePath:instancePath+"/conditionId",schemaPath:"#/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if(vErrors === null){
+vErrors = [err16];
+}
+else {
+vErrors.push(err16);
 }
 errors++;
 }
@@ -4259,17 +4890,7 @@ if(data.condition !== undefined){
 let data3 = data.condition;
 if(data3 && typeof data3 == "object" && !Array.isArray(data3)){
 if(data3.head === undefined){
-const err16 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
-if(vErrors === null){
-vErrors = [err16];
-}
-else {
-vErrors.push(err16);
-}
-errors++;
-}
-if(data3.distance === undefined){
-const err17 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
+const err17 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
 if(vErrors === null){
 vErrors = [err17];
 }
@@ -4278,8 +4899,8 @@ vErrors.push(err17);
 }
 errors++;
 }
-if(data3.view === undefined){
-const err18 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
+if(data3.distance === undefined){
+const err18 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err18];
 }
@@ -4288,8 +4909,8 @@ vErrors.push(err18);
 }
 errors++;
 }
-if(data3.intensity === undefined){
-const err19 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "intensity"},message:"must have required property '"+"intensity"+"'"};
+if(data3.view === undefined){
+const err19 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err19];
 }
@@ -4298,9 +4919,8 @@ vErrors.push(err19);
 }
 errors++;
 }
-for(const key1 in data3){
-if(!((((key1 === "head") || (key1 === "distance")) || (key1 === "view")) || (key1 === "intensity"))){
-const err20 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key1},message:"must NOT have additional properties"};
+if(data3.intensity === undefined){
+const err20 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/required",keyword:"required",params:{missingProperty: "intensity"},message:"must have required property '"+"intensity"+"'"};
 if(vErrors === null){
 vErrors = [err20];
 }
@@ -4309,10 +4929,9 @@ vErrors.push(err20);
 }
 errors++;
 }
-}
-if(data3.head !== undefined){
-if(typeof data3.head !== "string"){
-const err21 = {instancePath:instancePath+"/condition/head",schemaPath:"#/properties/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key1 in data3){
+if(!((((key1 === "head") || (key1 === "distance")) || (key1 === "view")) || (key1 === "intensity"))){
+const err21 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key1},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err21];
 }
@@ -4322,11 +4941,11 @@ vErrors.push(err21);
 errors++;
 }
 }
-if(data3.distance !== undefined){
-let data5 = data3.distance;
-if((typeof data5 == "number") && (isFinite(data5))){
-if(data5 <= 0 || isNaN(data5)){
-const err22 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(data3.head !== undefined){
+let data4 = data3.head;
+if(typeof data4 === "string"){
+if(func2(data4) > 64){
+const err22 = {instancePath:instancePath+"/condition/head",schemaPath:"#/properties/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err22];
 }
@@ -4337,7 +4956,7 @@ errors++;
 }
 }
 else {
-const err23 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err23 = {instancePath:instancePath+"/condition/head",schemaPath:"#/properties/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err23];
 }
@@ -4347,10 +4966,11 @@ vErrors.push(err23);
 errors++;
 }
 }
-if(data3.view !== undefined){
-let data6 = data3.view;
-if(!((data6 === "frontal") || (data6 === "lateral"))){
-const err24 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema36.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
+if(data3.distance !== undefined){
+let data5 = data3.distance;
+if((typeof data5 == "number") && (isFinite(data5))){
+if(data5 > 20 || isNaN(data5)){
+const err24 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err24];
 }
@@ -4359,12 +4979,8 @@ vErrors.push(err24);
 }
 errors++;
 }
-}
-if(data3.intensity !== undefined){
-let data7 = data3.intensity;
-if((typeof data7 == "number") && (isFinite(data7))){
-if(data7 <= 0 || isNaN(data7)){
-const err25 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(data5 <= 0 || isNaN(data5)){
+const err25 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err25];
 }
@@ -4375,7 +4991,7 @@ errors++;
 }
 }
 else {
-const err26 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err26 = {instancePath:instancePath+"/condition/distance",schemaPath:"#/properties/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err26];
 }
@@ -4385,9 +5001,10 @@ vErrors.push(err26);
 errors++;
 }
 }
-}
-else {
-const err27 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data3.view !== undefined){
+let data6 = data3.view;
+if(!((data6 === "frontal") || (data6 === "lateral"))){
+const err27 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema36.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err27];
 }
@@ -4397,11 +5014,11 @@ vErrors.push(err27);
 errors++;
 }
 }
-if(data.expression !== undefined){
-let data8 = data.expression;
-if(typeof data8 === "string"){
-if(!pattern7.test(data8)){
-const err28 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+if(data3.intensity !== undefined){
+let data7 = data3.intensity;
+if((typeof data7 == "number") && (isFinite(data7))){
+if(data7 > 10 || isNaN(data7)){
+const err28 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err28];
 }
@@ -4410,9 +5027,8 @@ vErrors.push(err28);
 }
 errors++;
 }
-}
-else {
-const err29 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data7 <= 0 || isNaN(data7)){
+const err29 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err29];
 }
@@ -4422,11 +5038,8 @@ vErrors.push(err29);
 errors++;
 }
 }
-if(data.ratings !== undefined){
-let data9 = data.ratings;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(Object.keys(data9).length > 100){
-const err30 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
+else {
+const err30 = {instancePath:instancePath+"/condition/intensity",schemaPath:"#/properties/condition/properties/intensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err30];
 }
@@ -4435,8 +5048,10 @@ vErrors.push(err30);
 }
 errors++;
 }
-if(Object.keys(data9).length < 1){
-const err31 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+}
+}
+else {
+const err31 = {instancePath:instancePath+"/condition",schemaPath:"#/properties/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err31];
 }
@@ -4445,10 +5060,12 @@ vErrors.push(err31);
 }
 errors++;
 }
-for(const key2 in data9){
-let data10 = data9[key2];
-if(!(((typeof data10 == "number") && (!(data10 % 1) && !isNaN(data10))) && (isFinite(data10)))){
-const err32 = {instancePath:instancePath+"/ratings/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data.expression !== undefined){
+let data8 = data.expression;
+if(typeof data8 === "string"){
+if(func2(data8) > 64){
+const err32 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err32];
 }
@@ -4457,9 +5074,8 @@ vErrors.push(err32);
 }
 errors++;
 }
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 11 || isNaN(data10)){
-const err33 = {instancePath:instancePath+"/ratings/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+if(!pattern7.test(data8)){
+const err33 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err33];
 }
@@ -4468,8 +5084,9 @@ vErrors.push(err33);
 }
 errors++;
 }
-if(data10 < 1 || isNaN(data10)){
-const err34 = {instancePath:instancePath+"/ratings/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+else {
+const err34 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err34];
 }
@@ -4479,10 +5096,11 @@ vErrors.push(err34);
 errors++;
 }
 }
-}
-}
-else {
-const err35 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data.ratings !== undefined){
+let data9 = data.ratings;
+if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
+if(Object.keys(data9).length > 100){
+const err35 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err35];
 }
@@ -4491,11 +5109,8 @@ vErrors.push(err35);
 }
 errors++;
 }
-}
-if(data.naturalness !== undefined){
-let data11 = data.naturalness;
-if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
-const err36 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(Object.keys(data9).length < 1){
+const err36 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err36];
 }
@@ -4504,9 +5119,11 @@ vErrors.push(err36);
 }
 errors++;
 }
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 11 || isNaN(data11)){
-const err37 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key2 in data9){
+const _errs22 = errors;
+if(typeof key2 === "string"){
+if(func2(key2) > 64){
+const err37 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key2};
 if(vErrors === null){
 vErrors = [err37];
 }
@@ -4515,8 +5132,10 @@ vErrors.push(err37);
 }
 errors++;
 }
-if(data11 < 1 || isNaN(data11)){
-const err38 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+var valid2 = _errs22 === errors;
+if(!valid2){
+const err38 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames",keyword:"propertyNames",params:{propertyName: key2},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err38];
 }
@@ -4526,11 +5145,10 @@ vErrors.push(err38);
 errors++;
 }
 }
-}
-if(data.nrShows !== undefined){
-let data12 = data.nrShows;
-if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
-const err39 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key3 in data9){
+let data10 = data9[key3];
+if(!(((typeof data10 == "number") && (!(data10 % 1) && !isNaN(data10))) && (isFinite(data10)))){
+const err39 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err39];
 }
@@ -4539,9 +5157,9 @@ vErrors.push(err39);
 }
 errors++;
 }
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 < 1 || isNaN(data12)){
-const err40 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if((typeof data10 == "number") && (isFinite(data10))){
+if(data10 > 11 || isNaN(data10)){
+const err40 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err40];
 }
@@ -4550,13 +5168,8 @@ vErrors.push(err40);
 }
 errors++;
 }
-}
-}
-if(data.shows !== undefined){
-let data13 = data.shows;
-if(Array.isArray(data13)){
-if(data13.length > 1000){
-const err41 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/maxItems",keyword:"maxItems",params:{limit: 1000},message:"must NOT have more than 1000 items"};
+if(data10 < 1 || isNaN(data10)){
+const err41 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err41];
 }
@@ -4565,8 +5178,11 @@ vErrors.push(err41);
 }
 errors++;
 }
-if(data13.length < 1){
-const err42 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+}
+}
+else {
+const err42 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err42];
 }
@@ -4575,12 +5191,11 @@ vErrors.push(err42);
 }
 errors++;
 }
-const len0 = data13.length;
-for(let i0=0; i0<len0; i0++){
-let data14 = data13[i0];
-if(data14 && typeof data14 == "object" && !Array.isArray(data14)){
-if(data14.startedAt === undefined){
-const err43 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/required",keyword:"required",params:{missingProperty: "startedAt"},message:"must have required property '"+"startedAt"+"'"};
+}
+if(data.naturalness !== undefined){
+let data11 = data.naturalness;
+if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
+const err43 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -4589,9 +5204,9 @@ vErrors.push(err43);
 }
 errors++;
 }
-for(const key3 in data14){
-if(!(func1.call(schema37.properties, key3))){
-const err44 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key3},message:"must NOT have additional properties"};
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 11 || isNaN(data11)){
+const err44 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -4600,12 +5215,8 @@ vErrors.push(err44);
 }
 errors++;
 }
-}
-if(data14.startedAt !== undefined){
-let data15 = data14.startedAt;
-if(typeof data15 === "string"){
-if(!(formats0.validate(data15))){
-const err45 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if(data11 < 1 || isNaN(data11)){
+const err45 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -4615,8 +5226,11 @@ vErrors.push(err45);
 errors++;
 }
 }
-else {
-const err46 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data.nrShows !== undefined){
+let data12 = data.nrShows;
+if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
+const err46 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -4625,11 +5239,9 @@ vErrors.push(err46);
 }
 errors++;
 }
-}
-if(data14.startMs !== undefined){
-let data16 = data14.startMs;
-if(!((typeof data16 == "number") && (isFinite(data16)))){
-const err47 = {instancePath:instancePath+"/shows/" + i0+"/startMs",schemaPath:"#/$defs/show/properties/startMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 1000 || isNaN(data12)){
+const err47 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/maximum",keyword:"maximum",params:{comparison: "<=", limit: 1000},message:"must be <= 1000"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -4638,11 +5250,8 @@ vErrors.push(err47);
 }
 errors++;
 }
-}
-if(data14.trigger !== undefined){
-let data17 = data14.trigger;
-if(!((data17 === "auto") || (data17 === "replay"))){
-const err48 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema37.properties.trigger.enum},message:"must be equal to one of the allowed values"};
+if(data12 < 1 || isNaN(data12)){
+const err48 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -4652,10 +5261,12 @@ vErrors.push(err48);
 errors++;
 }
 }
-if(data14.onsetMs !== undefined){
-let data18 = data14.onsetMs;
-if((!((typeof data18 == "number") && (isFinite(data18)))) && (data18 !== null)){
-const err49 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema37.properties.onsetMs.type},message:"must be number,null"};
+}
+if(data.shows !== undefined){
+let data13 = data.shows;
+if(Array.isArray(data13)){
+if(data13.length > 1000){
+const err49 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/maxItems",keyword:"maxItems",params:{limit: 1000},message:"must NOT have more than 1000 items"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -4664,9 +5275,8 @@ vErrors.push(err49);
 }
 errors++;
 }
-if((typeof data18 == "number") && (isFinite(data18))){
-if(data18 < 0 || isNaN(data18)){
-const err50 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data13.length < 1){
+const err50 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -4675,12 +5285,12 @@ vErrors.push(err50);
 }
 errors++;
 }
-}
-}
-if(data14.holdMs !== undefined){
-let data19 = data14.holdMs;
-if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
-const err51 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema37.properties.holdMs.type},message:"must be number,null"};
+const len0 = data13.length;
+for(let i0=0; i0<len0; i0++){
+let data14 = data13[i0];
+if(data14 && typeof data14 == "object" && !Array.isArray(data14)){
+if(data14.startedAt === undefined){
+const err51 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/required",keyword:"required",params:{missingProperty: "startedAt"},message:"must have required property '"+"startedAt"+"'"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -4689,9 +5299,9 @@ vErrors.push(err51);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 0 || isNaN(data19)){
-const err52 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+for(const key4 in data14){
+if(!(func1.call(schema37.properties, key4))){
+const err52 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -4701,11 +5311,11 @@ vErrors.push(err52);
 errors++;
 }
 }
-}
-if(data14.decayMs !== undefined){
-let data20 = data14.decayMs;
-if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
-const err53 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema37.properties.decayMs.type},message:"must be number,null"};
+if(data14.startedAt !== undefined){
+let data15 = data14.startedAt;
+if(typeof data15 === "string"){
+if(func2(data15) > 64){
+const err53 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -4714,9 +5324,8 @@ vErrors.push(err53);
 }
 errors++;
 }
-if((typeof data20 == "number") && (isFinite(data20))){
-if(data20 < 0 || isNaN(data20)){
-const err54 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(!(formats0.validate(data15))){
+const err54 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -4726,11 +5335,8 @@ vErrors.push(err54);
 errors++;
 }
 }
-}
-if(data14.totalMs !== undefined){
-let data21 = data14.totalMs;
-if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
-const err55 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema37.properties.totalMs.type},message:"must be number,null"};
+else {
+const err55 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -4739,9 +5345,11 @@ vErrors.push(err55);
 }
 errors++;
 }
-if((typeof data21 == "number") && (isFinite(data21))){
-if(data21 < 0 || isNaN(data21)){
-const err56 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data14.startMs !== undefined){
+let data16 = data14.startMs;
+if(!((typeof data16 == "number") && (isFinite(data16)))){
+const err56 = {instancePath:instancePath+"/shows/" + i0+"/startMs",schemaPath:"#/$defs/show/properties/startMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -4751,11 +5359,10 @@ vErrors.push(err56);
 errors++;
 }
 }
-}
-if(data14.frames !== undefined){
-let data22 = data14.frames;
-if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
-const err57 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data14.trigger !== undefined){
+let data17 = data14.trigger;
+if(!((data17 === "auto") || (data17 === "replay"))){
+const err57 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema37.properties.trigger.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -4764,9 +5371,11 @@ vErrors.push(err57);
 }
 errors++;
 }
-if((typeof data22 == "number") && (isFinite(data22))){
-if(data22 < 0 || isNaN(data22)){
-const err58 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data14.onsetMs !== undefined){
+let data18 = data14.onsetMs;
+if((!((typeof data18 == "number") && (isFinite(data18)))) && (data18 !== null)){
+const err58 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema37.properties.onsetMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -4775,12 +5384,9 @@ vErrors.push(err58);
 }
 errors++;
 }
-}
-}
-if(data14.droppedFrames !== undefined){
-let data23 = data14.droppedFrames;
-if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
-const err59 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if((typeof data18 == "number") && (isFinite(data18))){
+if(data18 < 0 || isNaN(data18)){
+const err59 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err59];
 }
@@ -4789,9 +5395,12 @@ vErrors.push(err59);
 }
 errors++;
 }
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 < 0 || isNaN(data23)){
-const err60 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+}
+if(data14.holdMs !== undefined){
+let data19 = data14.holdMs;
+if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
+const err60 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema37.properties.holdMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -4800,12 +5409,9 @@ vErrors.push(err60);
 }
 errors++;
 }
-}
-}
-if(data14.refreshHz !== undefined){
-let data24 = data14.refreshHz;
-if((!((typeof data24 == "number") && (isFinite(data24)))) && (data24 !== null)){
-const err61 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema37.properties.refreshHz.type},message:"must be number,null"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 0 || isNaN(data19)){
+const err61 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -4814,9 +5420,12 @@ vErrors.push(err61);
 }
 errors++;
 }
-if((typeof data24 == "number") && (isFinite(data24))){
-if(data24 < 0 || isNaN(data24)){
-const err62 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+}
+if(data14.decayMs !== undefined){
+let data20 = data14.decayMs;
+if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
+const err62 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema37.properties.decayMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -4825,11 +5434,9 @@ vErrors.push(err62);
 }
 errors++;
 }
-}
-}
-if(data14.timingOk !== undefined){
-if(typeof data14.timingOk !== "boolean"){
-const err63 = {instancePath:instancePath+"/shows/" + i0+"/timingOk",schemaPath:"#/$defs/show/properties/timingOk/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if((typeof data20 == "number") && (isFinite(data20))){
+if(data20 < 0 || isNaN(data20)){
+const err63 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -4839,9 +5446,11 @@ vErrors.push(err63);
 errors++;
 }
 }
-if(data14.interrupted !== undefined){
-if(typeof data14.interrupted !== "boolean"){
-const err64 = {instancePath:instancePath+"/shows/" + i0+"/interrupted",schemaPath:"#/$defs/show/properties/interrupted/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+}
+if(data14.totalMs !== undefined){
+let data21 = data14.totalMs;
+if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
+const err64 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema37.properties.totalMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -4850,10 +5459,9 @@ vErrors.push(err64);
 }
 errors++;
 }
-}
-}
-else {
-const err65 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data21 == "number") && (isFinite(data21))){
+if(data21 < 0 || isNaN(data21)){
+const err65 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -4864,8 +5472,10 @@ errors++;
 }
 }
 }
-else {
-const err66 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(data14.frames !== undefined){
+let data22 = data14.frames;
+if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
+const err66 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -4874,12 +5484,9 @@ vErrors.push(err66);
 }
 errors++;
 }
-}
-if(data.responseTimeMs !== undefined){
-let data27 = data.responseTimeMs;
-if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 < 0 || isNaN(data27)){
-const err67 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if((typeof data22 == "number") && (isFinite(data22))){
+if(data22 < 0 || isNaN(data22)){
+const err67 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -4889,8 +5496,11 @@ vErrors.push(err67);
 errors++;
 }
 }
-else {
-const err68 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
+}
+if(data14.droppedFrames !== undefined){
+let data23 = data14.droppedFrames;
+if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
+const err68 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -4899,14 +5509,9 @@ vErrors.push(err68);
 }
 errors++;
 }
-}
-if(data.labelOrder !== undefined){
-let data28 = data.labelOrder;
-if(Array.isArray(data28)){
-const len1 = data28.length;
-for(let i1=0; i1<len1; i1++){
-if(typeof data28[i1] !== "string"){
-const err69 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 < 0 || isNaN(data23)){
+const err69 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -4917,8 +5522,10 @@ errors++;
 }
 }
 }
-else {
-const err70 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(data14.refreshHz !== undefined){
+let data24 = data14.refreshHz;
+if((!((typeof data24 == "number") && (isFinite(data24)))) && (data24 !== null)){
+const err70 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema37.properties.refreshHz.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -4927,12 +5534,9 @@ vErrors.push(err70);
 }
 errors++;
 }
-}
-if(data.savedAt !== undefined){
-let data30 = data.savedAt;
-if(typeof data30 === "string"){
-if(!(formats0.validate(data30))){
-const err71 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if((typeof data24 == "number") && (isFinite(data24))){
+if(data24 < 0 || isNaN(data24)){
+const err71 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -4942,8 +5546,10 @@ vErrors.push(err71);
 errors++;
 }
 }
-else {
-const err72 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data14.timingOk !== undefined){
+if(typeof data14.timingOk !== "boolean"){
+const err72 = {instancePath:instancePath+"/shows/" + i0+"/timingOk",schemaPath:"#/$defs/show/properties/timingOk/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -4953,14 +5559,171 @@ vErrors.push(err72);
 errors++;
 }
 }
-}
-else {
-const err73 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data14.interrupted !== undefined){
+if(typeof data14.interrupted !== "boolean"){
+const err73 = {instancePath:instancePath+"/shows/" + i0+"/interrupted",schemaPath:"#/$defs/show/properties/interrupted/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err73];
 }
 else {
 vErrors.push(err73);
+}
+errors++;
+}
+}
+}
+else {
+const err74 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err74];
+}
+else {
+vErrors.push(err74);
+}
+errors++;
+}
+}
+}
+else {
+const err75 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err75];
+}
+else {
+vErrors.push(err75);
+}
+errors++;
+}
+}
+if(data.responseTimeMs !== undefined){
+let data27 = data.responseTimeMs;
+if((typeof data27 == "number") && (isFinite(data27))){
+if(data27 > 86400000 || isNaN(data27)){
+const err76 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/maximum",keyword:"maximum",params:{comparison: "<=", limit: 86400000},message:"must be <= 86400000"};
+if(vErrors === null){
+vErrors = [err76];
+}
+else {
+vErrors.push(err76);
+}
+errors++;
+}
+if(data27 < 0 || isNaN(data27)){
+const err77 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err77];
+}
+else {
+vErrors.push(err77);
+}
+errors++;
+}
+}
+else {
+const err78 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err78];
+}
+else {
+vErrors.push(err78);
+}
+errors++;
+}
+}
+if(data.labelOrder !== undefined){
+let data28 = data.labelOrder;
+if(Array.isArray(data28)){
+if(data28.length > 100){
+const err79 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(vErrors === null){
+vErrors = [err79];
+}
+else {
+vErrors.push(err79);
+}
+errors++;
+}
+const len1 = data28.length;
+for(let i1=0; i1<len1; i1++){
+let data29 = data28[i1];
+if(typeof data29 === "string"){
+if(func2(data29) > 64){
+const err80 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err80];
+}
+else {
+vErrors.push(err80);
+}
+errors++;
+}
+}
+else {
+const err81 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err81];
+}
+else {
+vErrors.push(err81);
+}
+errors++;
+}
+}
+}
+else {
+const err82 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err82];
+}
+else {
+vErrors.push(err82);
+}
+errors++;
+}
+}
+if(data.savedAt !== undefined){
+let data30 = data.savedAt;
+if(typeof data30 === "string"){
+if(func2(data30) > 64){
+const err83 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err83];
+}
+else {
+vErrors.push(err83);
+}
+errors++;
+}
+if(!(formats0.validate(data30))){
+const err84 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if(vErrors === null){
+vErrors = [err84];
+}
+else {
+vErrors.push(err84);
+}
+errors++;
+}
+}
+else {
+const err85 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err85];
+}
+else {
+vErrors.push(err85);
+}
+errors++;
+}
+}
+}
+else {
+const err86 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err86];
+}
+else {
+vErrors.push(err86);
 }
 errors++;
 }

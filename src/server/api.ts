@@ -1,5 +1,6 @@
 import type { IncomingMessage, ServerResponse } from 'node:http';
 import { bearer, safeEqual, type SessionTokens } from './auth.js';
+import { checkSessionCreate } from './consistency.js';
 import { writeCsvExport, writeJsonExport } from './export.js';
 import { HttpError, readJson, sendJson } from './http.js';
 import type { ResultsStore } from './store.js';
@@ -86,6 +87,7 @@ const createSession: Handler = async (ctx, req, res) => {
     throw new HttpError(400, 'validation', 'session: pilot sessions are not stored on the server', [
       { field: '/session/pilot', message: 'pilot sessions are not stored on the server' },
     ]);
+  checkSessionCreate(body);
   const { sessionId, created } = await ctx.store.createSession(body, key);
   sendJson(res, created ? 201 : 200, { sessionId, token: ctx.tokens.issue(sessionId) });
 };

@@ -28,15 +28,26 @@ export const CSV_COLUMNS = [
 ] as const;
 
 /**
- * One CSV cell (RFC 4180). Text that a spreadsheet would run as a formula (starting with = + - @,
- * tab or CR) is prefixed with a single quote; numbers are written as they are.
+ * Characters that make a spreadsheet (Excel, LibreOffice, Google Sheets) run a cell as a formula or
+ * DDE command when they start it, fullwidth forms included.
+ */
+const FORMULA_START = /^[\s\u00a0\u3000]*[=+\-@\uff1d\uff0b\uff0d\uff20]|^[\t\r\n]/;
+
+/** Characters a spreadsheet may split a line on (comma, semicolon and tab locales, pipes) or break it. */
+const NEEDS_QUOTES = /[",;\t|\r\n]/;
+
+/**
+ * One CSV cell (RFC 4180). Numbers and booleans are written as they are. Text that a spreadsheet
+ * could run as a formula is made inert: a leading = + - @ (after any white space; fullwidth forms too),
+ * tab, CR or LF gets a single-quote prefix; and text holding any separator a spreadsheet may split on
+ * (, ; tab |) or a line break is quoted, so no part of it ever starts a cell of its own.
  */
 export function csvCell(value: unknown): string {
   if (value === null || value === undefined) return '';
   if (typeof value === 'number' || typeof value === 'boolean') return String(value);
   let s = String(value);
-  if (/^[=+\-@\t\r]/.test(s)) s = `'${s}`;
-  return /[",\r\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+  if (FORMULA_START.test(s)) s = `'${s}`;
+  return NEEDS_QUOTES.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
 }
 
 /** Streams the JSON export (schemas/results-export.schema.json), one document at a time. */

@@ -2,6 +2,7 @@ import type Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
 import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from '../study/canonical.js';
+import { checkTrial, plannedTrials, type SessionDoc } from './consistency.js';
 import { HttpError } from './http.js';
 import { GroupWriter } from './writer.js';
 
@@ -39,6 +40,9 @@ interface SessionRow {
   completed_at: string | null;
 }
 
+/** Parsed session documents kept for the trial checks (about 6 KB each). */
+const DOC_CACHE = 256;
+
 const sha256 = (s: string) => createHash('sha256').update(s, 'utf8').digest('hex');
 
 /** The results database: sessions and their trials, written through a {@link GroupWriter}. */
@@ -47,6 +51,7 @@ export class ResultsStore {
   readonly #writer: GroupWriter;
   readonly #now: () => Date;
   readonly #q;
+  readonly #docs = new Map<string, SessionDoc>();
 
   constructor(db: Database.Database, now: () => Date = () => new Date()) {
     this.#db = db;
@@ -109,11 +114,22 @@ export class ResultsStore {
         doc: JSON.stringify(doc),
         protocol_id: body.protocol.id,
         participant_id: body.participant.id,
-        planned_trials: body.protocol.practice.length + body.session.trialOrder.length,
+        planned_trials: plannedTrials(body),
         created_at: this.#now().toISOString(),
       });
       return { sessionId: id, created: true };
     });
+  }
+
+  /** The stored session document (without trials), parsed once per session while it is recent. */
+  #doc(row: SessionRow): SessionDoc {
+    let doc = this.#docs.get(row.id);
+    if (doc === undefined) {
+      doc = JSON.parse(row.doc) as SessionDoc;
+      if (this.#docs.size >= DOC_CACHE) this.#docs.delete(this.#docs.keys().next().value!);
+      this.#docs.set(row.id, doc);
+    }
+    return doc;
   }
 
   #session(sessionId: string): SessionRow {
@@ -130,13 +146,7 @@ export class ResultsStore {
     const text = JSON.stringify(trial);
     return this.#writer.run(() => {
       const session = this.#session(sessionId);
-      if (index >= session.planned_trials)
-        throw new HttpError(
-          400,
-          'validation',
-          `trial index ${index} is out of range: this session plans ${session.planned_trials} trials (0 … ${session.planned_trials - 1})`,
-          [{ field: '/index', message: `must be below ${session.planned_trials}` }],
-        );
+      checkTrial(this.#doc(session), trial);
       const stored = this.#q.trial.get(sessionId, index);
       if (stored) {
         if (stored.body === text || canonicalJson(JSON.parse(stored.body)) === canonicalJson(trial))

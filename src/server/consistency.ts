@@ -1,0 +1,173 @@
+/**
+ * Checks that go beyond the JSON Schemas: a session-create body must be consistent with the protocol
+ * it carries, and every trial must be consistent with its session's stored protocol and orders. Each
+ * check throws a 400 {@link HttpError} naming the field (JSON Pointer) and what is allowed, before
+ * anything is stored.
+ */
+import type { SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
+import { parseProtocol, ProtocolError, type Protocol } from '../study/protocol.js';
+import { planTrials, trialCondition, type TrialPlan } from '../study/session.js';
+import { HttpError } from './http.js';
+
+/** The part of a stored session the trial checks need (the create body without trials). */
+export type SessionDoc = Omit<SessionCreateBody, 'trials'>;
+
+function invalid(what: string, field: string, message: string): never {
+  throw new HttpError(400, 'validation', `${what}: ${field} ${message}`, [{ field, message }]);
+}
+
+/** A key as a JSON Pointer segment (RFC 6901: ~ → ~0, / → ~1). */
+const seg = (k: string): string => k.replace(/~/g, '~0').replace(/\//g, '~1');
+
+const list = (xs: readonly (string | number)[], max = 12): string =>
+  xs.length <= max
+    ? xs.map((x) => JSON.stringify(x)).join(', ')
+    : `${xs
+        .slice(0, max)
+        .map((x) => JSON.stringify(x))
+        .join(', ')}, … (${xs.length} in all)`;
+
+/**
+ * Checks a schema-valid session-create body against its own protocol: the protocol's consistency
+ * ({@link parseProtocol}: known heads, gains and expressions, unique ids), the label order a
+ * permutation of the protocol's label ids, the trial order every condition × expression pair exactly
+ * once, and the block order (when present) a permutation of the condition ids.
+ * @throws HttpError 400 naming the field.
+ */
+export function checkSessionCreate(body: SessionCreateBody): void {
+  const what = 'session';
+  try {
+    parseProtocol(body.protocol, { source: 'protocol' });
+  } catch (err) {
+    if (!(err instanceof ProtocolError)) throw err;
+    const first = err.problems[0] ?? 'is invalid';
+    const m = /^([A-Za-z0-9_.[\]-]+): (.*)$/.exec(first);
+    const field = m ? '/protocol/' + m[1]!.replace(/\[(\d+)\]/g, '/$1').replace(/\./g, '/') : '/protocol';
+    invalid(what, field, m ? m[2]! : first);
+  }
+  const p = body.protocol;
+  const s = body.session;
+  const labelIds = p.labels.map((l) => l.id);
+  checkPermutation(what, '/session/labelOrder', s.labelOrder, labelIds, 'the protocol’s label ids');
+  const pairs = new Set(p.conditions.flatMap((c) => p.expressions.map((e) => `${c.id}/${e}`)));
+  if (s.trialOrder.length !== pairs.size)
+    invalid(
+      what,
+      '/session/trialOrder',
+      `has ${s.trialOrder.length} trials; the protocol plans ${pairs.size} (${p.conditions.length} conditions × ${p.expressions.length} expressions)`,
+    );
+  const seen = new Set<string>();
+  s.trialOrder.forEach((t, i) => {
+    const key = `${t.conditionId}/${t.expression}`;
+    if (!pairs.has(key))
+      invalid(
+        what,
+        `/session/trialOrder/${i}`,
+        `(condition ${t.conditionId}, expression ${JSON.stringify(t.expression)}) is not in the protocol; conditions: ${list(p.conditions.map((c) => c.id))}; expressions: ${list(p.expressions)}`,
+      );
+    if (seen.has(key))
+      invalid(
+        what,
+        `/session/trialOrder/${i}`,
+        `(condition ${t.conditionId}, ${t.expression}) is planned twice`,
+      );
+    seen.add(key);
+  });
+  if (s.blockOrder !== undefined)
+    checkPermutation(
+      what,
+      '/session/blockOrder',
+      s.blockOrder,
+      p.conditions.map((c) => c.id),
+      'the protocol’s condition ids',
+    );
+}
+
+function checkPermutation<T extends string | number>(
+  what: string,
+  field: string,
+  got: readonly T[],
+  want: readonly T[],
+  name: string,
+): void {
+  const allowed = new Set(want);
+  const seen = new Set<T>();
+  got.forEach((x, i) => {
+    if (!allowed.has(x))
+      invalid(what, `${field}/${i}`, `${JSON.stringify(x)} is not one of ${name}: ${list(want)}`);
+    if (seen.has(x)) invalid(what, `${field}/${i}`, `${JSON.stringify(x)} appears twice`);
+    seen.add(x);
+  });
+  if (seen.size !== allowed.size)
+    invalid(what, field, `must hold each of ${name} once; missing ${list(want.filter((x) => !seen.has(x)))}`);
+}
+
+/** Trials a session plans: practice first, then its trial order (valid indices are 0 … n−1). */
+export function plannedTrials(doc: SessionDoc): number {
+  return doc.protocol.practice.length + doc.session.trialOrder.length;
+}
+
+/**
+ * Checks a schema-valid trial against its session: the index within the plan; practice, condition
+ * id and expression equal to the plan at that index; the recorded condition (head, distance, view,
+ * intensity) the protocol's; the ratings' keys exactly the session's label order (each once), each an
+ * integer on the protocol's scale; naturalness on the naturalness scale; `nrShows` the number of
+ * shows; `labelOrder` (when present) the session's.
+ * @throws HttpError 400 naming the field.
+ */
+export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
+  const what = 'trial';
+  const p: Protocol = doc.protocol as Protocol;
+  const n = plannedTrials(doc);
+  if (trial.index >= n)
+    invalid(what, '/index', `${trial.index} is out of range: this session plans ${n} trials (0 … ${n - 1})`);
+  const plan: TrialPlan = planTrials({ ...doc, trials: [] })[trial.index]!;
+  if (trial.practice !== plan.practice)
+    invalid(
+      what,
+      '/practice',
+      `must be ${plan.practice}: trial ${trial.index} is ${plan.practice ? '' : 'not '}a practice trial`,
+    );
+  if (trial.conditionId !== plan.conditionId)
+    invalid(
+      what,
+      '/conditionId',
+      `must be ${plan.conditionId}, the session's condition at index ${trial.index}`,
+    );
+  if (trial.expression !== plan.expression)
+    invalid(
+      what,
+      '/expression',
+      `must be ${JSON.stringify(plan.expression)}, the session's expression at index ${trial.index}`,
+    );
+  const c = trialCondition({ ...doc, trials: [] }, plan.conditionId);
+  for (const k of ['head', 'distance', 'view', 'intensity'] as const)
+    if (trial.condition[k] !== c[k])
+      invalid(
+        what,
+        `/condition/${k}`,
+        `must be ${JSON.stringify(c[k])}, condition ${plan.conditionId}'s in the protocol`,
+      );
+  const labels = doc.session.labelOrder;
+  const want = new Set(labels);
+  const keys = Object.keys(trial.ratings);
+  for (const k of keys)
+    if (!want.has(k))
+      invalid(what, `/ratings/${seg(k)}`, `is not a label of this session; labels: ${list(labels)}`);
+  for (const l of labels) {
+    if (!Object.hasOwn(trial.ratings, l))
+      invalid(what, `/ratings/${seg(l)}`, 'is required (every label is rated once)');
+    const v = trial.ratings[l]!;
+    if (!Number.isInteger(v) || v < 1 || v > p.scale.points)
+      invalid(what, `/ratings/${seg(l)}`, `is ${v}; the scale has points 1 … ${p.scale.points}`);
+  }
+  const nat = trial.naturalness;
+  if (!Number.isInteger(nat) || nat < 1 || nat > p.naturalness.points)
+    invalid(what, '/naturalness', `is ${nat}; the naturalness scale has points 1 … ${p.naturalness.points}`);
+  if (trial.nrShows !== trial.shows.length)
+    invalid(what, '/nrShows', `is ${trial.nrShows} but ${trial.shows.length} shows are recorded`);
+  if (trial.labelOrder !== undefined) {
+    if (trial.labelOrder.length !== labels.length || trial.labelOrder.some((l, i) => l !== labels[i]))
+      invalid(what, '/labelOrder', `must equal the session's label order (${list(labels)})`);
+  }
+}
