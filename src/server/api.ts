@@ -1,8 +1,10 @@
 import type { IncomingMessage, ServerResponse } from 'node:http';
 import { bearer, safeEqual, type SessionTokens } from './auth.js';
 import { checkSessionCreate } from './consistency.js';
-import { writeCsvExport, writeJsonExport } from './export.js';
+import { csvExportChunks, exportHeaders, jsonExportChunks } from './export.js';
+import { streamChunks } from './stream.js';
 import { HttpError, readJson, sendJson } from './http.js';
+import type { RateLimiter } from './ratelimit.js';
 import type { ResultsStore } from './store.js';
 import { check, type BodyValidators } from './validate.js';
 
@@ -28,6 +30,10 @@ export interface ApiContext {
   readonly openapi: string;
   readonly schemas: ReadonlyMap<string, string>;
   readonly now: () => Date;
+  /** New sessions per client per hour. */
+  readonly sessionLimiter: RateLimiter;
+  /** The client's key for the limits (its IP address). */
+  readonly clientKey: (req: IncomingMessage) => string;
 }
 
 type Handler = (
@@ -88,7 +94,25 @@ const createSession: Handler = async (ctx, req, res) => {
       { field: '/session/pilot', message: 'pilot sessions are not stored on the server' },
     ]);
   checkSessionCreate(body);
-  const { sessionId, created } = await ctx.store.createSession(body, key);
+  const client = ctx.clientKey(req);
+  const wait = ctx.sessionLimiter.take(client);
+  if (wait > 0)
+    throw new HttpError(
+      429,
+      'too_many_sessions',
+      `this client started too many sessions in the last hour (EMOFACE_SESSIONS_PER_HOUR); retry in ${wait} s`,
+      [],
+      { 'Retry-After': String(wait) },
+    );
+  let result: { sessionId: string; created: boolean };
+  try {
+    result = await ctx.store.createSession(body, key);
+  } catch (err) {
+    ctx.sessionLimiter.refund(client);
+    throw err;
+  }
+  const { sessionId, created } = result;
+  if (!created) ctx.sessionLimiter.refund(client);
   sendJson(res, created ? 201 : 200, { sessionId, token: ctx.tokens.issue(sessionId) });
 };
 
@@ -119,19 +143,41 @@ const completeSession: Handler = async (ctx, req, res, [sessionId]) => {
   sendJson(res, 200, { sessionId, ...done });
 };
 
+/** Sessions per page of the admin list: default and most. */
+export const PAGE = Object.freeze({ default: 100, max: 1000 });
+
 const listSessions: Handler = async (ctx, req, res) => {
   requireAdmin(ctx, req);
-  sendJson(res, 200, { sessions: ctx.store.listSessions() });
+  const q = new URL(req.url ?? '/', 'http://x').searchParams;
+  const rawLimit = q.get('limit');
+  const limit = rawLimit === null ? PAGE.default : Number(rawLimit);
+  if (!Number.isInteger(limit) || limit < 1 || limit > PAGE.max)
+    throw new HttpError(
+      400,
+      'validation',
+      `limit ${JSON.stringify(rawLimit)} is not an integer in [1, ${PAGE.max}]`,
+      [{ field: 'limit', message: `must be an integer in [1, ${PAGE.max}]` }],
+    );
+  const after = q.get('after') ?? undefined;
+  if (after !== undefined && !SESSION_ID.test(after))
+    throw new HttpError(400, 'validation', `after ${JSON.stringify(after)} is not a session id`, [
+      { field: 'after', message: 'must be a session id from a previous page' },
+    ]);
+  sendJson(res, 200, ctx.store.listSessions(limit, after));
 };
 
 const exportJson: Handler = async (ctx, req, res) => {
   requireAdmin(ctx, req);
-  writeJsonExport(res, ctx.store, ctx.now().toISOString());
+  const at = ctx.now().toISOString();
+  res.writeHead(200, exportHeaders('application/json; charset=utf-8', at, 'json'));
+  await streamChunks(res, jsonExportChunks(ctx.store, at));
 };
 
 const exportCsv: Handler = async (ctx, req, res) => {
   requireAdmin(ctx, req);
-  writeCsvExport(res, ctx.store, ctx.now().toISOString());
+  const at = ctx.now().toISOString();
+  res.writeHead(200, exportHeaders('text/csv; charset=utf-8', at, 'csv'));
+  await streamChunks(res, csvExportChunks(ctx.store));
 };
 
 const openapi: Handler = async (ctx, _req, res) => {

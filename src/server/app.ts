@@ -1,4 +1,5 @@
 import { readdirSync, readFileSync } from 'node:fs';
+import type { Socket } from 'node:net';
 import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
 import { handleApi, type ApiContext } from './api.js';
 import type { SessionTokens } from './auth.js';
@@ -18,6 +19,10 @@ export interface AppOptions {
   /** Requests per minute per client IP on /api/; 0 disables. */
   readonly rateLimitPerMinute: number;
   readonly trustProxy?: boolean;
+  /** New sessions per client IP per hour; 0 (default) disables. */
+  readonly sessionsPerHour?: number;
+  /** Open connections per client IP; 0 (default) disables. Not applied behind a proxy (trustProxy). */
+  readonly maxConnectionsPerClient?: number;
   /** Origins allowed to call the participant routes cross-origin; empty = CORS off. */
   readonly corsOrigins?: readonly string[];
   /** Server clock (default the system's). */
@@ -52,12 +57,23 @@ export function createApp(o: AppOptions): Server {
     openapi: readFileSync(new URL('./openapi.json', import.meta.url), 'utf8'),
     schemas,
     now,
+    sessionLimiter: new RateLimiter(o.sessionsPerHour ?? 0, Date.now, 3_600_000),
+    clientKey: (req) => clientIp(req, o.trustProxy ?? false),
   };
   const limiter = new RateLimiter(o.rateLimitPerMinute);
+  const overLimit = new WeakSet<Socket>();
   const cors = new Set(o.corsOrigins ?? []);
 
   async function handle(req: IncomingMessage, res: ServerResponse): Promise<void> {
     for (const [k, v] of Object.entries(SECURITY_HEADERS)) res.setHeader(k, v);
+    if (overLimit.has(req.socket))
+      throw new HttpError(
+        503,
+        'too_many_connections',
+        `this client has more than ${o.maxConnectionsPerClient} connections open (EMOFACE_MAX_CONNECTIONS); close some and retry`,
+        [],
+        { 'Retry-After': '1', Connection: 'close' },
+      );
     const path = (req.url ?? '/').split('?')[0]!;
     if (!path.startsWith('/api/')) {
       if (req.method !== 'GET' && req.method !== 'HEAD')
@@ -67,7 +83,8 @@ export function createApp(o: AppOptions): Server {
       if (!serveStatic(o.distDir, req, res, path)) throw new HttpError(404, 'not_found', `no page ${path}`);
       return;
     }
-    const wait = limiter.take(clientIp(req, o.trustProxy ?? false));
+    // Health is exempt from the rate limit: the study page polls it to decide whether the server is up.
+    const wait = path === '/api/health' ? 0 : limiter.take(clientIp(req, o.trustProxy ?? false));
     if (wait > 0)
       throw new HttpError(429, 'rate_limited', `too many requests; retry in ${wait} s`, [], {
         'Retry-After': String(wait),
@@ -100,10 +117,41 @@ export function createApp(o: AppOptions): Server {
         sendError(res, err);
         return;
       }
+      if ((err as { code?: string }).code === 'SQLITE_FULL') {
+        log(`${req.method} ${req.url}: the disk is full (${(err as Error).message})`);
+        sendError(
+          res,
+          new HttpError(
+            507,
+            'disk_full',
+            "the server's disk is full; nothing of this request was stored, and data already acknowledged is kept",
+          ),
+        );
+        return;
+      }
       log(`${req.method} ${req.url}: ${(err as Error).stack ?? String(err)}`);
       sendJson(res, 500, { error: 'internal', message: 'internal server error' });
     });
   });
+  const maxConn = o.trustProxy ? 0 : (o.maxConnectionsPerClient ?? 0);
+  // A connection over the per-client cap is answered 503 on its first request and closed.
+  if (maxConn > 0) {
+    const open = new Map<string, number>();
+    server.on('connection', (socket) => {
+      const key = socket.remoteAddress ?? 'unknown';
+      const n = (open.get(key) ?? 0) + 1;
+      if (n > maxConn) {
+        overLimit.add(socket);
+        return;
+      }
+      open.set(key, n);
+      socket.once('close', () => {
+        const left = (open.get(key) ?? 1) - 1;
+        if (left <= 0) open.delete(key);
+        else open.set(key, left);
+      });
+    });
+  }
   server.requestTimeout = 30_000;
   server.headersTimeout = 15_000;
   return server;

@@ -14,6 +14,12 @@ export interface ServerConfig {
   readonly adminToken: string | undefined;
   /** Requests per minute per client IP (token bucket, burst of the same size). Env EMOFACE_RATE_LIMIT, default 600; 0 disables. */
   readonly rateLimitPerMinute: number;
+  /** New sessions per client IP per hour. Env EMOFACE_SESSIONS_PER_HOUR, default 60; 0 disables. */
+  readonly sessionsPerHour: number;
+  /** Total size of the stored data (MiB) past which writes get 507. Env EMOFACE_MAX_DATA_MB, default 1024; 0 disables. */
+  readonly maxDataMb: number;
+  /** Open connections per client IP (not behind a proxy). Env EMOFACE_MAX_CONNECTIONS, default 64; 0 disables. */
+  readonly maxConnectionsPerClient: number;
   /** Take the client IP from X-Forwarded-For (behind a reverse proxy only). Env EMOFACE_TRUST_PROXY=1. */
   readonly trustProxy: boolean;
   /** Origins allowed to call the participant API cross-origin. Env EMOFACE_CORS_ORIGINS (comma-separated); default none (CORS off). */
@@ -43,6 +49,9 @@ export function loadConfig(env: NodeJS.ProcessEnv = process.env, cwd: string = p
     distDir: resolve(cwd, 'dist'),
     adminToken: adminToken || undefined,
     rateLimitPerMinute: intVar(env, 'EMOFACE_RATE_LIMIT', 600, 0, 10_000_000),
+    sessionsPerHour: intVar(env, 'EMOFACE_SESSIONS_PER_HOUR', 60, 0, 10_000_000),
+    maxDataMb: intVar(env, 'EMOFACE_MAX_DATA_MB', 1024, 0, 100_000_000),
+    maxConnectionsPerClient: intVar(env, 'EMOFACE_MAX_CONNECTIONS', 64, 0, 1_000_000),
     trustProxy: env.EMOFACE_TRUST_PROXY === '1',
     corsOrigins: (env.EMOFACE_CORS_ORIGINS ?? '')
       .split(',')

@@ -1,11 +1,11 @@
 import Database from 'better-sqlite3';
-import { mkdirSync } from 'node:fs';
+import { closeSync, existsSync, mkdirSync, openSync, readSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 
 /** File name of the database inside the data directory. */
 export const DB_FILE = 'emoface.sqlite';
 
-const SCHEMA_VERSION = 1;
+const SCHEMA_VERSION = 2;
 
 const MIGRATION_1 = `
 CREATE TABLE sessions (
@@ -28,16 +28,49 @@ CREATE TABLE trials (
 ) STRICT, WITHOUT ROWID;
 `;
 
+/** Keyset pagination of the admin list and the exports: sessions in (created_at, id) order. */
+const MIGRATION_2 = `CREATE INDEX sessions_by_time ON sessions (created_at, id);`;
+
+/** `PRAGMA application_id` of an emoface database ("EMOF"), set when it is created. */
+export const APPLICATION_ID = 0x454d4f46;
+
+const SQLITE_HEADER = 'SQLite format 3\0';
+const OUR_TABLES = ['sessions', 'trials'];
+
+function refuse(file: string, why: string): never {
+  throw new Error(
+    `${file} ${why}. The server did not change it; move it away or point EMOFACE_DATA at another directory.`,
+  );
+}
+
+/** Refuses a file that is not an SQLite database, before SQLite touches it. */
+function checkHeader(file: string): void {
+  if (!existsSync(file) || statSync(file).size === 0) return;
+  const fd = openSync(file, 'r');
+  const buf = Buffer.alloc(16);
+  try {
+    readSync(fd, buf, 0, 16, 0);
+  } finally {
+    closeSync(fd);
+  }
+  if (buf.toString('latin1') !== SQLITE_HEADER)
+    refuse(file, 'is not an SQLite database (its first bytes are not "SQLite format 3")');
+}
+
 /**
  * Opens (creating if needed) the database in `dataDir`: WAL journal with synchronous=FULL, so a
  * transaction that has returned is on disk before the server acknowledges it, and survives a crash
- * of the server process or of the machine.
+ * of the server process or of the machine. A file that is not SQLite, an SQLite database of another
+ * application (tables but no emoface schema, or another application id), a newer schema, or a
+ * corrupt file is refused with an error naming the file, before anything is written to it.
  */
 export function openDatabase(dataDir: string): Database.Database {
   mkdirSync(dataDir, { recursive: true, mode: 0o700 });
+  const file = join(dataDir, DB_FILE);
+  checkHeader(file);
   let db: Database.Database;
   try {
-    db = new Database(join(dataDir, DB_FILE));
+    db = new Database(file);
   } catch (err) {
     const e = err as NodeJS.ErrnoException;
     if (e.code === 'ERR_DLOPEN_FAILED' || /bindings|better_sqlite3\.node/.test(e.message))
@@ -47,22 +80,54 @@ export function openDatabase(dataDir: string): Database.Database {
       );
     throw err;
   }
-  db.pragma('journal_mode = WAL');
-  db.pragma('synchronous = FULL');
-  db.pragma('foreign_keys = ON');
-  db.pragma('busy_timeout = 5000');
-  const version = db.pragma('user_version', { simple: true }) as number;
-  if (version > SCHEMA_VERSION)
-    throw new Error(
-      `${join(dataDir, DB_FILE)} has schema version ${version}; this server knows up to ${SCHEMA_VERSION}`,
-    );
-  if (version < 1) {
-    db.transaction(() => {
-      db.exec(MIGRATION_1);
-      db.pragma(`user_version = ${SCHEMA_VERSION}`);
-    })();
+  try {
+    let version: number;
+    let appId: number;
+    let tables: string[];
+    try {
+      version = db.pragma('user_version', { simple: true }) as number;
+      appId = db.pragma('application_id', { simple: true }) as number;
+      tables = (
+        db
+          .prepare("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'")
+          .all() as {
+          name: string;
+        }[]
+      ).map((r) => r.name);
+    } catch (err) {
+      refuse(file, `cannot be read as a database (${(err as Error).message})`);
+    }
+    if (appId !== 0 && appId !== APPLICATION_ID)
+      refuse(
+        file,
+        `belongs to another application (application_id ${appId}, not emoface's ${APPLICATION_ID})`,
+      );
+    if (version === 0 && tables.length > 0)
+      refuse(file, `holds tables (${tables.slice(0, 5).join(', ')}) but no emoface schema version`);
+    if (version > 0 && !OUR_TABLES.every((t) => tables.includes(t)))
+      refuse(
+        file,
+        `has schema version ${version} but not emoface's tables (found: ${tables.join(', ') || 'none'})`,
+      );
+    if (version > SCHEMA_VERSION)
+      throw new Error(`${file} has schema version ${version}; this server knows up to ${SCHEMA_VERSION}`);
+    db.pragma('journal_mode = WAL');
+    db.pragma('synchronous = FULL');
+    db.pragma('foreign_keys = ON');
+    db.pragma('busy_timeout = 5000');
+    if (version < SCHEMA_VERSION) {
+      db.transaction(() => {
+        if (version < 1) db.exec(MIGRATION_1);
+        if (version < 2) db.exec(MIGRATION_2);
+        db.pragma(`application_id = ${APPLICATION_ID}`);
+        db.pragma(`user_version = ${SCHEMA_VERSION}`);
+      })();
+    }
+    const mode = db.pragma('journal_mode', { simple: true });
+    if (mode !== 'wal') throw new Error(`could not switch ${DB_FILE} to WAL mode (got ${String(mode)})`);
+    return db;
+  } catch (err) {
+    db.close();
+    throw err;
   }
-  const mode = db.pragma('journal_mode', { simple: true });
-  if (mode !== 'wal') throw new Error(`could not switch ${DB_FILE} to WAL mode (got ${String(mode)})`);
-  return db;
 }

@@ -1,4 +1,3 @@
-import type { ServerResponse } from 'node:http';
 import type { ResultsStore } from './store.js';
 
 /** Columns of the tidy CSV export, in order: one row per trial × rated label. */
@@ -50,42 +49,53 @@ export function csvCell(value: unknown): string {
   return NEEDS_QUOTES.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
 }
 
-/** Streams the JSON export (schemas/results-export.schema.json), one document at a time. */
-export function writeJsonExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
-  res.writeHead(200, {
-    'Content-Type': 'application/json; charset=utf-8',
+/** Response headers of an export download: its type, no caching, and a dated file name. */
+export function exportHeaders(contentType: string, exportedAt: string, ext: string): Record<string, string> {
+  return {
+    'Content-Type': contentType,
     'Cache-Control': 'no-store',
-    'Content-Disposition': `attachment; filename="emoface-results-${exportedAt.slice(0, 10)}.json"`,
-  });
-  res.write(
-    `{"schemaVersion":"emoface-results-export/1","exportedAt":${JSON.stringify(exportedAt)},"results":[`,
-  );
-  let first = true;
-  for (const { doc } of store.documents()) {
-    res.write((first ? '' : ',') + JSON.stringify(doc));
-    first = false;
-  }
-  res.end(']}');
+    'Content-Disposition': `attachment; filename="emoface-results-${exportedAt.slice(0, 10)}.${ext}"`,
+  };
 }
 
-/** Streams the tidy CSV export: a header row, then one row per trial × label, sessions oldest first. */
-export function writeCsvExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
-  res.writeHead(200, {
-    'Content-Type': 'text/csv; charset=utf-8',
-    'Cache-Control': 'no-store',
-    'Content-Disposition': `attachment; filename="emoface-results-${exportedAt.slice(0, 10)}.csv"`,
-  });
-  res.write(CSV_COLUMNS.join(',') + '\r\n');
-  for (const { sessionId, doc } of store.documents()) {
-    const d = doc;
-    const lines: string[] = [];
-    for (const t of d.trials) {
+/**
+ * The JSON export (schemas/results-export.schema.json) as text chunks: the opening, then each
+ * session's document without trials, then its trials one at a time. Sessions come from one
+ * snapshot ({@link ResultsStore.exportSessions}); memory holds one page of rows.
+ */
+export function* jsonExportChunks(store: ResultsStore, exportedAt: string): Generator<string> {
+  yield `{"schemaVersion":"emoface-results-export/1","exportedAt":${JSON.stringify(exportedAt)},"results":[`;
+  let first = true;
+  for (const s of store.exportSessions()) {
+    const head = JSON.stringify(s.head);
+    yield `${first ? '' : ','}${head.slice(0, -1)}${head.length > 2 ? ',' : ''}"trials":[`;
+    first = false;
+    let firstTrial = true;
+    for (const t of s.trials()) {
+      yield (firstTrial ? '' : ',') + JSON.stringify(t);
+      firstTrial = false;
+    }
+    yield ']}';
+  }
+  yield ']}';
+}
+
+/**
+ * The tidy CSV export as text chunks: a header row, then one row per trial × rated label (labels in
+ * the session's on-screen order), sessions oldest first, one chunk per trial.
+ */
+export function* csvExportChunks(store: ResultsStore): Generator<string> {
+  yield CSV_COLUMNS.join(',') + '\r\n';
+  for (const { sessionId, head: d, trials } of store.exportSessions()) {
+    const order = d.session.labelOrder;
+    const position = new Map(order.map((l, i) => [l, i + 1]));
+    for (const t of trials()) {
       const labels = [
-        ...d.session.labelOrder.filter((l) => l in t.ratings),
-        ...Object.keys(t.ratings).filter((l) => !d.session.labelOrder.includes(l)),
+        ...order.filter((l) => Object.hasOwn(t.ratings, l)),
+        ...Object.keys(t.ratings).filter((l) => !position.has(l)),
       ];
+      let chunk = '';
       for (const label of labels) {
-        const pos = d.session.labelOrder.indexOf(label);
         const row = [
           sessionId,
           d.session.id,
@@ -103,17 +113,16 @@ export function writeCsvExport(res: ServerResponse, store: ResultsStore, exporte
           t.condition.intensity,
           t.expression,
           label,
-          pos >= 0 ? pos + 1 : null,
+          position.get(label) ?? null,
           t.ratings[label],
           d.protocol.scale.points,
           t.naturalness,
           t.nrShows,
           t.responseTimeMs,
         ];
-        lines.push(row.map(csvCell).join(','));
+        chunk += row.map(csvCell).join(',') + '\r\n';
       }
+      yield chunk;
     }
-    if (lines.length > 0) res.write(lines.join('\r\n') + '\r\n');
   }
-  res.end();
 }

@@ -131,7 +131,7 @@ export interface ChildServer {
 
 /**
  * Starts the server (`node --import tsx src/server/main.ts`, as `npm start` runs it) on a free loopback
- * port over `dataDir`, with the {@link ADMIN} token, no build and no rate limit (`env` overrides);
+ * port over `dataDir`, with the {@link ADMIN} token, no build, no rate limit and no session or connection limit (`env` overrides);
  * resolves once it prints its URL, rejects after 30 s or when it exits first.
  */
 export function spawnServer(dataDir: string, env: Record<string, string> = {}): Promise<ChildServer> {
@@ -145,6 +145,8 @@ export function spawnServer(dataDir: string, env: Record<string, string> = {}): 
       EMOFACE_ADMIN_TOKEN: ADMIN,
       EMOFACE_NO_BUILD: '1',
       EMOFACE_RATE_LIMIT: '0',
+      EMOFACE_SESSIONS_PER_HOUR: '0',
+      EMOFACE_MAX_CONNECTIONS: '0',
       ...env,
     },
     stdio: ['ignore', 'pipe', 'pipe'],

@@ -1,7 +1,7 @@
 /**
- * Per-client token buckets: each key (an IP address) may make `perMinute` requests a minute, in
- * bursts of up to `perMinute`. Idle buckets are forgotten, so memory stays bounded by the number of
- * clients seen in the last minute or two.
+ * Per-client token buckets: each key (an IP address) may make `perWindow` requests per window (a
+ * minute unless given), in bursts of up to `perWindow`. Idle buckets are forgotten, so memory stays
+ * bounded by the number of clients seen in the last window or two.
  */
 export class RateLimiter {
   readonly #capacity: number;
@@ -10,19 +10,31 @@ export class RateLimiter {
   readonly #buckets = new Map<string, { tokens: number; at: number }>();
   #lastSweep: number;
 
-  /** `perMinute` 0 disables limiting; `now` is a clock in milliseconds (injectable for tests). */
-  constructor(perMinute: number, now: () => number = Date.now) {
-    this.#capacity = perMinute;
-    this.#refillPerMs = perMinute / 60_000;
+  readonly #windowMs: number;
+
+  /**
+   * `perWindow` 0 disables limiting; `now` is a clock in milliseconds (injectable for tests);
+   * `windowMs` the window (default 60 000 ms: a minute).
+   */
+  constructor(perWindow: number, now: () => number = Date.now, windowMs = 60_000) {
+    this.#capacity = perWindow;
+    this.#refillPerMs = perWindow / windowMs;
+    this.#windowMs = windowMs;
     this.#now = now;
     this.#lastSweep = now();
+  }
+
+  /** Gives back the token of a request that turned out not to count (e.g. a replayed create). */
+  refund(key: string): void {
+    const b = this.#buckets.get(key);
+    if (b) b.tokens = Math.min(this.#capacity, b.tokens + 1);
   }
 
   /** Takes one token for `key`: 0 when allowed, else the seconds to wait before retrying. */
   take(key: string): number {
     if (this.#capacity === 0) return 0;
     const now = this.#now();
-    if (now - this.#lastSweep > 60_000) this.#sweep(now);
+    if (now - this.#lastSweep > this.#windowMs) this.#sweep(now);
     const b = this.#buckets.get(key) ?? { tokens: this.#capacity, at: now };
     b.tokens = Math.min(this.#capacity, b.tokens + (now - b.at) * this.#refillPerMs);
     b.at = now;

@@ -21,7 +21,7 @@ export interface RunningServer {
 /** Opens the database in `config.dataDir` and starts listening. Does not build the app (see build.ts). */
 export async function startServer(config: ServerConfig, log?: (m: string) => void): Promise<RunningServer> {
   const db = openDatabase(config.dataDir);
-  const store = new ResultsStore(db);
+  const store = new ResultsStore(db, undefined, config.maxDataMb > 0 ? config.maxDataMb * 1048576 : Infinity);
   const admin = loadAdminToken(config.dataDir, config.adminToken);
   const tokens = SessionTokens.load(config.dataDir);
   const server = createApp({
@@ -31,6 +31,8 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
     distDir: config.distDir,
     rateLimitPerMinute: config.rateLimitPerMinute,
     trustProxy: config.trustProxy,
+    sessionsPerHour: config.sessionsPerHour,
+    maxConnectionsPerClient: config.maxConnectionsPerClient,
     corsOrigins: config.corsOrigins,
     ...(log ? { log } : {}),
   });

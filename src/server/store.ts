@@ -1,4 +1,4 @@
-import type Database from 'better-sqlite3';
+import Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
 import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from '../study/canonical.js';
@@ -52,9 +52,17 @@ export class ResultsStore {
   readonly #now: () => Date;
   readonly #q;
   readonly #docs = new Map<string, SessionDoc>();
+  readonly #maxBytes: number;
+  #bytes = 0;
 
-  constructor(db: Database.Database, now: () => Date = () => new Date()) {
+  /**
+   * @param now server clock (default the system's)
+   * @param maxBytes data quota in bytes: a write that would take the stored JSON past it is refused
+   *   with 507 (default Infinity: none)
+   */
+  constructor(db: Database.Database, now: () => Date = () => new Date(), maxBytes = Infinity) {
     this.#db = db;
+    this.#maxBytes = maxBytes;
     this.#writer = new GroupWriter(db);
     this.#now = now;
     this.#q = {
@@ -69,13 +77,63 @@ export class ResultsStore {
       ),
       insertTrial: db.prepare('INSERT INTO trials (session_id, idx, body, received_at) VALUES (?, ?, ?, ?)'),
       complete: db.prepare('UPDATE sessions SET completed_at = ? WHERE id = ? AND completed_at IS NULL'),
-      list: db.prepare<[], SessionRow & { n: number }>(
-        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s ORDER BY s.created_at, s.id`,
+      listFirst: db.prepare<[number], SessionRow & { n: number }>(
+        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s
+         ORDER BY s.created_at, s.id LIMIT ?`,
       ),
-      trialsOf: db.prepare<[string], { body: string }>(
-        'SELECT body FROM trials WHERE session_id = ? ORDER BY idx',
+      listAfter: db.prepare<[string, number], SessionRow & { n: number }>(
+        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s
+         WHERE (s.created_at, s.id) > (SELECT created_at, id FROM sessions WHERE id = ?)
+         ORDER BY s.created_at, s.id LIMIT ?`,
       ),
+      count: db.prepare<[], { n: number }>('SELECT count(*) AS n FROM sessions'),
     };
+    this.#recount();
+  }
+
+  /** Bytes of JSON stored (session documents and trials), as the data quota counts them. */
+  get storedBytes(): number {
+    return this.#bytes;
+  }
+
+  /** Counts the stored bytes afresh (at start, and after a write whose commit failed). */
+  #recount(): void {
+    const used = this.#db
+      .prepare(
+        `SELECT (SELECT coalesce(sum(length(CAST(create_body AS BLOB)) + length(CAST(doc AS BLOB))), 0) FROM sessions)
+              + (SELECT coalesce(sum(length(CAST(body AS BLOB))), 0) FROM trials) AS n`,
+      )
+      .get() as { n: number };
+    this.#bytes = used.n;
+  }
+
+  /** Runs a write through the group writer; a failure other than a refusal recounts the quota. */
+  #write<T>(fn: () => T): Promise<T> {
+    return this.#writer
+      .run(() => {
+        const at = this.#bytes;
+        try {
+          return fn();
+        } catch (err) {
+          this.#bytes = at; // this write's savepoint rolls back: so does its reservation
+          throw err;
+        }
+      })
+      .catch((err: unknown) => {
+        if (!(err instanceof HttpError)) this.#recount(); // e.g. the commit failed: disk full
+        throw err;
+      });
+  }
+
+  /** Throws 507 when `bytes` more would pass the data quota; otherwise counts them. */
+  #reserve(bytes: number): void {
+    if (this.#bytes + bytes > this.#maxBytes)
+      throw new HttpError(
+        507,
+        'quota_exceeded',
+        `the server's data quota (${Math.round(this.#maxBytes / 1048576)} MiB, EMOFACE_MAX_DATA_MB) is reached; nothing of this request was stored, and data already acknowledged is kept`,
+      );
+    this.#bytes += bytes;
   }
 
   /** Largest group commit so far (diagnostics for the load test). */
@@ -93,7 +151,7 @@ export class ResultsStore {
   ): Promise<{ sessionId: string; created: boolean }> {
     const canonical = canonicalJson(body);
     const keyHash = idempotencyKey === undefined ? null : sha256(idempotencyKey);
-    return this.#writer.run(() => {
+    return this.#write(() => {
       if (keyHash !== null) {
         const prior = this.#q.sessionByKey.get(keyHash);
         if (prior) {
@@ -106,12 +164,14 @@ export class ResultsStore {
       }
       const doc: Record<string, unknown> = { ...body };
       delete doc.trials;
+      const docText = JSON.stringify(doc);
+      this.#reserve(Buffer.byteLength(canonical) + Buffer.byteLength(docText));
       const id = randomUUID();
       this.#q.insertSession.run({
         id,
         idem_key_hash: keyHash,
         create_body: canonical,
-        doc: JSON.stringify(doc),
+        doc: docText,
         protocol_id: body.protocol.id,
         participant_id: body.participant.id,
         planned_trials: plannedTrials(body),
@@ -144,7 +204,7 @@ export class ResultsStore {
    */
   putTrial(sessionId: string, index: number, trial: TrialBody): Promise<{ created: boolean }> {
     const text = JSON.stringify(trial);
-    return this.#writer.run(() => {
+    return this.#write(() => {
       const session = this.#session(sessionId);
       checkTrial(this.#doc(session), trial);
       const stored = this.#q.trial.get(sessionId, index);
@@ -161,6 +221,7 @@ export class ResultsStore {
           'session_completed',
           `session ${sessionId} is completed; it takes no new trials`,
         );
+      this.#reserve(Buffer.byteLength(text));
       this.#q.insertTrial.run(sessionId, index, text, this.#now().toISOString());
       return { created: true };
     });
@@ -171,7 +232,7 @@ export class ResultsStore {
     sessionId: string,
     completedAt: string | undefined,
   ): Promise<{ completedAt: string; trials: number }> {
-    return this.#writer.run(() => {
+    return this.#write(() => {
       this.#session(sessionId);
       this.#q.complete.run(completedAt ?? this.#now().toISOString(), sessionId);
       const row = this.#session(sessionId);
@@ -182,33 +243,107 @@ export class ResultsStore {
     });
   }
 
-  /** Every session, oldest first. */
-  listSessions(): SessionSummary[] {
-    return this.#q.list.all().map((r) => ({
-      sessionId: r.id,
-      protocolId: r.protocol_id,
-      participantId: r.participant_id,
-      clientSessionId: (JSON.parse(r.doc) as { session: { id: string } }).session.id,
-      createdAt: r.created_at,
-      completedAt: r.completed_at,
-      trials: r.n,
-      plannedTrials: r.planned_trials,
-    }));
+  /**
+   * One page of the admin session list, oldest first: up to `limit` sessions after the session
+   * `after` (a session id from a previous page; default the start). `next` is the id to pass for the
+   * following page, or null on the last page.
+   * @throws HttpError 400 when `after` is not a stored session.
+   */
+  listSessions(
+    limit: number,
+    after?: string,
+  ): { sessions: SessionSummary[]; next: string | null; total: number } {
+    let rows: (SessionRow & { n: number })[];
+    if (after === undefined) rows = this.#q.listFirst.all(limit + 1);
+    else {
+      if (!this.#q.sessionById.get(after))
+        throw new HttpError(400, 'validation', `after: no session ${after} to continue from`, [
+          { field: 'after', message: 'must be a session id from a previous page' },
+        ]);
+      rows = this.#q.listAfter.all(after, limit + 1);
+    }
+    const more = rows.length > limit;
+    const page = rows.slice(0, limit);
+    return {
+      sessions: page.map((r) => ({
+        sessionId: r.id,
+        protocolId: r.protocol_id,
+        participantId: r.participant_id,
+        clientSessionId: (JSON.parse(r.doc) as { session: { id: string } }).session.id,
+        createdAt: r.created_at,
+        completedAt: r.completed_at,
+        trials: r.n,
+        plannedTrials: r.planned_trials,
+      })),
+      next: more ? page[page.length - 1]!.id : null,
+      total: this.#q.count.get()!.n,
+    };
   }
 
   /**
-   * Every session as a results document (schemas/results.schema.json), oldest first: the document
-   * sent at creation, `session.completedAt` as completed (or null), and the stored trials in index order.
+   * Every session for an export, oldest first, read from one snapshot (a read transaction on a
+   * connection of its own, so writes go on meanwhile and do not show up half-way): each session's
+   * document without trials, and its trials in index order, both in pages, so memory stays bounded
+   * whatever the study's size. Closing the generator (return, or a for-of left early) ends the snapshot.
+   * @param pageSize sessions per query and trials per query (default 100).
    */
-  *documents(): Generator<{ sessionId: string; doc: ResultsDocument }> {
-    for (const r of this.#q.list.all()) {
-      const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
-      const doc: ResultsDocument = {
-        ...created,
-        session: { ...created.session, completedAt: r.completed_at },
-        trials: this.#q.trialsOf.all(r.id).map((t) => JSON.parse(t.body) as TrialRecord),
-      };
-      yield { sessionId: r.id, doc };
+  *exportSessions(pageSize = 100): Generator<ExportSession> {
+    const file = this.#db.name;
+    const reader = new Database(file, { readonly: true, fileMustExist: true });
+    try {
+      reader.pragma('busy_timeout = 5000');
+      reader.exec('BEGIN');
+      const first = reader.prepare<[number], SessionRow>(
+        'SELECT * FROM sessions ORDER BY created_at, id LIMIT ?',
+      );
+      const after = reader.prepare<[string, string, number], SessionRow>(
+        'SELECT * FROM sessions WHERE (created_at, id) > (?, ?) ORDER BY created_at, id LIMIT ?',
+      );
+      const trials = reader.prepare<[string, number, number], { idx: number; body: string }>(
+        'SELECT idx, body FROM trials WHERE session_id = ? AND idx > ? ORDER BY idx LIMIT ?',
+      );
+      let page = first.all(pageSize);
+      while (page.length > 0) {
+        for (const r of page) {
+          const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
+          const head = { ...created, session: { ...created.session, completedAt: r.completed_at } };
+          yield {
+            sessionId: r.id,
+            head,
+            *trials() {
+              let last = -1;
+              for (;;) {
+                const rows = trials.all(r.id, last, pageSize);
+                if (rows.length === 0) return;
+                for (const t of rows) yield JSON.parse(t.body) as TrialRecord;
+                last = rows[rows.length - 1]!.idx;
+              }
+            },
+          };
+        }
+        const tail = page[page.length - 1]!;
+        page = after.all(tail.created_at, tail.id, pageSize);
+      }
+    } finally {
+      if (reader.inTransaction) reader.exec('COMMIT');
+      reader.close();
     }
   }
+
+  /**
+   * Every session as a whole results document (schemas/results.schema.json), oldest first: the
+   * document sent at creation, `session.completedAt` as completed (or null), and the stored trials
+   * in index order. Holds one session at a time; the exports stream {@link exportSessions} instead.
+   */
+  *documents(): Generator<{ sessionId: string; doc: ResultsDocument }> {
+    for (const s of this.exportSessions())
+      yield { sessionId: s.sessionId, doc: { ...s.head, trials: [...s.trials()] } };
+  }
+}
+
+/** One session of an export: its document without trials, and its trials (read lazily, in pages). */
+export interface ExportSession {
+  readonly sessionId: string;
+  readonly head: Omit<ResultsDocument, 'trials'>;
+  trials(): Generator<TrialRecord>;
 }

@@ -18,7 +18,7 @@ describe('openDatabase', () => {
     const db = openDatabase(dir);
     expect(db.pragma('journal_mode', { simple: true })).toBe('wal');
     expect(db.pragma('synchronous', { simple: true })).toBe(2); // FULL
-    expect(db.pragma('user_version', { simple: true })).toBe(1);
+    expect(db.pragma('user_version', { simple: true })).toBe(2);
     db.close();
     const again = openDatabase(dir); // reopening migrates nothing and keeps the settings
     expect(again.pragma('synchronous', { simple: true })).toBe(2);
@@ -30,7 +30,7 @@ describe('openDatabase', () => {
     const db = openDatabase(dir);
     db.pragma('user_version = 7');
     db.close();
-    expect(() => openDatabase(dir)).toThrow(/schema version 7; this server knows up to 1/);
+    expect(() => openDatabase(dir)).toThrow(/schema version 7; this server knows up to 2/);
   });
 });
 

@@ -137,18 +137,19 @@ describe('errors', { timeout: 30_000 }, () => {
 });
 
 describe('rate limit', { timeout: 30_000 }, () => {
-  it('answers 429 with Retry-After past the per-IP limit', async () => {
+  it('answers 429 with Retry-After past the per-IP limit; /api/health is exempt', async () => {
     server = await startTest({ rateLimitPerMinute: 5 });
     const statuses: number[] = [];
     let retryAfter: string | null = null;
     for (let i = 0; i < 7; i++) {
-      const r = await call(server.url, 'GET', '/api/health');
+      const r = await call(server.url, 'GET', '/api/openapi.json');
       statuses.push(r.status);
       if (r.status === 429) retryAfter = r.headers.get('retry-after');
     }
     expect(statuses).toEqual([200, 200, 200, 200, 200, 429, 429]);
     expect(Number(retryAfter)).toBeGreaterThanOrEqual(1);
     expect((await call(server.url, 'GET', '/')).status).toBe(200); // pages are not limited
+    for (let i = 0; i < 20; i++) expect((await call(server.url, 'GET', '/api/health')).status).toBe(200);
   });
 
   it('refills over time, per key', () => {
