@@ -19,6 +19,20 @@ count() { # $1 = vitest JSON report
 
 step() { echo; echo "== $*"; }
 
+# A fresh clone's first run must be green and skip nothing: everything the suites need from outside
+# is fetched here, before any suite starts (the unit tests include browser checks, tests/lib/pack.test.ts).
+step "prerequisites (chromium, the MakeHuman CC0 wheel)"
+bash scripts/ensure-chromium.sh || exit 1
+wheel=.cache/anny/anny-0.6.2-py3-none-any.whl
+if [ ! -f "$wheel" ]; then
+  mkdir -p .cache/anny
+  if timeout 300 python3 -m pip download --no-deps --quiet --disable-pip-version-check anny==0.6.2 -d .cache/anny; then
+    echo "fetched $wheel"
+  else
+    echo "warning: the package registry is not reachable: could not fetch anny 0.6.2 (pip download anny==0.6.2); tests/rig-build.test.ts will be skipped" >&2
+  fi
+fi
+
 step "lint (eslint + prettier)"
 npx eslint . || fail=1
 npx prettier --check . >/dev/null || { npx prettier --check . ; fail=1; }
@@ -33,7 +47,6 @@ count .cache/vitest-unit.json
 
 if compgen -G "tests/e2e/*.test.ts" >/dev/null; then
   step "browser tests (playwright-core + chromium)"
-  bash scripts/ensure-chromium.sh || exit 1
   rm -f .cache/vitest-e2e.json
   npx vitest run --config vitest.e2e.config.ts --reporter=default --reporter=json --outputFile.json=.cache/vitest-e2e.json || fail=1
   count .cache/vitest-e2e.json

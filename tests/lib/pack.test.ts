@@ -143,10 +143,9 @@ export { id, detail, loadHead, EmotionModel };
   describe('a bundled page with <emoface-head>', () => {
     let browser: Browser;
     beforeAll(async () => {
-      // This file runs with the unit tests, before scripts/test-all.sh's browser step: same check.
-      execFileSync('bash', [join(root, 'scripts/ensure-chromium.sh')], { stdio: 'inherit' });
+      // `npm test` (scripts/test-all.sh) makes sure Chromium is there before any suite starts.
       browser = await launch();
-    });
+    }, 120_000);
     afterAll(async () => {
       await browser?.close();
     });
