@@ -116,6 +116,18 @@ const createSession: Handler = async (ctx, req, res) => {
   sendJson(res, created ? 201 : 200, { sessionId, token: ctx.tokens.issue(sessionId) });
 };
 
+const updateSession: Handler = async (ctx, req, res, [sessionId]) => {
+  requireSessionToken(ctx, req, sessionId!);
+  const body = check(
+    ctx.validators.sessionCreate,
+    await readJson(req, LIMITS.sessionCreate),
+    'session update',
+  );
+  checkSessionCreate(body);
+  const { updated } = await ctx.store.updateSession(sessionId!, body);
+  sendJson(res, 200, { sessionId, updated });
+};
+
 const putTrial: Handler = async (ctx, req, res, [sessionId, rawIndex]) => {
   requireSessionToken(ctx, req, sessionId!);
   if (!INDEX.test(rawIndex!))
@@ -200,6 +212,7 @@ const health: Handler = async (_ctx, _req, res) => sendJson(res, 200, { ok: true
 /** The API's routes; tests check that each one is in openapi.json. */
 export const ROUTES: readonly Route[] = [
   { method: 'POST', pattern: /^\/api\/sessions$/, handler: createSession },
+  { method: 'PUT', pattern: /^\/api\/sessions\/([^/]+)$/, handler: updateSession },
   { method: 'PUT', pattern: /^\/api\/sessions\/([^/]+)\/trials\/([^/]+)$/, handler: putTrial },
   { method: 'POST', pattern: /^\/api\/sessions\/([^/]+)\/complete$/, handler: completeSession },
   { method: 'GET', pattern: /^\/api\/admin\/sessions$/, handler: listSessions },

@@ -7,6 +7,7 @@
 import type { SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { parseProtocol, ProtocolError, type Protocol } from '../study/protocol.js';
 import { planTrials, trialCondition, type TrialPlan } from '../study/session.js';
+import { canonicalJson } from '../study/canonical.js';
 import { HttpError } from './http.js';
 
 /** The part of a stored session the trial checks need (the create body without trials). */
@@ -169,5 +170,39 @@ export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
   if (trial.labelOrder !== undefined) {
     if (trial.labelOrder.length !== labels.length || trial.labelOrder.some((l, i) => l !== labels[i]))
       invalid(what, '/labelOrder', `must equal the session's label order (${list(labels)})`);
+  }
+}
+
+/** Session fields a client may fill in after the session started (the environment the trials run in). */
+const UPDATABLE_SESSION = ['userAgent', 'viewport', 'devicePixelRatio', 'webglRenderer'] as const;
+
+/**
+ * Checks that `next` (a schema-valid session-create body) only fills in what a client learns after
+ * consent: the participant's answers (same participant id) and the session's environment
+ * (userAgent, viewport, devicePixelRatio, webglRenderer). Everything else — protocol, orders, seed,
+ * ids, start time — must equal the stored document.
+ * @throws HttpError 400 naming the first field that differs.
+ */
+export function checkSessionUpdate(stored: SessionDoc, next: SessionCreateBody): void {
+  const what = 'session update';
+  if (next.participant.id !== stored.participant.id)
+    invalid(what, '/participant/id', `must stay ${JSON.stringify(stored.participant.id)}`);
+  const fixed = (d: SessionDoc | SessionCreateBody) => {
+    const session: Record<string, unknown> = { ...d.session };
+    for (const k of UPDATABLE_SESSION) delete session[k];
+    const { trials: _t, participant: _p, ...rest } = d as SessionCreateBody;
+    return { ...rest, session };
+  };
+  const a = fixed(stored) as Record<string, unknown>;
+  const b = fixed(next) as Record<string, unknown>;
+  for (const k of new Set([...Object.keys(a), ...Object.keys(b)])) {
+    if (k === 'session') {
+      const sa = a.session as Record<string, unknown>;
+      const sb = b.session as Record<string, unknown>;
+      for (const f of new Set([...Object.keys(sa), ...Object.keys(sb)]))
+        if (canonicalJson(sa[f]) !== canonicalJson(sb[f]))
+          invalid(what, `/session/${seg(f)}`, 'cannot change after the session started');
+    } else if (canonicalJson(a[k]) !== canonicalJson(b[k]))
+      invalid(what, `/${seg(k)}`, 'cannot change after the session started');
   }
 }

@@ -2,7 +2,7 @@ import Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
 import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from '../study/canonical.js';
-import { checkTrial, plannedTrials, type SessionDoc } from './consistency.js';
+import { checkSessionUpdate, checkTrial, plannedTrials, type SessionDoc } from './consistency.js';
 import { HttpError } from './http.js';
 import { GroupWriter } from './writer.js';
 
@@ -87,6 +87,7 @@ export class ResultsStore {
          ORDER BY s.created_at, s.id LIMIT ?`,
       ),
       count: db.prepare<[], { n: number }>('SELECT count(*) AS n FROM sessions'),
+      updateDoc: db.prepare('UPDATE sessions SET doc = ?, participant_id = ? WHERE id = ?'),
     };
     this.#recount();
   }
@@ -196,6 +197,33 @@ export class ResultsStore {
     const row = this.#q.sessionById.get(sessionId);
     if (!row) throw new HttpError(404, 'not_found', `no session ${sessionId}`);
     return row;
+  }
+
+  /**
+   * Replaces a session's document (without trials) by `body`, which may only fill in the
+   * participant's answers and the session's environment ({@link checkSessionUpdate}); only before
+   * the session is completed. Idempotent: the stored document again is `updated: false`.
+   */
+  updateSession(sessionId: string, body: SessionCreateBody): Promise<{ updated: boolean }> {
+    const doc: Record<string, unknown> = { ...body };
+    delete doc.trials;
+    const text = JSON.stringify(doc);
+    return this.#write(() => {
+      const row = this.#session(sessionId);
+      const stored = this.#doc(row);
+      checkSessionUpdate(stored, body);
+      if (canonicalJson(stored) === canonicalJson(doc)) return { updated: false };
+      if (row.completed_at !== null)
+        throw new HttpError(
+          409,
+          'session_completed',
+          `session ${sessionId} is completed; its document is final`,
+        );
+      this.#reserve(Math.max(0, Buffer.byteLength(text) - Buffer.byteLength(row.doc)));
+      this.#q.updateDoc.run(text, body.participant.id, sessionId);
+      this.#docs.set(sessionId, doc as SessionDoc);
+      return { updated: true };
+    });
   }
 
   /**

@@ -33,11 +33,16 @@ import { loadSession, saveSession, type KeyValueStorage } from './storage.js';
 
 /** Where results go besides local storage (the results server's uploader implements it). */
 export interface ResultsSink {
+  /** Called at consent: the session starts on the server then, so quitting early is visible. */
   startSession(doc: ResultsDocument): Promise<void> | void;
+  /** The document filled in since (participant answers, environment); sent before the trials. */
+  updateSession(doc: ResultsDocument): void;
   enqueueTrial(doc: ResultsDocument, trial: TrialRecord): void;
   complete(doc: ResultsDocument): Promise<void> | void;
   /** Resolves once everything queued is acknowledged. */
   flush(): Promise<void>;
+  /** Reports the upload's progress (pending requests, last transient error) until unsubscribed. */
+  watch?(doc: ResultsDocument, cb: (pending: number, lastError: string | null) => void): () => void;
 }
 
 /** Settings read from the URL. */
@@ -131,7 +136,8 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
 
   const saved = loadSession(storage, protocol.id, settings.participantId);
   const heads = loadHeads(protocol);
-  let doc = saved ?? (await enrol());
+  let doc = saved ?? (await consent());
+  if (!('age' in doc.participant)) doc = await participantForm(doc);
   if (!doc.session.completedAt) {
     await screenCheck(root, protocol, viewport);
     const loaded = await heads;
@@ -142,13 +148,15 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   }
   await finish(doc);
 
-  /** Consent and the participant form; then the new session is saved and announced to the sink. */
-  async function enrol(): Promise<ResultsDocument> {
+  /**
+   * Consent; then the new session is saved and started on the server, so a participant who quits
+   * before the first trial still counts (dropout).
+   */
+  async function consent(): Promise<ResultsDocument> {
     await consentScreen(root, protocol);
-    const participant = await participantScreen(root, protocol.texts);
     const fresh = createResults({
       protocol,
-      participant: { id: settings.participantId, ...participant, urlParams: settings.urlParams },
+      participant: { id: settings.participantId, urlParams: settings.urlParams },
       sessionId: randomUUID(),
       startedAt: isoNow(),
       pilot: settings.pilot,
@@ -164,6 +172,16 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
     return fresh;
   }
 
+  /** The participant form (also after a reload that interrupted it); its answers go to the server as an update. */
+  async function participantForm(start: ResultsDocument): Promise<ResultsDocument> {
+    const answers = await participantScreen(root, protocol.texts);
+    const { urlParams, ...rest } = start.participant;
+    const next = { ...start, participant: { ...rest, ...answers, ...(urlParams ? { urlParams } : {}) } };
+    saveSession(storage, next);
+    sink?.updateSession(next);
+    return next;
+  }
+
   /** Runs every trial not yet recorded; each is saved and queued for upload the moment it is rated. */
   async function trials(start: ResultsDocument, loaded: Map<string, HeadRig>): Promise<ResultsDocument> {
     let current = start;
@@ -175,8 +193,11 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
       createPlayer,
       clock,
     });
-    if (!current.session.webglRenderer)
+    if (!current.session.webglRenderer) {
       current = { ...current, session: { ...current.session, webglRenderer: screen.webglRenderer } };
+      saveSession(storage, current);
+      sink?.updateSession(current);
+    }
     try {
       for (let plan = nextTrial(current); plan; plan = nextTrial(current)) {
         const outcome = await screen.run(current, plan);
@@ -191,19 +212,27 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
     return current;
   }
 
-  /** Thanks (saving to the server first, if any), then `data-state="done"` and the redirect, if any. */
+  /**
+   * Thanks (saving to the server first, if any), then `data-state="done"` and the redirect, if any;
+   * `data-state="unsaved"` and no redirect when the server refused the answers.
+   */
   async function finish(done: ResultsDocument): Promise<void> {
     const save = sink
-      ? async () => {
-          await sink.complete(done);
-          await sink.flush();
+      ? async (progress: (pending: number, lastError: string | null) => void) => {
+          const stop = sink.watch?.(done, progress);
+          try {
+            await sink.complete(done);
+            await sink.flush();
+          } finally {
+            stop?.();
+          }
         }
       : null;
-    await thanksScreen(root, protocol, done, save);
-    root.dataset.state = 'done';
+    const saved = await thanksScreen(root, protocol, done, save);
+    root.dataset.state = saved ? 'done' : 'unsaved';
     const code = protocol.completion?.code;
     const redirect = protocol.completion?.redirectUrl;
-    if (redirect && (sink || settings.pilot))
+    if (redirect && saved && (sink || settings.pilot))
       location.assign(redirect.replace('{code}', encodeURIComponent(code ?? '')));
   }
 }

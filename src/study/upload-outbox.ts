@@ -16,7 +16,7 @@ export interface SessionHandle {
 
 /** A request the server refused for good (a 4xx other than 408/425/429). It is not retried. */
 export interface Rejection {
-  readonly what: 'session' | 'trial' | 'complete';
+  readonly what: 'session' | 'update' | 'trial' | 'complete';
   /** Trial index, for what = "trial". */
   readonly index?: number;
   readonly status: number;
@@ -33,6 +33,8 @@ export interface Outbox {
   start: { body: unknown; key: string } | null;
   /** The server's handle of the session, once created. */
   session: SessionHandle | null;
+  /** The latest session document to replace the created one (participant answers, environment), until acknowledged. */
+  update: { body: unknown } | null;
   /** Unsent trials by index. */
   trials: Record<string, unknown>;
   /** Every trial index ever queued, ascending. */
@@ -55,6 +57,7 @@ const EMPTY: Outbox = {
   v: 1,
   start: null,
   session: null,
+  update: null,
   trials: {},
   seen: [],
   complete: null,
@@ -75,7 +78,12 @@ export function saveOutbox(storage: KeyValueStorage, key: string, s: Outbox): vo
 
 /** Number of requests not yet acknowledged (creation + trials + completion). */
 export function pendingCount(s: Outbox): number {
-  return (s.start ? 1 : 0) + Object.keys(s.trials).length + (s.complete && !s.completed ? 1 : 0);
+  return (
+    (s.start ? 1 : 0) +
+    (s.update ? 1 : 0) +
+    Object.keys(s.trials).length +
+    (s.complete && !s.completed ? 1 : 0)
+  );
 }
 
 /** Whether the server refused the session's creation (then nothing else can be sent). */
@@ -83,10 +91,11 @@ export function creationRefused(s: Outbox): boolean {
   return s.rejected.some((r) => r.what === 'session');
 }
 
-/** The next request to send, in order: creation, trials by index, completion; null when none can go. */
+/** The next request to send, in order: creation, its update, trials by index, completion; null when none can go. */
 export function nextItem(s: Outbox): OutboxItem | null {
   if (s.start) return { what: 'session' };
   if (!s.session) return null;
+  if (s.update) return { what: 'update' };
   const indices = Object.keys(s.trials)
     .map(Number)
     .sort((a, b) => a - b);
@@ -99,9 +108,11 @@ export function nextItem(s: Outbox): OutboxItem | null {
 export function itemBody(s: Outbox, item: OutboxItem): unknown {
   return item.what === 'session'
     ? s.start!.body
-    : item.what === 'trial'
-      ? s.trials[String(item.index)]
-      : s.complete;
+    : item.what === 'update'
+      ? s.update!.body
+      : item.what === 'trial'
+        ? s.trials[String(item.index)]
+        : s.complete;
 }
 
 /**
@@ -114,6 +125,7 @@ export function acknowledge(s: Outbox, item: OutboxItem, json: unknown): Outbox 
     if (typeof h?.sessionId !== 'string' || typeof h.token !== 'string') return null;
     return { ...s, start: null, session: { sessionId: h.sessionId, token: h.token } };
   }
+  if (item.what === 'update') return { ...s, update: null };
   if (item.what === 'trial') return withoutTrial(s, item.index!);
   return { ...s, completed: true };
 }
@@ -135,7 +147,9 @@ export function refuse(s: Outbox, item: OutboxItem, status: number, message: str
       ? withoutTrial(s, item.index!)
       : item.what === 'complete'
         ? { ...s, complete: null }
-        : s;
+        : item.what === 'update'
+          ? { ...s, update: null }
+          : s;
   return { ...rest, rejected: [...rest.rejected, r] };
 }
 
@@ -148,6 +162,12 @@ function withoutTrial(s: Outbox, index: number): Outbox {
 /** The outbox with the session's creation queued (body and a new Idempotency-Key). */
 export function queueCreation(s: Outbox, body: unknown, key: string): Outbox {
   return { ...s, start: { body, key } };
+}
+
+/** The outbox with the session document's update queued; a later update replaces a queued one. */
+export function queueUpdate(s: Outbox, body: unknown): Outbox {
+  if (!s.start && !s.session) throw new Error('updateSession: call startSession first');
+  return { ...s, update: { body } };
 }
 
 /**

@@ -30,6 +30,7 @@ import {
   queueCompletion,
   queueCreation,
   queueTrial,
+  queueUpdate,
   refuse,
   saveOutbox,
   type Outbox,
@@ -71,7 +72,7 @@ export interface UploaderOptions {
 
 /** Snapshot passed to {@link Uploader.onStateChange} listeners. */
 export interface UploadState {
-  /** Requests not yet acknowledged (session creation + trials + completion). */
+  /** Requests not yet acknowledged (session creation, its update, trials, completion). */
   readonly pending: number;
   /** A request is on the wire. */
   readonly sending: boolean;
@@ -113,6 +114,12 @@ export interface Uploader {
    * body given then is ignored. Rejects with {@link UploadError} if the server refuses the body.
    */
   startSession(body: unknown): Promise<SessionHandle>;
+  /**
+   * Queues a new version of the session document (without trials) that fills in what was learnt
+   * after the start (participant answers, environment); sent after the creation, before the trials.
+   * A later call replaces a queued one. Needs {@link startSession} first.
+   */
+  updateSession(body: unknown): void;
   /**
    * Queues trial `index` (a results.schema.json `$defs/trial`) and returns at once; it is in storage
    * when this returns (a full storage throws). Queuing the same trial again is a no-op; a different
@@ -294,6 +301,12 @@ export function createUploader(options: UploaderOptions): Uploader {
       settleWaiters();
       kick();
       return p;
+    },
+    updateSession(body) {
+      s = queueUpdate(s, body);
+      persist();
+      emit();
+      kick();
     },
     enqueueTrial(index, trial) {
       const next = queueTrial(s, index, trial);

@@ -22,7 +22,7 @@ export interface TransportOptions {
   readonly requestTimeoutMs: number;
 }
 
-/** Sends outbox items: POST /api/sessions, PUT /api/sessions/:id/trials/:index, POST /api/sessions/:id/complete. */
+/** Sends outbox items: POST /api/sessions, PUT /api/sessions/:id, PUT /api/sessions/:id/trials/:index, POST /api/sessions/:id/complete. */
 export function createTransport(o: TransportOptions): (s: Outbox, item: OutboxItem) => Promise<SendOutcome> {
   async function request(
     method: string,
@@ -70,6 +70,7 @@ export function createTransport(o: TransportOptions): (s: Outbox, item: OutboxIt
     const sid = encodeURIComponent(s.session?.sessionId ?? '');
     if (item.what === 'session')
       return request('POST', '/api/sessions', itemBody(s, item), { 'Idempotency-Key': s.start!.key });
+    if (item.what === 'update') return request('PUT', `/api/sessions/${sid}`, itemBody(s, item), auth);
     if (item.what === 'trial')
       return request('PUT', `/api/sessions/${sid}/trials/${item.index!}`, itemBody(s, item), auth);
     return request('POST', `/api/sessions/${sid}/complete`, itemBody(s, item), auth);

@@ -26,9 +26,9 @@ export type ResultsSinkOptions = Omit<UploaderOptions, 'key'> & {
  * The study runner's results sink (src/study/app.ts `ResultsSink`) on top of uploaders: one queue per
  * protocol and participant, stored under "emoface:upload:<protocol id>:<participant id>". Nothing
  * waits on the network: every call queues (persisted) and returns; `complete` and `flush` resolve
- * once the server has everything. The session is created on the server with the first trial, from
- * the document as it is then — the runner adds `session.webglRenderer` when the trials start, and
- * the server stores the session document as created.
+ * once the server has everything. The session is created on the server at {@link startSession}
+ * (the runner calls it at consent, so a participant who quits early is counted); what the runner
+ * learns later — the participant's answers, `session.webglRenderer` — follows as an update.
  */
 export function createResultsSink(options: ResultsSinkOptions) {
   const uploaders = new Map<string, Uploader>();
@@ -52,13 +52,15 @@ export function createResultsSink(options: ResultsSinkOptions) {
    * lost it) and every trial not queued before — e.g. rated on a page that had no sink because the
    * server did not answer when it loaded.
    */
+  const body = (doc: ResultsDocument) => ({
+    ...doc,
+    session: { ...doc.session, completedAt: null },
+    trials: [],
+  });
   const ensure = (doc: ResultsDocument): Uploader => {
     const up = of(doc);
     last = up;
-    if (!up.started())
-      up.startSession({ ...doc, session: { ...doc.session, completedAt: null }, trials: [] }).catch(
-        () => undefined,
-      );
+    if (!up.started()) up.startSession(body(doc)).catch(() => undefined);
     if (up.state().completing) return up;
     for (const t of doc.trials) if (!up.queued(t.index)) up.enqueueTrial(t.index, t);
     return up;
@@ -66,9 +68,14 @@ export function createResultsSink(options: ResultsSinkOptions) {
   return {
     /** The uploader of a document's session (e.g. to show its state). */
     uploaderFor: of,
-    /** Selects the document's queue; the session itself is created with the first trial (see above). */
+    /** Queues the session's creation now (it is in storage when this returns). */
     startSession(doc: ResultsDocument): void {
-      last = of(doc);
+      ensure(doc);
+    },
+    /** Queues the document's new version: the participant's answers, the environment (see above). */
+    updateSession(doc: ResultsDocument): void {
+      const up = ensure(doc);
+      if (!up.state().completing) up.updateSession(body(doc));
     },
     /** Queues a rated trial (it is in storage when this returns). */
     enqueueTrial(doc: ResultsDocument, trial: TrialRecord): void {
@@ -77,6 +84,11 @@ export function createResultsSink(options: ResultsSinkOptions) {
     /** Queues the completion; resolves once the server has everything. */
     async complete(doc: ResultsDocument): Promise<void> {
       await ensure(doc).complete(doc.session.completedAt ?? undefined);
+    },
+    /** Reports a document's upload progress (pending requests, last transient error) until unsubscribed. */
+    watch(doc: ResultsDocument, cb: (pending: number, lastError: string | null) => void): () => void {
+      const up = of(doc);
+      return up.onStateChange((st) => cb(st.pending, st.lastError));
     },
     /** Resolves once the last-used session's queue is empty. */
     flush(): Promise<void> {

@@ -47,6 +47,43 @@ describe('createResultsSink (the study runner’s ResultsSink)', () => {
     expect(s.completedAt).toBe('2026-01-01T00:10:00.000Z');
   });
 
+  it('starts the session on the server at once (consent) and sends its update before the trials', async () => {
+    const server = fakeServer();
+    const clock = fakeClock();
+    const sink = createResultsSink({
+      baseUrl: 'https://results.example',
+      storage: memoryStorage(),
+      fetch: server.fetch,
+      now: clock.now,
+      random: createRng(2),
+      setTimeout: clock.setTimeout,
+      clearTimeout: clock.clearTimeout,
+    });
+    const d = createResults({
+      protocol: DEFAULT_PROTOCOL,
+      participant: { id: 'sink-consent' },
+      sessionId: 'c-2',
+      startedAt: '2026-01-01T00:00:00.000Z',
+    });
+    sink.startSession(d);
+    await clock.advance(10);
+    expect(server.log).toEqual(['POST /api/sessions']);
+    const filled = { ...d, participant: { id: 'sink-consent', age: 30, gender: 'f', culture: 'NL' } };
+    sink.updateSession(filled);
+    const withTrial = { ...filled, trials: [trials[0]!] };
+    sink.enqueueTrial(withTrial, trials[0]!);
+    await sink.flush();
+    expect(server.log).toEqual([
+      'POST /api/sessions',
+      'PUT /api/sessions/s1',
+      'PUT /api/sessions/s1/trials/0',
+    ]);
+    expect(JSON.parse(server.sessions.get('s1')!.body)).toMatchObject({
+      participant: filled.participant,
+      trials: [],
+    });
+  });
+
   it('recovers a session whose queue was lost from storage: creates it and sends every trial so far', async () => {
     const server = fakeServer();
     const sink = createResultsSink({

@@ -74,11 +74,16 @@ export function fakeServer() {
       sessions.set(id, { token: `t-${id}`, key, body: body!, trials: new Map(), completedAt: null });
       return reply(201, { sessionId: id, token: `t-${id}` });
     }
-    const m = /^\/api\/sessions\/([^/]+)\/(?:trials\/(\d+)|complete)$/.exec(path);
+    const m = /^\/api\/sessions\/([^/]+)(?:\/trials\/(\d+)|\/complete|())$/.exec(path);
     const s = m && sessions.get(m[1]!);
     if (!s) return reply(404, { error: 'not_found', message: 'no session' });
     if (headers.get('authorization') !== `Bearer ${s.token}`)
       return reply(403, { error: 'forbidden', message: 'wrong token' });
+    if (m![3] !== undefined && method === 'PUT') {
+      const updated = s.body !== body;
+      s.body = body!;
+      return reply(200, { updated });
+    }
     if (m![2] !== undefined) {
       const i = Number(m![2]);
       const prior = s.trials.get(i);
