@@ -190,7 +190,9 @@ export function checkSessionUpdate(stored: SessionDoc, next: SessionCreateBody):
   const fixed = (d: SessionDoc | SessionCreateBody) => {
     const session: Record<string, unknown> = { ...d.session };
     for (const k of UPDATABLE_SESSION) delete session[k];
-    const { trials: _t, participant: _p, ...rest } = d as SessionCreateBody;
+    const rest: Record<string, unknown> = { ...d };
+    delete rest.trials;
+    delete rest.participant;
     return { ...rest, session };
   };
   const a = fixed(stored) as Record<string, unknown>;

@@ -15,8 +15,10 @@ afterAll(() => server.cleanup());
 
 const atConsent = (id: string) => {
   const p = participant(id);
-  const { age: _a, gender: _g, culture: _c, ...bare } = p.body.participant;
-  const { webglRenderer: _w, ...session } = p.body.session;
+  const bare: Record<string, unknown> = { ...p.body.participant };
+  for (const k of ['age', 'gender', 'culture']) delete bare[k];
+  const session: Record<string, unknown> = { ...p.body.session };
+  delete session.webglRenderer;
   return { p, body: { ...p.body, participant: bare, session } };
 };
 
