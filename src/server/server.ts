@@ -1,3 +1,4 @@
+import type Database from 'better-sqlite3';
 import type { AddressInfo } from 'node:net';
 import type { Server } from 'node:http';
 import { createApp } from './app.js';
@@ -14,6 +15,8 @@ export interface RunningServer {
   readonly port: number;
   readonly admin: AdminToken;
   readonly store: ResultsStore;
+  /** The database connection (diagnostics and fault tests). */
+  readonly db: Database.Database;
   /** Stops accepting connections, waits for open requests, closes the database. */
   close(): Promise<void>;
 }
@@ -51,6 +54,7 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
     port,
     admin,
     store,
+    db,
     close: () =>
       new Promise<void>((resolve) => {
         server.close(() => {

@@ -121,7 +121,11 @@ export class ResultsStore {
         }
       })
       .catch((err: unknown) => {
-        if (!(err instanceof HttpError)) this.#recount(); // e.g. the commit failed: disk full
+        if (!(err instanceof HttpError)) {
+          // e.g. the commit failed (disk full): nothing of the batch is stored; recount, forget cached documents
+          this.#recount();
+          this.#docs.clear();
+        }
         throw err;
       });
   }

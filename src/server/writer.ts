@@ -47,6 +47,9 @@ export class GroupWriter {
           try {
             outcomes.push({ ok: true, value: this.#db.transaction(job.run)() });
           } catch (err) {
+            // SQLITE_FULL, SQLITE_IOERR and the like roll back the whole transaction, not just the
+            // savepoint: then nothing of this batch is stored, and every job fails with this error.
+            if (!this.#db.inTransaction) throw err;
             outcomes.push({ ok: false, value: err });
           }
         }
