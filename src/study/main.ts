@@ -1,4 +1,5 @@
 import { runStudy, type ResultsSink } from './app.js';
+import { enableOfflineReload } from './offline.js';
 import { createResultsSink } from './upload.js';
 import './study.css';
 
@@ -37,6 +38,7 @@ async function findSink(): Promise<ResultsSink | null> {
 }
 
 const root = document.getElementById('app')!;
+enableOfflineReload();
 findSink()
   .then((sink) => runStudy(root, { sink }))
   .catch((err: unknown) => {

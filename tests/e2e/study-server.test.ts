@@ -3,6 +3,7 @@
  * participant whose browser goes offline for part of the study and reloads: every trial reaches the
  * server exactly as saved in the browser, and neither page (study, viewer) breaks the server's CSP.
  */
+import { cpSync, writeFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer, type RunningServer } from '../../src/server/server.js';
@@ -80,7 +81,11 @@ describe('the study against the results server', () => {
     'loses nothing when the browser is offline for part of the study and reloads',
     { timeout: 300_000 },
     async () => {
-      const context = await browser.newContext({ viewport: { width: 1024, height: 768 } });
+      // context.route does not see a service worker's requests: this test runs without one (the next one has it).
+      const context = await browser.newContext({
+        viewport: { width: 1024, height: 768 },
+        serviceWorkers: 'block',
+      });
       const page = await context.newPage();
       const seen = watch(page);
       const protocolUrl = `${server.url}/e2e-protocol.json`;
@@ -142,6 +147,95 @@ describe('the study against the results server', () => {
       expect(seen.csp, seen.csp.join('\n')).toEqual([]);
       expect(seen.errors, seen.errors.join('\n')).toEqual([]);
       await context.close();
+    },
+  );
+
+  it(
+    'a session starts at consent; losing the network at trial 5 and reloading offline (service worker) loses nothing and stores every trial once',
+    { timeout: 300_000 },
+    async () => {
+      // The server serves a copy of dist/ with the protocol as a real file, so the service worker caches it too.
+      const site = tempDir('emoface-e2e-offline-');
+      cpSync(`${root}dist`, site.dir, { recursive: true });
+      writeFileSync(`${site.dir}/e2e-offline.json`, JSON.stringify({ ...SHORT, id: 'e2e-offline' }));
+      const data = tempDir('emoface-e2e-offline-data-');
+      const config = testConfig(data.dir, { distDir: site.dir });
+      let live: RunningServer | null = await startServer(config, () => undefined);
+      const port = live.port;
+      const base = live.url;
+      const pid = 'e2e-offline-participant';
+      const context = await browser.newContext({ viewport: { width: 1024, height: 768 } });
+      const page = await context.newPage();
+      const seen = watch(page);
+      const admin = async () => {
+        const r = await fetch(`${base}/api/admin/sessions`, {
+          headers: { authorization: `Bearer ${ADMIN}` },
+        });
+        return ((await r.json()) as { sessions: { trials: number; participantId: string }[] }).sessions;
+      };
+      const stored = async () => (await exportAll(base)).results.reduce((n, d) => n + d.trials.length, 0);
+      try {
+        await page.goto(`${base}/study.html?participant=${pid}&protocol=/e2e-offline.json`);
+        await page.getByRole('checkbox', { name: 'I agree to take part' }).check();
+        await page.getByRole('button', { name: 'Continue' }).click();
+        // Consent given: the session is on the server before the form and the first trial (dropout counts).
+        await expect
+          .poll(admin, { timeout: 20_000 })
+          .toEqual([expect.objectContaining({ participantId: pid, trials: 0 })]);
+        await page.getByLabel('Age').fill('44');
+        await page.getByLabel('Gender').fill('female');
+        await page.getByLabel('Cultural background').fill('Chilean');
+        await page.getByRole('button', { name: 'Continue' }).click();
+        await page.getByRole('button', { name: 'Continue' }).click();
+        await page.getByRole('img', { name: 'Stimulus' }).waitFor();
+        await expect
+          .poll(() => page.evaluate(() => navigator.serviceWorker.controller !== null), { timeout: 30_000 })
+          .toBe(true);
+        for (const i of [0, 1, 2, 3, 4]) await rate(page, i);
+        await expect.poll(stored, { timeout: 20_000 }).toBe(5);
+        await page.waitForTimeout(4000); // the page reports its files to the worker every 3 s
+
+        // The network is lost at trial 5: the browser is offline and the server is down too.
+        await context.setOffline(true);
+        await live.close();
+        live = null;
+        await rate(page, 5);
+        await page.reload(); // from the service worker's cache
+        await page.getByRole('img', { name: 'Stimulus' }).waitFor({ timeout: 60_000 });
+        await rate(page, 6);
+        await page.getByRole('heading', { name: 'Thank you' }).waitFor();
+        await expect
+          .poll(() => page.locator('.save-status').textContent(), { timeout: 30_000 })
+          .toMatch(/^Not yet saved on the server/);
+        expect(
+          await page
+            .locator('.completion')
+            .isVisible()
+            .catch(() => false),
+        ).toBe(false);
+
+        // Reconnect: the queue drains; the thank-you screen says so.
+        live = await startServer({ ...config, port }, () => undefined);
+        await context.setOffline(false);
+        await expect
+          .poll(() => page.locator('.save-status').textContent(), { timeout: 90_000 })
+          .toBe('Your answers have been saved on the server.');
+        const local = JSON.parse(
+          (await page.evaluate((k) => localStorage.getItem(k), `emoface:study:e2e-offline:${pid}`))!,
+        ) as ResultsDocument;
+        const exp = await exportAll(base);
+        expect(exp.results).toHaveLength(1);
+        expect(exp.results[0]!.trials.map((t) => t.index)).toEqual([0, 1, 2, 3, 4, 5, 6]);
+        expect(exp.results[0]).toEqual(local);
+        expect(await admin()).toEqual([expect.objectContaining({ participantId: pid, trials: 7 })]);
+        expect(seen.csp, seen.csp.join('\n')).toEqual([]);
+        expect(seen.errors, seen.errors.join('\n')).toEqual([]);
+      } finally {
+        await context.close();
+        await live?.close();
+        site.cleanup();
+        data.cleanup();
+      }
     },
   );
 
