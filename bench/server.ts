@@ -9,8 +9,13 @@ import { cpuMs, createSession, participant, send, spawnServer, tempDir } from '.
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
 import { percentile } from './lib/stats.js';
+import { benchServerExport } from './server-export.js';
 
-export async function benchServer(_o: BenchOptions): Promise<Figure[]> {
+export async function benchServer(o: BenchOptions): Promise<Figure[]> {
+  return [...(await benchServerPuts()), ...(await benchServerExport(o))];
+}
+
+async function benchServerPuts(): Promise<Figure[]> {
   const participants = 200; // also in --quick: the figures stay comparable with the committed ones
   const tmp = tempDir('emoface-bench-server-');
   const child = await spawnServer(tmp.dir);

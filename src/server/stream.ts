@@ -4,8 +4,8 @@ import { setImmediate as nextTurn } from 'node:timers/promises';
 /** Options of {@link streamChunks}. */
 export interface StreamOptions {
   /**
-   * Yield to the event loop after this many bytes even when the client keeps up, so participant
-   * requests are served during a long export (default 64 KiB).
+   * Yield to the event loop (a macrotask turn: I/O and timers run) after this many bytes, however
+   * fast the client reads, so participant requests are served during a long export (default 64 KiB).
    */
   readonly yieldEveryBytes?: number;
 }
@@ -45,8 +45,10 @@ export async function streamChunks(
           res.on('drain', done);
           res.on('close', done);
         });
-        sinceYield = 0;
-      } else if (sinceYield >= every) {
+      }
+      // A fast client drains the socket without the event loop turning ('drain' comes on the next
+      // tick): yield by bytes written, whatever the drains, so other requests are served meanwhile.
+      if (sinceYield >= every) {
         await nextTurn();
         sinceYield = 0;
       }
