@@ -361,16 +361,6 @@ export class ResultsStore {
       reader.close();
     }
   }
-
-  /**
-   * Every session as a whole results document (schemas/results.schema.json), oldest first: the
-   * document sent at creation, `session.completedAt` as completed (or null), and the stored trials
-   * in index order. Holds one session at a time; the exports stream {@link exportSessions} instead.
-   */
-  *documents(): Generator<{ sessionId: string; doc: ResultsDocument }> {
-    for (const s of this.exportSessions())
-      yield { sessionId: s.sessionId, doc: { ...s.head, trials: [...s.trials()] } };
-  }
 }
 
 /** One session of an export: its document without trials, and its trials (read lazily, in pages). */

@@ -9,7 +9,7 @@ import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
 import { DB_FILE, openDatabase } from '../../src/server/db.js';
-import { call, createSession, participant, spawnServer, tempDir } from '../../src/server/harness.js';
+import { ADMIN, call, createSession, participant, spawnServer, tempDir } from '../../src/server/harness.js';
 import { exportAll, startTest } from './helpers.js';
 
 const cleanups: (() => unknown)[] = [];
@@ -75,6 +75,33 @@ describe('disk full during writes', { timeout: 60_000 }, () => {
       body: next,
     });
     expect(retry.status).toBe(201);
+  });
+});
+
+describe('hostile sizes', { timeout: 60_000 }, () => {
+  it('the three requests that used to make every CSV export run out of memory are refused; the exports answer', async () => {
+    const server = await startTest({}, fresh());
+    cleanups.push(() => server.close());
+    const p = participant('hostile');
+    const labels = Array.from({ length: 62_000 }, (_, i) => `l${i}`);
+    const big = await call(server.url, 'POST', '/api/sessions', {
+      body: { ...p.body, session: { ...p.body.session, labelOrder: labels } },
+    });
+    expect([400, 413]).toContain(big.status);
+    const { sessionId, token } = await createSession(server.url, p.body);
+    const long = 'x'.repeat(62_000);
+    for (const [i, body] of [
+      [0, { ...p.trials[0]!, condition: { ...p.trials[0]!.condition, head: long } }],
+      [1, { ...p.trials[1]!, savedAt: long }],
+    ] as const) {
+      const r = await call(server.url, 'PUT', `/api/sessions/${sessionId}/trials/${i}`, { token, body });
+      expect(r.status, r.text).toBe(400);
+    }
+    for (const path of ['/api/admin/export.csv', '/api/admin/export.json']) {
+      const r = await call(server.url, 'GET', path, { token: ADMIN });
+      expect(r.status).toBe(200);
+      expect(r.text.length).toBeLessThan(100_000);
+    }
   });
 });
 
