@@ -115,7 +115,11 @@ export function psychDsFiles(docs: Iterable<ResultsDocument>, exportedAt: string
  * @throws HttpError 409 when no session is stored yet.
  */
 export function writePsychDsExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
-  const docs = [...store.documents()].map((x) => x.doc);
+  // Psych-DS files are written whole (one CSV per protocol and head, zipped), so the documents are
+  // gathered from one export snapshot; the streamed JSON/CSV exports stay the bounded-memory path.
+  const docs: ResultsDocument[] = [];
+  // Each session's trials are read while the snapshot is open, i.e. inside the loop.
+  for (const s of store.exportSessions()) docs.push({ ...s.head, trials: [...s.trials()] });
   if (docs.length === 0)
     throw new HttpError(
       409,

@@ -1,3 +1,4 @@
+import type Database from 'better-sqlite3';
 import type { AddressInfo } from 'node:net';
 import type { Server } from 'node:http';
 import { createApp } from './app.js';
@@ -14,6 +15,8 @@ export interface RunningServer {
   readonly port: number;
   readonly admin: AdminToken;
   readonly store: ResultsStore;
+  /** The database connection (diagnostics and fault tests). */
+  readonly db: Database.Database;
   /** Stops accepting connections, waits for open requests, closes the database. */
   close(): Promise<void>;
 }
@@ -21,7 +24,7 @@ export interface RunningServer {
 /** Opens the database in `config.dataDir` and starts listening. Does not build the app (see build.ts). */
 export async function startServer(config: ServerConfig, log?: (m: string) => void): Promise<RunningServer> {
   const db = openDatabase(config.dataDir);
-  const store = new ResultsStore(db);
+  const store = new ResultsStore(db, undefined, config.maxDataMb > 0 ? config.maxDataMb * 1048576 : Infinity);
   const admin = loadAdminToken(config.dataDir, config.adminToken);
   const tokens = SessionTokens.load(config.dataDir);
   const server = createApp({
@@ -31,6 +34,8 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
     distDir: config.distDir,
     rateLimitPerMinute: config.rateLimitPerMinute,
     trustProxy: config.trustProxy,
+    sessionsPerHour: config.sessionsPerHour,
+    maxConnectionsPerClient: config.maxConnectionsPerClient,
     corsOrigins: config.corsOrigins,
     ...(log ? { log } : {}),
   });
@@ -49,6 +54,7 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
     port,
     admin,
     store,
+    db,
     close: () =>
       new Promise<void>((resolve) => {
         server.close(() => {
