@@ -1,13 +1,24 @@
 /**
  * Shading follows the deformation (issue 14 item 2): every Face target of the committed heads carries
- * NORMAL deltas, and for the ten expressions at 2.4, applied through the 54 basis targets with the
- * engine's field, the normal the shader uses — normalize(N + Σ w·ΔN) — matches the normal recomputed
- * from the deformed skin (area-weighted, over the outer skin and the mouth interior welded).
+ * NORMAL deltas, and for the ten expressions at 2.4 and 1.2 and for seeded random blends, applied through
+ * the 54 basis targets with the engine's field, the normal the shader uses — normalize(N + Σ w·ΔN) —
+ * matches the normal recomputed from the deformed skin (area-weighted, over the outer skin and the mouth
+ * interior welded). The blends are drawn here with the engine's blender, independently of the samples
+ * the build fits the deltas to (src/rig/secant.ts).
  */
 import { NodeIO, type Primitive } from '@gltf-transform/core';
 import { KHRMeshQuantization } from '@gltf-transform/extensions';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
+import {
+  BASIC_EXPRESSIONS,
+  EXPRESSION_IDS,
+  FEATURES,
+  blend,
+  createRng,
+  expressionVectors,
+  toRendererFrame,
+  type Vec3,
+} from '../src/engine/index.js';
 import { BASIS_TARGETS, REQUIRED_TARGETS } from '../src/render/names.js';
 import { weldPrimitives } from '../src/rig/mesh.js';
 import { areaNormals, blendNormals } from '../src/rig/normals.js';
@@ -98,9 +109,39 @@ function quantile(a: number[], q: number): number {
   return s[Math.min(s.length - 1, Math.floor(q * s.length))] ?? 0;
 }
 
-function expressionError(skin: Skin, id: string): NormalError {
-  const vec = expressionVectors(id, GAIN);
-  const w = FEATURES.flatMap((f) => [...toRendererFrame(vec[f])]);
+/** The 54 basis weights (m) of an expression at a gain. */
+function expressionWeights(id: string, gain: number): number[] {
+  const vec = expressionVectors(id, gain);
+  return FEATURES.flatMap((f) => [...toRendererFrame(vec[f])]);
+}
+
+/**
+ * Seeded random blends of two or three basic expressions with the engine's blender, at total gains in
+ * [0.3, 2.4]: label and basis weights.
+ */
+function randomBlends(seed: number, count: number): { id: string; w: number[] }[] {
+  const rng = createRng(seed);
+  return Array.from({ length: count }, () => {
+    const pool: string[] = [...BASIC_EXPRESSIONS];
+    const ids = Array.from(
+      { length: rng() < 0.5 ? 2 : 3 },
+      () => pool.splice(Math.floor(rng() * pool.length), 1)[0]!,
+    );
+    const p = ids.map(() => 0.2 + rng());
+    const gain = 0.3 + 2.1 * rng();
+    const sum = p.reduce((a, x) => a + x, 0);
+    const intensities = Object.fromEntries(ids.map((id, i) => [id, (gain * p[i]!) / sum]));
+    const field = blend(intensities);
+    const w = FEATURES.flatMap((_f, i) => {
+      const v: Vec3 = [field[3 * i]!, field[3 * i + 1]!, field[3 * i + 2]!];
+      return [...toRendererFrame(v)];
+    });
+    const id = ids.map((e) => `${e} ${intensities[e]!.toFixed(2)}`).join(' + ');
+    return { id, w };
+  });
+}
+
+function fieldError(skin: Skin, w: readonly number[]): NormalError {
   const moved = Float64Array.from(skin.positions);
   skin.dp.forEach((d, j) => {
     if (w[j] !== 0) for (let i = 0; i < moved.length; i++) moved[i]! += w[j]! * d[i]!;
@@ -162,10 +203,9 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
     expect(worst).toBeLessThan(1.5); // int8 storage
   });
 
-  it(`the ten expressions at ${GAIN}: shaded normals against recomputed ones`, () => {
-    const rows = EXPRESSION_IDS.map((id) => ({ id, ...expressionError(loaded.skin, id) }));
+  const report = (title: string, rows: ({ id: string } & NormalError)[]) =>
     console.log(
-      `${name}: expression, vertices turning > 0.5°, median °, p99 °; without folded-over triangles: vertices, median, p99\n` +
+      `${name}, ${title}: vertices turning > 0.5°, median °, p99 °; without folded-over triangles: vertices, median, p99\n` +
         rows
           .map(
             (r) =>
@@ -173,13 +213,27 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
           )
           .join('\n'),
     );
-    // Issue 14's goal: median ≤ 2°, p99 ≤ 10°. The median holds; the p99 holds for 6 of 10 expressions
-    // per head, not yet for joy, angry and disgusted (and afraid on the male head) at the mouth corners
-    // and the glabella, where two anchors' regions overlap and the skin turns 40–70°: the product of their
-    // displacement gradients (second order) is beyond what linear blending of targets can carry. Guarded
-    // here at 30° (measured ≤ 24.5°; without folded-over triangles, whose recomputed normal is not a
-    // surface's).
+  // Issue 14's goal: median ≤ 2°, p99 ≤ 10° — over the vertices of no folded-over triangle, whose
+  // recomputed normal is not a surface's (fold-overs at 2.4 are issue 14 item 5; with them, joy's p99 is
+  // 12° on the male head and 24° on the female).
+  const expectGoal = (rows: ({ id: string } & NormalError)[]) => {
     for (const r of rows) expect(r.median, r.id).toBeLessThanOrEqual(2);
-    for (const r of rows) expect(r.unfolded.p99, r.id).toBeLessThanOrEqual(30);
+    for (const r of rows) expect(r.unfolded.p99, r.id).toBeLessThanOrEqual(10);
+  };
+
+  for (const gain of [GAIN, GAIN / 2])
+    it(`the ten expressions at ${gain}: shaded normals against recomputed ones`, () => {
+      const rows = EXPRESSION_IDS.map((id) => ({
+        id,
+        ...fieldError(loaded.skin, expressionWeights(id, gain)),
+      }));
+      report(`the ten expressions at ${gain}`, rows);
+      expectGoal(rows);
+    });
+
+  it('seeded random blends of basic expressions at gains 0.3–2.4: shaded normals against recomputed ones', () => {
+    const rows = randomBlends(20261215, 12).map(({ id, w }) => ({ id, ...fieldError(loaded.skin, w) }));
+    report('random blends', rows);
+    expectGoal(rows);
   });
 });

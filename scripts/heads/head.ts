@@ -134,7 +134,7 @@ export async function buildHead(
     outer,
     cavity,
     targets,
-    normalTargets: normalTargets(head, hair, targets),
+    normalTargets: normalTargets(head, hair, targets, expressions),
   });
   const eye = eyeMesh(head, spec);
   const skin = skinTextures(head, rig, spec.hairSeed);

@@ -20,6 +20,7 @@ import {
   type Affine,
 } from './affine.js';
 import { compactNormals, weldedNormals, type NormalDeltaKind } from './normals.js';
+import { engineOperatingFields } from './secant.js';
 import { primitiveTargets } from './targets.js';
 import type { Vec3 } from './weights.js';
 
@@ -271,14 +272,17 @@ export function writeRiggedHead(source: HeadSource, rig: RigOutput): Affine {
   const deltas = source.primitives.map((_sp, i) =>
     primitiveTargets(rig.weights[i]!, rig.blink[i]!, rig.basis?.[i]),
   );
-  // NORMAL deltas over the welded rigged surface (src/rig/normals.ts): no seam where primitives meet.
+  // NORMAL deltas over the welded rigged surface (src/rig/normals.ts): no seam where primitives meet;
+  // the basis targets' fitted over the engine's operating range (src/rig/secant.ts), as `npm run heads`.
   const kinds: NormalDeltaKind[] = REQUIRED_TARGETS.map((_n, k) =>
-    k < BASIS_TARGETS.length ? 'firstOrder' : 'exact',
+    k < BASIS_TARGETS.length ? 'secant' : 'exact',
   );
   const normals = weldedNormals(
     source.primitives.map((sp) => ({ positions: sp.positions, indices: sp.indices })),
     deltas,
     kinds,
+    undefined,
+    engineOperatingFields(),
   );
   const sparse = (a: Float32Array) =>
     doc.createAccessor().setType('VEC3').setArray(a).setSparse(true).setBuffer(buffer);

@@ -9,6 +9,7 @@
 
 import { normalSums, normalizeEach } from './geometry.js';
 import { weldByPosition, type PrimitiveGeometry } from './mesh.js';
+import { secantNormalDeltas, type OperatingFields } from './secant.js';
 
 /**
  * Unit area-weighted vertex normals of an indexed triangle mesh (a vertex on no triangle gets 0, 0, 0).
@@ -117,11 +118,34 @@ export function normalDerivative(
   return dm;
 }
 
-/** How a target's normal delta is computed: `exact` at weight 1, or `firstOrder` per unit of weight. */
-export type NormalDeltaKind = 'exact' | 'firstOrder';
+/**
+ * How a target's normal delta is computed: `exact` at weight 1, `firstOrder` per unit of weight (the
+ * tangent), or `secant` per unit of weight, fitted jointly with the other `secant` targets over sample
+ * fields ({@link secantDeltas}).
+ */
+export type NormalDeltaKind = 'exact' | 'firstOrder' | 'secant';
 
 /**
- * The normal delta of one target by kind ({@link normalDeltas} or {@link normalDerivative}).
+ * Secant normal deltas of targets driven together (the basis targets): their tangents
+ * ({@link normalDerivative}) refined by src/rig/secant.ts `secantNormalDeltas` over `fit`'s sample fields.
+ * @param deltas per target, the position deltas (xyz per vertex, per unit of weight)
+ * @param fit sample fields (one weight per target) and their weights, e.g. secant.ts `operatingFields`
+ * @returns per target, its normal delta per unit of weight
+ */
+export function secantDeltas(
+  positions: ArrayLike<number>,
+  indices: ArrayLike<number>,
+  deltas: readonly ArrayLike<number>[],
+  fit: OperatingFields,
+): Float64Array[] {
+  const tangents = deltas.map((d) => normalDerivative(positions, indices, d));
+  return secantNormalDeltas(positions, indices, deltas, tangents, fit);
+}
+
+/**
+ * The normal delta of one target by kind ({@link normalDeltas} or {@link normalDerivative}; a `secant`
+ * target needs the others: {@link secantDeltas}).
+ * @throws Error for kind `secant`
  */
 export function targetNormals(
   positions: ArrayLike<number>,
@@ -129,6 +153,8 @@ export function targetNormals(
   delta: ArrayLike<number>,
   kind: NormalDeltaKind,
 ): Float64Array {
+  if (kind === 'secant')
+    throw new Error('targetNormals: a secant delta is fitted with the others (secantDeltas)');
   return kind === 'exact'
     ? normalDeltas(positions, indices, delta)
     : normalDerivative(positions, indices, delta);
@@ -182,14 +208,18 @@ export type NormalGeometry = PrimitiveGeometry;
  * become one), the normals computed once over the welded mesh and handed back per primitive, so there is
  * no seam where primitives meet.
  * @param targets per primitive, per target: the position deltas (xyz per vertex)
- * @param kinds per target: `firstOrder` (per unit of weight) or `exact` (at weight 1)
+ * @param kinds per target: `firstOrder` or `secant` (per unit of weight) or `exact` (at weight 1)
+ * @param fit the sample fields of the `secant` targets (one weight per `secant` target, in order);
+ *   required when any target is `secant`
  * @returns per primitive: its unit base normals and, per target, its normal deltas
+ * @throws Error when a target is `secant` and `fit` is missing
  */
 export function weldedNormals(
   primitives: readonly NormalGeometry[],
   targets: readonly (readonly ArrayLike<number>[])[],
   kinds: readonly NormalDeltaKind[],
   tolerance = 1e-6,
+  fit?: OperatingFields,
 ): { normals: Float32Array; deltas: Float32Array[] }[] {
   const { positions, indices, maps } = weldByPosition(primitives, tolerance);
   const scatter = (welded: Float64Array) =>
@@ -199,7 +229,7 @@ export function weldedNormals(
       return out;
     });
   const base = scatter(areaNormals(positions, indices));
-  const deltas = kinds.map((kind, j) => {
+  const welded = kinds.map((_kind, j) => {
     const d = new Float64Array(positions.length);
     // A welded vertex takes the delta of the last primitive that has it (they agree on a rigged head).
     maps.forEach((map, i) => {
@@ -208,7 +238,23 @@ export function weldedNormals(
         for (let k = 0; k < 3; k++) d[3 * w + k] = t[3 * v + k]!;
       });
     });
-    return scatter(targetNormals(positions, indices, d, kind));
+    return d;
   });
+  const secant = kinds.flatMap((kind, j) => (kind === 'secant' ? [j] : []));
+  if (secant.length > 0 && !fit)
+    throw new Error('weldedNormals: secant targets need the sample fields (fit)');
+  const fitted = secant.length
+    ? secantDeltas(
+        positions,
+        indices,
+        secant.map((j) => welded[j]!),
+        fit!,
+      )
+    : [];
+  const deltas = kinds.map((kind, j) =>
+    scatter(
+      kind === 'secant' ? fitted[secant.indexOf(j)]! : targetNormals(positions, indices, welded[j]!, kind),
+    ),
+  );
   return base.map((normals, i) => ({ normals, deltas: deltas.map((d) => d[i]!) }));
 }
