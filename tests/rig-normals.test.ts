@@ -165,7 +165,8 @@ function fieldError(skin: Skin, w: readonly number[]): NormalError {
   const all: number[] = [],
     unfolded: number[] = [];
   for (let v = 0; v < folded.length; v++) {
-    if (angle(neutral, truth, v) <= 0.5) continue;
+    // The cap of the neck cut is a crease on purpose: its stored normals are not the welded ones.
+    if (angle(neutral, truth, v) <= 0.5 || skin.positions[3 * v + 1]! < NECK_CAP_Y) continue;
     const e = angle(shaded, truth, v);
     all.push(e);
     if (!folded[v]) unfolded.push(e);
@@ -230,6 +231,19 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
       report(`the ten expressions at ${gain}`, rows);
       expectGoal(rows);
     });
+
+  it('each feature of each basic expression alone at 2.4: shaded normals against recomputed ones', () => {
+    const rows = BASIC_EXPRESSIONS.flatMap((id) => {
+      const all = expressionWeights(id, GAIN);
+      return FEATURES.flatMap((f, i) => {
+        if (all.slice(3 * i, 3 * i + 3).every((x) => x === 0)) return [];
+        const w = all.map((x, j) => (Math.floor(j / 3) === i ? x : 0));
+        return [{ id: `${id} ${f}`, ...fieldError(loaded.skin, w) }];
+      });
+    });
+    report('single features', rows);
+    expectGoal(rows);
+  });
 
   it('seeded random blends of basic expressions at gains 0.3–2.4: shaded normals against recomputed ones', () => {
     const rows = randomBlends(20261215, 12).map(({ id, w }) => ({ id, ...fieldError(loaded.skin, w) }));

@@ -248,6 +248,9 @@ export function secantNormalDeltas(
     for (let a = actStart[v]!; a < actStart[v + 1]!; a++)
       for (let k = 0; k < 3; k++) X[3 * a + k] = tangents[act[a]!]![3 * v + k]!;
   });
+  let kMax = 0;
+  for (let v = 0; v < V; v++) kMax = Math.max(kMax, actStart[v + 1]! - actStart[v]!);
+  const wv = new Float64Array(kMax);
   for (let iteration = 0; iteration < iterations; iteration++) {
     A.fill(0);
     B.fill(0);
@@ -257,6 +260,7 @@ export function secantNormalDeltas(
         if (Number.isNaN(truth[o]!)) return;
         const s = actStart[v]!,
           K = actStart[v + 1]! - s;
+        for (let a = 0; a < K; a++) wv[a] = w[act[s + a]!]!;
         const n0x = m0[3 * v]! / len0[v]!,
           n0y = m0[3 * v + 1]! / len0[v]!,
           n0z = m0[3 * v + 2]! / len0[v]!;
@@ -271,7 +275,8 @@ export function secantNormalDeltas(
             py = n0y,
             pz = n0z;
           for (let a = 0; a < K; a++) {
-            const wa = w[act[s + a]!]!;
+            const wa = wv[a]!;
+            if (wa === 0) continue;
             px += wa * X[3 * (s + a)]!;
             py += wa * X[3 * (s + a) + 1]!;
             pz += wa * X[3 * (s + a) + 2]!;
@@ -288,10 +293,11 @@ export function secantNormalDeltas(
           rz = yz - n0z;
         if (weights) c *= weights[si]!;
         const ao = aStart[v]!;
+        // The lower triangle only: all choleskySolve reads.
         for (let a = 0; a < K; a++) {
-          const wa = c * w[act[s + a]!]!;
+          const wa = c * wv[a]!;
           if (wa === 0) continue;
-          for (let b = 0; b < K; b++) A[ao + a * K + b]! += wa * w[act[s + b]!]!;
+          for (let b = 0; b <= a; b++) A[ao + a * K + b]! += wa * wv[b]!;
           B[3 * (s + a)]! += wa * rx;
           B[3 * (s + a) + 1]! += wa * ry;
           B[3 * (s + a) + 2]! += wa * rz;
@@ -322,8 +328,8 @@ export function secantNormalDeltas(
 }
 
 /**
- * Solves M X = R in place (M: K × K symmetric positive definite, row-major, overwritten by its Cholesky
- * factor; R: K × 3, overwritten by X).
+ * Solves M X = R in place (M: K × K symmetric positive definite, row-major, of which only the lower
+ * triangle is read and overwritten by its Cholesky factor; R: K × 3, overwritten by X).
  */
 function choleskySolve(M: Float64Array, R: Float64Array, K: number): void {
   for (let i = 0; i < K; i++) {

@@ -6,9 +6,11 @@ import { readFileSync } from 'node:fs';
 import { NodeIO, type Document } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { describe, expect, it } from 'vitest';
-import { REQUIRED_TARGETS, loadHead } from '../../src/render/index.js';
+import { FEATURES, expressionVectors, toRendererFrame } from '../../src/engine/index.js';
+import { BASIS_TARGETS, REQUIRED_TARGETS, loadHead } from '../../src/render/index.js';
 import { importRig } from '../../src/rig/format.js';
 import { readHead, writeRiggedHead } from '../../src/rig/gltf.js';
+import { blendNormals } from '../../src/rig/normals.js';
 import { HeadRigging } from '../../src/rig/rigging.js';
 
 const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
@@ -80,6 +82,50 @@ describe('rig editor export: NORMAL deltas', () => {
         name,
       ).toBe(true);
     }
+  });
+
+  it('fits the basis deltas as the heads build does (src/rig/secant.ts): joy at 2.4 shades as in the bundled head', async () => {
+    const docs = [await io.readBinary(await exported()), await io.readBinary(bundled())];
+    const [after, before] = docs.map((d) => normalTargets(d)[0]!);
+    const [nAfter, nBefore] = docs.map((d) => {
+      const p = d
+        .getRoot()
+        .listMeshes()
+        .find((m) => m.getName() === 'Face')!
+        .listPrimitives()[0]!;
+      const a = p.getAttribute('NORMAL')!;
+      const out = new Float32Array(3 * a.getCount());
+      const e = [0, 0, 0];
+      for (let v = 0; v < a.getCount(); v++) out.set(a.getElement(v, e), 3 * v);
+      return out;
+    });
+    const vec = expressionVectors('joy', 2.4);
+    const w = FEATURES.flatMap((f) => [...toRendererFrame(vec[f])]);
+    const shade = (n: Float32Array, t: Map<string, Float32Array | null>) =>
+      blendNormals(
+        n,
+        BASIS_TARGETS.map((b) => t.get(b)!),
+        w,
+      );
+    const a = shade(nAfter!, after!),
+      b = shade(nBefore!, before!);
+    const angles: number[] = [];
+    for (let v = 0; v < a.length / 3; v++) {
+      // Vertices the bundled head's basis deltas turn under joy.
+      const moved = BASIS_TARGETS.some(
+        (t, j) => w[j] !== 0 && [0, 1, 2].some((k) => before!.get(t)![3 * v + k] !== 0),
+      );
+      if (!moved) continue;
+      const c = a[3 * v]! * b[3 * v]! + a[3 * v + 1]! * b[3 * v + 1]! + a[3 * v + 2]! * b[3 * v + 2]!;
+      angles.push((Math.acos(Math.min(1, c)) * 180) / Math.PI);
+    }
+    angles.sort((x, y) => x - y);
+    const p99 = angles[Math.floor(0.99 * angles.length)]!;
+    console.log(
+      `editor export vs bundled head, joy at 2.4: ${angles.length} vertices, p99 ${p99.toFixed(2)}°`,
+    );
+    expect(angles.length).toBeGreaterThan(500);
+    expect(p99).toBeLessThan(2); // with first-order deltas in the export: 21°
   });
 
   it('reaches three.js: the loaded Face meshes have relative morph normals for all 66 targets', async () => {
