@@ -49,7 +49,9 @@ interface Skin {
   dn: Float64Array[];
 }
 
-async function loadSkin(name: string): Promise<{ skin: Skin; prims: Primitive[]; names: string[] }> {
+async function loadSkin(
+  name: string,
+): Promise<{ skin: Skin; prims: Primitive[]; names: string[]; seam: { vertices: number; worst: number } }> {
   const doc = await new NodeIO().registerExtensions([KHRMeshQuantization]).read(`public/heads/${name}.glb`);
   const face = doc
     .getRoot()
@@ -73,7 +75,19 @@ async function loadSkin(name: string): Promise<{ skin: Skin; prims: Primitive[];
     return out;
   };
   const t = (name: string) => names.indexOf(name);
+  // Where the skin and mouth-interior primitives meet (one welded vertex in both): the largest
+  // difference of their basis NORMAL deltas.
+  const owner = new Int32Array(n / 3).fill(-1);
+  weld.maps[0]!.forEach((w, v) => (owner[w] = v));
+  const shared = [...weld.maps[1]!.entries()].filter(([, w]) => owner[w]! >= 0);
+  let seam = 0;
+  for (const b of BASIS_TARGETS) {
+    const [a, c] = parts.map((p) => read(p, 'NORMAL', t(b)));
+    for (const [v, w] of shared)
+      for (let k = 0; k < 3; k++) seam = Math.max(seam, Math.abs(a![3 * owner[w]! + k]! - c![3 * v + k]!));
+  }
   return {
+    seam: { vertices: shared.length, worst: seam },
     skin: {
       positions: weld.positions,
       indices: weld.indices,
@@ -192,6 +206,11 @@ describe.each(HEADS)('%s head: NORMAL deltas', (name) => {
       for (const t of p.listTargets())
         expect(t.getAttribute('NORMAL'), REQUIRED_TARGETS.join()).not.toBeNull();
     }
+  });
+
+  it('the skin and the mouth interior carry the same basis NORMAL deltas where they meet (no seam)', () => {
+    expect(loaded.seam.vertices).toBeGreaterThan(50);
+    expect(loaded.seam.worst).toBe(0);
   });
 
   it('the base normals are the area-weighted normals of the welded skin (no seam at the mouth interior)', () => {

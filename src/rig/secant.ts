@@ -37,11 +37,13 @@ export interface OperatingFields {
  * Sample fields spanning the operating range, for {@link secantNormalDeltas}: every expression at
  * 0.25, 0.5, 0.75 and 1 × `maxGain`; every feature of every expression alone at `maxGain` and half of
  * it; and seeded random blends of two or three expressions (proportions uniform, summing to 1) at gains
- * uniform in (0.1, 1] × `maxGain`. Knows no expression names: it only scales and sums the given fields.
+ * uniform in [0.1, 1) × `maxGain`. Each sample weighs its kind's weight × (gain / `maxGain`)^`emphasis`
+ * (the far end of the range is where the normals are least linear). Knows no expression names: it only
+ * scales and sums the given fields.
  * @param expressions per expression, its basis weights at intensity 1 (m; the 54 basis targets in
  *   src/render/names.ts `BASIS_TARGETS` order: feature-major, renderer x, y, z), e.g. src/rig/targets.ts
  *   `expressionDisplacements`
- * @returns one field (basis weights, m) per sample
+ * @returns one field (basis weights, m) per sample, and its weight
  * @throws Error when there are no expressions or their lengths differ
  */
 export function operatingFields(
@@ -125,10 +127,13 @@ export interface SecantOptions {
 
 /**
  * Fitted normal deltas: per vertex, the deltas X of the targets whose tangent turns it minimise
- * Σ_samples c·|n₀ + Σ w·X − m(w)/|m₀||² + λ Σ_targets σ²|X − tangent|², where m is the area-weighted
- * normal sum of the deformed mesh (so m(w)/|m₀| = n₀ + Σ w·tangent + O(w²)), c = 1/max(|m(w)|/|m₀|, ¼)²
- * weighs the residual as an angle, σ² is the target's mean squared weight over the samples, and samples
- * where the vertex touches a folded-over triangle (whose normal is no surface's) are left out.
+ * Σ_samples s·c·|n₀ + Σ w·X − y|² + λ Σ_targets σ²|X − tangent|², where s is the sample's weight, λ the
+ * `regularisation` and σ² the target's mean squared weight over the samples. In the first round y =
+ * m(w)/|m₀|, m the area-weighted normal sum of the deformed mesh (so y = n₀ + Σ w·tangent + O(w²)), and
+ * c = 1/max(|y|, ¼)² weighs the residual as an angle; in each later round only the direction counts: y is
+ * the recomputed normal's direction at the length ℓ the current fit has along it, c = 1/max(ℓ, ¼)², and
+ * the new X is over-relaxed by `relaxation`. Samples where the vertex touches a folded-over triangle
+ * (whose normal is no surface's) are left out. Deterministic: fixed orders of summation.
  * @param positions xyz per vertex (m)
  * @param indices three vertex indices per triangle
  * @param deltas per target, the position deltas (xyz per vertex, m per unit of weight)
