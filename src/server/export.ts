@@ -1,3 +1,4 @@
+import type { ResultsDocument } from '../generated/schema-types.js';
 import type { ResultsStore } from './store.js';
 
 /** Columns of the tidy CSV export, in order: one row per trial × rated label. */
@@ -80,48 +81,56 @@ export function* jsonExportChunks(store: ResultsStore, exportedAt: string): Gene
   yield ']}';
 }
 
+/** One session's document without its trials: what a tidy row takes from the session. */
+export type SessionHead = Omit<ResultsDocument, 'trials'>;
+
+/**
+ * The tidy rows of one trial: one per rated label, labels in the session's on-screen order (any label
+ * outside that order after them, position empty), columns {@link CSV_COLUMNS} less `server_session_id`.
+ * The one row layout of the CSV and Psych-DS exports.
+ */
+export function tidyRows(d: SessionHead, t: ResultsDocument['trials'][number]): unknown[][] {
+  const order = d.session.labelOrder;
+  const position = new Map(order.map((l, i) => [l, i + 1]));
+  const labels = [
+    ...order.filter((l) => Object.hasOwn(t.ratings, l)),
+    ...Object.keys(t.ratings).filter((l) => !position.has(l)),
+  ];
+  return labels.map((label) => [
+    d.session.id,
+    d.participant.id,
+    d.protocol.id,
+    d.protocol.version,
+    d.session.startedAt,
+    d.session.completedAt,
+    t.index,
+    t.practice,
+    t.conditionId,
+    t.condition.head,
+    t.condition.distance,
+    t.condition.view,
+    t.condition.intensity,
+    t.expression,
+    label,
+    position.get(label) ?? null,
+    t.ratings[label],
+    d.protocol.scale.points,
+    t.naturalness,
+    t.nrShows,
+    t.responseTimeMs,
+  ]);
+}
+
 /**
  * The tidy CSV export as text chunks: a header row, then one row per trial × rated label (labels in
  * the session's on-screen order), sessions oldest first, one chunk per trial.
  */
 export function* csvExportChunks(store: ResultsStore): Generator<string> {
   yield CSV_COLUMNS.join(',') + '\r\n';
-  for (const { sessionId, head: d, trials } of store.exportSessions()) {
-    const order = d.session.labelOrder;
-    const position = new Map(order.map((l, i) => [l, i + 1]));
+  for (const { sessionId, head, trials } of store.exportSessions()) {
     for (const t of trials()) {
-      const labels = [
-        ...order.filter((l) => Object.hasOwn(t.ratings, l)),
-        ...Object.keys(t.ratings).filter((l) => !position.has(l)),
-      ];
       let chunk = '';
-      for (const label of labels) {
-        const row = [
-          sessionId,
-          d.session.id,
-          d.participant.id,
-          d.protocol.id,
-          d.protocol.version,
-          d.session.startedAt,
-          d.session.completedAt,
-          t.index,
-          t.practice,
-          t.conditionId,
-          t.condition.head,
-          t.condition.distance,
-          t.condition.view,
-          t.condition.intensity,
-          t.expression,
-          label,
-          position.get(label) ?? null,
-          t.ratings[label],
-          d.protocol.scale.points,
-          t.naturalness,
-          t.nrShows,
-          t.responseTimeMs,
-        ];
-        chunk += row.map(csvCell).join(',') + '\r\n';
-      }
+      for (const row of tidyRows(head, t)) chunk += [sessionId, ...row].map(csvCell).join(',') + '\r\n';
       yield chunk;
     }
   }

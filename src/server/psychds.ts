@@ -9,7 +9,7 @@ import { readFileSync } from 'node:fs';
 import type { ServerResponse } from 'node:http';
 import { strToU8, zipSync } from 'fflate';
 import type { ResultsDocument } from '../study/session.js';
-import { csvCell } from './export.js';
+import { csvCell, tidyRows } from './export.js';
 import { HttpError } from './http.js';
 import type { ResultsStore } from './store.js';
 
@@ -32,42 +32,9 @@ export function keywordValue(s: string): string {
   return s.replace(/[^a-zA-Z0-9]/g, '') || 'unknown';
 }
 
-/** The rows of one session: one per trial × rated label, in the session's label order. */
+/** The rows of one session: one per trial × rated label, in the session's label order ({@link tidyRows}). */
 export function psychDsRows(d: ResultsDocument): unknown[][] {
-  const rows: unknown[][] = [];
-  for (const t of d.trials) {
-    const labels = [
-      ...d.session.labelOrder.filter((l) => l in t.ratings),
-      ...Object.keys(t.ratings).filter((l) => !d.session.labelOrder.includes(l)),
-    ];
-    for (const label of labels) {
-      const pos = d.session.labelOrder.indexOf(label);
-      rows.push([
-        d.session.id,
-        d.participant.id,
-        d.protocol.id,
-        d.protocol.version,
-        d.session.startedAt,
-        d.session.completedAt,
-        t.index,
-        t.practice,
-        t.conditionId,
-        t.condition.head,
-        t.condition.distance,
-        t.condition.view,
-        t.condition.intensity,
-        t.expression,
-        label,
-        pos >= 0 ? pos + 1 : null,
-        t.ratings[label],
-        d.protocol.scale.points,
-        t.naturalness,
-        t.nrShows,
-        t.responseTimeMs,
-      ]);
-    }
-  }
-  return rows;
+  return d.trials.flatMap((t) => tidyRows(d, t));
 }
 
 /**
