@@ -21,7 +21,7 @@ step() { echo; echo "== $*"; }
 
 # A fresh clone's first run must be green and skip nothing: everything the suites need from outside
 # is fetched here, before any suite starts (the unit tests include browser checks, tests/lib/pack.test.ts).
-step "prerequisites (chromium, the MakeHuman CC0 wheel)"
+step "prerequisites (chromium, the MakeHuman CC0 wheel, the analysis venv)"
 bash scripts/ensure-chromium.sh || exit 1
 wheel=.cache/anny/anny-0.6.2-py3-none-any.whl
 if [ ! -f "$wheel" ]; then
@@ -31,6 +31,12 @@ if [ ! -f "$wheel" ]; then
   else
     echo "warning: the package registry is not reachable: could not fetch anny 0.6.2 (pip download anny==0.6.2); tests/rig-build.test.ts will be skipped" >&2
   fi
+fi
+
+# The analysis venv too: the Psych-DS and jsPsych checks in the unit and browser suites cross-check
+# with the Python package, and skip those checks without it.
+if [ -f analysis/pyproject.toml ]; then
+  bash -c 'source analysis/_venv.sh' || { echo "error: could not set up analysis/.venv (see above)" >&2; fail=1; }
 fi
 
 step "lint (eslint + prettier)"
