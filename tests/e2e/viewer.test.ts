@@ -24,7 +24,8 @@ const shot = async (page: Page) => {
 const setSlider = (page: Page, name: string, value: number) =>
   page.getByRole('slider', { name, exact: true }).fill(String(value));
 
-describe('viewer', () => {
+// Each viewer test loads and renders both heads on SwiftShader: ≈ 95 s alone on a loaded 2-core machine.
+describe('viewer', { timeout: 240_000 }, () => {
   it('shows a head, moves the mouth for joy and the brows for surprise, and logs no error', async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const errors = collectErrors(page);
