@@ -1,11 +1,17 @@
 /**
  * Fold-over probe for the rig's regions, without writing the heads: builds each bundled head's rig and
- * expression targets in memory and prints, per expression, the % of outer skin triangles that flip at a
- * gain (as tests/rig.test.ts counts them). With WHERE=1, which anchor each flipped triangle is nearest to.
+ * expression targets in memory and prints, per expression and gain, the % of outer skin triangles that
+ * flip (src/rig/folds.ts, as tests/rig.test.ts counts them), how many of them lie in the forced glabella
+ * fold's zone (`glabellaZone`) and the % outside it. With WHERE=1, which anchor each flipped triangle
+ * outside the zone is nearest to.
  *
- * Usage: [GAIN=2.4] [WHERE=1] tsx scripts/fold-probe.ts [male|female]
+ * REGIONS='{"BrowInner":{"radius":0.03}}' tries other region parameters: per feature without Left/Right,
+ * merged over `BUNDLED_REGIONS` (src/rig/params.ts) for both sides.
+ *
+ * Usage: [GAIN=1.2,2.4] [WHERE=1] [REGIONS=json] tsx scripts/fold-probe.ts [male|female]
  */
-import { EXPRESSION_IDS } from '../src/engine/index.js';
+import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../src/engine/index.js';
+import { BUNDLED_REGIONS, type RegionSettings } from '../src/rig/params.js';
 import { buildHeadBase } from './heads/base.js';
 import { HEADS } from './heads/head.js';
 import { buildRig, openEyes } from './heads/rig.js';
@@ -13,7 +19,12 @@ import { mouthInterior } from './heads/colors.js';
 import { ENGINE_EXPRESSIONS, basisTargets, expressionTargets } from './heads/targets.js';
 import { buildHair } from './heads/hair.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
+import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
 
+const override = JSON.parse(process.env.REGIONS ?? '{}') as Record<string, Partial<RegionSettings>>;
+const regions = Object.fromEntries(
+  FEATURES.map((f) => [f, { ...BUNDLED_REGIONS[f], ...override[f.replace(/Left$|Right$/, '')] }]),
+) as Record<FeatureName, RegionSettings>;
 const files = readSourceFiles(loadWheel('.cache/anny'));
 const expressions = ENGINE_EXPRESSIONS;
 const only = process.argv[2];
@@ -21,7 +32,7 @@ for (const spec of HEADS) {
   if (only && spec.name !== only) continue;
   const head = buildHeadBase(files, spec.macroTargets);
   openEyes(head, spec.eyeOpening);
-  const rig = buildRig(head);
+  const rig = buildRig(head, regions);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: 10,
     lashes: 4,
@@ -39,12 +50,12 @@ for (const spec of HEADS) {
     const tri = [0, 1, 2].map((k) => head.skin.indices[t + k]!);
     if (!tri.every((v) => mouth.interior(v) > 0.5)) tris.push(...tri);
   }
-  const nrm = (D: Float32Array | null, s: number, t: number) => {
-    const p = (k: number, d: number) => P[3 * tris[t + k]! + d]! + (D ? s * D[3 * tris[t + k]! + d]! : 0);
-    const u = [0, 1, 2].map((d) => p(1, d) - p(0, d)),
-      w = [0, 1, 2].map((d) => p(2, d) - p(0, d));
-    return [u[1]! * w[2]! - u[2]! * w[1]!, u[2]! * w[0]! - u[0]! * w[2]!, u[0]! * w[1]! - u[1]! * w[0]!];
-  };
+  const anchor = (f: string) => rig.anchors.find((a) => a.feature === f)!;
+  const zone = glabellaZone({
+    positions: P,
+    indices: tris,
+    anchors: [anchor('BrowInnerLeft').position, anchor('BrowInnerRight').position],
+  });
   const near = (v: number) => {
     let best = '',
       bd = Infinity;
@@ -61,26 +72,31 @@ for (const spec of HEADS) {
     }
     return best;
   };
+  const pct = (x: number) => (100 * x).toFixed(2);
+  const gains = (process.env.GAIN ?? '1.2,2.4').split(',').map(Number);
+  const worst = gains.map(() => ({ total: 0, outside: 0 }));
   const line: string[] = [];
-  let tot = 0;
   for (const id of EXPRESSION_IDS) {
     const D = expr.get(id)!.skin;
-    for (const s of [Number(process.env.GAIN ?? 2.4)]) {
-      let f = 0;
+    const cells = gains.map((gain, g) => {
+      const folded = foldedTriangles({ positions: P, indices: tris, delta: D, gain });
+      const c = countFolds(folded, zone);
+      worst[g]!.total = Math.max(worst[g]!.total, c.total);
+      worst[g]!.outside = Math.max(worst[g]!.outside, c.outside);
       const where: Record<string, number> = {};
-      for (let t = 0; t < tris.length; t += 3) {
-        const a = nrm(null, 0, t),
-          b = nrm(D, s, t);
-        if (a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! < 0) {
-          f++;
-          const k = near(tris[t]!);
-          where[k] = (where[k] ?? 0) + 1;
-        }
-      }
-      const pct = (100 * f) / (tris.length / 3);
-      tot = Math.max(tot, pct);
-      line.push(`${id} ${pct.toFixed(2)} ${process.env.WHERE ? JSON.stringify(where) : ''}`);
-    }
+      folded.forEach((f, t) => {
+        if (!f || zone[t]) return;
+        const k = near(tris[3 * t]!);
+        where[k] = (where[k] ?? 0) + 1;
+      });
+      return `${gain}: ${pct(c.total)} (glabella ${c.inZone}, outside ${pct(c.outside)})${process.env.WHERE ? ' ' + JSON.stringify(where) : ''}`;
+    });
+    line.push(`${id.padEnd(12)} ${cells.join(' | ')}`);
   }
-  console.log(spec.name, 'max', tot.toFixed(2), '\n ' + line.join('\n '));
+  const zoneCount = zone.filter(Boolean).length;
+  console.log(
+    `${spec.name}: ${tris.length / 3} triangles, glabella zone ${zoneCount}; worst ` +
+      gains.map((g, i) => `${g}: ${pct(worst[i]!.total)} (outside ${pct(worst[i]!.outside)})`).join(', '),
+  );
+  console.log(' ' + line.join('\n '));
 }

@@ -66,6 +66,14 @@ describe('falloff.ts', () => {
     expect(midlineFactor(0.008, 1, 0.016)).toBe(0.5);
     expect(midlineFactor(-0.02, -1, 0.016)).toBe(1);
   });
+  it('the shared midline factor is ½ on the midline, 0 from width/2 past it, and sums to 1 with its mirror', () => {
+    expect(midlineFactor(0, 1, 0.024, true)).toBe(0.5);
+    expect(midlineFactor(-0.012, 1, 0.024, true)).toBe(0);
+    expect(midlineFactor(0.012, 1, 0.024, true)).toBe(1);
+    expect(midlineFactor(0.012, -1, 0.024, true)).toBe(0);
+    for (const x of [-0.011, -0.004, 0.001, 0.007])
+      expect(midlineFactor(x, 1, 0.024, true) + midlineFactor(x, -1, 0.024, true)).toBeCloseTo(1, 12);
+  });
 });
 
 describe('geodesicWeights (the one region formula)', () => {
@@ -74,7 +82,10 @@ describe('geodesicWeights (the one region formula)', () => {
   const n = P.length / 3;
 
   it('is peak·(1 − (d/R)²)² × lid fade × midline fade, as the bundled heads wrote it out', () => {
-    const region = BUNDLED_REGIONS.BrowInnerLeft; // falloff 0, avoidLids, midlineFade 16 mm
+    // falloff 0, avoidLids, midlineFade 16 mm (not shared), unsmoothed: the earlier inner brows.
+    const region: RegionSettings = { ...BUNDLED_REGIONS.BrowInnerLeft, radius: 0.04, midlineFade: 0.016 };
+    expect(region.midlineShare).toBe(true);
+    delete (region as { midlineShare?: boolean }).midlineShare;
     const seed = nearestVertex(mesh, [0.016, 0.02, 0]);
     const lid = (v: number) => Math.max(0, 1 - Math.hypot(P[3 * v]! - 0.03, P[3 * v + 1]!) / 0.02);
     const w = geodesicWeights(P, mesh.adjacency, seed, () => true, region, 1, lid);
@@ -129,22 +140,35 @@ describe('geodesicWeights (the one region formula)', () => {
     }
   });
 
-  it('fades the editor’s default inner brows to 0 at the midline (midlineFade, as the bundled heads)', () => {
-    expect(DEFAULT_REGIONS.BrowInnerLeft.midlineFade).toBe(0.016);
+  it('shares the midline between the editor’s default inner brows (midlineShare, as the bundled heads)', () => {
+    expect(DEFAULT_REGIONS.BrowInnerLeft).toMatchObject({ midlineFade: 0.024, midlineShare: true, peak: 1 });
     const w = computeWeights({ mesh, anchors: anchors(), regions: DEFAULT_REGIONS }, [
       'BrowInnerLeft',
       'BrowInnerRight',
     ]);
+    let shared = 0;
     for (let v = 0; v < n; v++) {
-      if (P[3 * v]! <= 0) expect(w.BrowInnerLeft![v]).toBe(0);
-      if (P[3 * v]! >= 0) expect(w.BrowInnerRight![v]).toBe(0);
+      // Nothing past 12 mm on the other side; on the midline both reach the skin.
+      if (P[3 * v]! <= -0.012) expect(w.BrowInnerLeft![v]).toBe(0);
+      if (P[3 * v]! >= 0.012) expect(w.BrowInnerRight![v]).toBe(0);
+      if (P[3 * v]! === 0 && Math.abs(P[3 * v + 1]! - anchors().BrowInnerLeft[1]) < 0.008) {
+        expect(w.BrowInnerLeft![v]).toBeGreaterThan(0.1);
+        expect(w.BrowInnerRight![v]).toBeGreaterThan(0.1);
+        shared++;
+      }
     }
+    expect(shared).toBeGreaterThan(0);
+    // Neither reaches the other's anchor, so each anchor moves exactly its own Table 1 vector.
+    const a = anchors();
+    expect(w.BrowInnerRight![nearestVertex(mesh, a.BrowInnerLeft)]).toBe(0);
+    expect(w.BrowInnerLeft![nearestVertex(mesh, a.BrowInnerLeft)]).toBe(1);
   });
 
   it('reads the bundled heads’ midlineFade back into the editor (importRig)', () => {
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
-    expect(rig.regions.BrowInnerLeft.midlineFade).toBe(0.016);
+    expect(rig.regions.BrowInnerLeft).toMatchObject({ midlineFade: 0.024, midlineShare: true, peak: 1 });
     expect(rig.regions.BrowOuterLeft.midlineFade).toBeUndefined();
+    expect(rig.regions.BrowOuterLeft.midlineShare).toBeUndefined();
   });
 
   it('reads the bundled heads’ falloff plateau back into the editor (importRig)', () => {

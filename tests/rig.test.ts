@@ -10,6 +10,7 @@ import Ajv2020 from 'ajv/dist/2020.js';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
 import { BASIS_AXES, REQUIRED_TARGETS } from '../src/render/names.js';
+import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
 
 /** Morph targets are normalised int16 over ±1 m (KHR_mesh_quantization). */
 const STEP = 1 / 32767;
@@ -80,6 +81,12 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
   const d = h.targets.get(prim)!.get(`${feature}.z`)!;
   return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v + 2]!);
 }
+/**
+ * Fold-over guards, shares of the outer skin triangles: outside the forced glabella fold at 2.4, all at
+ * 1.2, and inside the glabella zone at 2.4 and 1.2 (measured in docs/heads.md).
+ */
+const FOLD_GUARD = { outside24: 0.018, total12: 0.005, glabella24: 0.008, glabella12: 0.002 };
+
 const support = (w: Float64Array) => new Set([...w.keys()].filter((v) => w[v]! > 0));
 
 describe.each(HEADS)('%s head', (name) => {
@@ -156,19 +163,26 @@ describe.each(HEADS)('%s head', (name) => {
     expect(nonZero).toBeGreaterThan(1000);
   });
 
-  it('each anchor vertex moves exactly peak × its Table 1 vector (+ overlapping regions), at 1.2 and 2.4', () => {
+  it('each of the 18 anchor vertices moves exactly its Table 1 vector (+ overlapping regions), at 1.2 and 2.4', () => {
     const skin = h.targets.get('skin')!;
-    // Own response at the anchor vertex: exactly peak × identity (peak 1 but for the inner brows, 0.55).
+    expect(h.rig.anchors.map((a) => a.feature).sort()).toEqual([...FEATURES].sort());
+    // Own response at the anchor vertex: exactly identity (peak 1 for all 18, the inner brows included).
     for (const a of h.rig.anchors) {
-      expect(a.region.peak, a.feature).toBe(a.feature.startsWith('BrowInner') ? 0.55 : 1);
+      expect(a.region.peak, a.feature).toBe(1);
       BASIS_AXES.forEach((axis, k) => {
         const t = skin.get(`${a.feature}.${axis}`)!;
         for (let c = 0; c < 3; c++)
-          expect(t[3 * a.skinVertex + c]!, `${a.feature}.${axis}[${c}]`).toBeCloseTo(
-            c === k ? a.region.peak : 0,
-            4,
-          );
+          expect(t[3 * a.skinVertex + c]!, `${a.feature}.${axis}[${c}]`).toBeCloseTo(c === k ? 1 : 0, 4);
       });
+    }
+    // The inner brows share the midline but neither reaches the other's anchor, so where Table 1 carries
+    // them past each other each still moves exactly its own vector.
+    for (const [f, g] of [
+      ['BrowInnerLeft', 'BrowInnerRight'],
+      ['BrowInnerRight', 'BrowInnerLeft'],
+    ] as const) {
+      const a = h.rig.anchors.find((x) => x.feature === f)!;
+      expect(weights(h, 'skin', g)[a.skinVertex], `${g} at ${f}`).toBe(0);
     }
     let isolated = 0;
     for (const id of EXPRESSION_IDS)
@@ -194,10 +208,8 @@ describe.each(HEADS)('%s head', (name) => {
           for (let c = 0; c < 3; c++) {
             // The anchor's own region moves it by exactly peak × Table 1 (to 1e-6 m); where no other region
             // reaches the anchor vertex, that is the whole move.
-            expect(Math.abs(own[c]! - a.region.peak * table1[c]!), `${id} ${gain} ${a.feature}`).toBeLessThan(
-              1e-6,
-            );
-            if (!overlapped) expect(Math.abs(move[c]! - a.region.peak * table1[c]!)).toBeLessThan(1e-6);
+            expect(Math.abs(own[c]! - table1[c]!), `${id} ${gain} ${a.feature}`).toBeLessThan(1e-6);
+            if (!overlapped) expect(Math.abs(move[c]! - table1[c]!)).toBeLessThan(1e-6);
           }
           if (!overlapped) isolated++;
         }
@@ -308,25 +320,32 @@ describe.each(HEADS)('%s head', (name) => {
     }
   });
 
-  it('Table 1 at intensity 2.4 folds over few skin triangles (regression guard, measured ≤ 1.7 %; goal 0.5 %)', () => {
+  it('Table 1 folds over few skin triangles outside the forced glabella fold, at 1.2 and 2.4 (src/rig/folds.ts)', () => {
     const P = h.positions.get('skin')!,
       I = h.indices.get('skin')!;
-    const normal = (D: Float64Array | null, s: number, t: number) => {
-      const p = (k: number, d: number) => P[3 * I[t + k]! + d]! + (D ? s * D[3 * I[t + k]! + d]! : 0);
-      const u = [0, 1, 2].map((d) => p(1, d) - p(0, d)),
-        w = [0, 1, 2].map((d) => p(2, d) - p(0, d));
-      return [u[1]! * w[2]! - u[2]! * w[1]!, u[2]! * w[0]! - u[0]! * w[2]!, u[0]! * w[1]! - u[1]! * w[0]!];
-    };
+    const at = (f: string) => h.rig.anchors.find((a) => a.feature === f)!.position;
+    const zone = glabellaZone({
+      positions: P,
+      indices: I,
+      anchors: [at('BrowInnerLeft'), at('BrowInnerRight')],
+    });
+    expect(zone.filter(Boolean).length).toBeGreaterThan(50);
+    const worst = { outside24: 0, total12: 0, glabella24: 0, glabella12: 0 };
     for (const id of EXPRESSION_IDS) {
       const D = h.targets.get('skin')!.get(id)!;
-      let flipped = 0;
-      for (let t = 0; t < I.length; t += 3) {
-        const a = normal(null, 0, t),
-          b = normal(D, 2.4, t);
-        if (a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! < 0) flipped++;
-      }
-      expect(flipped / (I.length / 3), id).toBeLessThan(0.018);
+      const c24 = countFolds(foldedTriangles({ positions: P, indices: I, delta: D, gain: 2.4 }), zone);
+      const c12 = countFolds(foldedTriangles({ positions: P, indices: I, delta: D, gain: 1.2 }), zone);
+      worst.outside24 = Math.max(worst.outside24, c24.outside);
+      worst.total12 = Math.max(worst.total12, c12.total);
+      worst.glabella24 = Math.max(worst.glabella24, c24.inZone / c24.triangles);
+      worst.glabella12 = Math.max(worst.glabella12, c12.inZone / c12.triangles);
     }
+    // Regression guards at what the bundled heads reach (docs/heads.md; the goal is 0.5 % outside at 2.4).
+    expect(worst.outside24).toBeLessThan(FOLD_GUARD.outside24);
+    expect(worst.total12).toBeLessThan(FOLD_GUARD.total12);
+    // The forced glabella fold: Table 1 carries the inner brows past each other above a gain of ≈ 1.23.
+    expect(worst.glabella24).toBeLessThan(FOLD_GUARD.glabella24);
+    expect(worst.glabella12).toBeLessThan(FOLD_GUARD.glabella12);
   });
 
   it.each(['Left', 'Right'])(

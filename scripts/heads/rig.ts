@@ -126,8 +126,15 @@ export const LIP_COUPLING = Object.freeze({
  */
 export const CANTHUS_FADE: readonly [number, number] = [0.006, 0.016];
 
-/** Places the 18 anchors and computes their regions on the neutral head. */
-export function buildRig(head: HeadBase): Rig {
+/**
+ * Places the 18 anchors and computes their regions on the neutral head.
+ * @param regions the region parameters (default the bundled heads' `BUNDLED_REGIONS`; the fold probe
+ *   tries others)
+ */
+export function buildRig(
+  head: HeadBase,
+  regions: Readonly<Record<FeatureName, RegionSettings>> = BUNDLED_REGIONS,
+): Rig {
   const { skin, skinData } = head;
   const P = skin.positions;
   const n = skin.source.length;
@@ -237,7 +244,7 @@ export function buildRig(head: HeadBase): Rig {
     ];
   };
   const anchors = FEATURES.map((feature): Anchor => {
-    const params = BUNDLED_REGIONS[feature];
+    const params = regions[feature];
     const a = anchorVertex[feature];
     let skinWeights: Float32Array;
     let lowerTeethWeights = zeros(head.lowerTeeth.source.length);

@@ -287,7 +287,7 @@ export interface RigPivots {
   eyeRight: RigVec3;
 }
 
-/** One region's parameters (src/rig/params.ts `RegionSettings`): weight at surface distance d from the anchor = peak for d ≤ falloff·R, then peak·(1−t²)² with t = (d − falloff·R)/(R − falloff·R), 0 past R; × the lid fade (avoidLids) × the midline fade (midlineFade); then smoothed (smoothRounds). */
+/** One region's parameters (src/rig/params.ts `RegionSettings`): weight at surface distance d from the anchor = peak for d ≤ falloff·R, then peak·(1−t²)² with t = (d − falloff·R)/(R − falloff·R), 0 past R; × the lid fade (avoidLids) × the midline fade (midlineFade, centred on the midline with midlineShare); then smoothed (smoothRounds). */
 export interface RigRegionParams {
   /** How the weights are made: geodesic from these parameters; jaw-bones / lid-bones from the CC0 skin weights (bundled heads; only peak applies). Absent = geodesic. */
   kind?: "geodesic" | "jaw-bones" | "lid-bones";
@@ -303,6 +303,8 @@ export interface RigRegionParams {
   avoidLids?: boolean;
   /** Weight fades to 0 at the midline over this distance (m). */
   midlineFade?: number;
+  /** Centre the midline fade on the midline: 1/2 there, 0 from midlineFade/2 past it, so the region and its mirror partner sum to 1 across it (the inner brows). Absent = false: 0 at the midline. */
+  midlineShare?: boolean;
   /** Rounds of Laplacian smoothing of the weights with the anchor vertex pinned (src/rig/smooth.ts, step 0.5). Absent = none. */
   smoothRounds?: number;
   /** Share of the lid weight the lid fade uses (the cheeks: 0.5). Absent = 1. */

@@ -52,11 +52,15 @@ export function lidFade(lidWeight: number): number {
 
 /**
  * Factor of a region with `midlineFade`: 0 at (and across) the midline x = 0, 1 from `width` (m) on, on the
- * region's own side, so left and right regions do not push the midline skin across each other.
+ * region's own side, so left and right regions do not push the midline skin across each other. With
+ * `shared` (`midlineShare`) the fade is centred on the midline instead: 0 from `width`/2 on the other
+ * side, ½ at the midline, 1 from `width`/2 on its own side, so a region and its mirror partner sum to 1
+ * across the midline (smoothstep is odd about its centre): moves they share (both inner brows down)
+ * carry the midline skin with them, and opposed ones (both inner brows inwards) cancel there.
  * @param side +1 for a Left feature (x > 0), −1 for a Right one
  */
-export function midlineFactor(x: number, side: 1 | -1, width: number): number {
-  return smoothstep(0, width, side * x);
+export function midlineFactor(x: number, side: 1 | -1, width: number, shared = false): number {
+  return shared ? smoothstep(-width / 2, width / 2, side * x) : smoothstep(0, width, side * x);
 }
 
 /**

@@ -102,6 +102,16 @@ export class RigFormatError extends Error {
   }
 }
 
+/** `midlineShare` of a region: a boolean, kept only when true. */
+function share(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'midlineShare'> {
+  const x = r['midlineShare'];
+  if (x !== undefined && typeof x !== 'boolean')
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.midlineShare = ${JSON.stringify(x)}, expected true or false`,
+    );
+  return x === true ? { midlineShare: true } : {};
+}
+
 const isVec3 = (v: unknown): v is [number, number, number] =>
   Array.isArray(v) && v.length === 3 && v.every((x) => typeof x === 'number' && Number.isFinite(x));
 
@@ -153,6 +163,7 @@ export function importRig(json: unknown): ImportedRig {
         side,
         avoidLids: r['avoidLids'] === true,
         ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
+        ...share(r, i),
         ...smoothing(r, i),
       };
       if (e['weights'] === 'file') fromFile.add(f);
@@ -166,6 +177,7 @@ export function importRig(json: unknown): ImportedRig {
           side: SIDES.includes(r['side'] as RegionSide) ? (r['side'] as RegionSide) : 'both',
           avoidLids: r['avoidLids'] === true,
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
+          ...share(r, i),
           ...smoothing(r, i),
         };
       fromFile.add(f);

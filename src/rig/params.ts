@@ -40,6 +40,12 @@ export interface RegionSettings {
    */
   readonly midlineFade?: number;
   /**
+   * Centre the midline fade on the midline (½ there, 0 from `midlineFade`/2 past it), so the region and
+   * its mirror partner share the midline skin and sum to 1 across it (falloff.ts `midlineFactor`).
+   * Absent = false: 0 at the midline.
+   */
+  readonly midlineShare?: boolean;
+  /**
    * Rounds of Laplacian smoothing of the weights with the anchor pinned (src/rig/smooth.ts, step
    * {@link SMOOTH_STEP}), so the skin between a strongly moved anchor and the region's edge stretches
    * evenly instead of folding where the falloff or a fade is steep. Absent = none.
@@ -95,16 +101,26 @@ const lid = (side: 'upper' | 'lower'): RegionSettings => ({
  * Smoothing of the bundled regions ({@link RegionSettings.smoothRounds}; rounds count mesh edges, hm08's
  * ≈ 2–4 mm on the face): 60 for the jaw, lips and outer brows; 10 for the cheeks, which also fade over
  * the lower lid by half its weight, so the lid's skin below the margin yields to the cheek raise as a
- * real lower lid does. None for the lip corners (their anchor is the region's sharpest point; smoothing
- * pinches the skin around it), the nostrils (their plateau carries the upper lip up with the nose), the
- * inner brows and the lids (smoothed, they fold less but anger and sadness read less well to the
- * machine observer). See docs/heads.md.
+ * real lower lid does; 60 for the inner brows. None for the lip corners (their anchor is the region's
+ * sharpest point; smoothing pinches the skin around it), the nostrils (their plateau carries the upper lip
+ * up with the nose) and the lids (smoothed, they fold less but sadness reads less well to the machine
+ * observer). See docs/heads.md.
  */
 const smoothed = (r: RegionSettings, smoothRounds: number, lidFadeScale?: number): RegionSettings => ({
   ...r,
   smoothRounds,
   ...(lidFadeScale !== undefined ? { lidFadeScale } : {}),
 });
+
+/**
+ * The inner brows: 3 cm, peak 1 (the anchor moves exactly its Table 1 vector), sharing the midline with
+ * their mirror partner over 24 mm (`midlineShare`: ½ each on the midline, so both brows lowered carry
+ * the glabella down with them and both drawn in cancel there), smoothed 60 rounds. At high gains Table 1
+ * carries the two anchors past each other (angry, disgusted: 31 mm inwards from 16 mm off the midline at
+ * 2.4); the small radius and the smoothing keep the skin that crosses to a tight knot between the brows
+ * (src/rig/folds.ts `glabellaZone` counts that forced fold apart). See docs/heads.md.
+ */
+const innerBrow: RegionSettings = { ...bundled(0.03, 1, 'upper', 0.024), midlineShare: true };
 
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
@@ -122,8 +138,8 @@ export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Ob
   LidLowerRight: lid('lower'),
   LidUpperLeft: lid('upper'),
   LidUpperRight: lid('upper'),
-  BrowInnerLeft: bundled(0.04, 0.55, 'upper', 0.016),
-  BrowInnerRight: bundled(0.04, 0.55, 'upper', 0.016),
+  BrowInnerLeft: smoothed(innerBrow, 60),
+  BrowInnerRight: smoothed(innerBrow, 60),
   BrowOuterLeft: smoothed(bundled(0.045, 1, 'upper'), 60),
   BrowOuterRight: smoothed(bundled(0.045, 1, 'upper'), 60),
 });
@@ -194,6 +210,7 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     side: r.side,
     avoidLids: r.avoidLids,
     ...(r.midlineFade !== undefined ? { midlineFade: r.midlineFade } : {}),
+    ...(r.midlineShare ? { midlineShare: true } : {}),
     ...(r.smoothRounds ? { smoothRounds: r.smoothRounds } : {}),
     ...(r.lidFadeScale !== undefined ? { lidFadeScale: r.lidFadeScale } : {}),
   };

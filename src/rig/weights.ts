@@ -77,7 +77,10 @@ export function geodesicWeights(
     const w = falloffWeight(dist, region);
     if (w === 0) return 0;
     const f = fade ? lidFade(fade(v)) : 1;
-    const m = mid !== undefined ? midlineFactor(positions[3 * v]! - midlineX, side, mid) : 1;
+    const m =
+      mid !== undefined
+        ? midlineFactor(positions[3 * v]! - midlineX, side, mid, region.midlineShare === true)
+        : 1;
     return cleanWeight(w * f * m);
   });
 }
