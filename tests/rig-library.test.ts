@@ -105,6 +105,32 @@ describe('geodesicWeights (the one region formula)', () => {
     for (let v = 0; v < n; v++) if (P[3 * v]! <= 0) expect(w[v]).toBe(0);
   });
 
+  it('lidRamp ramps the weight linearly from the anchor to the skin the lid fade zeroes', () => {
+    // A lid band at y ≥ 0.01 (lid weight 1), an anchor 24 mm below it: on the column through the anchor
+    // the weight is min(falloff, d_lid / (d_anchor + d_lid)), linear towards the lid.
+    const lid = (v: number) => (P[3 * v + 1]! >= 0.01 ? 1 : 0);
+    const seed = nearestVertex(mesh, [0.03, -0.014, 0]);
+    const region: RegionSettings = { radius: 0.045, peak: 1, falloff: 0, side: 'both', avoidLids: true };
+    const plain = geodesicWeights(P, mesh.adjacency, seed, () => true, region, 1, lid);
+    const ramp = geodesicWeights(P, mesh.adjacency, seed, () => true, { ...region, lidRamp: true }, 1, lid);
+    expect(ramp[seed]).toBe(1);
+    let checked = 0;
+    for (let v = 0; v < n; v++) {
+      if (Math.abs(P[3 * v]! - P[3 * seed]!) > 1e-9) continue;
+      const y = P[3 * v + 1]!;
+      expect(ramp[v]!).toBeLessThanOrEqual(plain[v]! + 1e-7);
+      if (y > P[3 * seed + 1]! && y < 0.01) {
+        const da = y - P[3 * seed + 1]!,
+          dl = 0.01 - y;
+        const want = Math.min(plain[v]!, dl / (da + dl));
+        expect(ramp[v]!, `y=${y}`).toBeCloseTo(want < WEIGHT_EPSILON ? 0 : want, 5);
+        checked++;
+      }
+      if (y >= 0.01) expect(ramp[v]).toBe(0);
+    }
+    expect(checked).toBeGreaterThan(8);
+  });
+
   it('gives the editor the weights the heads build gets for the same anchors and parameters', () => {
     const a = anchors();
     const regions = { ...DEFAULT_REGIONS } as Record<FeatureName, RegionSettings>;
@@ -178,14 +204,27 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(rig.regions.CheekLeft.falloff).toBe(0);
   });
 
-  it('gives the editor the bundled smoothing: defaults, and read back from a bundled rig (importRig)', () => {
-    expect(DEFAULT_REGIONS.CheekLeft.smoothRounds).toBe(10);
-    expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBe(0.5);
+  it('gives the editor the bundled smoothing and lid ramp: defaults, and read back from a bundled rig (importRig)', () => {
+    expect(DEFAULT_REGIONS.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
+    expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBeUndefined();
+    expect(DEFAULT_REGIONS.LidUpperLeft.smoothRounds).toBe(10);
     expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
-    expect(rig.regions.CheekLeft.smoothRounds).toBe(10);
-    expect(rig.regions.CheekLeft.lidFadeScale).toBe(0.5);
+    expect(rig.regions.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
     expect(rig.regions.BrowOuterLeft.smoothRounds).toBe(60);
+    expect(rig.regions.BrowOuterLeft.lidRamp).toBeUndefined();
+    expect(() =>
+      importRig({
+        ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
+        anchors: [
+          {
+            feature: 'Jaw',
+            position: [0, 0, 0],
+            region: { kind: 'geodesic', radius: 0.01, peak: 1, lidRamp: 1 },
+          },
+        ],
+      }),
+    ).toThrow(/lidRamp = 1, expected true or false/);
     expect(() =>
       importRig({
         ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),

@@ -44,6 +44,7 @@ function regionJson(a: Anchor, p: RegionSettings, head: HeadBase, onOuter: (v: n
     ...(geodesic ? { radius: p.radius, side: p.side, avoidLids: p.avoidLids } : {}),
     ...(geodesic && p.midlineFade !== undefined ? { midlineFade: p.midlineFade } : {}),
     ...(geodesic && p.midlineShare ? { midlineShare: true } : {}),
+    ...(geodesic && p.lidRamp ? { lidRamp: true } : {}),
     ...(geodesic && p.falloff > 0 ? { falloff: p.falloff } : {}),
     ...(p.smoothRounds ? { smoothRounds: p.smoothRounds } : {}),
     ...(geodesic && p.lidFadeScale !== undefined ? { lidFadeScale: p.lidFadeScale } : {}),

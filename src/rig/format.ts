@@ -102,14 +102,19 @@ export class RigFormatError extends Error {
   }
 }
 
-/** `midlineShare` of a region: a boolean, kept only when true. */
-function share(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'midlineShare'> {
-  const x = r['midlineShare'];
-  if (x !== undefined && typeof x !== 'boolean')
-    throw new RigFormatError(
-      `rig JSON: anchors[${i}].region.midlineShare = ${JSON.stringify(x)}, expected true or false`,
-    );
-  return x === true ? { midlineShare: true } : {};
+/** A region's `midlineShare` and `lidRamp`: booleans, kept only when true. */
+function share(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'midlineShare' | 'lidRamp'> {
+  for (const k of ['midlineShare', 'lidRamp']) {
+    const x = r[k];
+    if (x !== undefined && typeof x !== 'boolean')
+      throw new RigFormatError(
+        `rig JSON: anchors[${i}].region.${k} = ${JSON.stringify(x)}, expected true or false`,
+      );
+  }
+  return {
+    ...(r['midlineShare'] === true ? { midlineShare: true } : {}),
+    ...(r['lidRamp'] === true ? { lidRamp: true } : {}),
+  };
 }
 
 const isVec3 = (v: unknown): v is [number, number, number] =>

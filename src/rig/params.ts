@@ -51,6 +51,12 @@ export interface RegionSettings {
    * evenly instead of folding where the falloff or a fade is steep. Absent = none.
    */
   readonly smoothRounds?: number;
+  /**
+   * Ramp the weight linearly from the anchor to the lids (× d_lid / (d_anchor + d_lid) where smaller than
+   * the falloff; d_lid the surface distance to the skin the lid fade zeroes), so a region that moves far
+   * towards the lids (the cheeks in joy) compresses the skin between them evenly. Absent = false.
+   */
+  readonly lidRamp?: boolean;
   /** The share of the lid weight the lid fade uses, (0, 1] (the cheeks yield less to the lower lid). Absent = 1. */
   readonly lidFadeScale?: number;
 }
@@ -122,6 +128,13 @@ const smoothed = (r: RegionSettings, smoothRounds: number, lidFadeScale?: number
  */
 const innerBrow: RegionSettings = { ...bundled(0.03, 1, 'upper', 0.024), midlineShare: true };
 
+/**
+ * The cheeks: 45 mm, peak 1, ramped linearly from the anchor to the lower lid (`lidRamp`), so joy's 26 mm
+ * raise squeezes the skin between the cheek anchor and the lid margin evenly instead of folding it below
+ * the lid; smoothed 10 rounds.
+ */
+const cheek: RegionSettings = { ...bundled(0.045, 1, 'upper'), lidRamp: true };
+
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
   Jaw: smoothed(jaw, 60),
@@ -132,12 +145,12 @@ export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Ob
   LipUpperRight: smoothed(bundled(0.02, 1, 'upper'), 60),
   LipCornerLeft: bundled(0.042, 1, 'both'),
   LipCornerRight: bundled(0.042, 1, 'both'),
-  CheekLeft: smoothed(bundled(0.045, 1, 'upper'), 10, 0.5),
-  CheekRight: smoothed(bundled(0.045, 1, 'upper'), 10, 0.5),
+  CheekLeft: smoothed(cheek, 10),
+  CheekRight: smoothed(cheek, 10),
   LidLowerLeft: lid('lower'),
   LidLowerRight: lid('lower'),
-  LidUpperLeft: lid('upper'),
-  LidUpperRight: lid('upper'),
+  LidUpperLeft: smoothed(lid('upper'), 10),
+  LidUpperRight: smoothed(lid('upper'), 10),
   BrowInnerLeft: smoothed(innerBrow, 60),
   BrowInnerRight: smoothed(innerBrow, 60),
   BrowOuterLeft: smoothed(bundled(0.045, 1, 'upper'), 60),
@@ -211,6 +224,7 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     avoidLids: r.avoidLids,
     ...(r.midlineFade !== undefined ? { midlineFade: r.midlineFade } : {}),
     ...(r.midlineShare ? { midlineShare: true } : {}),
+    ...(r.lidRamp ? { lidRamp: true } : {}),
     ...(r.smoothRounds ? { smoothRounds: r.smoothRounds } : {}),
     ...(r.lidFadeScale !== undefined ? { lidFadeScale: r.lidFadeScale } : {}),
   };

@@ -73,9 +73,21 @@ export function geodesicWeights(
   const d = surfaceDistance(positions, adj, [seed], allowed, region.radius);
   const fade = region.avoidLids ? lidWeight : null;
   const mid = region.midlineFade;
+  // lidRamp: the distance to the skin the lid fade zeroes, for a linear ramp from the anchor to it.
+  let toLids: Float64Array | null = null;
+  if (region.lidRamp && fade) {
+    const n = d.length;
+    const seeds: number[] = [];
+    for (let v = 0; v < n; v++) if (d[v]! < region.radius && lidFade(fade(v)) === 0) seeds.push(v);
+    if (seeds.length) toLids = surfaceDistance(positions, adj, seeds, allowed, 2 * region.radius);
+  }
   return Float32Array.from(d, (dist, v) => {
-    const w = falloffWeight(dist, region);
+    let w = falloffWeight(dist, region);
     if (w === 0) return 0;
+    if (toLids) {
+      const m = toLids[v]!;
+      if (Number.isFinite(m)) w = Math.min(w, m / (m + dist));
+    }
     const f = fade ? lidFade(fade(v)) : 1;
     const m =
       mid !== undefined
