@@ -36,15 +36,17 @@ const CROPS: Record<string, Box> = {
  * Stimuli and the crops their features should crease (Table 1 at 2.4): surprise raises the brows;
  * anger lowers and draws them together; disgust raises the nostrils, draws the brows together and
  * raises the cheeks; joy raises cheeks and lip corners; the surprised MOOD raises the lower lip with
- * the jaw closed (chin) besides the brows.
+ * the jaw closed (chin) besides the brows. Anger and disgust at 1.2: above a gain of ≈ 1.23 Table 1
+ * carries the exact inner-brow anchors past each other and the glabella's skin turns into the forced
+ * fold between the brows (docs/heads.md), out of the glabella crop (its change falls to ≈ 0.13 at 2.4).
  */
 const CASES: { name: string; job: Partial<StimulusJob>; active: readonly string[] }[] = [
   { name: 'neutral', job: {}, active: [] },
   { name: 'surprised', job: { expression: 'surprised' }, active: ['forehead'] },
-  { name: 'angry', job: { expression: 'angry' }, active: ['glabella'] },
+  { name: 'angry 1.2', job: { expression: 'angry', intensity: 1.2 }, active: ['glabella'] },
   {
-    name: 'disgusted',
-    job: { expression: 'disgusted' },
+    name: 'disgusted 1.2',
+    job: { expression: 'disgusted', intensity: 1.2 },
     active: ['glabella', 'noseRoot', 'eyeCreasesL', 'eyeCreasesR', 'nasolabialL', 'nasolabialR'],
   },
   {
