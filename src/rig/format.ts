@@ -102,6 +102,21 @@ export class RigFormatError extends Error {
   }
 }
 
+/** A region's `midlineShare` and `lidRamp`: booleans, kept only when true. */
+function share(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'midlineShare' | 'lidRamp'> {
+  for (const k of ['midlineShare', 'lidRamp']) {
+    const x = r[k];
+    if (x !== undefined && typeof x !== 'boolean')
+      throw new RigFormatError(
+        `rig JSON: anchors[${i}].region.${k} = ${JSON.stringify(x)}, expected true or false`,
+      );
+  }
+  return {
+    ...(r['midlineShare'] === true ? { midlineShare: true } : {}),
+    ...(r['lidRamp'] === true ? { lidRamp: true } : {}),
+  };
+}
+
 const isVec3 = (v: unknown): v is [number, number, number] =>
   Array.isArray(v) && v.length === 3 && v.every((x) => typeof x === 'number' && Number.isFinite(x));
 
@@ -153,6 +168,7 @@ export function importRig(json: unknown): ImportedRig {
         side,
         avoidLids: r['avoidLids'] === true,
         ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
+        ...share(r, i),
         ...smoothing(r, i),
       };
       if (e['weights'] === 'file') fromFile.add(f);
@@ -166,6 +182,7 @@ export function importRig(json: unknown): ImportedRig {
           side: SIDES.includes(r['side'] as RegionSide) ? (r['side'] as RegionSide) : 'both',
           avoidLids: r['avoidLids'] === true,
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
+          ...share(r, i),
           ...smoothing(r, i),
         };
       fromFile.add(f);
