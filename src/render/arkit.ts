@@ -1,0 +1,119 @@
+/**
+ * The 52 ARKit blendshape names and the per-frame half of the ARKit retargeting: a fitted linear map
+ * (src/rig/retarget.ts solves it once per avatar) turns the engine's 54 feature displacements into
+ * ARKit weights with one small matrix–vector product. Pure data and maths: no three.js here.
+ */
+import { FIELD_LENGTH, type FeatureField } from '../engine/index.js';
+
+/** Apple ARKit's 52 face blendshape names (`ARFaceAnchor.BlendShapeLocation`), in Apple's grouping. */
+export const ARKIT_SHAPES: readonly string[] = Object.freeze([
+  'eyeBlinkLeft',
+  'eyeLookDownLeft',
+  'eyeLookInLeft',
+  'eyeLookOutLeft',
+  'eyeLookUpLeft',
+  'eyeSquintLeft',
+  'eyeWideLeft',
+  'eyeBlinkRight',
+  'eyeLookDownRight',
+  'eyeLookInRight',
+  'eyeLookOutRight',
+  'eyeLookUpRight',
+  'eyeSquintRight',
+  'eyeWideRight',
+  'jawForward',
+  'jawLeft',
+  'jawRight',
+  'jawOpen',
+  'mouthClose',
+  'mouthFunnel',
+  'mouthPucker',
+  'mouthLeft',
+  'mouthRight',
+  'mouthSmileLeft',
+  'mouthSmileRight',
+  'mouthFrownLeft',
+  'mouthFrownRight',
+  'mouthDimpleLeft',
+  'mouthDimpleRight',
+  'mouthStretchLeft',
+  'mouthStretchRight',
+  'mouthRollLower',
+  'mouthRollUpper',
+  'mouthShrugLower',
+  'mouthShrugUpper',
+  'mouthPressLeft',
+  'mouthPressRight',
+  'mouthLowerDownLeft',
+  'mouthLowerDownRight',
+  'mouthUpperUpLeft',
+  'mouthUpperUpRight',
+  'browDownLeft',
+  'browDownRight',
+  'browInnerUp',
+  'browOuterUpLeft',
+  'browOuterUpRight',
+  'cheekPuff',
+  'cheekSquintLeft',
+  'cheekSquintRight',
+  'noseSneerLeft',
+  'noseSneerRight',
+  'tongueOut',
+]);
+
+/**
+ * Shapes the retargeting never drives: the eyes' gaze and the blink belong to the idle layer
+ * (`applyIdle`), and no Table 1 feature is the tongue.
+ */
+export const ARKIT_IDLE_SHAPES: readonly string[] = Object.freeze([
+  'eyeBlinkLeft',
+  'eyeBlinkRight',
+  'eyeLookDownLeft',
+  'eyeLookInLeft',
+  'eyeLookOutLeft',
+  'eyeLookUpLeft',
+  'eyeLookDownRight',
+  'eyeLookInRight',
+  'eyeLookOutRight',
+  'eyeLookUpRight',
+  'tongueOut',
+]);
+
+const ARKIT_LOWER = new Map(ARKIT_SHAPES.map((n) => [n.toLowerCase(), n]));
+
+/**
+ * The ARKit name a morph target name stands for, or undefined. Accepts the exporters' usual
+ * spellings: exact, any case, and with a prefix such as `blendShape1.` or `ARKit_`
+ * (e.g. `blendShape1.mouthSmileLeft`, `MouthSmileLeft`).
+ */
+export function arkitName(targetName: string): string | undefined {
+  const bare = targetName.replace(/^.*[.:|]/, '').replace(/^arkit_/i, '');
+  return ARKIT_LOWER.get(bare.toLowerCase());
+}
+
+/** A fitted map from the 54 feature displacements to ARKit weights (see src/rig/retarget.ts). */
+export interface ArkitMap {
+  /** The shapes the map drives, in row order. */
+  readonly shapes: readonly string[];
+  /** `shapes.length` × 54, row-major: weight per metre of each feature component (Table 1 frame). */
+  readonly matrix: Float64Array;
+}
+
+/**
+ * Per frame: `out[k] = clamp(Σⱼ matrix[k][j] · field[j], 0, 1)` for each shape k. No allocation.
+ * @param out one weight per `map.shapes` entry (written)
+ */
+export function applyArkitMap(
+  map: ArkitMap,
+  field: FeatureField | ArrayLike<number>,
+  out: Float64Array | number[],
+): void {
+  const m = map.matrix;
+  const n = map.shapes.length;
+  for (let k = 0; k < n; k++) {
+    let s = 0;
+    const row = k * FIELD_LENGTH;
+    for (let j = 0; j < FIELD_LENGTH; j++) s += m[row + j]! * (field[j] ?? 0);
+    out[k] = s < 0 ? 0 : s > 1 ? 1 : s;
+  }
+}
