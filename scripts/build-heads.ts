@@ -7,6 +7,7 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
+import { AVATAR_FILE, buildArkitAvatar } from './heads/arkit-avatar.js';
 import { HEADS, buildHead } from './heads/head.js';
 import { ENGINE_EXPRESSIONS } from './heads/targets.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
@@ -16,6 +17,7 @@ async function main(): Promise<void> {
     options: {
       out: { type: 'string', default: 'public/heads' },
       cache: { type: 'string', default: '.cache/anny' },
+      avatars: { type: 'string', default: 'public/avatars' },
     },
   });
   const outDir = values.out;
@@ -28,6 +30,26 @@ async function main(): Promise<void> {
     writeFileSync(join(outDir, `${spec.name}.rig.json`), JSON.stringify(rig, null, 2) + '\n');
     console.log(`${spec.name}: ${(glb.length / 1024).toFixed(0)} KiB`);
   }
+  // The CC0 full-body ARKit avatar (docs/avatars.md), in its own folder.
+  mkdirSync(values.avatars, { recursive: true });
+  for (const [file, bytes] of Object.entries(await buildArkitAvatarFiles(files, values.cache))) {
+    writeFileSync(join(values.avatars, file), bytes);
+    console.log(`${file}: ${(bytes.length / 1024).toFixed(0)} KiB`);
+  }
+}
+
+/** The avatar's files by name: the glb, its meshopt-compressed twin and the fitted map. */
+async function buildArkitAvatarFiles(
+  files: Parameters<typeof buildArkitAvatar>[0],
+  cache: string,
+): Promise<Record<string, Uint8Array | string>> {
+  const a = await buildArkitAvatar(files, cache);
+  const base = AVATAR_FILE.replace(/\.glb$/, '');
+  return {
+    [AVATAR_FILE]: a.glb,
+    [`${base}.meshopt.glb`]: a.meshopt,
+    [`${base}.map.json`]: JSON.stringify(a.map, null, 2) + '\n',
+  };
 }
 
 main().catch((e: unknown) => {

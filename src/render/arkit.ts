@@ -117,3 +117,32 @@ export function applyArkitMap(
     out[k] = s < 0 ? 0 : s > 1 ? 1 : s;
   }
 }
+
+/** The `format` of a map file written by `npm run retarget` (src/rig/arkit-fit.ts `arkitMapJson`). */
+export const ARKIT_MAP_FORMAT = 'emoface-arkit-map/1';
+
+/**
+ * Reads a map file (or the `extras.emoface.arkitMap` of an avatar).
+ * @throws Error naming the first bad field and what is allowed
+ */
+export function parseArkitMap(json: unknown): ArkitMap {
+  const o = json as { format?: unknown; shapes?: unknown; matrix?: unknown };
+  if (typeof json !== 'object' || json === null || o.format !== ARKIT_MAP_FORMAT)
+    throw new Error(`ARKit map: format must be "${ARKIT_MAP_FORMAT}", got ${JSON.stringify(o?.format)}`);
+  if (!Array.isArray(o.shapes) || !o.shapes.every((s) => typeof s === 'string' && arkitName(s) === s))
+    throw new Error('ARKit map: shapes must be an array of ARKit shape names (e.g. "mouthSmileLeft")');
+  const shapes = o.shapes as string[];
+  if (!Array.isArray(o.matrix) || o.matrix.length !== shapes.length)
+    throw new Error(`ARKit map: matrix must have one row per shape (${shapes.length})`);
+  const matrix = new Float64Array(shapes.length * FIELD_LENGTH);
+  (o.matrix as unknown[]).forEach((row, k) => {
+    if (
+      !Array.isArray(row) ||
+      row.length !== FIELD_LENGTH ||
+      !row.every((x) => typeof x === 'number' && Number.isFinite(x))
+    )
+      throw new Error(`ARKit map: matrix row ${k} (${shapes[k]}) must be ${FIELD_LENGTH} finite numbers`);
+    matrix.set(row as number[], k * FIELD_LENGTH);
+  });
+  return { shapes, matrix };
+}
