@@ -2,8 +2,21 @@
  * Writing engine output into a {@link HeadRig}: feature displacements → basis influences, idle → blink,
  * gaze and head pose. Hot path: no allocation.
  */
-import type { FeatureField } from '../engine/index.js';
+import { Euler } from 'three';
+import { blend, type FeatureField } from '../engine/index.js';
+import { applyArkitMap } from './arkit.js';
+import { poseArkitHead, type ArkitBinding } from './arkit-head.js';
 import type { HeadRig } from './head.js';
+
+/** ARKit avatars: the map's weights written into every mesh that has the shape. */
+function writeArkit(a: ArkitBinding, field: FeatureField | ArrayLike<number>): void {
+  applyArkitMap(a.map, field, a.weights);
+  for (const m of a.meshes)
+    for (let k = 0; k < a.weights.length; k++) {
+      const i = m.index[k]!;
+      if (i >= 0) m.influences[i] = a.weights[k]!;
+    }
+}
 
 /**
  * Writes the 54 basis influences from a field of feature displacements.
@@ -14,6 +27,10 @@ import type { HeadRig } from './head.js';
  * is the displacement in metres. The same field sets the skin's expression wrinkles (`head.skin`).
  */
 export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | ArrayLike<number>): void {
+  if (head.arkit) {
+    writeArkit(head.arkit, field);
+    return;
+  }
   const inf = head.influences;
   const idx = head.basisIndex;
   for (let f = 0; f < 18; f++) {
@@ -34,6 +51,11 @@ export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | A
  * @throws Error naming an unknown expression id
  */
 export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<string, number>>): void {
+  if (head.arkit) {
+    // An ARKit avatar has no baked expression targets: the same weights through the blender and the map.
+    writeArkit(head.arkit, blend(weights));
+    return;
+  }
   for (const [, i] of head.expressionIndex) head.influences[i] = 0;
   for (const id in weights) {
     const i = head.expressionIndex.get(id);
@@ -44,6 +66,7 @@ export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<s
 }
 
 const NO_FIELD: readonly number[] = [];
+const _gaze = new Euler();
 
 /** Idle state as plain numbers (radians, renderer frame), matching the engine's `IdleState`. */
 export interface IdleInput {
@@ -64,6 +87,23 @@ export interface IdleInput {
 /** Applies blink (clamped to 0…1), gaze (both eyes) and head pose (Euler order YXZ: yaw, then pitch, then roll). */
 export function applyIdle(head: HeadRig, idle: IdleInput): void {
   const b = Math.min(1, Math.max(0, idle.blink));
+  if (head.arkit) {
+    for (const m of head.arkit.meshes) {
+      if (m.blink.left >= 0) m.influences[m.blink.left] = b;
+      if (m.blink.right >= 0) m.influences[m.blink.right] = b;
+    }
+    const r = head.arkit.eyeRest;
+    head.eyes.left.quaternion
+      .setFromEuler(_gaze.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ'))
+      .premultiply(r.left);
+    head.eyes.right.quaternion
+      .setFromEuler(_gaze.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ'))
+      .premultiply(r.right);
+    if (head.arkit.poseBones.length > 0)
+      poseArkitHead(head.arkit, idle.headPitch, idle.headYaw, idle.headRoll);
+    else head.root.rotation.set(idle.headPitch, idle.headYaw, idle.headRoll, 'YXZ');
+    return;
+  }
   head.influences[head.blinkIndex.left] = b;
   head.influences[head.blinkIndex.right] = b;
   head.eyes.left.rotation.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ');
@@ -73,6 +113,14 @@ export function applyIdle(head: HeadRig, idle: IdleInput): void {
 
 /** Sets every influence and wrinkle to 0 and the eyes and head to rest. */
 export function resetHead(head: HeadRig): void {
+  if (head.arkit) {
+    for (const m of head.arkit.meshes) m.influences.fill(0);
+    head.eyes.left.quaternion.copy(head.arkit.eyeRest.left);
+    head.eyes.right.quaternion.copy(head.arkit.eyeRest.right);
+    poseArkitHead(head.arkit, 0, 0, 0);
+    head.root.rotation.set(0, 0, 0);
+    return;
+  }
   head.influences.fill(0);
   head.skin?.update(NO_FIELD);
   head.eyes.left.rotation.set(0, 0, 0);

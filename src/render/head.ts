@@ -3,6 +3,8 @@
  */
 import { Group, Mesh, Object3D, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { bindArkitHead, sceneArkitShapes, type ArkitBinding } from './arkit-head.js';
 import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
 
@@ -38,6 +40,14 @@ export interface HeadRig {
   readonly targetNames: readonly string[];
   /** The skin's detail and expression wrinkles (absent for heads without skin textures); see skin.ts. */
   readonly skin?: SkinShading;
+  /** Present for ARKit avatars (arkit-head.ts): the fitted map and the bones it turns; the basis indices are then unused. */
+  readonly arkit?: ArkitBinding;
+}
+
+/** Options of {@link loadHead}. */
+export interface LoadHeadOptions {
+  /** For an ARKit avatar: its fitted map (the JSON `npm run retarget` writes). Default: the one in the file. */
+  readonly arkitMap?: unknown;
 }
 
 /** Thrown when a head file is malformed or lacks a required target. */
@@ -64,14 +74,24 @@ function vec(value: unknown, what: string): Vector3 {
  * @param source URL of a `.glb`, or its bytes
  * @throws {HeadFormatError} naming the missing node or target, or when the file cannot be parsed
  */
-export async function loadHead(source: string | ArrayBuffer): Promise<HeadRig> {
-  const loader = new GLTFLoader();
+export async function loadHead(
+  source: string | ArrayBuffer,
+  options: LoadHeadOptions = {},
+): Promise<HeadRig> {
+  const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
   let gltf;
   try {
     gltf = typeof source === 'string' ? await loader.loadAsync(source) : await loader.parseAsync(source, '');
   } catch (e) {
     const where = typeof source === 'string' ? source : `${source.byteLength}-byte buffer`;
     throw new HeadFormatError(`cannot read head ${where}: ${e instanceof Error ? e.message : String(e)}`);
+  }
+  // Not an emoface head: an ARKit avatar, or a clear one-line error naming what is missing.
+  if (!gltf.scene.getObjectByName(NODE_NAMES.face)) {
+    if (sceneArkitShapes(gltf.scene).size > 0) return bindArkitHead(gltf.scene, options.arkitMap);
+    throw new HeadFormatError(
+      'head file has neither an emoface rig (a "Face" mesh with the Table 1 targets) nor ARKit blendshapes (jawOpen, mouthSmileLeft, …): rig it in the rig editor (rig.html)',
+    );
   }
   const rig = bindHead(gltf.scene);
   const extras = (rig.root.getObjectByName(NODE_NAMES.head)?.userData as { emoface?: { skin?: unknown } })

@@ -1,0 +1,146 @@
+/**
+ * The CC0 ARKit avatar (public/avatars/mh-arkit.glb) through the render command in real Chromium: the
+ * fitted map moves its face, the meshopt twin renders identically, the camera presets frame its face as
+ * they frame the bundled heads, and bad files get one line naming what is missing.
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { Document, Logger, NodeIO } from '@gltf-transform/core';
+import { PNG } from 'pngjs';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
+import { resolveHeadFile } from '../../src/cli/render-batch.js';
+import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
+
+const avatar = 'public/avatars/mh-arkit.glb';
+const meshopt = 'public/avatars/mh-arkit.meshopt.glb';
+const male = resolveHeadFile('male');
+const dir = mkdtempSync(join(tmpdir(), 'emoface-avatar-'));
+const io = new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR));
+
+let session: RenderSession;
+beforeAll(async () => {
+  session = await openRenderSession([avatar, meshopt, male]);
+}, 180_000);
+afterAll(async () => session?.close());
+
+const decode = (b: Buffer) => PNG.sync.read(b);
+const shot = async (file: string, over: Partial<StimulusJob> = {}) =>
+  decode(await session.render({ ...defaultJob(), size: 256, idle: false, ...over }, file));
+
+/** Mean absolute channel difference inside a box of fractions. */
+function diff(a: PNG, b: PNG, box = { x0: 0, y0: 0, x1: 1, y1: 1 }): number {
+  let s = 0,
+    n = 0;
+  for (let y = Math.floor(box.y0 * a.height); y < Math.ceil(box.y1 * a.height); y++)
+    for (let x = Math.floor(box.x0 * a.width); x < Math.ceil(box.x1 * a.width); x++) {
+      const i = 4 * (y * a.width + x);
+      for (let k = 0; k < 3; k++) s += Math.abs(a.data[i + k]! - b.data[i + k]!);
+      n += 3;
+    }
+  return s / n;
+}
+
+/** First row (from the top) that is not background: the top of the head. */
+function topRow(img: PNG): number {
+  for (let y = 0; y < img.height; y++)
+    for (let x = 0; x < img.width; x++) {
+      const i = 4 * (y * img.width + x);
+      if (
+        Math.abs(img.data[i]! - 0x80) +
+          Math.abs(img.data[i + 1]! - 0x80) +
+          Math.abs(img.data[i + 2]! - 0x80) >
+        12
+      )
+        return y;
+    }
+  return img.height;
+}
+
+const MOUTH = { x0: 0.3, y0: 0.5, x1: 0.7, y1: 0.75 };
+const BROWS = { x0: 0.25, y0: 0.25, x1: 0.75, y1: 0.42 };
+
+describe('an ARKit avatar in the render command', () => {
+  it(
+    'moves its face by the fitted map: joy changes the mouth, angry the brows',
+    { timeout: 120_000 },
+    async () => {
+      const neutral = await shot(avatar, { expression: null });
+      const joy = await shot(avatar, { expression: 'joy', intensity: 2.4 });
+      const angry = await shot(avatar, { expression: 'angry', intensity: 2.4 });
+      expect(diff(neutral, joy, MOUTH)).toBeGreaterThan(3);
+      expect(diff(neutral, angry, BROWS)).toBeGreaterThan(1);
+      // Outside the face (the shoulders at the bottom corners) nothing moves.
+      expect(diff(neutral, joy, { x0: 0, y0: 0.9, x1: 0.15, y1: 1 })).toBeLessThan(0.5);
+    },
+  );
+
+  it('renders the meshopt-compressed twin identically', { timeout: 120_000 }, async () => {
+    const a = await shot(avatar, { expression: 'surprised', intensity: 1.2 });
+    const b = await shot(meshopt, { expression: 'surprised', intensity: 1.2 });
+    expect(diff(a, b)).toBeLessThan(0.5);
+  });
+
+  it(
+    'frames the face as for the bundled heads: eyes at the same height, 3 m smaller than 1 m',
+    { timeout: 120_000 },
+    async () => {
+      const a1 = await shot(avatar, { expression: null });
+      const m1 = await shot(male, { expression: null });
+      // Same camera target relative to the eyes, similar-sized heads: the tops of the heads within 4 % of the image.
+      expect(Math.abs(topRow(a1) - topRow(m1)) / 256).toBeLessThan(0.04);
+      const a3 = await shot(avatar, { expression: null, distance: 3 });
+      expect(topRow(a3)).toBeGreaterThan(topRow(a1) + 40);
+      const lateral = await shot(avatar, { expression: null, yaw: 90, view: 'lateral' });
+      expect(diff(a1, lateral)).toBeGreaterThan(5);
+    },
+  );
+});
+
+describe('bad avatar files', () => {
+  const run = (head: string) =>
+    spawnSync('npx', ['tsx', 'src/cli/render.ts', '--head', head, '--out', join(dir, 'x.png')], {
+      encoding: 'utf8',
+      timeout: 120_000,
+    });
+
+  it(
+    'a file with no face: one line that says what is missing and names the rig editor',
+    { timeout: 150_000 },
+    async () => {
+      const doc = new Document();
+      const buf = doc.createBuffer();
+      const prim = doc.createPrimitive().setAttribute(
+        'POSITION',
+        doc
+          .createAccessor()
+          .setType('VEC3')
+          .setArray(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]))
+          .setBuffer(buf),
+      );
+      doc.createScene().addChild(doc.createNode('Box').setMesh(doc.createMesh('Box').addPrimitive(prim)));
+      const file = join(dir, 'box.glb');
+      writeFileSync(file, await io.writeBinary(doc));
+      const r = run(file);
+      expect(r.status).not.toBe(0);
+      const lines = r.stderr
+        .trim()
+        .split('\n')
+        .filter((l) => /neither/.test(l));
+      expect(lines.length).toBe(1);
+      expect(lines[0]).toMatch(/neither an emoface rig .* nor ARKit blendshapes .* rig editor/);
+    },
+  );
+
+  it('ARKit shapes but no fitted map: names npm run retarget', { timeout: 150_000 }, async () => {
+    const doc = await io.readBinary(new Uint8Array(readFileSync(avatar)));
+    for (const n of doc.getRoot().listNodes()) n.setExtras({});
+    const file = join(dir, 'nomap.glb');
+    writeFileSync(file, await io.writeBinary(doc));
+    const r = run(file);
+    expect(r.status).not.toBe(0);
+    expect(r.stderr).toMatch(/ARKit blendshapes but no fitted map: run `npm run -s retarget/);
+  });
+});
