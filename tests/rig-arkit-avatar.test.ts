@@ -18,14 +18,21 @@ const cached = existsSync(`.cache/anny/${WHEEL.name}`);
 describe.skipIf(!cached)('the ARKit avatar fixture', () => {
   const built = (async () => buildArkitAvatar(readSourceFiles(loadWheel('.cache/anny')), '.cache/anny'))();
 
-  it('rebuilds byte-identical glb, meshopt glb and map', { timeout: 120_000 }, async () => {
-    const a = await built;
-    expect(Buffer.from(a.glb).equals(readFileSync(`public/avatars/${AVATAR_FILE}`))).toBe(true);
-    expect(Buffer.from(a.meshopt).equals(readFileSync('public/avatars/mh-arkit.meshopt.glb'))).toBe(true);
-    expect(JSON.stringify(a.map, null, 2) + '\n').toBe(
-      readFileSync('public/avatars/mh-arkit.map.json', 'utf8'),
-    );
-  });
+  it(
+    'rebuilds byte-identical glb, meshopt and Draco glbs, VRM 1.0 and 0.x files and map',
+    { timeout: 120_000 },
+    async () => {
+      const a = await built;
+      expect(Buffer.from(a.glb).equals(readFileSync(`public/avatars/${AVATAR_FILE}`))).toBe(true);
+      expect(Buffer.from(a.meshopt).equals(readFileSync('public/avatars/mh-arkit.meshopt.glb'))).toBe(true);
+      expect(Buffer.from(a.draco).equals(readFileSync('public/avatars/mh-arkit.draco.glb'))).toBe(true);
+      expect(Buffer.from(a.vrm1).equals(readFileSync('public/avatars/mh-arkit.vrm'))).toBe(true);
+      expect(Buffer.from(a.vrm0).equals(readFileSync('public/avatars/mh-arkit-vrm0.vrm'))).toBe(true);
+      expect(JSON.stringify(a.map, null, 2) + '\n').toBe(
+        readFileSync('public/avatars/mh-arkit.map.json', 'utf8'),
+      );
+    },
+  );
 
   it('has the layout of an avatar export: separate meshes, 52 ARKit targets, a Head bone, skinning', async () => {
     const io = new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR));

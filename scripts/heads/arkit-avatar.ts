@@ -17,6 +17,7 @@ import { MeshoptEncoder } from 'meshoptimizer';
 import { ARKIT_SHAPES } from '../../src/render/arkit.js';
 import { vertexNormals } from '../../src/rig/geometry.js';
 import { arkitMapJson, fitArkitFace } from '../../src/rig/arkit-fit.js';
+import { dracoGlb, vrm0, vrm1 } from './avatar-variants.js';
 import { buildEye, srgbToLinear } from './eyes.js';
 import { parseObj, parseTarget, type ObjMesh } from './obj.js';
 import { WHEEL, sourceText, type SourceFiles } from './source.js';
@@ -110,6 +111,11 @@ export interface ArkitAvatar {
   readonly glb: Uint8Array;
   /** The same document with EXT_meshopt_compression. */
   readonly meshopt: Uint8Array;
+  /** The same document with KHR_draco_mesh_compression. */
+  readonly draco: Uint8Array;
+  /** The glb as VRM 1.0 and as VRM 0.x (avatar-variants.ts). */
+  readonly vrm1: Uint8Array;
+  readonly vrm0: Uint8Array;
   /** Neutral positions of the head mesh (m) and its ARKit deltas, for the retargeting. */
   /** The fitted map (the file `npm run retarget` writes), also in the glb's `Avatar` extras. */
   readonly map: object;
@@ -380,9 +386,10 @@ export async function buildArkitAvatar(files: SourceFiles, cacheDir: string): Pr
     .createExtension(EXTMeshoptCompression)
     .setRequired(true)
     .setEncoderOptions({ method: EXTMeshoptCompression.EncoderMethod.FILTER });
+  const draco = await dracoGlb(doc);
   const meshopt = await io()
     .registerExtensions([EXTMeshoptCompression])
     .registerDependencies({ 'meshopt.encoder': MeshoptEncoder })
     .writeBinary(doc);
-  return { glb, meshopt, face, map };
+  return { glb, meshopt, draco, vrm1: vrm1(glb), vrm0: vrm0(glb), face, map };
 }

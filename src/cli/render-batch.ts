@@ -31,7 +31,8 @@ export function resolveHeadFile(head: string, base = process.cwd()): string {
         : `--head: no such file ${JSON.stringify(head)} (use male, female or a path to a rigged .glb)`,
     );
   }
-  if (!/\.glb$/i.test(file)) throw new UsageError(`--head must be a .glb file, got ${JSON.stringify(head)}`);
+  if (!/\.(glb|vrm)$/i.test(file))
+    throw new UsageError(`--head must be a .glb or .vrm file, got ${JSON.stringify(head)}`);
   return file;
 }
 

@@ -2,10 +2,9 @@
  * Writing engine output into a {@link HeadRig}: feature displacements → basis influences, idle → blink,
  * gaze and head pose. Hot path: no allocation.
  */
-import { Euler } from 'three';
 import { blend, type FeatureField } from '../engine/index.js';
 import { applyArkitMap } from './arkit.js';
-import { poseArkitHead, type ArkitBinding } from './arkit-head.js';
+import { poseArkitHead, turnBone, type ArkitBinding } from './arkit-head.js';
 import type { HeadRig } from './head.js';
 
 /** ARKit avatars: the map's weights written into every mesh that has the shape. */
@@ -66,7 +65,6 @@ export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<s
 }
 
 const NO_FIELD: readonly number[] = [];
-const _gaze = new Euler();
 
 /** Idle state as plain numbers (radians, renderer frame), matching the engine's `IdleState`. */
 export interface IdleInput {
@@ -92,13 +90,8 @@ export function applyIdle(head: HeadRig, idle: IdleInput): void {
       if (m.blink.left >= 0) m.influences[m.blink.left] = b;
       if (m.blink.right >= 0) m.influences[m.blink.right] = b;
     }
-    const r = head.arkit.eyeRest;
-    head.eyes.left.quaternion
-      .setFromEuler(_gaze.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ'))
-      .premultiply(r.left);
-    head.eyes.right.quaternion
-      .setFromEuler(_gaze.set(idle.eyePitch, idle.eyeYaw, 0, 'YXZ'))
-      .premultiply(r.right);
+    turnBone(head.arkit.eyeBones.left, idle.eyePitch, idle.eyeYaw, 0);
+    turnBone(head.arkit.eyeBones.right, idle.eyePitch, idle.eyeYaw, 0);
     if (head.arkit.poseBones.length > 0)
       poseArkitHead(head.arkit, idle.headPitch, idle.headYaw, idle.headRoll);
     else head.root.rotation.set(idle.headPitch, idle.headYaw, idle.headRoll, 'YXZ');
@@ -115,8 +108,8 @@ export function applyIdle(head: HeadRig, idle: IdleInput): void {
 export function resetHead(head: HeadRig): void {
   if (head.arkit) {
     for (const m of head.arkit.meshes) m.influences.fill(0);
-    head.eyes.left.quaternion.copy(head.arkit.eyeRest.left);
-    head.eyes.right.quaternion.copy(head.arkit.eyeRest.right);
+    turnBone(head.arkit.eyeBones.left, 0, 0, 0);
+    turnBone(head.arkit.eyeBones.right, 0, 0, 0);
     poseArkitHead(head.arkit, 0, 0, 0);
     head.root.rotation.set(0, 0, 0);
     return;

@@ -25,15 +25,26 @@ export interface ArkitBinding {
   /** Scratch: the map's weights this frame. */
   readonly weights: Float64Array;
   /** Head pose: bones turned, each by its share of the rotation (Neck 0.4, Head 0.6; or Head 1). */
-  readonly poseBones: readonly {
-    readonly bone: Object3D;
-    readonly share: number;
-    readonly rest: Quaternion;
-    /** The parent's world rotation at rest, to turn in the world frame. */
-    readonly parentRest: Quaternion;
-  }[];
-  /** The eyes' rest rotations (gaze is applied on top). */
-  readonly eyeRest: { readonly left: Quaternion; readonly right: Quaternion };
+  readonly poseBones: readonly TurnedBone[];
+  /** The eyes, turned by the gaze. */
+  readonly eyeBones: { readonly left: TurnedBone; readonly right: TurnedBone };
+}
+
+/** A node turned in the world frame about its own origin, on top of its rest rotation. */
+export interface TurnedBone {
+  readonly bone: Object3D;
+  readonly share: number;
+  readonly rest: Quaternion;
+  /** The parent's world rotation at rest, to turn in the world frame. */
+  readonly parentRest: Quaternion;
+}
+
+/** Named nodes from a format that knows them (VRM's humanoid), used before the name patterns. */
+export interface AvatarBones {
+  readonly head?: Object3D | null;
+  readonly neck?: Object3D | null;
+  readonly eyeLeft?: Object3D | null;
+  readonly eyeRight?: Object3D | null;
 }
 
 /** The ARKit morph target names found in a scene (canonical spelling), for detection. */
@@ -83,7 +94,7 @@ const _box = new Box3();
  * @param map the fitted map (JSON as `npm run retarget` writes it); default: the one embedded in the file
  * @throws {HeadFormatError} when the map is missing or does not fit the avatar's shapes
  */
-export function bindArkitHead(scene: Object3D, map?: unknown): HeadRig {
+export function bindArkitHead(scene: Object3D, map?: unknown, bones: AvatarBones = {}): HeadRig {
   const json = map ?? embeddedArkitMap(scene);
   if (json === undefined)
     throw new HeadFormatError(
@@ -126,8 +137,8 @@ export function bindArkitHead(scene: Object3D, map?: unknown): HeadRig {
   // Eyes: eye bones, else meshes named like eyes; their centres are the eyeball centres.
   const eyeNode = (side: 'eyeLeft' | 'eyeRight') =>
     findByName(scene, BONE_PATTERNS[side], true) ?? findByName(scene, BONE_PATTERNS[side], false);
-  const eyeL = eyeNode('eyeLeft'),
-    eyeR = eyeNode('eyeRight');
+  const eyeL = bones.eyeLeft ?? eyeNode('eyeLeft'),
+    eyeR = bones.eyeRight ?? eyeNode('eyeRight');
   if (!eyeL || !eyeR)
     throw new HeadFormatError(
       'avatar has no eye bones or eye meshes (LeftEye/RightEye, EyeLeft/EyeRight): cannot find the face; rig it in the rig editor',
@@ -160,27 +171,22 @@ export function bindArkitHead(scene: Object3D, map?: unknown): HeadRig {
   root.add(scene);
   root.updateMatrixWorld(true);
 
-  const poseBones = (
-    headBone
-      ? neckBone
-        ? [
-            [neckBone, 0.4],
-            [headBone, 0.6],
-          ]
-        : [[headBone, 1]]
-      : []
-  ).map(([bone, share]) => {
-    const b = bone as Object3D;
+  const turned = (b: Object3D, share: number): TurnedBone => {
     const parentRest = new Quaternion();
     b.parent?.getWorldQuaternion(parentRest);
-    return { bone: b, share: share as number, rest: b.quaternion.clone(), parentRest };
-  });
+    return { bone: b, share, rest: b.quaternion.clone(), parentRest };
+  };
+  const poseBones = headBone
+    ? neckBone
+      ? [turned(neckBone, 0.4), turned(headBone, 0.6)]
+      : [turned(headBone, 1)]
+    : [];
   const arkit: ArkitBinding = {
     map: fitted,
     meshes,
     weights: new Float64Array(fitted.shapes.length),
     poseBones,
-    eyeRest: { left: lo.quaternion.clone(), right: ro.quaternion.clone() },
+    eyeBones: { left: turned(lo, 1), right: turned(ro, 1) },
   };
   const first = faceMeshes[0]!;
   return {
@@ -201,12 +207,15 @@ const _e = new Euler();
 const _q = new Quaternion();
 const _p = new Quaternion();
 
+/** Turns a node in the world frame by the rotation (renderer frame, Euler YXZ, radians) × its share. */
+export function turnBone(b: TurnedBone, pitch: number, yaw: number, roll: number): void {
+  // local = parentRest⁻¹ · q_world · parentRest · rest: a rotation in the world frame about the bone.
+  _q.setFromEuler(_e.set(pitch * b.share, yaw * b.share, roll * b.share, 'YXZ'));
+  _p.copy(b.parentRest).invert().multiply(_q).multiply(b.parentRest);
+  b.bone.quaternion.copy(_p).multiply(b.rest);
+}
+
 /** Turns the pose bones by a head rotation (renderer frame, Euler YXZ), each by its share. */
 export function poseArkitHead(binding: ArkitBinding, pitch: number, yaw: number, roll: number): void {
-  for (const b of binding.poseBones) {
-    // local = parentRest⁻¹ · q_world · parentRest · rest: a rotation in the world frame about the bone.
-    _q.setFromEuler(_e.set(pitch * b.share, yaw * b.share, roll * b.share, 'YXZ'));
-    _p.copy(b.parentRest).invert().multiply(_q).multiply(b.parentRest);
-    b.bone.quaternion.copy(_p).multiply(b.rest);
-  }
+  for (const b of binding.poseBones) turnBone(b, pitch, yaw, roll);
 }

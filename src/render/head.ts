@@ -3,8 +3,9 @@
  */
 import { Group, Mesh, Object3D, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
-import { bindArkitHead, sceneArkitShapes, type ArkitBinding } from './arkit-head.js';
+import { VRMLoaderPlugin, VRMUtils, type VRM } from '@pixiv/three-vrm';
+import { withDecoders } from './decoders.js';
+import { bindArkitHead, sceneArkitShapes, type ArkitBinding, type AvatarBones } from './arkit-head.js';
 import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
 
@@ -78,7 +79,9 @@ export async function loadHead(
   source: string | ArrayBuffer,
   options: LoadHeadOptions = {},
 ): Promise<HeadRig> {
-  const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+  const loader = withDecoders(new GLTFLoader());
+  // VRM 0.x and 1.0 (three-vrm): the humanoid names the head, neck and eye bones.
+  loader.register((parser) => new VRMLoaderPlugin(parser));
   let gltf;
   try {
     gltf = typeof source === 'string' ? await loader.loadAsync(source) : await loader.parseAsync(source, '');
@@ -88,7 +91,23 @@ export async function loadHead(
   }
   // Not an emoface head: an ARKit avatar, or a clear one-line error naming what is missing.
   if (!gltf.scene.getObjectByName(NODE_NAMES.face)) {
-    if (sceneArkitShapes(gltf.scene).size > 0) return bindArkitHead(gltf.scene, options.arkitMap);
+    const vrm = (gltf.userData as { vrm?: VRM }).vrm;
+    let bones: AvatarBones = {};
+    if (vrm) {
+      if (vrm.meta.metaVersion === '0') VRMUtils.rotateVRM0(vrm); // VRM 0.x faces −z; emoface's frame faces +z
+      const h = vrm.humanoid;
+      bones = {
+        head: h.getRawBoneNode('head'),
+        neck: h.getRawBoneNode('neck'),
+        eyeLeft: h.getRawBoneNode('leftEye'),
+        eyeRight: h.getRawBoneNode('rightEye'),
+      };
+    }
+    if (sceneArkitShapes(gltf.scene).size > 0) return bindArkitHead(gltf.scene, options.arkitMap, bones);
+    if (vrm)
+      throw new HeadFormatError(
+        'VRM file has no perfect-sync ARKit blendshapes (jawOpen, mouthSmileLeft, …) and no emoface rig: rig its face in the rig editor (rig.html)',
+      );
     throw new HeadFormatError(
       'head file has neither an emoface rig (a "Face" mesh with the Table 1 targets) nor ARKit blendshapes (jawOpen, mouthSmileLeft, …): rig it in the rig editor (rig.html)',
     );

@@ -16,13 +16,16 @@ import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
 
 const avatar = 'public/avatars/mh-arkit.glb';
 const meshopt = 'public/avatars/mh-arkit.meshopt.glb';
+const draco = 'public/avatars/mh-arkit.draco.glb';
+const vrm1 = 'public/avatars/mh-arkit.vrm';
+const vrm0 = 'public/avatars/mh-arkit-vrm0.vrm';
 const male = resolveHeadFile('male');
 const dir = mkdtempSync(join(tmpdir(), 'emoface-avatar-'));
 const io = new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR));
 
 let session: RenderSession;
 beforeAll(async () => {
-  session = await openRenderSession([avatar, meshopt, male]);
+  session = await openRenderSession([avatar, meshopt, draco, vrm1, vrm0, male]);
 }, 180_000);
 afterAll(async () => session?.close());
 
@@ -77,10 +80,15 @@ describe('an ARKit avatar in the render command', () => {
     },
   );
 
-  it('renders the meshopt-compressed twin identically', { timeout: 120_000 }, async () => {
-    const a = await shot(avatar, { expression: 'surprised', intensity: 1.2 });
-    const b = await shot(meshopt, { expression: 'surprised', intensity: 1.2 });
-    expect(diff(a, b)).toBeLessThan(0.5);
+  it('renders the meshopt, Draco, VRM 1.0 and VRM 0.x twins identically', { timeout: 120_000 }, async () => {
+    const job = { expression: 'surprised', intensity: 1.2, seed: 3 };
+    const a = await shot(avatar, job);
+    for (const f of [meshopt, draco, vrm1, vrm0]) expect(diff(a, await shot(f, job)), f).toBeLessThan(0.5);
+    // With idle on (blink, gaze, head motion through the Neck/Head bones) VRM 0.x turned to face +z
+    // moves as the glb does.
+    const idle = { ...job, idle: true, time: 2.3 };
+    expect(diff(await shot(avatar, idle), await shot(vrm0, idle))).toBeLessThan(0.5);
+    expect(diff(await shot(avatar, idle), a)).toBeGreaterThan(0.5);
   });
 
   it(
