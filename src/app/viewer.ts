@@ -31,6 +31,8 @@ interface RigJson {
   anchors: { feature: string; position: [number, number, number] }[];
 }
 
+const NO_OVERLAY: AnchorOverlay = { setVisible() {}, update() {}, dispose() {} } as unknown as AnchorOverlay;
+
 const el = <T extends HTMLElement>(sel: string) => document.querySelector<T>(sel)!;
 
 /** Starts the viewer in the page. */
@@ -43,32 +45,56 @@ export async function startViewer(): Promise<void> {
   const plot = createIntensityPlot(el<HTMLCanvasElement>('#plot'), IDS);
   const field = createField();
   const scratch = createField();
-  const cache = new Map<string, Promise<{ head: HeadRig; anchors: [number, number, number][] }>>();
+  const cache = new Map<
+    string,
+    Promise<{ head: HeadRig; anchors: readonly (readonly [number, number, number])[] }>
+  >();
   let current: { head: HeadRig; overlay: AnchorOverlay } | null = null;
   let idleOn = true;
   let overlayOn = false;
   let gain = 2.4;
 
   const status = el('#status');
-  const load = (name: string) => {
-    let p = cache.get(name);
+  /** The bundled heads by name; anything else is a URL of a head or avatar file (.glb, .vrm). */
+  const BUNDLED: Readonly<Record<string, string>> = { avatar: 'avatars/mh-arkit.glb' };
+  const load = (name: string, bytes?: ArrayBuffer) => {
+    let p = bytes ? undefined : cache.get(name);
     if (!p) {
+      const url = BUNDLED[name] ?? (name === 'male' || name === 'female' ? `heads/${name}.glb` : name);
+      const rigJson = url === `heads/${name}.glb` ? `heads/${name}.rig.json` : null;
       p = Promise.all([
-        loadHead(`heads/${name}.glb`),
-        fetch(`heads/${name}.rig.json`).then((r) => {
-          if (!r.ok) throw new Error(`heads/${name}.rig.json: HTTP ${r.status}`);
-          return r.json() as Promise<RigJson>;
-        }),
-      ]).then(([head, rig]) => ({ head, anchors: rig.anchors.map((a) => a.position) }));
-      cache.set(name, p);
+        loadHead(bytes ?? url),
+        // Avatars carry no rig JSON; their anchors are in the fitted map (`npm run retarget`).
+        rigJson
+          ? fetch(rigJson).then((r) => {
+              if (!r.ok) throw new Error(`${rigJson}: HTTP ${r.status}`);
+              return r.json() as Promise<RigJson>;
+            })
+          : Promise.resolve({ anchors: [] } as RigJson),
+      ]).then(([head, rig]) => ({
+        head,
+        anchors: head.arkit ? head.arkit.anchors : rig.anchors.map((a) => a.position),
+      }));
+      if (!bytes) cache.set(name, p);
+      p.catch(() => cache.delete(name));
     }
     return p;
   };
-  const setHead = async (name: string) => {
-    status.textContent = `Loading ${name} head…`;
-    const { head, anchors } = await load(name);
+  const setHead = async (name: string, bytes?: ArrayBuffer) => {
+    status.textContent = `Loading ${name}…`;
+    let loaded;
+    try {
+      loaded = await load(name, bytes);
+    } catch (e) {
+      // One line naming what is missing; the head shown before stays (nothing half-renders).
+      status.textContent = e instanceof Error ? e.message : String(e);
+      document.body.dataset.error = status.textContent;
+      return;
+    }
+    const { head, anchors } = loaded;
+    delete document.body.dataset.error;
     current?.overlay.dispose();
-    const overlay = createAnchorOverlay(head, anchors);
+    const overlay = anchors.length === 18 ? createAnchorOverlay(head, anchors) : NO_OVERLAY;
     overlay.setVisible(overlayOn);
     current = { head, overlay };
     face.setHead(head);
@@ -81,6 +107,10 @@ export async function startViewer(): Promise<void> {
     'change',
     (e) => void setHead((e.target as HTMLSelectElement).value),
   );
+  el<HTMLInputElement>('#open').addEventListener('change', (e) => {
+    const file = (e.target as HTMLInputElement).files?.[0];
+    if (file) void file.arrayBuffer().then((b) => setHead(file.name, b));
+  });
   el<HTMLSelectElement>('#light').addEventListener('change', (e) => {
     const light = parseLightPreset((e.target as HTMLSelectElement).value, 'Light');
     face.setLight(light);
@@ -169,7 +199,8 @@ export async function startViewer(): Promise<void> {
   new ResizeObserver(resize).observe(canvas);
   resize();
 
-  await setHead('male');
+  // ?head=<url> opens a head or avatar file (glb or vrm, compressed or not) instead of the male head.
+  await setHead(new URLSearchParams(location.search).get('head') ?? 'male');
 
   // The loop: the caller (this page) owns time.
   let last: number | null = null;

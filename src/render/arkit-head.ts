@@ -28,6 +28,8 @@ export interface ArkitBinding {
   readonly poseBones: readonly TurnedBone[];
   /** The eyes, turned by the gaze. */
   readonly eyeBones: { readonly left: TurnedBone; readonly right: TurnedBone };
+  /** The 18 anchors of the map (head frame, m, at rest), when the map names its mesh and vertices. */
+  readonly anchors: readonly (readonly [number, number, number])[];
 }
 
 /** A node turned in the world frame about its own origin, on top of its rest rotation. */
@@ -181,7 +183,9 @@ export function bindArkitHead(scene: Object3D, map?: unknown, bones: AvatarBones
       ? [turned(neckBone, 0.4), turned(headBone, 0.6)]
       : [turned(headBone, 1)]
     : [];
+  const anchors = mapAnchors(json, faceMeshes);
   const arkit: ArkitBinding = {
+    anchors,
     map: fitted,
     meshes,
     weights: new Float64Array(fitted.shapes.length),
@@ -201,6 +205,22 @@ export function bindArkitHead(scene: Object3D, map?: unknown, bones: AvatarBones
     targetNames: Object.keys(first.morphTargetDictionary!),
     arkit,
   };
+}
+
+/** The map's anchors (`anchors[feature].vertex` on mesh `source.mesh`) at rest, world = head frame. */
+function mapAnchors(json: unknown, meshes: readonly Mesh[]): [number, number, number][] {
+  const j = json as { source?: { mesh?: unknown }; anchors?: Record<string, { vertex?: unknown }> };
+  const mesh = meshes.find((m) => m.name === j.source?.mesh) ?? meshes[0];
+  if (!mesh || !j.anchors) return [];
+  const pos = mesh.geometry.getAttribute('position');
+  const out: [number, number, number][] = [];
+  for (const a of Object.values(j.anchors)) {
+    const v = a.vertex;
+    if (typeof v !== 'number' || v < 0 || v >= pos.count) return [];
+    _v.fromBufferAttribute(pos, v).applyMatrix4(mesh.matrixWorld);
+    out.push([_v.x, _v.y, _v.z]);
+  }
+  return out.length === 18 ? out : [];
 }
 
 const _e = new Euler();

@@ -27,7 +27,8 @@ export class HttpError extends Error {
 export const SECURITY_HEADERS: Readonly<Record<string, string>> = Object.freeze({
   'Content-Security-Policy': [
     "default-src 'self'",
-    "script-src 'self'",
+    // 'wasm-unsafe-eval' compiles WebAssembly only (no eval): the meshopt and Draco decoders of compressed avatars.
+    "script-src 'self' 'wasm-unsafe-eval'",
     "style-src 'self'",
     "img-src 'self' blob: data:",
     "connect-src 'self' blob: data:",

@@ -35,7 +35,9 @@ describe('security headers', { timeout: 30_000 }, () => {
       expect(csp).toContain("default-src 'self'");
       expect(csp).toContain("script-src 'self'");
       expect(csp).toContain("frame-ancestors 'none'");
-      expect(csp).not.toMatch(/unsafe-inline|unsafe-eval|\*/);
+      // No eval and no inline script; WebAssembly compilation only ('wasm-unsafe-eval', the decoders).
+      expect(csp).not.toMatch(/unsafe-inline|'unsafe-eval'|\*/);
+      expect(csp).toContain("script-src 'self' 'wasm-unsafe-eval'");
       expect(r.headers.get('x-content-type-options')).toBe('nosniff');
       expect(r.headers.get('x-frame-options')).toBe('DENY');
       expect(r.headers.get('referrer-policy')).toBe('no-referrer');
