@@ -143,8 +143,8 @@ describe.skipIf(!cached)('the ARKit avatar fixture', () => {
       unreachable: string[];
       fits: { id: string; gain: number; targetMm: number; maxResidualMm: number; rmsResidualMm: number }[];
     };
-    expect(parseArkitMap(map).shapes.length).toBe(41); // 52 − blink, gaze and tongue
-    expect(m.rank).toBe(41);
+    expect(parseArkitMap(map).shapes.length).toBe(39); // 52 − blink, gaze, tongue, mouthClose and cheekPuff
+    expect(m.rank).toBe(39);
     expect(m.unreachable).toEqual([]);
     expect(m.fits.length).toBe(20);
     for (const f of m.fits) expect(f.maxResidualMm, `${f.id} at ${f.gain}`).toBeLessThan(f.targetMm);

@@ -85,10 +85,12 @@ describe('solveRetarget', () => {
       id: basics[i]!.id,
       field: times(a, FIELD_LENGTH, n, w).map((v) => v / FIT_GAIN),
     }));
+    // Plain least squares (no sparsity), so the exact weights are the optimum.
     const { map, rank, fits, stillShapes, unreachable } = solveRetarget(
       Array.from({ length: n }, (_, k) => `s${k}`),
       a,
       train,
+      { sparsity: 0 },
     );
     expect(rank).toBe(n);
     expect(stillShapes).toEqual([]);
@@ -161,6 +163,23 @@ describe('solveRetarget', () => {
     expect(rank).toBe(8);
     expect(stillShapes).toEqual(['s9']);
     expect(unreachable).toEqual(['Jaw.z']);
+  });
+
+  it('with sparsity, makes each expression of fewer shapes', () => {
+    const n = 40;
+    const a = randomMatrix(FIELD_LENGTH, n, 51, 0.004);
+    const names = Array.from({ length: n }, (_, k) => `s${k}`);
+    const used = (sparsity: number) => {
+      const { map } = solveRetarget(names, a, basics, { sparsity });
+      const w = new Float64Array(n);
+      applyArkitMap(
+        map,
+        defaultExpressions.field('joy').map((v) => v * FIT_GAIN),
+        w,
+      );
+      return w.filter((x) => x > 1e-6).length;
+    };
+    expect(used(0.05)).toBeLessThan(used(0));
   });
 
   it('rejects a matrix of the wrong size, naming the sizes', () => {

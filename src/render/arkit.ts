@@ -63,7 +63,9 @@ export const ARKIT_SHAPES: readonly string[] = Object.freeze([
 
 /**
  * Shapes the retargeting never drives: the eyes' gaze and the blink belong to the idle layer
- * (`applyIdle`), and no Table 1 feature is the tongue.
+ * (`applyIdle`); no Table 1 feature is the tongue; `mouthClose` is a corrective that only makes sense
+ * on top of `jawOpen` (alone it would close the lips the jaw opened); `cheekPuff` is air in the
+ * cheeks, part of no emotional expression.
  */
 export const ARKIT_IDLE_SHAPES: readonly string[] = Object.freeze([
   'eyeBlinkLeft',
@@ -77,6 +79,8 @@ export const ARKIT_IDLE_SHAPES: readonly string[] = Object.freeze([
   'eyeLookOutRight',
   'eyeLookUpRight',
   'tongueOut',
+  'mouthClose',
+  'cheekPuff',
 ]);
 
 const ARKIT_LOWER = new Map(ARKIT_SHAPES.map((n) => [n.toLowerCase(), n]));

@@ -116,6 +116,12 @@ export interface BoundedLsqOptions {
    * when shapes are redundant, without moving a well-posed one measurably.
    */
   readonly ridge?: number;
+  /**
+   * Sparsity: adds `l1 · Σ x` to the objective (x ≥ 0 makes it the L1 norm), relative to the largest
+   * pull `max |Aᵀb|` (default 0: plain least squares). 0.05 leaves out unknowns that help less than
+   * 5 % of the most useful one.
+   */
+  readonly l1?: number;
   /** Stop when no unknown changes by more than this in a sweep (default 1e-12). */
   readonly tolerance?: number;
   /** At most this many sweeps (default 20000). */
@@ -123,7 +129,7 @@ export interface BoundedLsqOptions {
 }
 
 /**
- * Solves `min ‖A x − b‖² + ridge‖x‖²` subject to `lower ≤ x ≤ upper` by cyclic coordinate descent
+ * Solves `min ½‖A x − b‖² + ½ridge‖x‖² + l1·Σx` subject to `lower ≤ x ≤ upper` by cyclic coordinate descent
  * on the normal equations (convex; converges to the unique minimiser when ridge > 0).
  * @param a rows × cols row-major
  * @returns x (cols) and the number of sweeps it took
@@ -144,6 +150,10 @@ export function boundedLeastSquares(
   let trace = 0;
   for (let i = 0; i < cols; i++) trace += h[i * cols + i]!;
   const ridge = (options.ridge ?? 1e-9) * (trace / cols || 1);
+  let pull = 0;
+  for (let j = 0; j < cols; j++) pull = Math.max(pull, Math.abs(g[j]!));
+  const mu = (options.l1 ?? 0) * pull;
+  if (mu > 0) for (let j = 0; j < cols; j++) g[j]! -= mu;
   for (let i = 0; i < cols; i++) h[i * cols + i]! += ridge;
   const x = new Float64Array(cols);
   // hx = H x, kept up to date as x changes.

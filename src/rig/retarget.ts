@@ -15,6 +15,12 @@ import { boundedLeastSquares, gram, symmetricEigen, times } from './linalg.js';
 
 /** The paper's stimuli used gains 1.2 and 2.4; the fit is made at the higher one. */
 export const FIT_GAIN = 2.4;
+/**
+ * Default sparsity of the fit: a shape is used only where it pulls at least 5 % as hard as the most
+ * useful one, so an expression is made of few shapes, not of antagonists cancelling (mouthLeft with
+ * mouthRight).
+ */
+export const FIT_SPARSITY = 0.05;
 /** Gains at which the fit is reported. */
 export const REPORT_GAINS: readonly number[] = Object.freeze([1.2, 2.4]);
 /** A shape that moves no anchor component by more than this (m) is reported as moving no anchor. */
@@ -60,6 +66,8 @@ export interface RetargetOptions {
   readonly gain?: number;
   /** Relative ridge for the pseudo-inverse off the training span (default 1e-3). */
   readonly ridge?: number;
+  /** Sparsity of each expression's weights (see `boundedLeastSquares`, default {@link FIT_SPARSITY}). */
+  readonly sparsity?: number;
   /** Expressions to report (default: the training ones). */
   readonly report?: readonly NamedField[];
 }
@@ -128,7 +136,7 @@ export function solveRetarget(
   train.forEach((t, j) => {
     const b = Float64Array.from({ length: FIELD_LENGTH }, (_, r) => gain * (t.field[r] ?? 0));
     for (let r = 0; r < FIELD_LENGTH; r++) F[r * m + j] = t.field[r] ?? 0;
-    const { x } = boundedLeastSquares(a, FIELD_LENGTH, n, b);
+    const { x } = boundedLeastSquares(a, FIELD_LENGTH, n, b, { l1: options.sparsity ?? FIT_SPARSITY });
     for (let k = 0; k < n; k++) W[k * m + j] = x[k]! / gain;
   });
 

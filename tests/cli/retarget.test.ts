@@ -39,7 +39,7 @@ describe('npm run retarget', () => {
         expect(r.stdout).toMatch(new RegExp(`^${id} +1\\.2 `, 'm'));
         expect(r.stdout).toMatch(new RegExp(`^${id} +2\\.4 `, 'm'));
       }
-      expect(r.stdout).toMatch(/^shapes 41, rank 41$/m);
+      expect(r.stdout).toMatch(/^shapes 39, rank 39$/m);
       expect(existsSync(cached)).toBe(true);
       // A second run reuses the cached fit.
       expect(run(file).stderr).toMatch(/fit cached/);
