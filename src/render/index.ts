@@ -11,7 +11,25 @@ export {
   NODE_NAMES,
   REQUIRED_TARGETS,
 } from './names.js';
-export { HeadFormatError, bindHead, loadHead, type HeadPivots, type HeadRig } from './head.js';
+export {
+  HeadFormatError,
+  bindHead,
+  loadHead,
+  type HeadPivots,
+  type HeadRig,
+  type LoadHeadOptions,
+} from './head.js';
+export {
+  ARKIT_IDLE_SHAPES,
+  ARKIT_MAP_FORMAT,
+  ARKIT_SHAPES,
+  applyArkitMap,
+  arkitName,
+  parseArkitMap,
+  type ArkitMap,
+} from './arkit.js';
+export { bindArkitHead, type ArkitBinding, type AvatarBones } from './arkit-head.js';
+export { dracoDecoderPath, setDracoDecoderPath } from './decoders.js';
 export {
   applyExpressionWeights,
   applyFeatureDisplacements,
