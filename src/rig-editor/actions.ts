@@ -9,10 +9,11 @@ import type { Document } from '@gltf-transform/core';
 import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../engine/index.js';
 import { applyPoint, compose, IDENTITY, rotation, scaling, type Affine } from '../rig/affine.js';
 import { autoPlace, mirrorAnchor, snapToVertex } from '../rig/autoplace.js';
+import { bodyScale, headOfBody } from '../rig/body.js';
 import { checkScale } from '../rig/checks.js';
 import type { ImportedRig } from '../rig/format.js';
 import { readHead } from '../rig/gltf.js';
-import { bounds, weldPrimitives } from '../rig/mesh.js';
+import { bounds, weldPrimitives, type WeldedMesh } from '../rig/mesh.js';
 import { ANCHOR_HINTS, DEFAULT_REGIONS, isLid, mirrorFeature, type RegionSettings } from '../rig/params.js';
 import { HeadRigging } from '../rig/rigging.js';
 import type { AnchorPositions, Vec3 } from '../rig/weights.js';
@@ -87,6 +88,13 @@ function applyRig(s: EditorState, rig: ImportedRig): EditorState {
   );
 }
 
+/** The mesh auto-placement works on: the head of a full body (its top 0.3 m), else the mesh itself. */
+function faceOf(mesh: WeldedMesh): WeldedMesh {
+  const body = bodyScale(mesh.positions);
+  if (!body) return mesh;
+  return weldPrimitives([headOfBody(mesh.positions, mesh.indices, 0.3 / body.scale)]);
+}
+
 /** After a head opened: its pending rig, or guessed anchors for a rigged file, or the next step. */
 function settleOpened(s: EditorState, rig: ImportedRig | null): EditorState {
   const L = requireHead(s);
@@ -96,7 +104,7 @@ function settleOpened(s: EditorState, rig: ImportedRig | null): EditorState {
     // Already rigged but no rig JSON: guess the anchors, keep the file's weights.
     let n = s;
     try {
-      n = { ...n, anchors: { ...autoPlace(L.mesh).anchors } };
+      n = { ...n, anchors: { ...autoPlace(faceOf(L.mesh)).anchors } };
       n = buildRigging(n, new Set(FEATURES));
       return withStatus(
         n,
@@ -246,7 +254,7 @@ export function createEditorStore(overrides: Partial<EditorState> = {}): EditorS
 
     autoPlace() {
       const s = get();
-      const a = autoPlace(requireHead(s).mesh);
+      const a = autoPlace(faceOf(requireHead(s).mesh));
       let n: EditorState = {
         ...s,
         head: { ...requireHead(s), midlineX: a.midlineX },

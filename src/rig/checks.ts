@@ -2,6 +2,7 @@
  * Scale and orientation checks of a head before rigging (Table 1 is in metres; the renderer expects the
  * face to look along +z with +y up). Pure: no three.js, no DOM.
  */
+import { bodyScale } from './body.js';
 import { bounds } from './mesh.js';
 
 /** Result of {@link checkScale}. */
@@ -14,10 +15,26 @@ export interface ScaleCheck {
   readonly message: string;
 }
 
-/** Heads should be about 0.2–0.3 m tall (with some neck: up to 0.35 m). */
+/**
+ * Heads should be about 0.2–0.3 m tall (with some neck: up to 0.35 m). A full standing body (1.0–2.3 m,
+ * body.ts) is judged by its unit: a 1.77 m body is in metres already; 177 units is centimetres.
+ */
 export function checkScale(positions: ArrayLike<number>): ScaleCheck {
   const { min, max } = bounds(positions);
   const height = max[1] - min[1];
+  const body = bodyScale(positions);
+  if (body) {
+    const m = height * body.scale;
+    return {
+      height,
+      ok: body.scale === 1,
+      rescale: body.scale,
+      message:
+        body.scale === 1
+          ? `a full body ${m.toFixed(2)} m tall: in metres, fine (its head is the top 0.3 m)`
+          : `a full body ${height.toPrecision(3)} units tall (${body.scale === 0.01 ? 'centimetres' : 'millimetres'}?): rescale by ${body.scale} to metres`,
+    };
+  }
   const ok = height >= 0.18 && height <= 0.35;
   const rescale = height > 0 ? 0.25 / height : 1;
   const unit = height > 100 ? ' (millimetres?)' : height > 10 ? ' (centimetres?)' : '';

@@ -1,4 +1,5 @@
 /** Panel 2 · Scale and orientation: the two checks of the loaded head, *Rescale* and the rotations. */
+import { bodyScale, headOfBody } from '../../rig/body.js';
 import { checkOrientation, checkScale } from '../../rig/checks.js';
 import type { EditorStore } from '../actions.js';
 import { watch } from '../store.js';
@@ -27,7 +28,13 @@ export function mountChecks(store: EditorStore): () => void {
     ({ head }) => {
       if (!head) return; // the page's placeholders until a head is loaded
       const sc = checkScale(head.mesh.positions);
-      const or = checkOrientation(head.mesh.positions);
+      // A full body is judged by its head (its top 0.3 m): arms and legs say nothing of the face.
+      const body = bodyScale(head.mesh.positions);
+      const or = checkOrientation(
+        body
+          ? headOfBody(head.mesh.positions, head.mesh.indices, 0.3 / body.scale).positions
+          : head.mesh.positions,
+      );
       scaleMsg.textContent = sc.message;
       scaleMsg.classList.toggle('warn', !sc.ok);
       rescale.disabled = sc.ok;

@@ -1,0 +1,67 @@
+/**
+ * The rig library's checks and auto-placement on a full-body avatar (the CC0 fixture): a 1.67 m body is
+ * recognised as metres, centimetres are caught, the orientation check looks at the head, and
+ * auto-placement finds the face on the body.
+ */
+import { readFileSync } from 'node:fs';
+import { Logger, NodeIO } from '@gltf-transform/core';
+import { describe, expect, it } from 'vitest';
+import { FEATURES } from '../../src/engine/index.js';
+import { autoPlace } from '../../src/rig/autoplace.js';
+import { bodyScale, headOfBody } from '../../src/rig/body.js';
+import { checkOrientation, checkScale } from '../../src/rig/checks.js';
+import { weldPrimitives } from '../../src/rig/mesh.js';
+
+async function body() {
+  const doc = await new NodeIO()
+    .setLogger(new Logger(Logger.Verbosity.ERROR))
+    .readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.glb')));
+  const prims = doc
+    .getRoot()
+    .listMeshes()
+    .filter((m) => m.getName() === 'HeadMesh' || m.getName() === 'BodyMesh')
+    .map((m) => {
+      const p = m.listPrimitives()[0]!;
+      return { positions: p.getAttribute('POSITION')!.getArray()!, indices: p.getIndices()!.getArray()! };
+    });
+  return weldPrimitives(prims);
+}
+
+describe('a full-body avatar in the rig library', () => {
+  it('is recognised as metres by its height, and centimetres are caught', async () => {
+    const mesh = await body();
+    const sc = checkScale(mesh.positions);
+    expect(sc.ok).toBe(true);
+    expect(sc.rescale).toBe(1);
+    expect(sc.message).toMatch(/^a full body 1\.67 m tall: in metres/);
+    const cm = checkScale(mesh.positions.map((x) => x * 100));
+    expect(cm.ok).toBe(false);
+    expect(cm.rescale).toBe(0.01);
+    expect(bodyScale(mesh.positions.map((x) => x * 1000))?.scale).toBe(0.001);
+    // A head is not a body.
+    expect(bodyScale(headOfBody(mesh.positions, mesh.indices).positions)).toBeNull();
+  });
+
+  it('checks the orientation on the head and auto-places the anchors on the face', async () => {
+    const mesh = await body();
+    const head = headOfBody(mesh.positions, mesh.indices);
+    expect(checkOrientation(head.positions).ok).toBe(true);
+    const placed = autoPlace(weldPrimitives([head])).anchors;
+    // Against the anchors located from the avatar's ARKit shapes (within 7 mm of the bundled heads').
+    const located = (
+      JSON.parse(readFileSync('public/avatars/mh-arkit.map.json', 'utf8')) as {
+        anchors: Record<string, { position: number[] }>;
+      }
+    ).anchors;
+    const dist = Object.fromEntries(
+      FEATURES.map((f) => {
+        const p = placed[f],
+          q = located[f]!.position;
+        return [f, Math.hypot(p[0] - q[0]!, p[1] - q[1]!, p[2] - q[2]!)];
+      }),
+    );
+    // The midline profile anchors (jaw, nostrils, lips) agree within 7 mm; the template-scaled upper
+    // face (cheeks, lids, brows) within 25 mm (measured 12–24 mm: the template is the bundled male's).
+    for (const f of FEATURES) expect(dist[f], f).toBeLessThan(/^(Jaw|Nostrils|Lip)/.test(f) ? 0.007 : 0.025);
+  });
+});
