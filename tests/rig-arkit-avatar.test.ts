@@ -7,6 +7,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { Logger, NodeIO, type Accessor } from '@gltf-transform/core';
 import { EXTMeshoptCompression } from '@gltf-transform/extensions';
 import { MeshoptDecoder } from 'meshoptimizer';
+import Ajv2020 from 'ajv/dist/2020.js';
 import { describe, expect, it } from 'vitest';
 import { FEATURES } from '../src/engine/index.js';
 import { ARKIT_SHAPES, parseArkitMap } from '../src/render/arkit.js';
@@ -143,6 +144,10 @@ describe.skipIf(!cached)('the ARKit avatar fixture', () => {
       unreachable: string[];
       fits: { id: string; gain: number; targetMm: number; maxResidualMm: number; rmsResidualMm: number }[];
     };
+    const validate = new Ajv2020({ allErrors: true, strict: true }).compile(
+      JSON.parse(readFileSync('schemas/arkit-map.schema.json', 'utf8')) as object,
+    );
+    expect(validate(map), JSON.stringify(validate.errors)).toBe(true);
     expect(parseArkitMap(map).shapes.length).toBe(39); // 52 − blink, gaze, tongue, mouthClose and cheekPuff
     expect(m.rank).toBe(39);
     expect(m.unreachable).toEqual([]);

@@ -1,7 +1,7 @@
 /**
  * One call from an ARKit avatar's face to its fitted map: locate the anchors, take the avatar's deltas
  * there, solve the map on the six basic expressions and report all ten; and the map's JSON file
- * (`emoface-arkit-map/1`), which `npm run retarget` writes and the renderer reads
+ * (`emoface-arkit-map/1`, schemas/arkit-map.schema.json), which `npm run retarget` writes and the renderer reads
  * (src/render/arkit.ts `parseArkitMap`). Pure: no three.js, no DOM.
  */
 import {
@@ -12,6 +12,7 @@ import {
   defaultExpressions,
   type FeatureName,
 } from '../engine/index.js';
+import type { ArkitMap as ArkitMapFile } from '../generated/schema-types.js';
 import { ARKIT_IDLE_SHAPES, ARKIT_MAP_FORMAT } from '../render/arkit.js';
 import { anchorDeltas, locateArkitAnchors, type ArkitFace, type LocatedAnchor } from './arkit-anchors.js';
 import { FIT_GAIN, solveRetarget, type Retarget } from './retarget.js';
@@ -54,7 +55,7 @@ const r6 = (x: number) => Number(x.toFixed(6));
  * 6 decimals), the anchors used and the fit report.
  * @param source what was fitted (file name, mesh name, vertex count), stored as is
  */
-export function arkitMapJson(fit: ArkitFit, source: Readonly<Record<string, string | number>>): object {
+export function arkitMapJson(fit: ArkitFit, source: Readonly<Record<string, string | number>>): ArkitMapFile {
   const { retarget } = fit;
   const n = retarget.map.shapes.length;
   return {
@@ -69,12 +70,12 @@ export function arkitMapJson(fit: ArkitFit, source: Readonly<Record<string, stri
       }),
     ),
     rank: retarget.rank,
-    stillShapes: retarget.stillShapes,
-    unreachable: retarget.unreachable,
-    shapes: retarget.map.shapes,
+    stillShapes: [...retarget.stillShapes],
+    unreachable: [...retarget.unreachable],
+    shapes: [...retarget.map.shapes],
     matrix: Array.from({ length: n }, (_, k) =>
       Array.from({ length: FIELD_LENGTH }, (_, j) => r6(retarget.map.matrix[k * FIELD_LENGTH + j]!)),
     ),
-    fits: retarget.fits,
+    fits: retarget.fits.map((f) => ({ ...f, saturated: [...f.saturated] })),
   };
 }
