@@ -29,7 +29,7 @@ export {
   type ArkitMap,
 } from './arkit.js';
 export { bindArkitHead, type ArkitBinding, type AvatarBones } from './arkit-head.js';
-export { dracoDecoderPath, setDracoDecoderPath } from './decoders.js';
+export { setDracoDecoderPath } from './decoders.js';
 export {
   applyExpressionWeights,
   applyFeatureDisplacements,
