@@ -3,6 +3,9 @@
  */
 import { Group, Mesh, Object3D, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { VRMLoaderPlugin, VRMUtils, type VRM } from '@pixiv/three-vrm';
+import { withDecoders } from './decoders.js';
+import { bindArkitHead, sceneArkitShapes, type ArkitBinding, type AvatarBones } from './arkit-head.js';
 import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
 
@@ -38,6 +41,14 @@ export interface HeadRig {
   readonly targetNames: readonly string[];
   /** The skin's detail and expression wrinkles (absent for heads without skin textures); see skin.ts. */
   readonly skin?: SkinShading;
+  /** Present for ARKit avatars (arkit-head.ts): the fitted map and the bones it turns; the basis indices are then unused. */
+  readonly arkit?: ArkitBinding;
+}
+
+/** Options of {@link loadHead}. */
+export interface LoadHeadOptions {
+  /** For an ARKit avatar: its fitted map (the JSON `npm run retarget` writes). Default: the one in the file. */
+  readonly arkitMap?: unknown;
 }
 
 /** Thrown when a head file is malformed or lacks a required target. */
@@ -64,14 +75,42 @@ function vec(value: unknown, what: string): Vector3 {
  * @param source URL of a `.glb`, or its bytes
  * @throws {HeadFormatError} naming the missing node or target, or when the file cannot be parsed
  */
-export async function loadHead(source: string | ArrayBuffer): Promise<HeadRig> {
-  const loader = new GLTFLoader();
+export async function loadHead(
+  source: string | ArrayBuffer,
+  options: LoadHeadOptions = {},
+): Promise<HeadRig> {
+  const loader = withDecoders(new GLTFLoader());
+  // VRM 0.x and 1.0 (three-vrm): the humanoid names the head, neck and eye bones.
+  loader.register((parser) => new VRMLoaderPlugin(parser));
   let gltf;
   try {
     gltf = typeof source === 'string' ? await loader.loadAsync(source) : await loader.parseAsync(source, '');
   } catch (e) {
     const where = typeof source === 'string' ? source : `${source.byteLength}-byte buffer`;
     throw new HeadFormatError(`cannot read head ${where}: ${e instanceof Error ? e.message : String(e)}`);
+  }
+  // Not an emoface head: an ARKit avatar, or a clear one-line error naming what is missing.
+  if (!gltf.scene.getObjectByName(NODE_NAMES.face)) {
+    const vrm = (gltf.userData as { vrm?: VRM }).vrm;
+    let bones: AvatarBones = {};
+    if (vrm) {
+      if (vrm.meta.metaVersion === '0') VRMUtils.rotateVRM0(vrm); // VRM 0.x faces −z; emoface's frame faces +z
+      const h = vrm.humanoid;
+      bones = {
+        head: h.getRawBoneNode('head'),
+        neck: h.getRawBoneNode('neck'),
+        eyeLeft: h.getRawBoneNode('leftEye'),
+        eyeRight: h.getRawBoneNode('rightEye'),
+      };
+    }
+    if (sceneArkitShapes(gltf.scene).size > 0) return bindArkitHead(gltf.scene, options.arkitMap, bones);
+    if (vrm)
+      throw new HeadFormatError(
+        'VRM file has no perfect-sync ARKit blendshapes (jawOpen, mouthSmileLeft, …) and no emoface rig: rig its face in the rig editor (rig.html)',
+      );
+    throw new HeadFormatError(
+      'head file has neither an emoface rig (a "Face" mesh with the Table 1 targets) nor ARKit blendshapes (jawOpen, mouthSmileLeft, …): rig it in the rig editor (rig.html)',
+    );
   }
   const rig = bindHead(gltf.scene);
   const extras = (rig.root.getObjectByName(NODE_NAMES.head)?.userData as { emoface?: { skin?: unknown } })
