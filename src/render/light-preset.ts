@@ -6,7 +6,8 @@
 /**
  * The light presets:
  * - `studio` (default): a portrait light — warm key with soft self-shadowing, cool fill, rim, an
- *   image-based environment for speculars and soft ambient, Khronos PBR Neutral tone mapping.
+ *   image-based environment (a room, the key's softbox, a rim strip; ./studio-environment.ts) for the
+ *   ambient and the speculars' shape, Khronos PBR Neutral tone mapping.
  * - `flat`: the original look (three direction lights and a hemisphere light, no shadows, no
  *   environment), kept for comparison with earlier stimuli.
  */

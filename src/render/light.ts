@@ -5,6 +5,7 @@
  */
 import {
   NeutralToneMapping,
+  type Texture,
   PCFShadowMap,
   type Group,
   type Object3D,
@@ -15,6 +16,7 @@ import { DEFAULT_LIGHT, parseLightPreset, type LightPresetName } from './light-p
 import { occludeEyes, type EyeOcclusion } from './eye-occlusion.js';
 import { createDefaultLights } from './lights.js';
 import { STUDIO, createStudioLights } from './studio.js';
+import { createStudioEnvironment } from './studio-environment.js';
 
 /** The light of one renderer and scene. */
 export interface LightRig {
@@ -47,6 +49,8 @@ export function createLightRig(
   // The eyeballs' socket occlusion of the ambient: studio only (1, no change, in flat).
   const eyes: EyeOcclusion = { uniform: { value: 1 } };
   const prepared = new WeakSet<Object3D>();
+  // The studio's environment for speculars (./studio-environment.ts), made on first use.
+  let environment: Texture | null = null;
 
   const apply = () => {
     if (lights) scene.remove(lights);
@@ -54,6 +58,9 @@ export function createLightRig(
     lights = groups.get(current) ?? (studio ? createStudioLights() : createDefaultLights());
     groups.set(current, lights);
     scene.add(lights);
+    if (studio) environment ??= createStudioEnvironment();
+    scene.environment = studio ? environment : null;
+    scene.environmentIntensity = STUDIO.environmentIntensity;
     renderer.toneMapping = NeutralToneMapping;
     renderer.toneMappingExposure = studio ? STUDIO.exposure : 1;
     eyes.uniform.value = studio ? STUDIO.eyeAmbientOcclusion : 1;
@@ -90,6 +97,8 @@ export function createLightRig(
     restore() {
       if (lights) scene.remove(lights);
       lights = null;
+      environment?.dispose();
+      environment = null;
       for (const g of groups.values()) disposeShadows(g);
       groups.clear();
       apply();
@@ -97,6 +106,9 @@ export function createLightRig(
     dispose() {
       if (lights) scene.remove(lights);
       lights = null;
+      scene.environment = null;
+      environment?.dispose();
+      environment = null;
       for (const g of groups.values()) disposeShadows(g);
       groups.clear();
     },
