@@ -91,7 +91,8 @@ describe('prefilterEnvironment', () => {
       expect(sample(env, 0, w)[0]!).toBeLessThan(0.4);
     let max = 0;
     for (const face of env.levels[0]!) for (let k = 0; k < face.length; k += 4) max = Math.max(max, face[k]!);
-    expect(at).toBeCloseTo(max, 1);
+    // Uniform panel; its corners carry up to 13 % more (the solid-angle correction of the blur).
+    expect(at).toBeGreaterThan(0.85 * max);
   });
 
   it('keeps the energy of the environment across levels (within 1 %)', () => {
@@ -131,7 +132,7 @@ describe('prefilterEnvironment', () => {
 });
 
 describe('createStudioEnvironment', () => {
-  it('is a half-float PMREM cube three samples directly (no PMREMGenerator pass)', () => {
+  it('is an 8-bit PMREM cube three samples directly (no PMREMGenerator pass)', () => {
     const tex = createStudioEnvironment();
     expect((tex as unknown as { isPMREMTexture: boolean }).isPMREMTexture).toBe(true);
     expect(tex.isCubeTexture).toBe(true);
@@ -140,7 +141,7 @@ describe('createStudioEnvironment', () => {
     expect(images).toHaveLength(6);
     // three reads the PMREM's size and last level from the first face's mip chain.
     expect(images[0]!.mipmaps.map((m) => m.width)).toEqual([32, 16, 8]);
-    expect(images[0]!.mipmaps[2]!.data).toBeInstanceOf(Uint16Array); // half floats
+    expect(images[0]!.mipmaps[2]!.data).toBeInstanceOf(Uint8Array); // 8-bit sRGB
     expect(images[0]!.mipmaps[2]!.data).toHaveLength(8 * 8 * 4);
   });
 });

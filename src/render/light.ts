@@ -8,6 +8,7 @@ import {
   type Texture,
   PCFShadowMap,
   type Group,
+  type Material,
   type Object3D,
   type Scene,
   type WebGLRenderer,
@@ -16,7 +17,7 @@ import { DEFAULT_LIGHT, parseLightPreset, type LightPresetName } from './light-p
 import { occludeEyes, type EyeOcclusion } from './eye-occlusion.js';
 import { createDefaultLights } from './lights.js';
 import { STUDIO, createStudioLights } from './studio.js';
-import { createStudioEnvironment } from './studio-environment.js';
+import { ENVIRONMENT_SCALE, createStudioEnvironment, specularOnlyEnvironment } from './studio-environment.js';
 
 /** The light of one renderer and scene. */
 export interface LightRig {
@@ -60,7 +61,7 @@ export function createLightRig(
     scene.add(lights);
     if (studio) environment ??= createStudioEnvironment();
     scene.environment = studio ? environment : null;
-    scene.environmentIntensity = STUDIO.environmentIntensity;
+    scene.environmentIntensity = ENVIRONMENT_SCALE * STUDIO.environmentIntensity;
     renderer.toneMapping = NeutralToneMapping;
     renderer.toneMappingExposure = studio ? STUDIO.exposure : 1;
     eyes.uniform.value = studio ? STUDIO.eyeAmbientOcclusion : 1;
@@ -93,6 +94,7 @@ export function createLightRig(
         if ((o as { isMesh?: boolean }).isMesh) o.castShadow = o.receiveShadow = true;
       });
       occludeEyes(object, eyes);
+      environmentSpecularOnly(object);
     },
     restore() {
       if (lights) scene.remove(lights);
@@ -113,6 +115,32 @@ export function createLightRig(
       groups.clear();
     },
   };
+}
+
+const SPECULAR_ONLY = 'emofaceSpecularOnlyEnvironment';
+
+/**
+ * Makes the environment light only the speculars of every MeshStandardMaterial under `object`
+ * ({@link specularOnlyEnvironment}), after any patch the material already has; the detailed skin
+ * material does the same in its own patch (./skin.ts), as it may not be on the mesh yet. Idempotent.
+ */
+function environmentSpecularOnly(object: Object3D): void {
+  object.traverse((o) => {
+    const m = (o as { material?: Material | Material[] }).material;
+    for (const mat of Array.isArray(m) ? m : m ? [m] : []) {
+      if (!(mat as { isMeshStandardMaterial?: boolean }).isMeshStandardMaterial) continue;
+      if (mat.userData[SPECULAR_ONLY] || mat.name === 'SkinDetailed') continue;
+      mat.userData[SPECULAR_ONLY] = true;
+      const before = mat.onBeforeCompile.bind(mat);
+      const key = mat.customProgramCacheKey.bind(mat);
+      mat.onBeforeCompile = (shader, renderer) => {
+        before(shader, renderer);
+        shader.fragmentShader = specularOnlyEnvironment(shader.fragmentShader);
+      };
+      mat.customProgramCacheKey = () => `${key()}|emoface-specular-env-1`;
+      mat.needsUpdate = true;
+    }
+  });
 }
 
 /** Frees the shadow maps of a light group's lights. */

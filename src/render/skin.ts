@@ -27,6 +27,7 @@ import {
   SKIN_NORMAL_HOOK,
   wrappedLightsChunk,
 } from './skin-shader.js';
+import { withoutEnvironment } from './studio-environment.js';
 
 /** Look of the detailed skin; every field optional, defaults as listed. */
 export interface SkinLook {
@@ -190,8 +191,10 @@ export function skinShadingOn(
         ShaderChunk.normal_fragment_maps.replace(SKIN_NORMAL_HOOK, SKIN_NORMAL_FRAGMENT),
       )
       .replace('#include <lights_physical_pars_fragment>', () => wrappedLightsChunk());
+    // No environment sampling on the skin (its cost on SwiftShader: ./studio-environment.ts).
+    shader.fragmentShader = withoutEnvironment(shader.fragmentShader);
   };
-  mat.customProgramCacheKey = () => 'emoface-skin-2';
+  mat.customProgramCacheKey = () => 'emoface-skin-3';
   mat.needsUpdate = true;
   mesh.material = mat;
 

@@ -1,11 +1,20 @@
 /**
- * The studio's environment for speculars: a dark room with a large warm softbox behind the key light, a
- * dim cool panel on the fill side and a thin strip behind the head, prefiltered for GGX roughness on the
- * CPU into a tiny mipmapped cube (32² faces, three mip levels: 32², 16², 8²) in three's PMREM layout
- * (level `lod` holds roughness `1 − √(1 − lod / maxLod)`, as `PMREMGenerator.lodToRoughness`). It is
- * made of rectangles and gradients (procedural, so CC0 by construction) and computed in a few tens of
- * milliseconds in the page — no file to fetch, no GPU prefilter pass (three's PMREMGenerator, at its
- * minimum 256² faces, took about 7 s on SwiftShader before the first frame).
+ * The studio's environment for speculars: the room whose light is the studio's hemisphere ambient, a
+ * small bright softbox on the key light's direction and a thin strip behind the head, prefiltered for
+ * GGX roughness on the CPU into a tiny mipmapped cube (32² faces, three levels: 32², 16², 8²) in three's
+ * PMREM layout (level `lod` holds roughness `1 − √(1 − lod / maxLod)`, as
+ * `PMREMGenerator.lodToRoughness`). It is made of rectangles and a gradient (procedural, so CC0 by
+ * construction) and computed in a few tens of milliseconds in the page: no file to fetch, no GPU
+ * prefilter pass (three's PMREMGenerator, at its minimum 256² faces, took about 7 s on SwiftShader
+ * before the first frame). It is stored as 8-bit sRGB (radiance ÷ {@link ENVIRONMENT_SCALE}): on
+ * SwiftShader a half-float cube cost about twice as much per sample.
+ *
+ * On the head's materials it lights the speculars only ({@link specularOnlyEnvironment}): the diffuse
+ * light stays the direction lights' (shadowed) and the hemisphere's, so the softbox does not fill the
+ * key's shadows, and each fragment samples the cube once, not twice. The detailed skin samples none
+ * ({@link withoutEnvironment}): on SwiftShader that one sample over the face cost about a fifth of a
+ * studio frame, so the skin's sheen stays the direction lights'; the eyes (catchlight), lips, teeth and
+ * lashes, small on screen, get it.
  *
  * Directions are in world space (y up, the frontal camera on +z, the head at the origin), matching the
  * direction lights of ./studio.ts.
@@ -13,15 +22,16 @@
 import {
   Color,
   CompressedCubeTexture,
-  DataUtils,
-  HalfFloatType,
   LinearFilter,
   LinearMipmapLinearFilter,
-  LinearSRGBColorSpace,
   RGBAFormat,
+  SRGBColorSpace,
+  ShaderChunk,
+  UnsignedByteType,
   type CompressedPixelFormat,
   type CompressedTexture,
 } from 'three';
+import { STUDIO } from './studio.js';
 
 /** A rectangular light panel of the environment. */
 export interface EnvironmentPanel {
@@ -37,21 +47,28 @@ export interface EnvironmentPanel {
  * The studio environment (linear radiance, three's physically based units): a room whose light is the
  * studio's ambient, and a few light panels.
  */
-export const STUDIO_ENVIRONMENT = Object.freeze({
+export const STUDIO_ENVIRONMENT: {
+  readonly room: { readonly sky: number; readonly ground: number; readonly intensity: number };
+  readonly panels: readonly EnvironmentPanel[];
+} = Object.freeze({
   /**
    * The room: the radiance (I/π)·((s + g)/2 + ¾·(s − g)·d_y) (clamped at 0) of sky colour s, ground
    * colour g (sRGB hex, as three's `HemisphereLight`) and intensity I, whose cosine-weighted irradiance
-   * is a hemisphere light's, I·((s + g)/2 + (s − g)/2·n_y): it replaces the studio's hemisphere light.
+   * is a hemisphere light's, I·((s + g)/2 + (s − g)/2·n_y): the room that gives the studio's hemisphere
+   * light (./studio.ts, same numbers), seen in the speculars.
    */
-  room: { sky: 0xf4f1ec, ground: 0x6b6259, intensity: 0.85 },
+  room: STUDIO.ambient,
   panels: [
-    // The key's softbox, a small bright diffuser (about 16° × 20°) on the key light's direction
-    // (./studio.ts): the eyes' catchlight and a soft sheen on forehead, nose and cheekbones.
-    { direction: [0.5, 0.8, 0.5], halfSize: [0.14, 0.18], radiance: [5.2, 4.53, 3.96] },
+    // The key's softbox, a bright diffuser about 25° × 31° on the key light's direction (./studio.ts):
+    // the eyes' catchlight, a sheen on lips and teeth. Its radiance has the key's colour (0xfff0e2).
+    { direction: [0.5, 0.8, 0.5], halfSize: [0.22, 0.28], radiance: [5.2, 4.53, 3.96] },
     // A thin strip behind the head, on the rim light's side: a sheen along the silhouette.
     { direction: [-0.25, 0.6, -1], halfSize: [0.1, 0.5], radiance: [1, 1, 1] },
   ] as readonly EnvironmentPanel[],
 });
+
+/** The cube stores radiance ÷ this, as 8-bit sRGB (the softbox's 5.2 at 0.65). */
+export const ENVIRONMENT_SCALE = 8;
 
 /** Face size (texels) of the sharpest level. */
 export const ENVIRONMENT_SIZE = 32;
@@ -322,10 +339,17 @@ export function prefilterEnvironment(
 
 let cached: PrefilteredEnvironment | null = null;
 
+/** Linear 0…1 → 8-bit sRGB (IEC 61966-2-1). */
+function srgb8(linear: number): number {
+  const v = Math.min(1, Math.max(0, linear));
+  return Math.round(255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * Math.pow(v, 1 / 2.4) - 0.055));
+}
+
 /**
- * The studio environment as a three.js texture ready for `scene.environment`: a half-float cube with the
- * prefiltered levels of {@link prefilterEnvironment}, marked as a PMREM so three samples it directly
- * (no conversion). The prefilter runs once per page; each call returns a new texture (one per renderer;
+ * The studio environment as a three.js texture ready for `scene.environment`: an 8-bit sRGB cube with
+ * the prefiltered levels of {@link prefilterEnvironment} (radiance ÷ {@link ENVIRONMENT_SCALE}; set
+ * `scene.environmentIntensity` to that scale), marked as a PMREM so three samples it directly (no
+ * conversion). The prefilter runs once per page; each call returns a new texture (one per renderer;
  * dispose it with the renderer).
  */
 export function createStudioEnvironment(): CompressedCubeTexture {
@@ -336,19 +360,24 @@ export function createStudioEnvironment(): CompressedCubeTexture {
     const mipmaps = levels.map((faces, lod) => {
       const n = size >> lod;
       const src = faces[f]!;
-      const data = new Uint16Array(src.length);
-      for (let k = 0; k < src.length; k++) data[k] = DataUtils.toHalfFloat(src[k]!);
+      const data = new Uint8Array(src.length);
+      for (let k = 0; k < src.length; k += 4) {
+        data[k] = srgb8(src[k]! / ENVIRONMENT_SCALE);
+        data[k + 1] = srgb8(src[k + 1]! / ENVIRONMENT_SCALE);
+        data[k + 2] = srgb8(src[k + 2]! / ENVIRONMENT_SCALE);
+        data[k + 3] = 255;
+      }
       return { data, width: n, height: n };
     });
-    images.push({ width: size, height: size, mipmaps, format: RGBAFormat, type: HalfFloatType });
+    images.push({ width: size, height: size, mipmaps, format: RGBAFormat, type: UnsignedByteType });
   }
   const tex = new CompressedCubeTexture(
     images as unknown as CompressedTexture[],
     RGBAFormat as unknown as CompressedPixelFormat,
-    HalfFloatType,
+    UnsignedByteType,
   );
   tex.name = 'StudioEnvironment';
-  tex.colorSpace = LinearSRGBColorSpace;
+  tex.colorSpace = SRGBColorSpace;
   tex.minFilter = LinearMipmapLinearFilter;
   tex.magFilter = LinearFilter;
   tex.generateMipmaps = false;
@@ -356,4 +385,40 @@ export function createStudioEnvironment(): CompressedCubeTexture {
   (tex as unknown as { isPMREMTexture: boolean }).isPMREMTexture = true;
   tex.needsUpdate = true;
   return tex;
+}
+
+/** The lines of three's `lights_fragment_maps` chunk that sample the environment (diffuse, specular). */
+const IBL_IRRADIANCE = 'iblIrradiance += getIBLIrradiance( geometryNormal );';
+const IBL_RADIANCE =
+  'vec3 iblRadiance = getIBLRadiance( geometryViewDir, geometryNormal, material.roughness );';
+
+function patchedChunk(what: string, radiance: boolean): string {
+  const chunk = ShaderChunk.lights_fragment_maps;
+  if (!chunk.includes(IBL_IRRADIANCE) || !chunk.includes(IBL_RADIANCE))
+    throw new Error(`three lights_fragment_maps changed: cannot make the environment ${what}`);
+  const c = chunk.replace(IBL_IRRADIANCE, '');
+  return radiance ? c : c.replace(IBL_RADIANCE, 'vec3 iblRadiance = vec3( 0.0 );');
+}
+
+/**
+ * Patches a MeshStandardMaterial's fragment shader (in `onBeforeCompile`, before three resolves its
+ * includes) so that the environment lights its speculars only: three's environment diffuse term (one
+ * cube sample per fragment) is left out; the lights and the hemisphere give the diffuse light.
+ * Without an environment the shader is unchanged in effect (the lines are compiled out).
+ * @throws Error when three's chunk no longer has the lines (a three.js upgrade changed it).
+ */
+export function specularOnlyEnvironment(fragmentShader: string): string {
+  const chunk = patchedChunk('specular-only', true);
+  return fragmentShader.replace('#include <lights_fragment_maps>', () => chunk);
+}
+
+/**
+ * Patches a MeshStandardMaterial's fragment shader so that it samples no environment at all (its
+ * speculars come from the lights only): the detailed skin's, as on SwiftShader its one cube sample per
+ * fragment cost about a fifth of a studio frame (docs/rendering.md).
+ * @throws Error when three's chunk no longer has the lines (a three.js upgrade changed it).
+ */
+export function withoutEnvironment(fragmentShader: string): string {
+  const chunk = patchedChunk('off', false);
+  return fragmentShader.replace('#include <lights_fragment_maps>', () => chunk);
 }

@@ -2,38 +2,36 @@
  * The `studio` light rig: a portrait light. A warm key from the upper front right (the viewer's left in
  * a frontal view) casts soft shadows of the head onto itself (under the brows, beside the nose, under the
  * lips and in the mouth); a cool, weaker fill from the other side opens those shadows without removing
- * them; a rim from behind separates the head from the background. The ambient and the speculars' shape
- * come from an environment (./studio-environment.ts, set by ./light.ts as `scene.environment`): a room
- * whose light is a bright ceiling over a darker floor, the key's softbox (the eyes' catchlight, a soft
- * sheen on forehead and nose) and a strip behind the head; it is prefiltered on the CPU into a tiny cube
- * (three's PMREMGenerator took about 7 s on SwiftShader before the first frame).
+ * them; a rim from behind separates the head from the background; a dim hemisphere light (a bright
+ * ceiling, a darker floor) is the ambient. Speculars come from the three direction lights and from an
+ * environment (./studio-environment.ts, set by ./light.ts as `scene.environment`): the room that gives
+ * that ambient, the key's softbox (the eyes' catchlight, a soft sheen on forehead and nose) and a strip
+ * behind the head. On the head's materials the environment lights the speculars only (the diffuse light
+ * stays the lights', which the shadows shape). It is prefiltered on the CPU into a tiny cube; three's
+ * PMREMGenerator took about 7 s on SwiftShader before the first frame (see docs/rendering.md).
  * Intensities are in three's physically based units (r155+); directions are fixed in world space, with
  * the head at the origin (see `VIEW_TARGET`).
  */
-import { DirectionalLight, Group } from 'three';
+import { DirectionalLight, Group, HemisphereLight } from 'three';
 
 /** Studio settings: numbers a reader may want to tune, in one place. */
 export const STUDIO = Object.freeze({
-  /**
-   * Key light: colour, intensity, direction (towards the light, from the head). Its softbox in the
-   * environment adds about 0.5 of irradiance (facing it) on top, 3 in all.
-   */
-  key: { color: 0xfff0e2, intensity: 2.5, direction: [0.5, 0.8, 0.5] as const },
+  /** Key light: colour, intensity, direction (towards the light, from the head). */
+  key: { color: 0xfff0e2, intensity: 3.0, direction: [0.5, 0.8, 0.5] as const },
   /** Fill light (no shadows). */
   fill: { color: 0xe3ebff, intensity: 0.45, direction: [-0.9, 0.05, 0.6] as const },
   /** Rim light from behind (no shadows). */
   rim: { color: 0xffffff, intensity: 1.2, direction: [-0.25, 0.6, -1] as const },
   /** Shadow map of the key: size (texels, square), half-width of its frustum (m), PCF radius (texels). */
   shadow: { mapSize: 768, halfWidth: 0.15, radius: 4.5, bias: -0.0002, normalBias: 0.0008 },
+  /** Ambient: hemisphere light sky and ground colours and intensity. */
+  ambient: { sky: 0xf4f1ec, ground: 0x6b6259, intensity: 0.85 },
   /**
-   * Factor on the eyeballs' ambient (the environment's diffuse) light, 0…1: the brow, lids and nose hide about half the
+   * Factor on the eyeballs' ambient (hemisphere) light, 0…1: the brow, lids and nose hide about half the
    * sky from the exposed sclera (./eye-occlusion.ts).
    */
   eyeAmbientOcclusion: 0.5,
-  /**
-   * Factor on the environment's light (`scene.environmentIntensity`): the room, softbox and panels of
-   * ./studio-environment.ts, for the speculars' shape and a little ambient.
-   */
+  /** Factor on the environment's radiance (./studio-environment.ts): 1 = as specified there. */
   environmentIntensity: 1,
   /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
   exposure: 1,
@@ -49,10 +47,7 @@ function directional(spec: { color: number; intensity: number; direction: readon
   return l;
 }
 
-/**
- * Creates the studio's direction lights (add the group to the scene; the environment is separate). The
- * key casts shadows.
- */
+/** Creates the studio light rig (add the group to the scene). The key casts shadows. */
 export function createStudioLights(): Group {
   const g = new Group();
   g.name = 'StudioLights';
@@ -74,6 +69,9 @@ export function createStudioLights(): Group {
   fill.name = 'Fill';
   const rim = directional(STUDIO.rim);
   rim.name = 'Rim';
-  for (const l of [key, fill, rim]) g.add(l);
+  const a = STUDIO.ambient;
+  const ambient = new HemisphereLight(a.sky, a.ground, a.intensity);
+  ambient.name = 'Ambient';
+  for (const l of [ambient, key, fill, rim]) g.add(l);
   return g;
 }
