@@ -1,7 +1,7 @@
 /**
- * Expression wrinkles in real Chromium through the render command: each wrinkle region's crop of a
- * frontal 1 m render differs from the same head with flat wrinkle maps when, and only when, the
- * features that drive that region move.
+ * Expression wrinkles in real Chromium through the render command, on both bundled heads: each wrinkle
+ * region's crop of a frontal 1 m render differs from the same head with flat wrinkle maps when, and only
+ * when, the features that drive that region move.
  */
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -16,7 +16,10 @@ import { writeFlatWrinkleHead } from './flat-wrinkles.js';
 type Box = { x0: number; y0: number; x1: number; y1: number };
 const mirror = (b: Box): Box => ({ x0: 1 - b.x1, y0: b.y0, x1: 1 - b.x0, y1: b.y1 });
 
-/** Crops (fractions of a 512 px frontal 1 m render) of each region; "L" is the character's left (image right). */
+/**
+ * Crops (fractions of a 512 px frontal 1 m render) of each region on the male head; "L" is the
+ * character's left (image right).
+ */
 const LEFT = {
   eyeCreases: { x0: 0.6, y0: 0.39, x1: 0.65, y1: 0.45 },
   nasolabial: { x0: 0.54, y0: 0.52, x1: 0.6, y1: 0.62 },
@@ -30,6 +33,24 @@ const CROPS: Record<string, Box> = {
   nasolabialL: LEFT.nasolabial,
   nasolabialR: mirror(LEFT.nasolabial),
   chin: { x0: 0.47, y0: 0.61, x1: 0.53, y1: 0.67 },
+};
+
+/**
+ * The crops per head. The female face is shorter: her forehead lines reach further down (to 0.36 of the
+ * frame), so her glabella and nose-root crops sit a little lower and narrower, her nasolabial folds
+ * curve further out around the mouth, and her chin is lower.
+ */
+const FEMALE_NASOLABIAL_L: Box = { x0: 0.57, y0: 0.5, x1: 0.61, y1: 0.58 };
+const HEAD_CROPS: Record<'male' | 'female', Record<string, Box>> = {
+  male: CROPS,
+  female: {
+    ...CROPS,
+    glabella: { x0: 0.47, y0: 0.375, x1: 0.53, y1: 0.41 },
+    noseRoot: { x0: 0.48, y0: 0.425, x1: 0.52, y1: 0.465 },
+    nasolabialL: FEMALE_NASOLABIAL_L,
+    nasolabialR: mirror(FEMALE_NASOLABIAL_L),
+    chin: { x0: 0.47, y0: 0.625, x1: 0.53, y1: 0.675 },
+  },
 };
 
 /**
@@ -70,26 +91,28 @@ function diff(a: PNG, b: PNG, box: Box): number {
 
 let session: RenderSession;
 let dir: string;
-const male = resolveHeadFile('male');
-let flat: string;
+const heads = { male: resolveHeadFile('male'), female: resolveHeadFile('female') };
+const flat = { male: '', female: '' };
 beforeAll(async () => {
   dir = mkdtempSync(join(tmpdir(), 'emoface-wrinkles-'));
-  flat = join(dir, 'male-flat-wrinkles.glb');
-  writeFlatWrinkleHead(male, flat);
-  session = await openRenderSession([male, flat]);
+  for (const h of ['male', 'female'] as const) {
+    flat[h] = join(dir, `${h}-flat-wrinkles.glb`);
+    writeFlatWrinkleHead(heads[h], flat[h]);
+  }
+  session = await openRenderSession([heads.male, flat.male, heads.female, flat.female]);
 }, 180_000);
 afterAll(async () => {
   await session?.close();
   if (dir) rmSync(dir, { recursive: true, force: true });
 });
 
-describe('expression wrinkles in the render command', () => {
+describe.each(['male', 'female'] as const)('expression wrinkles in the render command (%s)', (head) => {
   for (const c of CASES) {
     it(`${c.name}: creases ${c.active.join(', ') || 'nothing'}, and only there`, async () => {
       const job = { ...defaultJob(), size: 512, idle: false, ...c.job };
-      const a = PNG.sync.read(await session.render(job, male));
-      const b = PNG.sync.read(await session.render(job, flat));
-      for (const [region, box] of Object.entries(CROPS)) {
+      const a = PNG.sync.read(await session.render(job, heads[head]));
+      const b = PNG.sync.read(await session.render(job, flat[head]));
+      for (const [region, box] of Object.entries(HEAD_CROPS[head])) {
         const d = diff(a, b, box);
         if (c.active.includes(region)) expect(d, `${region} should change`).toBeGreaterThan(0.15);
         else expect(d, `${region} should not change`).toBe(0);
