@@ -75,6 +75,14 @@ export function createFaceRenderer(
   let head: HeadRig | null = null;
   let view: ViewSpec = options.view ?? { distance: 1, view: 'frontal' };
   let lost = false;
+  // three renders the shadow maps before it sets up the frame's lights, so on a scene's first frame (and
+  // the first frame after a new head or preset) the shadow depth programs are built for the previous
+  // frame's lights (none at first) and built again on the next frame: on SwiftShader that is two extra
+  // shader compiles (≈ 0.3–0.6 s) before the second image. Compiling the scene first sets up the lights,
+  // so they are built once. The pixels are the same.
+  let compile = true;
+  const seenHeads = new WeakSet<object>();
+  const seenLights = new Set<LightPresetName>();
 
   const updateCamera = () => {
     _target.set(VIEW_TARGET[0], VIEW_TARGET[1], VIEW_TARGET[2]);
@@ -98,6 +106,7 @@ export function createFaceRenderer(
     },
     setLight(next) {
       light.set(next);
+      if (!seenLights.has(light.preset)) compile = true;
       // `flat` is the whole earlier look: its lights and the plain vertex-colour skin.
       if (head) setSkinDetail(head, light.preset !== 'flat');
     },
@@ -105,6 +114,7 @@ export function createFaceRenderer(
       if (head) scene.remove(head.root);
       head = next;
       if (head) {
+        if (!seenHeads.has(head)) compile = true;
         light.prepare(head.root);
         setSkinDetail(head, light.preset !== 'flat');
         scene.add(head.root);
@@ -121,7 +131,14 @@ export function createFaceRenderer(
       camera.updateProjectionMatrix();
     },
     render() {
-      if (!lost) renderer.render(scene, camera);
+      if (lost) return;
+      if (compile) {
+        renderer.compile(scene, camera);
+        compile = false;
+        seenLights.add(light.preset);
+        if (head) seenHeads.add(head);
+      }
+      renderer.render(scene, camera);
     },
     dispose() {
       canvas.removeEventListener('webglcontextlost', onLost);
@@ -138,6 +155,7 @@ export function createFaceRenderer(
   }
   function onRestored(): void {
     lost = false;
+    compile = true;
     light.restore();
     // three re-creates its GL state on restore; buffers and programs are re-uploaded on the next draw.
     api.render();
