@@ -3,10 +3,12 @@
  * a frontal view) casts soft shadows of the head onto itself (under the brows, beside the nose, under the
  * lips and in the mouth); a cool, weaker fill from the other side opens those shadows without removing
  * them; a rim from behind separates the head from the background; a dim hemisphere light (a bright
- * ceiling, a darker floor) is the ambient. Speculars (forehead, nose, the eyes' catchlights) come from
- * the three direction lights: an image-based environment (three's RoomEnvironment through PMREM) was
- * measured and left out, as on SwiftShader it took about 7 s to prepare on a page's first frame and, on
- * the skin, added as much frame time as the shadows (see docs/rendering.md, "Light presets").
+ * ceiling, a darker floor) is the ambient. Speculars come from the three direction lights and from an
+ * environment (./studio-environment.ts, set by ./light.ts as `scene.environment`): the room that gives
+ * that ambient, the key's softbox (the eyes' catchlight, a soft sheen on forehead and nose) and a strip
+ * behind the head. On the head's materials the environment lights the speculars only (the diffuse light
+ * stays the lights', which the shadows shape). It is prefiltered on the CPU into a tiny cube; three's
+ * PMREMGenerator took about 7 s on SwiftShader before the first frame (see docs/rendering.md).
  * Intensities are in three's physically based units (r155+); directions are fixed in world space, with
  * the head at the origin (see `VIEW_TARGET`).
  */
@@ -29,6 +31,8 @@ export const STUDIO = Object.freeze({
    * sky from the exposed sclera (./eye-occlusion.ts).
    */
   eyeAmbientOcclusion: 0.5,
+  /** Factor on the environment's radiance (./studio-environment.ts): 1 = as specified there. */
+  environmentIntensity: 1,
   /** Tone mapping exposure (Khronos PBR Neutral tone mapping). */
   exposure: 1,
 });
