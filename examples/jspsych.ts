@@ -4,7 +4,8 @@
  * participant's seeded order, then the data as JSON in `<pre id="jspsych-data">`.
  *
  * URL: `?participant=ID` (or PROLIFIC_PID; default a random id), `?seed=N`, `?trials=N` (default 6),
- * `?simulate=1` (jsPsych runs it by itself, visually) or `?simulate=data-only`.
+ * `?simulate=1` (jsPsych runs it by itself, visually) or `?simulate=data-only`, `?server=1` (upload
+ * every trial to the emoface results server serving this page; the data are shown once it has them all).
  */
 import { initJsPsych } from 'jspsych';
 import SurveyMultiSelectPlugin from '@jspsych/plugin-survey-multi-select';
@@ -18,9 +19,28 @@ const params = new URLSearchParams(location.search);
 const simulate = params.get('simulate');
 const seedText = params.get('seed');
 
+const toServer = params.get('server') === '1';
+
 const jsPsych = initJsPsych({
   display_element: 'jspsych-target',
-  on_finish: () => {
+  on_finish: async () => {
+    if (emoface.server) {
+      // The end screen waits until the results server has acknowledged every trial.
+      const status = document.querySelector<HTMLElement>('#server-status')!;
+      const target = document.querySelector('#jspsych-target')!;
+      target.replaceChildren(status);
+      status.hidden = false;
+      emoface.server.watch((pending, error) => {
+        status.textContent = `Saving on the server… ${pending} left${error ? ` (${error}; retrying)` : ''}`;
+      });
+      try {
+        await emoface.server.complete();
+        status.textContent = 'Your answers have been saved on the server.';
+        status.dataset.saved = 'true';
+      } catch (e) {
+        status.textContent = `The server refused the data: ${(e as Error).message}`;
+      }
+    }
     const data = jsPsych.data.get();
     document.querySelector('#jspsych-data')!.textContent = data.json();
     const link = (id: string, text: string, type: string) =>
@@ -42,6 +62,7 @@ const emoface = protocolTimeline({
   ...(seedText !== null && /^\d+$/.test(seedText) ? { seed: Number(seedText) } : {}),
   trials: Number(params.get('trials') ?? 6),
   headsBase: new URL('../', location.href).href, // the heads are served at /heads/
+  ...(toServer ? { server: { url: '' } } : {}), // '' = this page's origin
 });
 const texts = emoface.protocol.texts;
 
@@ -50,6 +71,7 @@ const consent = {
   preamble: `<h1>${esc(emoface.protocol.title)}</h1><p>${esc(texts.welcome)}</p><p>${esc(texts.consent)}</p>`,
   questions: [{ prompt: 'Consent', name: 'consent', options: [texts.consentCheckbox], required: true }],
   button_label: texts.continue,
+  on_finish: () => emoface.server?.start(), // the session starts at consent, as in study.html
 };
 
 const instructions = {

@@ -19,3 +19,10 @@ export {
   type ProtocolTimeline,
   type ProtocolTimelineOptions,
 } from './timeline.js';
+export {
+  createServerBridge,
+  type EmofaceServerBridge,
+  type EmofaceServerOptions,
+  type EmofaceTrialRow,
+  type ServerBridgeOptions,
+} from './server.js';

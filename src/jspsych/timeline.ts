@@ -6,6 +6,12 @@
 import { BUNDLED_PROTOCOLS, parseProtocol, type Protocol } from '../study/protocol.js';
 import { createResults, planTrials, trialCondition } from '../study/session.js';
 import { EmofaceTrialPlugin } from './plugin.js';
+import {
+  createServerBridge,
+  type EmofaceServerBridge,
+  type EmofaceServerOptions,
+  type EmofaceTrialRow,
+} from './server.js';
 
 /** Options of {@link protocolTimeline}. */
 export interface ProtocolTimelineOptions {
@@ -21,6 +27,11 @@ export interface ProtocolTimelineOptions {
   readonly trials?: number;
   /** Base URL the protocol's head paths are resolved against. Default: the page (relative paths). */
   readonly headsBase?: string;
+  /**
+   * Upload every trial to the emoface results server as the study runner does (docs/jspsych.md):
+   * `{ url }` ("" for the page's own origin). Default none: the data stay with jsPsych.
+   */
+  readonly server?: EmofaceServerOptions;
 }
 
 /** One jsPsych trial description of an `emoface-trial`. */
@@ -38,6 +49,8 @@ export interface ProtocolTimeline {
   readonly seed: number;
   /** Label ids in the participant's display order. */
   readonly labelOrder: string[];
+  /** With the `server` option: the upload (`start()` at consent, `await complete()` before the end screen); else null. */
+  readonly server: EmofaceServerBridge | null;
 }
 
 /** Resolves a protocol option: a bundled name, a document (validated), or the default. */
@@ -57,7 +70,7 @@ export function resolveTimelineProtocol(p: ProtocolTimelineOptions['protocol']):
 /**
  * Expands a protocol into `emoface-trial` descriptions. Each trial's data also gets `emoface_index`
  * (the study's trial index), `protocol` (the protocol id) and `seed`, so the analysis can rebuild the
- * session.
+ * session. With `server`, each trial's `on_finish` queues its record for the results server.
  */
 export function protocolTimeline(o: ProtocolTimelineOptions): ProtocolTimeline {
   const protocol = resolveTimelineProtocol(o.protocol);
@@ -74,6 +87,14 @@ export function protocolTimeline(o: ProtocolTimelineOptions): ProtocolTimeline {
   const practice = o.practice === false ? [] : plans.filter((p) => p.practice);
   const real = plans.filter((p) => !p.practice).slice(0, o.trials ?? Infinity);
   const labelOrder = doc.session.labelOrder;
+  const server = o.server
+    ? createServerBridge({
+        ...o.server,
+        protocol,
+        participantId: o.participantId,
+        ...(o.seed !== undefined ? { seed: o.seed } : {}),
+      })
+    : null;
   const url = (path: string) => (o.headsBase ? new URL(path, o.headsBase).href : path);
   const trials = [...practice, ...real].map((plan) => {
     const c = trialCondition(doc, plan.conditionId);
@@ -99,7 +120,8 @@ export function protocolTimeline(o: ProtocolTimelineOptions): ProtocolTimeline {
       missing_text: protocol.texts.missing,
       practice_text: protocol.texts.practice,
       data: { emoface_index: plan.index, protocol: protocol.id, seed: doc.session.seed },
+      ...(server ? { on_finish: (data: EmofaceTrialRow) => void server.record(data) } : {}),
     };
   });
-  return { trials, protocol, seed: doc.session.seed, labelOrder };
+  return { trials, protocol, seed: doc.session.seed, labelOrder, server };
 }
