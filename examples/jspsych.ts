@@ -4,8 +4,9 @@
  * participant's seeded order, then the data as JSON in `<pre id="jspsych-data">`.
  *
  * URL: `?participant=ID` (or PROLIFIC_PID; default a random id), `?seed=N`, `?trials=N` (default 6),
- * `?simulate=1` (jsPsych runs it by itself, visually) or `?simulate=data-only`, `?server=1` (upload
- * every trial to the emoface results server serving this page; the data are shown once it has them all).
+ * `?simulate=1` (jsPsych runs it by itself, visually) or `?simulate=data-only`, `?server=URL` (upload
+ * every trial to the emoface results server at URL, `1` for this page's origin; the data are shown once
+ * the server has them all).
  */
 import { initJsPsych } from 'jspsych';
 import SurveyMultiSelectPlugin from '@jspsych/plugin-survey-multi-select';
@@ -19,7 +20,8 @@ const params = new URLSearchParams(location.search);
 const simulate = params.get('simulate');
 const seedText = params.get('seed');
 
-const toServer = params.get('server') === '1';
+const serverParam = params.get('server');
+const serverUrl = serverParam === null || serverParam === '0' ? null : serverParam === '1' ? '' : serverParam;
 
 const jsPsych = initJsPsych({
   display_element: 'jspsych-target',
@@ -62,7 +64,7 @@ const emoface = protocolTimeline({
   ...(seedText !== null && /^\d+$/.test(seedText) ? { seed: Number(seedText) } : {}),
   trials: Number(params.get('trials') ?? 6),
   headsBase: new URL('../', location.href).href, // the heads are served at /heads/
-  ...(toServer ? { server: { url: '' } } : {}), // '' = this page's origin
+  ...(serverUrl !== null ? { server: { url: serverUrl } } : {}), // '' = this page's origin
 });
 const texts = emoface.protocol.texts;
 

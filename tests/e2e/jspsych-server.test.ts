@@ -1,5 +1,6 @@
 /**
- * examples/jspsych.html?server=1 served by the emoface results server (in process), run by jsPsych's
+ * examples/jspsych.html on a static host (vite preview of dist/, as JATOS or Pavlovia would serve it)
+ * with `?server=<the emoface results server>` (in process, CORS allowing that host), run by jsPsych's
  * simulate() in real Chromium: the session starts at consent, every emoface-trial reaches the server
  * exactly once as the study runner's trial record — also while the server's API fails for a while —
  * and the page's end screen waits until the server has everything. The export equals the plugin's data.
@@ -13,21 +14,26 @@ import { ADMIN, tempDir } from '../../src/server/harness.js';
 import { BUNDLED_PROTOCOLS } from '../../src/study/protocol.js';
 import { createResults } from '../../src/study/session.js';
 import { exportAll, testConfig } from '../server/helpers.js';
-import { buildOnce, launch } from './browser.js';
+import { launch, serveDist } from './browser.js';
 
 const root = new URL('../..', import.meta.url).pathname;
 const tmp = tempDir('emoface-e2e-jspsych-server-');
+let host: Awaited<ReturnType<typeof serveDist>>;
 let server: RunningServer;
 let browser: Browser;
 
 beforeAll(async () => {
-  buildOnce();
-  server = await startServer(testConfig(tmp.dir, { distDir: `${root}dist` }), () => undefined);
+  host = await serveDist(); // builds dist/ once
+  server = await startServer(
+    testConfig(tmp.dir, { distDir: `${root}dist`, corsOrigins: [new URL(host.url).origin] }),
+    () => undefined,
+  );
   browser = await launch();
 });
 afterAll(async () => {
   await browser?.close();
   await server?.close();
+  await host?.close();
   tmp.cleanup();
 });
 
@@ -36,9 +42,12 @@ type Row = EmofaceTrialData & { trial_type: string; emoface_index: number; parti
 const PID = 'e2e-jspsych-server';
 
 async function sessions(): Promise<{ participantId: string; trials: number; completedAt: string | null }[]> {
-  const r = await fetch(`${server.url}/api/admin/sessions`, { headers: { authorization: `Bearer ${ADMIN}` } });
-  return ((await r.json()) as { sessions: { participantId: string; trials: number; completedAt: string | null }[] })
-    .sessions;
+  const r = await fetch(`${server.url}/api/admin/sessions`, {
+    headers: { authorization: `Bearer ${ADMIN}` },
+  });
+  return (
+    (await r.json()) as { sessions: { participantId: string; trials: number; completedAt: string | null }[] }
+  ).sessions;
 }
 
 describe('emoface/jspsych uploading to the emoface results server', () => {
@@ -46,7 +55,10 @@ describe('emoface/jspsych uploading to the emoface results server', () => {
     'simulate(): every trial on the server exactly once, equal to the plugin data, despite failing requests',
     { timeout: 400_000 },
     async () => {
-      const context = await browser.newContext({ viewport: { width: 1100, height: 800 }, serviceWorkers: 'block' });
+      const context = await browser.newContext({
+        viewport: { width: 1100, height: 800 },
+        serviceWorkers: 'block',
+      });
       const page = await context.newPage();
       const errors: string[] = [];
       page.on('console', (m) => {
@@ -58,12 +70,18 @@ describe('emoface/jspsych uploading to the emoface results server', () => {
       let failing = true;
       let refused = 0;
       await context.route(/\/api\/sessions\/[^/]+\/trials\//, async (route) => {
-        if (!failing) return route.fallback();
+        if (!failing || route.request().method() === 'OPTIONS') return route.fallback();
         refused++;
-        await route.fulfill({ status: 503, json: { error: 'unavailable', message: 'e2e outage' } });
+        await route.fulfill({
+          status: 503,
+          headers: { 'access-control-allow-origin': new URL(host.url).origin },
+          json: { error: 'unavailable', message: 'e2e outage' },
+        });
       });
 
-      await page.goto(`${server.url}/examples/jspsych.html?server=1&simulate=1&participant=${PID}&trials=6`);
+      await page.goto(
+        `${host.url}/examples/jspsych.html?server=${encodeURIComponent(server.url)}&simulate=1&participant=${PID}&trials=6`,
+      );
       // The session is created at consent, before any trial is uploaded.
       await expect
         .poll(sessions, { timeout: 120_000 })
@@ -78,7 +96,7 @@ describe('emoface/jspsych uploading to the emoface results server', () => {
       await expect.poll(queued, { timeout: 200_000, interval: 500 }).toBeGreaterThanOrEqual(3);
       expect(refused).toBeGreaterThan(0);
       expect((await sessions())[0]!.trials).toBe(0);
-      await expect(page.locator('body[data-state=done]')).toHaveCount(0);
+      expect(await page.locator('body[data-state=done]').count()).toBe(0);
 
       // The server answers again; the "online" event retries at once.
       failing = false;
