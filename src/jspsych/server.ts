@@ -76,7 +76,7 @@ export function createServerBridge(o: ServerBridgeOptions): EmofaceServerBridge 
   const now = o.now ?? Date.now;
   const iso = () => new Date(now()).toISOString();
   const env =
-    typeof window === 'undefined'
+    typeof window === 'undefined' || typeof window.innerWidth !== 'number'
       ? {}
       : {
           environment: {
