@@ -49,9 +49,16 @@ export interface EmofaceServerBridge {
   readonly document: () => ResultsDocument;
   /** Queues the session's creation (call it at consent, so dropouts count); later calls do nothing. */
   start(): void;
-  /** Queues a finished `emoface-trial`'s data as the runner's trial record; returns that record. */
+  /**
+   * Queues a finished `emoface-trial`'s data as the runner's trial record; returns that record. Throws
+   * if the row is not the planned trial at its index; a queueing failure is kept for `complete()`.
+   */
   record(row: EmofaceTrialRow): TrialRecord;
-  /** Queues the completion; resolves once the server has acknowledged everything. */
+  /**
+   * Queues the completion; resolves once the server has acknowledged everything. Rejects with the
+   * server's `UploadError` if it refused a request for good, or with an error naming what could not be
+   * queued (e.g. this participant's earlier session in the same browser is already completed).
+   */
   complete(): Promise<void>;
   /** Reports pending requests and the last transient error until unsubscribed. */
   watch(cb: (pending: number, lastError: string | null) => void): () => void;
@@ -102,10 +109,19 @@ export function createServerBridge(o: ServerBridgeOptions): EmofaceServerBridge 
   };
   const sink = o.pilot ? null : createResultsSink(sinkOptions);
   let started = false;
+  /** Queueing errors (e.g. this participant's earlier session in storage is already completed): kept, never thrown into jsPsych. */
+  const failed: string[] = [];
+  const guard = (what: string, fn: () => void) => {
+    try {
+      fn();
+    } catch (e) {
+      failed.push(`${what}: ${(e as Error).message}`);
+    }
+  };
   const start = () => {
     if (started) return;
     started = true;
-    sink?.startSession(doc);
+    guard('session', () => sink?.startSession(doc));
   };
   return {
     document: () => doc,
@@ -139,7 +155,7 @@ export function createServerBridge(o: ServerBridgeOptions): EmofaceServerBridge 
       if (existing) throw new Error(`emoface server: trial ${i} is already recorded`);
       start();
       doc = { ...doc, trials: [...doc.trials, record] };
-      sink?.enqueueTrial(doc, record);
+      guard(`trial ${i}`, () => sink?.enqueueTrial(doc, record));
       return record;
     },
     async complete() {
@@ -148,6 +164,10 @@ export function createServerBridge(o: ServerBridgeOptions): EmofaceServerBridge 
       if (!sink) return;
       await sink.complete(doc);
       await sink.flush();
+      if (failed.length)
+        throw new Error(
+          `emoface server: ${failed.length} request(s) could not be queued: ${failed.join('; ')}`,
+        );
     },
     watch(cb) {
       return sink ? sink.watch(doc, cb) : () => undefined;

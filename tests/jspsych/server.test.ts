@@ -104,4 +104,26 @@ describe('emoface/jspsych → the results server', () => {
       "emoface server: emoface_index is 99; allowed: 0…60 (the protocol's planned trials)",
     );
   });
+
+  it('a second run in the same browser after completion goes on, and complete() says what was not sent', async () => {
+    const storage = memoryStorage();
+    const run = () =>
+      protocolTimeline({
+        participantId: 'unit-bridge-rerun',
+        trials: 0,
+        server: { url: server.url, storage },
+      });
+    const first = run();
+    first.server!.record(rowOf(first.trials[0]!, 0));
+    await first.server!.complete();
+    const second = run();
+    expect(() => second.server!.record(rowOf(second.trials[0]!, 1))).not.toThrow();
+    await expect(second.server!.complete()).rejects.toThrow(
+      'emoface server: 1 request(s) could not be queued: trial 0: enqueueTrial: the session is already completed (trial 0)',
+    );
+    const exp = await exportAll(server.url);
+    const docs = exp.results.filter((d) => d.participant.id === 'unit-bridge-rerun');
+    expect(docs).toHaveLength(1);
+    expect(docs[0]!.trials[0]!.naturalness).toBe(1); // the first run's, untouched
+  });
 });
