@@ -19,7 +19,7 @@ import { vertexNormals } from '../../src/rig/geometry.js';
 import { arkitMapJson, fitArkitFace } from '../../src/rig/arkit-fit.js';
 import { dracoGlb, vrm0, vrm1 } from './avatar-variants.js';
 import { buildEye, srgbToLinear } from './eyes.js';
-import { parseObj, parseTarget, type ObjMesh } from './obj.js';
+import { compactFaces, parseObj, parseTarget, type ObjMesh } from './obj.js';
 import { WHEEL, sourceText, type SourceFiles } from './source.js';
 
 /** Folder of the faceunits inside the wheel. */
@@ -86,22 +86,7 @@ function part(
   morphs: boolean,
   keep: (f: number, verts: readonly number[]) => boolean,
 ): Part {
-  const remap = new Map<number, number>();
-  const source: number[] = [];
-  const tris: number[] = [];
-  obj.faces.forEach((f, i) => {
-    if (!keep(i, f)) return;
-    const local = f.map((v) => {
-      let k = remap.get(v);
-      if (k === undefined) {
-        k = source.length;
-        remap.set(v, k);
-        source.push(v);
-      }
-      return k;
-    });
-    for (let t = 1; t + 1 < local.length; t++) tris.push(local[0]!, local[t]!, local[t + 1]!);
-  });
+  const { source, indices: tris } = compactFaces(obj, keep);
   return { name, source: Int32Array.from(source), indices: Uint32Array.from(tris), material, morphs };
 }
 

@@ -4,7 +4,7 @@
  * cut at the neck, and split into the parts the glb carries.
  */
 import jpeg from 'jpeg-js';
-import { applyTarget, parseObj, parseTarget, type ObjMesh } from './obj.js';
+import { applyTarget, compactFaces, parseObj, parseTarget, type ObjMesh } from './obj.js';
 import { sourceText, type SourceFiles } from './source.js';
 
 /** hm08 decimetres → metres. */
@@ -124,22 +124,10 @@ function extractPart(
   groups: ReadonlySet<string>,
   keepFace: (f: readonly number[]) => boolean,
 ): Part {
-  const remap = new Map<number, number>();
-  const source: number[] = [];
-  const tris: number[] = [];
-  obj.faces.forEach((f, i) => {
-    if (!groups.has(obj.faceGroups[i]!) || !keepFace(f)) return;
-    const local = f.map((v) => {
-      let k = remap.get(v);
-      if (k === undefined) {
-        k = source.length;
-        remap.set(v, k);
-        source.push(v);
-      }
-      return k;
-    });
-    for (let t = 1; t + 1 < local.length; t++) tris.push(local[0]!, local[t]!, local[t + 1]!);
-  });
+  const { source, indices: tris } = compactFaces(
+    obj,
+    (i, f) => groups.has(obj.faceGroups[i]!) && keepFace(f),
+  );
   const positions = new Float64Array(3 * source.length);
   source.forEach((v, k) => positions.set(p.subarray(3 * v, 3 * v + 3), 3 * k));
   return {

@@ -43,6 +43,33 @@ export function parseObj(text: string): ObjMesh {
   return { positions: Float64Array.from(pos), faces, faceGroups, uvs: Float64Array.from(uvs), faceUvs };
 }
 
+/**
+ * The faces of `obj` that `keep` accepts (by face index and its OBJ vertex ids), triangulated as fans,
+ * with their vertices compacted in first-use order: `source[k]` is the OBJ vertex of local vertex `k`.
+ */
+export function compactFaces(
+  obj: ObjMesh,
+  keep: (face: number, verts: readonly number[]) => boolean,
+): { source: number[]; indices: number[] } {
+  const remap = new Map<number, number>();
+  const source: number[] = [];
+  const indices: number[] = [];
+  obj.faces.forEach((f, i) => {
+    if (!keep(i, f)) return;
+    const local = f.map((v) => {
+      let k = remap.get(v);
+      if (k === undefined) {
+        k = source.length;
+        remap.set(v, k);
+        source.push(v);
+      }
+      return k;
+    });
+    for (let t = 1; t + 1 < local.length; t++) indices.push(local[0]!, local[t]!, local[t + 1]!);
+  });
+  return { source, indices };
+}
+
 /** Sparse vertex offsets of a MakeHuman target: `index dx dy dz` per line. */
 export interface Target {
   readonly indices: Uint32Array;
