@@ -3,26 +3,42 @@
  * normals, adjacency, geodesic (surface) distance, ray casts from the front. Pure: no three.js, no DOM.
  */
 
+/**
+ * The cross product (b − a) × (c − a) of triangle `t` of `indices` over `positions` (twice its area
+ * along its normal), written to `out[o..o+2]`.
+ */
+export function faceCross(
+  positions: ArrayLike<number>,
+  indices: ArrayLike<number>,
+  t: number,
+  out: Float64Array,
+  o: number,
+): void {
+  const a = 3 * indices[3 * t]!,
+    b = 3 * indices[3 * t + 1]!,
+    c = 3 * indices[3 * t + 2]!;
+  const ux = positions[b]! - positions[a]!,
+    uy = positions[b + 1]! - positions[a + 1]!,
+    uz = positions[b + 2]! - positions[a + 2]!;
+  const vx = positions[c]! - positions[a]!,
+    vy = positions[c + 1]! - positions[a + 1]!,
+    vz = positions[c + 2]! - positions[a + 2]!;
+  out[o] = uy * vz - uz * vy;
+  out[o + 1] = uz * vx - ux * vz;
+  out[o + 2] = ux * vy - uy * vx;
+}
+
 /** Unnormalised area-weighted vertex normals (Σ (b − a) × (c − a) over the triangles at each vertex). */
 export function normalSums(positions: ArrayLike<number>, indices: ArrayLike<number>): Float64Array {
   const m = new Float64Array(positions.length);
-  for (let t = 0; t + 2 < indices.length; t += 3) {
-    const a = 3 * indices[t]!,
-      b = 3 * indices[t + 1]!,
-      c = 3 * indices[t + 2]!;
-    const ux = positions[b]! - positions[a]!,
-      uy = positions[b + 1]! - positions[a + 1]!,
-      uz = positions[b + 2]! - positions[a + 2]!;
-    const vx = positions[c]! - positions[a]!,
-      vy = positions[c + 1]! - positions[a + 1]!,
-      vz = positions[c + 2]! - positions[a + 2]!;
-    const nx = uy * vz - uz * vy,
-      ny = uz * vx - ux * vz,
-      nz = ux * vy - uy * vx;
-    for (const i of [a, b, c]) {
-      m[i]! += nx;
-      m[i + 1]! += ny;
-      m[i + 2]! += nz;
+  const n = new Float64Array(3);
+  for (let t = 0; 3 * t + 2 < indices.length; t++) {
+    faceCross(positions, indices, t, n, 0);
+    for (let k = 0; k < 3; k++) {
+      const i = 3 * indices[3 * t + k]!;
+      m[i]! += n[0]!;
+      m[i + 1]! += n[1]!;
+      m[i + 2]! += n[2]!;
     }
   }
   return m;

@@ -12,6 +12,7 @@
  */
 import { EXPRESSION_IDS, createRng } from '../engine/index.js';
 import { expressionDisplacements } from './targets.js';
+import { faceCross } from './geometry.js';
 
 /** Options of {@link operatingFields}. */
 export interface OperatingFieldOptions {
@@ -178,20 +179,8 @@ export function secantNormalDeltas(
     return Uint32Array.from(nz);
   });
 
-  const cross = (P: ArrayLike<number>, t: number, out: Float64Array, o: number) => {
-    const a = 3 * indices[3 * t]!,
-      b = 3 * indices[3 * t + 1]!,
-      c = 3 * indices[3 * t + 2]!;
-    const ux = P[b]! - P[a]!,
-      uy = P[b + 1]! - P[a + 1]!,
-      uz = P[b + 2]! - P[a + 2]!;
-    const vx = P[c]! - P[a]!,
-      vy = P[c + 1]! - P[a + 1]!,
-      vz = P[c + 2]! - P[a + 2]!;
-    out[o] = uy * vz - uz * vy;
-    out[o + 1] = uz * vx - ux * vz;
-    out[o + 2] = ux * vy - uy * vx;
-  };
+  const cross = (P: ArrayLike<number>, t: number, out: Float64Array, o: number) =>
+    faceCross(P, indices, t, out, o);
   const c0 = new Float64Array(3 * T);
   for (let t = 0; t < T; t++) cross(positions, t, c0, 3 * t);
   const sums = (crosses: Float64Array, out: Float64Array) => {
