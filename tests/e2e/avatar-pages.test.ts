@@ -3,10 +3,10 @@
  * real Chromium: its face moves with the expression, and a file with no face gets one line naming the
  * rig editor while the head shown before stays.
  */
-import { Document, Logger, NodeIO } from '@gltf-transform/core';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { collectErrors, launch, regionDiff, serveDist } from './browser.js';
+import { noFaceGlb } from './no-face-glb.js';
 
 let server: Awaited<ReturnType<typeof serveDist>>;
 let browser: Browser;
@@ -27,21 +27,6 @@ const shot = async (page: Page) => {
   return page.locator('#face').screenshot();
 };
 
-async function boxGlb(): Promise<Buffer> {
-  const doc = new Document();
-  const buf = doc.createBuffer();
-  const prim = doc.createPrimitive().setAttribute(
-    'POSITION',
-    doc
-      .createAccessor()
-      .setType('VEC3')
-      .setArray(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]))
-      .setBuffer(buf),
-  );
-  doc.createScene().addChild(doc.createNode('Box').setMesh(doc.createMesh('Box').addPrimitive(prim)));
-  return Buffer.from(await new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR)).writeBinary(doc));
-}
-
 describe('the ARKit avatar in the viewer', () => {
   it('opens by URL, moves the mouth for joy, and reports a file with no face in one line', async () => {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -59,7 +44,7 @@ describe('the ARKit avatar in the viewer', () => {
     // Open a file that has no face: one line in the status, the avatar stays.
     await page
       .locator('#open')
-      .setInputFiles({ name: 'box.glb', mimeType: 'model/gltf-binary', buffer: await boxGlb() });
+      .setInputFiles({ name: 'box.glb', mimeType: 'model/gltf-binary', buffer: await noFaceGlb() });
     await page.waitForSelector('body[data-error]');
     const status = (await page.locator('#status').textContent())!;
     expect(status.split('\n').length).toBe(1);

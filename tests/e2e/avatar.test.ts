@@ -7,12 +7,14 @@ import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { Document, Logger, NodeIO } from '@gltf-transform/core';
+import { Logger, NodeIO } from '@gltf-transform/core';
 import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
 import { resolveHeadFile } from '../../src/cli/render-batch.js';
 import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
+import { noFaceGlb } from './no-face-glb.js';
+import { meanDiff } from './pixels.js';
 
 const avatar = 'public/avatars/mh-arkit.glb';
 const meshopt = 'public/avatars/mh-arkit.meshopt.glb';
@@ -32,19 +34,6 @@ afterAll(async () => session?.close());
 const decode = (b: Buffer) => PNG.sync.read(b);
 const shot = async (file: string, over: Partial<StimulusJob> = {}) =>
   decode(await session.render({ ...defaultJob(), size: 256, idle: false, ...over }, file));
-
-/** Mean absolute channel difference inside a box of fractions. */
-function diff(a: PNG, b: PNG, box = { x0: 0, y0: 0, x1: 1, y1: 1 }): number {
-  let s = 0,
-    n = 0;
-  for (let y = Math.floor(box.y0 * a.height); y < Math.ceil(box.y1 * a.height); y++)
-    for (let x = Math.floor(box.x0 * a.width); x < Math.ceil(box.x1 * a.width); x++) {
-      const i = 4 * (y * a.width + x);
-      for (let k = 0; k < 3; k++) s += Math.abs(a.data[i + k]! - b.data[i + k]!);
-      n += 3;
-    }
-  return s / n;
-}
 
 /** First row (from the top) that is not background: the top of the head. */
 function topRow(img: PNG): number {
@@ -73,22 +62,23 @@ describe('an ARKit avatar in the render command', () => {
       const neutral = await shot(avatar, { expression: null });
       const joy = await shot(avatar, { expression: 'joy', intensity: 2.4 });
       const angry = await shot(avatar, { expression: 'angry', intensity: 2.4 });
-      expect(diff(neutral, joy, MOUTH)).toBeGreaterThan(3);
-      expect(diff(neutral, angry, BROWS)).toBeGreaterThan(1);
+      expect(meanDiff(neutral, joy, MOUTH)).toBeGreaterThan(3);
+      expect(meanDiff(neutral, angry, BROWS)).toBeGreaterThan(1);
       // Outside the face (the shoulders at the bottom corners) nothing moves.
-      expect(diff(neutral, joy, { x0: 0, y0: 0.9, x1: 0.15, y1: 1 })).toBeLessThan(0.5);
+      expect(meanDiff(neutral, joy, { x0: 0, y0: 0.9, x1: 0.15, y1: 1 })).toBeLessThan(0.5);
     },
   );
 
   it('renders the meshopt, Draco, VRM 1.0 and VRM 0.x twins identically', { timeout: 120_000 }, async () => {
     const job = { expression: 'surprised', intensity: 1.2, seed: 3 };
     const a = await shot(avatar, job);
-    for (const f of [meshopt, draco, vrm1, vrm0]) expect(diff(a, await shot(f, job)), f).toBeLessThan(0.5);
+    for (const f of [meshopt, draco, vrm1, vrm0])
+      expect(meanDiff(a, await shot(f, job)), f).toBeLessThan(0.5);
     // With idle on (blink, gaze, head motion through the Neck/Head bones) VRM 0.x turned to face +z
     // moves as the glb does.
     const idle = { ...job, idle: true, time: 2.3 };
-    expect(diff(await shot(avatar, idle), await shot(vrm0, idle))).toBeLessThan(0.5);
-    expect(diff(await shot(avatar, idle), a)).toBeGreaterThan(0.5);
+    expect(meanDiff(await shot(avatar, idle), await shot(vrm0, idle))).toBeLessThan(0.5);
+    expect(meanDiff(await shot(avatar, idle), a)).toBeGreaterThan(0.5);
   });
 
   it(
@@ -102,7 +92,7 @@ describe('an ARKit avatar in the render command', () => {
       const a3 = await shot(avatar, { expression: null, distance: 3 });
       expect(topRow(a3)).toBeGreaterThan(topRow(a1) + 40);
       const lateral = await shot(avatar, { expression: null, yaw: 90, view: 'lateral' });
-      expect(diff(a1, lateral)).toBeGreaterThan(5);
+      expect(meanDiff(a1, lateral)).toBeGreaterThan(5);
     },
   );
 });
@@ -118,19 +108,8 @@ describe('bad avatar files', () => {
     'a file with no face: one line that says what is missing and names the rig editor',
     { timeout: 150_000 },
     async () => {
-      const doc = new Document();
-      const buf = doc.createBuffer();
-      const prim = doc.createPrimitive().setAttribute(
-        'POSITION',
-        doc
-          .createAccessor()
-          .setType('VEC3')
-          .setArray(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]))
-          .setBuffer(buf),
-      );
-      doc.createScene().addChild(doc.createNode('Box').setMesh(doc.createMesh('Box').addPrimitive(prim)));
       const file = join(dir, 'box.glb');
-      writeFileSync(file, await io.writeBinary(doc));
+      writeFileSync(file, await noFaceGlb());
       const r = run(file);
       expect(r.status).not.toBe(0);
       const lines = r.stderr

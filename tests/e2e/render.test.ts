@@ -8,6 +8,7 @@ import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
 import { resolveHeadFile } from '../../src/cli/render-batch.js';
 import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
 import { GOLDENS, GOLDEN_DIR } from '../../scripts/goldens.js';
+import { meanDiff } from './pixels.js';
 
 let session: RenderSession;
 const male = resolveHeadFile('male');
@@ -20,19 +21,6 @@ afterAll(async () => session?.close());
 const decode = (b: Buffer) => PNG.sync.read(b);
 const still = (over: Partial<StimulusJob>) =>
   session.render({ ...defaultJob(), size: 256, idle: false, ...over }, male);
-
-/** Mean absolute channel difference inside a box of fractions. */
-function diff(a: PNG, b: PNG, box = { x0: 0, y0: 0, x1: 1, y1: 1 }): number {
-  let s = 0;
-  let n = 0;
-  for (let y = Math.floor(box.y0 * a.height); y < Math.ceil(box.y1 * a.height); y++)
-    for (let x = Math.floor(box.x0 * a.width); x < Math.ceil(box.x1 * a.width); x++) {
-      const i = 4 * (y * a.width + x);
-      for (let k = 0; k < 3; k++) s += Math.abs(a.data[i + k]! - b.data[i + k]!);
-      n += 3;
-    }
-  return s / n;
-}
 
 /** Rows and columns that differ from the background colour. */
 function bbox(img: PNG, bg = [0x80, 0x80, 0x80]) {
@@ -116,14 +104,14 @@ describe('render: semantics', () => {
     const b = await still(job);
     expect(Buffer.compare(decode(a).data, decode(b).data)).toBe(0);
     const c = await still({ ...job, seed: 4, time: 2.7 });
-    expect(diff(decode(a), decode(c))).toBeGreaterThan(0);
+    expect(meanDiff(decode(a), decode(c))).toBeGreaterThan(0);
   });
 
   it('each expression moves its own regions: joy the mouth, surprise brows and jaw, angry the brows', async () => {
     const neutral = decode(await still({ expression: null }));
     const m = async (expression: string) => {
       const img = decode(await still({ expression }));
-      return { brows: diff(neutral, img, BROWS), mouth: diff(neutral, img, MOUTH) };
+      return { brows: meanDiff(neutral, img, BROWS), mouth: meanDiff(neutral, img, MOUTH) };
     };
     const joy = await m('joy');
     const surprised = await m('surprised');
@@ -170,7 +158,7 @@ describe('render: semantics', () => {
   it('the female head renders and differs from the male head', async () => {
     const m = decode(await still({}));
     const f = decode(await session.render({ ...defaultJob(), size: 256, idle: false }, female));
-    expect(diff(m, f)).toBeGreaterThan(2);
+    expect(meanDiff(m, f)).toBeGreaterThan(2);
   });
 });
 
@@ -207,7 +195,7 @@ describe('render: light presets', () => {
         const job = { ...defaultJob(), size: 256, idle: false, expression };
         const studio = decode(await session.render(job, head));
         const flat = decode(await session.render({ ...job, light: 'flat' }, head));
-        expect(diff(studio, flat)).toBeGreaterThan(2);
+        expect(meanDiff(studio, flat)).toBeGreaterThan(2);
         const l = faceLuminance(studio);
         expect(l.p99).toBeLessThan(250);
         expect(l.mean).toBeGreaterThan(90);

@@ -12,8 +12,8 @@ import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
 import { resolveHeadFile } from '../../src/cli/render-batch.js';
 import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
 import { writeFlatWrinkleHead } from './flat-wrinkles.js';
+import { meanDiff, type Box } from './pixels.js';
 
-type Box = { x0: number; y0: number; x1: number; y1: number };
 const mirror = (b: Box): Box => ({ x0: 1 - b.x1, y0: b.y0, x1: 1 - b.x0, y1: b.y1 });
 
 /**
@@ -92,19 +92,6 @@ const CASES: {
   { name: 'surprised mood', job: { mood: 'surprised', moodIntensity: 2.4 }, active: ['forehead', 'chin'] },
 ];
 
-/** Mean absolute RGB difference (0–255) inside a box. */
-function diff(a: PNG, b: PNG, box: Box): number {
-  let s = 0,
-    n = 0;
-  for (let y = Math.floor(box.y0 * a.height); y < Math.ceil(box.y1 * a.height); y++)
-    for (let x = Math.floor(box.x0 * a.width); x < Math.ceil(box.x1 * a.width); x++) {
-      const i = 4 * (y * a.width + x);
-      for (let k = 0; k < 3; k++) s += Math.abs(a.data[i + k]! - b.data[i + k]!);
-      n += 3;
-    }
-  return s / n;
-}
-
 let session: RenderSession;
 let dir: string;
 const heads = { male: resolveHeadFile('male'), female: resolveHeadFile('female') };
@@ -129,7 +116,7 @@ describe.each(['male', 'female'] as const)('expression wrinkles in the render co
       const a = PNG.sync.read(await session.render(job, heads[head]));
       const b = PNG.sync.read(await session.render(job, flat[head]));
       for (const [region, box] of Object.entries(HEAD_CROPS[head])) {
-        const d = diff(a, b, box);
+        const d = meanDiff(a, b, box);
         if (c.skip?.includes(region)) continue;
         if (c.active.includes(region)) expect(d, `${region} should change`).toBeGreaterThan(0.15);
         else expect(d, `${region} should not change`).toBe(0);
