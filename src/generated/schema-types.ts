@@ -34,6 +34,55 @@ export interface ArkitMap {
   }[];
 }
 
+/** Every head `npm run heads` builds from the CC0 MakeHuman data: identity (sex, age, ancestry), the macro-target weights it was built from, its files and their sizes and digests, and the machine observer's check of its neutral face. Protocols refer to a head by id or alias, by a list of ids, or by a query over these fields. See docs/heads.md. */
+export interface Heads {
+  schemaVersion: "emoface-heads/1";
+  /** The data the set was built from. */
+  source: {
+    /** e.g. anny-0.6.2-py3-none-any.whl */
+    wheel: string;
+    sha256: string;
+  };
+  heads: HeadsHead[];
+  /** Short name → head id ("male" and "female" name today's two heads, so existing protocols keep working). */
+  aliases: {
+    [k: string]: string;
+  };
+}
+
+export interface HeadsHead {
+  /** <sex>-<age>-<ancestry>, e.g. female-old-asian. */
+  id: string;
+  sex: "female" | "male";
+  age: "baby" | "child" | "young" | "old";
+  ancestry: "african" | "asian" | "caucasian";
+  /** MakeHuman macrodetails target name → weight (0–1) applied to the base mesh. */
+  macro: {
+    [k: string]: number;
+  };
+  /** The .glb, relative to the catalogue. */
+  file: string;
+  /** The rig JSON, relative to the catalogue. */
+  rig: string;
+  /** Size of the .glb in bytes. */
+  bytes: number;
+  /** Digest of the .glb. */
+  sha256: string;
+  /** Shipped in the npm package and in public/heads of a plain checkout (the default two); the others are an optional download or build step (docs/heads.md). */
+  bundled: boolean;
+  /** A few words on the skin tone and eye colour used. */
+  skin?: string;
+  /** The machine observer's reading of the head's neutral face (frontal, 1 m, studio light). */
+  neutral?: {
+    /** The top label. */
+    reads: string;
+    /** Its probability. */
+    score: number;
+    /** True when the neutral does not read as neutral: researchers should know before using the head. */
+    flagged: boolean;
+  };
+}
+
 /** A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json). */
 export interface Protocol {
   readonly $schema?: string;

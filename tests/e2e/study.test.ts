@@ -176,7 +176,12 @@ describe('the study, taken as a participant would', () => {
   });
 
   it('an invalid protocol shows the readable list of problems', async () => {
-    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    // page.route does not see a service worker's requests, and the study page installs one.
+    const context = await browser.newContext({
+      viewport: { width: 1280, height: 800 },
+      serviceWorkers: 'block',
+    });
+    const page = await context.newPage();
     await page.route('**/bad-protocol.json', (route) =>
       route.fulfill({ json: { schemaVersion: 'emoface-protocol/1', id: 'x' } }),
     );
@@ -186,6 +191,6 @@ describe('the study, taken as a participant would', () => {
     const alert = page.getByRole('alert');
     await alert.waitFor();
     expect(await alert.textContent()).toMatch(/missing required "version"/);
-    await page.close();
+    await context.close();
   });
 });
