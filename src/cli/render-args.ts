@@ -15,6 +15,29 @@ export class UsageError extends Error {
   }
 }
 
+/** Shard `index` (1-based) of `count`. */
+export interface Shard {
+  readonly index: number;
+  readonly count: number;
+}
+
+/** Most shards one set may be split into. */
+export const MAX_SHARDS = 1000;
+
+/** Parses `i/n` (1 ≤ i ≤ n ≤ {@link MAX_SHARDS}). @throws UsageError naming the value. */
+export function parseShard(text: string | undefined): Shard {
+  if (text === undefined || text.startsWith('--'))
+    throw new UsageError('--shard needs a value i/n (shard i of n, 1 ≤ i ≤ n), e.g. --shard 1/3');
+  const m = /^([0-9]+)\/([0-9]+)$/.exec(text.trim());
+  const index = m ? Number(m[1]) : NaN;
+  const count = m ? Number(m[2]) : NaN;
+  if (!m || count < 1 || count > MAX_SHARDS || index < 1 || index > count)
+    throw new UsageError(
+      `--shard must be i/n with 1 ≤ i ≤ n ≤ ${MAX_SHARDS} (shard i of n, counted from 1), got ${JSON.stringify(text)}`,
+    );
+  return { index, count };
+}
+
 /** One stimulus to render. Angles in degrees, distances in metres, time in seconds since the trigger. */
 export interface StimulusJob {
   /** male | female | a path to a rigged .glb */
@@ -54,6 +77,8 @@ export interface RenderArgs {
   readonly batch: string | null;
   readonly sheet: boolean;
   readonly webm: boolean;
+  /** `--shard i/n`: render only shard i of n of the batch (render-shard.ts); null renders it all. */
+  readonly shard: Shard | null;
   /** Names of the stimulus options given on the command line (e.g. `light`), so a batch knows what to keep. */
   readonly given: ReadonlySet<string>;
 }
@@ -61,7 +86,8 @@ export interface RenderArgs {
 export const USAGE = `usage: npm run -s render -- [--head male|female|file.glb] [--expression <id>|neutral] [--intensity 2.4]
   [--mood <id>] [--mood-intensity 1] [--distance 1] [--view frontal|lateral | --yaw <deg>] [--time <s>]
   [--size 512] [--seed 1] [--no-idle] [--background <colour>] [--light studio|flat] --out <file.png>
-  sequences: --fps <n> (--duration <s> | --frames <n>) [--webm]   batches: --batch spec.json --out <dir> [--sheet]`;
+  sequences: --fps <n> (--duration <s> | --frames <n>) [--webm]   batches: --batch spec.json --out <dir> [--sheet | --shard i/n]
+  merging shards: --merge <dir> <dir> … --out <dir>`;
 
 const NAMED_COLOURS: Readonly<Record<string, number>> = {
   black: 0x000000,
@@ -213,6 +239,7 @@ const FLAGS_WITH_VALUE = [
   'duration',
   'frames',
   'batch',
+  'shard',
 ] as const;
 
 /**
@@ -245,6 +272,7 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
   let batch: string | null = null;
   let sheet = false;
   let webm = false;
+  let shard: Shard | null = null;
   const given = new Set<string>();
   for (const t of tokens(argv)) {
     const arg = argv[t.index]!;
@@ -272,7 +300,8 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
     else if (name === 'batch') {
       if (!value || value.startsWith('--')) throw new UsageError('--batch needs a spec.json path');
       batch = value;
-    } else if (name === 'help') throw new UsageError(USAGE);
+    } else if (name === 'shard') shard = parseShard(value);
+    else if (name === 'help') throw new UsageError(USAGE);
     else if (applyOption(job, name, value)) given.add(name);
     else throw new UsageError(`unknown option --${name}\n${USAGE}`);
   }
@@ -285,7 +314,13 @@ export function parseRenderArgs(argv: readonly string[]): RenderArgs {
   if (duration !== null && frames !== null) throw new UsageError('give --duration or --frames, not both');
   if (batch && fps !== null) throw new UsageError('--batch renders stills; --fps is not supported with it');
   if (sheet && !batch) throw new UsageError('--sheet needs --batch');
+  if (shard && !batch)
+    throw new UsageError('--shard needs --batch (it renders shard i of n of a stimulus set)');
+  if (shard && sheet)
+    throw new UsageError(
+      '--sheet needs the whole set; it cannot be used with --shard (render the sheet unsharded)',
+    );
   if (!batch && fps === null && !/\.png$/i.test(out))
     throw new UsageError(`--out must end in .png, got ${JSON.stringify(out)}`);
-  return { job, out, fps, duration, frames, batch, sheet, webm, given };
+  return { job, out, fps, duration, frames, batch, sheet, webm, shard, given };
 }

@@ -3,18 +3,25 @@
  * renderer in headless Chromium (playwright-core + the system Chromium; nothing is downloaded).
  * See docs/rendering.md. Bad input: a one-line message on stderr, exit 2, nothing written.
  */
-import { createHash } from 'node:crypto';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { EMOFACE_VERSION } from '../study/session.js';
 import { dataUrlBytes, openDistPage } from './page-session.js';
 import { UsageError, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
 import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
+import {
+  batchManifestText,
+  fileSha256 as sha256,
+  manifestEntry,
+  rendererBuild,
+  setSha256,
+  specSha256,
+} from './render-manifest.js';
+import { mergeShards, parseMergeArgs } from './render-merge.js';
 import type { PageJob } from './render-page.js';
+import { assignShards, shardLoads } from './render-shard.js';
 
 const log = (msg: string) => process.stderr.write(`${msg}\n`);
-
-const sha256 = (file: string) => createHash('sha256').update(readFileSync(file)).digest('hex');
 
 /** A rendering session: one browser, one page. */
 export interface RenderSession {
@@ -114,26 +121,28 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
   }
 }
 
-/** Manifest entry of one image: its file and every parameter. */
-function manifestEntry(file: string, job: StimulusJob, headFile: string, hashes: Map<string, string>) {
-  return {
-    file,
-    ...job,
-    background: `#${job.background.toString(16).padStart(6, '0')}`,
-    headFile: basename(headFile),
-    headSha256: hashes.get(headFile)!,
-  };
-}
-
 /** Runs the command. Returns the exit code. */
 export async function main(argv: readonly string[]): Promise<number> {
   let args: RenderArgs;
   let jobs: NamedJob[];
+  let hashes: Map<string, string>;
+  let shard: ReturnType<typeof shardOf> | null = null;
   try {
+    if (argv.includes('--merge')) {
+      const merge = parseMergeArgs(argv);
+      const n = mergeShards(merge);
+      log(`merged ${n} stimuli from ${merge.dirs.length} shards → ${resolve(merge.out)}`);
+      return 0;
+    }
     args = parseRenderArgs(argv);
     jobs = args.batch
       ? expandBatch(args.batch, args.job, args.given)
       : [{ name: basename(args.out!, '.png'), job: args.job, headFile: resolveHeadFile(args.job.head) }];
+    hashes = new Map(jobs.map((j) => [j.headFile, sha256(j.headFile)] as const));
+    if (args.batch && args.shard) {
+      shard = shardOf(args, jobs, hashes);
+      jobs = shard.jobs;
+    }
   } catch (err) {
     if (err instanceof UsageError) {
       log(`emoface render: ${err.message}`);
@@ -141,7 +150,6 @@ export async function main(argv: readonly string[]): Promise<number> {
     }
     throw err;
   }
-  const hashes = new Map(jobs.map((j) => [j.headFile, sha256(j.headFile)] as const));
   let session: RenderSession;
   try {
     session = await openRenderSession(jobs.map((j) => j.headFile));
@@ -153,6 +161,7 @@ export async function main(argv: readonly string[]): Promise<number> {
     emofaceVersion: EMOFACE_VERSION,
     chromium: session.browserVersion,
     webglRenderer: session.gpu,
+    rendererBuild: rendererBuild(),
     command: ['npm', 'run', '-s', 'render', '--', ...argv],
   };
   try {
@@ -182,9 +191,18 @@ export async function main(argv: readonly string[]): Promise<number> {
       }
       writeFileSync(
         join(outDir, 'manifest.json'),
-        JSON.stringify({ ...common, spec: basename(args.batch), stimuli: entries }, null, 2) + '\n',
+        batchManifestText({
+          ...common,
+          spec: basename(args.batch),
+          specSha256: specSha256(readFileSync(args.batch, 'utf8')),
+          ...(shard ? { shard: shard.info } : {}),
+          stimuli: entries,
+        }),
       );
-      log(`rendered ${jobs.length} stimuli in ${seconds.toFixed(1)} s → ${outDir}`);
+      const which = shard
+        ? ` (shard ${shard.info.index}/${shard.info.count} of ${shard.info.set.length})`
+        : '';
+      log(`rendered ${jobs.length} stimuli${which} in ${seconds.toFixed(1)} s → ${outDir}`);
     } else if (args.fps !== null) {
       const n = args.frames ?? Math.max(1, Math.round(args.duration! * args.fps));
       const out = resolve(args.out!);
@@ -219,6 +237,23 @@ export async function main(argv: readonly string[]): Promise<number> {
   } finally {
     await session.close();
   }
+}
+
+/** The jobs of `--shard i/n` and the manifest's `shard`: the whole set's digest and names. */
+function shardOf(args: RenderArgs, jobs: readonly NamedJob[], hashes: ReadonlyMap<string, string>) {
+  const { index, count } = args.shard!;
+  const all = jobs.map((j) => manifestEntry(`${j.name}.png`, j.job, j.headFile, hashes));
+  const shards = assignShards(jobs, count);
+  const loads = shardLoads(jobs, shards, count);
+  const mine = loads[index - 1]!;
+  log(
+    `shard ${index}/${count}: ${mine.stimuli} of ${jobs.length} stimuli, ` +
+      `estimated ${(mine.cost / 1e6).toFixed(1)} s of ${(loads.reduce((a, l) => a + l.cost, 0) / 1e6).toFixed(1)} s`,
+  );
+  return {
+    jobs: jobs.filter((_, i) => shards[i] === index),
+    info: { index, count, setSha256: setSha256(all), set: jobs.map((j) => j.name) },
+  };
 }
 
 const isMain = process.argv[1] && import.meta.url === new URL(`file://${process.argv[1]}`).href;
