@@ -86,6 +86,8 @@ export async function benchAnalysis(o: BenchOptions): Promise<Figure[]> {
         label: `full report, n = ${n} simulated participants`,
         value: median(wall),
         unit: 's',
+        // Issue 18: n = 1000 in at most 60 s (107 s before the compiled schema check).
+        ...(n === 1000 ? { goal: { op: '<=' as const, value: 60 } } : {}),
         better: 'lower',
         detail: `wall ${spread(wall, 1)} s; CPU ${spread(cpu, 1)} s (python start, validation, statistics, figures)`,
         digits: 1,

@@ -22,11 +22,13 @@ import os
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from jsonschema import Draft202012Validator, FormatChecker
 from referencing import Registry, Resource
 from referencing.jsonschema import DRAFT202012
+
+from .schema_check import Unsupported, compile_schemas
 
 __all__ = [
     "InputError",
@@ -116,26 +118,55 @@ def load_default_protocol() -> dict[str, Any]:
     """The paper's protocol as a dict (without its ``$schema`` key), valid under protocol.schema.json."""
     path = default_protocol_path()
     p = _read_json(path)
-    _raise_first_error(_validators(str(schema_dir()))["protocol.schema.json"], p, str(path), [])
+    _check("protocol.schema.json", p, str(path), [])
     p.pop("$schema", None)
     return p
 
 
 @lru_cache(maxsize=4)
-def _validators(directory: str) -> dict[str, Draft202012Validator]:
+def _schemas(directory: str) -> dict[str, dict[str, Any]]:
     d = Path(directory)
+    return {name: json.loads((d / name).read_text(encoding="utf-8")) for name in SCHEMA_NAMES}
+
+
+_FORMATS = FormatChecker()
+
+
+@lru_cache(maxsize=4)
+def _validators(directory: str) -> dict[str, Draft202012Validator]:
+    schemas = _schemas(directory)
     resources = []
-    schemas = {}
-    for name in SCHEMA_NAMES:
-        schema = json.loads((d / name).read_text(encoding="utf-8"))
-        schemas[name] = schema
+    for name, schema in schemas.items():
         res = Resource.from_contents(schema, default_specification=DRAFT202012)
         # Register under the $id and under the bare file name, so relative $refs resolve.
         resources.append((schema["$id"], res))
         resources.append((name, res))
     registry = Registry().with_resources(resources)
-    fc = FormatChecker()
-    return {name: Draft202012Validator(s, registry=registry, format_checker=fc) for name, s in schemas.items()}
+    return {name: Draft202012Validator(s, registry=registry, format_checker=_FORMATS) for name, s in schemas.items()}
+
+
+@lru_cache(maxsize=4)
+def _fast_checks(directory: str) -> dict[str, Callable[[Any], bool]]:
+    """The schemas compiled to yes/no checks (:mod:`emoface_analysis.schema_check`); empty if unsupported."""
+    try:
+        return compile_schemas(_schemas(directory), _FORMATS)
+    except Unsupported:
+        return {}
+
+
+def _check(name: str, doc: Any, file: str, prefix: list[Any]) -> None:
+    """Validate ``doc`` against the schema ``name``: the compiled check first, jsonschema when it says no.
+
+    Raises
+    ------
+    InputError
+        jsonschema's most specific error (see :func:`_raise_first_error`).
+    """
+    directory = str(schema_dir())
+    fast = _fast_checks(directory).get(name)
+    if fast is not None and fast(doc):
+        return
+    _raise_first_error(_validators(directory)[name], doc, file, prefix)
 
 
 def _json_path(parts: Iterable[Any]) -> str:
@@ -226,12 +257,11 @@ def validate_document(doc: Any, file: str | os.PathLike[str] = "<document>") -> 
         Naming ``file`` and the JSON path of the first bad field.
     """
     file = str(file)
-    v = _validators(str(schema_dir()))
     if not isinstance(doc, dict):
         raise InputError(file, "$", f"expected a JSON object, got {type(doc).__name__}")
     version = doc.get("schemaVersion")
     if version == EXPORT_VERSION:
-        _raise_first_error(v["results-export.schema.json"], doc, file, [])
+        _check("results-export.schema.json", doc, file, [])
         out = []
         for i, d in enumerate(doc["results"]):
             _check_consistency(d, file, ["results", i])
@@ -243,7 +273,7 @@ def validate_document(doc: Any, file: str | os.PathLike[str] = "<document>") -> 
             "$.schemaVersion",
             f"{version!r} is neither {RESULTS_VERSION!r} (one session) nor {EXPORT_VERSION!r} (server export)",
         )
-    _raise_first_error(v["results.schema.json"], doc, file, [])
+    _check("results.schema.json", doc, file, [])
     _check_consistency(doc, file, [])
     return ResultsDocument(file, doc)
 
@@ -313,7 +343,7 @@ def load_inputs(
             known[default["id"]] = default
             for pf in protocols:
                 proto = _read_json(Path(pf))
-                _raise_first_error(_validators(str(schema_dir()))["protocol.schema.json"], proto, str(pf), [])
+                _check("protocol.schema.json", proto, str(pf), [])
                 proto.pop("$schema", None)
                 known[proto["id"]] = proto
         out = []
