@@ -246,9 +246,10 @@ function shardOf(args: RenderArgs, jobs: readonly NamedJob[], hashes: ReadonlyMa
   const shards = assignShards(jobs, count);
   const loads = shardLoads(jobs, shards, count);
   const mine = loads[index - 1]!;
+  const total = loads.reduce((a, l) => a + l.cost, 0);
   log(
     `shard ${index}/${count}: ${mine.stimuli} of ${jobs.length} stimuli, ` +
-      `estimated ${(mine.cost / 1e6).toFixed(1)} s of ${(loads.reduce((a, l) => a + l.cost, 0) / 1e6).toFixed(1)} s`,
+      `${((100 * mine.cost) / Math.max(1, total)).toFixed(1)} % of the estimated cost`,
   );
   return {
     jobs: jobs.filter((_, i) => shards[i] === index),
