@@ -7,6 +7,7 @@
 import { blend, createField, type FeatureField } from '../src/engine/index.js';
 import { loadHead } from '../src/render/index.js';
 import { createStimulusPlayer } from '../src/study/player.js';
+import { headUrl } from '../src/study/head-sample.js';
 import { DEFAULT_PROTOCOL } from '../src/study/protocol.js';
 import type { ShowRecord } from '../src/study/session.js';
 
@@ -55,7 +56,7 @@ const waitFrames = (n: number) =>
   });
 
 async function run(expressions: readonly string[], reps: number): Promise<BenchShow[]> {
-  const head = await loadHead(new URL(protocol.heads[condition.head]!, location.origin + '/').href);
+  const head = await loadHead(new URL(headUrl(protocol, condition.head), location.origin + '/').href);
   const shows: BenchShow[] = [];
   for (let r = 0; r < reps; r++) {
     for (const expression of expressions) {

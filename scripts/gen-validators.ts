@@ -53,6 +53,8 @@ const TYPE_NAMES: readonly TypeNames[] = [
       '/properties/screen': 'ProtocolScreen',
       '/properties/completion': 'ProtocolCompletion',
       '/properties/texts': 'ProtocolTexts',
+      '/$defs/headSource': 'HeadSource',
+      '/$defs/headQuery': 'HeadQuery',
     },
   },
   {
@@ -65,6 +67,8 @@ const TYPE_NAMES: readonly TypeNames[] = [
       '/$defs/trial': 'TrialRecord',
       '/$defs/trial/properties/condition': 'TrialCondition',
       '/$defs/show': 'ShowRecord',
+      '/$defs/identity': 'HeadIdentity',
+      '/$defs/sampledHead': 'SampledHead',
     },
   },
   { file: 'results-export.schema.json', name: 'ResultsExport', prefix: 'Export' },
@@ -95,9 +99,10 @@ const MODULES: readonly ValidatorModule[] = [
   {
     file: 'validators',
     for: 'the study, the CLI and the tests',
-    schemas: ['protocol.schema.json', 'results.schema.json', 'results-export.schema.json'],
+    schemas: ['heads.schema.json', 'protocol.schema.json', 'results.schema.json', 'results-export.schema.json'],
     exports: [
       { name: 'validateProtocol', ref: 'protocol.schema.json', type: 'Protocol' },
+      { name: 'validateHeads', ref: 'heads.schema.json', type: 'Heads' },
       { name: 'validateResults', ref: 'results.schema.json', type: 'ResultsDocument' },
       { name: 'validateTrial', ref: 'results.schema.json#/$defs/trial', type: 'TrialRecord' },
       { name: 'validateExport', ref: 'results-export.schema.json', type: 'ResultsExport' },
@@ -106,7 +111,7 @@ const MODULES: readonly ValidatorModule[] = [
   {
     file: 'server-validators',
     for: 'the results server (src/server/validate.ts)',
-    schemas: ['protocol.schema.json', 'session-create.schema.json', 'session-complete.schema.json'],
+    schemas: ['heads.schema.json', 'protocol.schema.json', 'session-create.schema.json', 'session-complete.schema.json'],
     exports: [
       { name: 'validateSessionCreate', ref: 'session-create.schema.json', type: 'SessionCreateBody' },
       { name: 'validateSessionComplete', ref: 'session-complete.schema.json', type: 'SessionCompleteBody' },

@@ -69,7 +69,7 @@ class ResultsDocument:
 
 
 _PACKAGE = Path(__file__).resolve().parent
-SCHEMA_NAMES = ("protocol.schema.json", "results.schema.json", "results-export.schema.json")
+SCHEMA_NAMES = ("heads.schema.json", "protocol.schema.json", "results.schema.json", "results-export.schema.json")
 
 
 def _repo_root() -> Path:

@@ -76,6 +76,7 @@ def _rows(d: dict[str, Any]) -> list[list[Any]]:
                     t["practice"],
                     t["conditionId"],
                     t["condition"]["head"],
+                    *(t.get("identity", {}).get(k) for k in ("id", "sex", "age", "ancestry")),
                     t["condition"]["distance"],
                     t["condition"]["view"],
                     t["condition"]["intensity"],

@@ -6,6 +6,7 @@ import { existsSync, readFileSync, statSync } from 'node:fs';
 import { dirname, join, resolve, basename } from 'node:path';
 import { validateRenderBatch } from '../generated/render-batch-validator.js';
 import type { RenderBatchSpec, RenderOptions, RenderStimulus } from '../generated/schema-types.js';
+import { headUrl } from '../study/head-sample.js';
 import { BUNDLED_PROTOCOLS, ProtocolError, parseProtocol, type Protocol } from '../study/protocol.js';
 import { UsageError, applyOption, type StimulusJob } from './render-args.js';
 
@@ -100,7 +101,7 @@ export function expandBatch(
           view: c.view,
           yaw: c.view === 'lateral' ? 90 : 0,
         };
-        const url = protocol.heads[c.head]!;
+        const url = headUrl(protocol, c.head);
         const headFile = /^heads\/[a-z]+\.glb$/.test(url)
           ? resolveHeadFile(basename(url, '.glb'))
           : resolveHeadFile(url, base);

@@ -92,9 +92,9 @@ export interface Protocol {
   /** Protocol version, e.g. "1.0.0"; change it whenever the protocol changes. */
   readonly version: string;
   readonly title: string;
-  /** Head name → URL of a rigged .glb, relative to the app or absolute. */
+  /** Head name → where its head comes from: the URL of a rigged .glb (relative to the app or absolute), or a sample of the head catalogue (heads/heads.json, same origin): a list of catalogue ids or aliases, or a query over the catalogue's sex, age and ancestry. A condition names a head by its name; for a sample, each participant sees one of its heads per condition, counterbalanced across participants by a balanced Latin square (docs/study.md). */
   readonly heads: {
-    readonly [k: string]: string;
+    readonly [k: string]: HeadSource;
   };
   /** Named intensity gains (the paper: high 2.4, low 1.2). */
   readonly gains: {
@@ -127,7 +127,7 @@ export interface ProtocolCondition {
   readonly name?: string;
   /** A key of gains. */
   readonly gain: string;
-  /** A key of heads. */
+  /** A key of heads (a .glb or a sample of the catalogue). */
   readonly head: string;
   /** Camera distance, metres. */
   readonly distance: number;
@@ -199,6 +199,19 @@ export interface ProtocolTexts {
   readonly missing: string;
   readonly thanks: string;
   readonly [k: string]: string;
+}
+
+/** A .glb URL (a string), a list of catalogue head ids or aliases (an array), or a catalogue query (an object). */
+export type HeadSource = string | (readonly string[] | HeadQuery);
+
+/** The catalogue heads whose fields match: each field given is one value or a list of values (any of); fields left out match every head; {} is every head. Matches are taken in id order. */
+export interface HeadQuery {
+  /** One sex or a list of them (any of). */
+  readonly sex?: readonly (("female" | "male") & string)[] | ("female" | "male");
+  /** One age or a list of them (any of). */
+  readonly age?: readonly (("baby" | "child" | "young" | "old") & string)[] | ("baby" | "child" | "young" | "old");
+  /** One ancestry or a list of them (any of). */
+  readonly ancestry?: readonly (("african" | "asian" | "caucasian") & string)[] | ("african" | "asian" | "caucasian");
 }
 
 /** Stimuli to render with one browser and one page: a protocol's conditions × expressions, explicit stimuli, or both. Option names are the command line's, in camelCase. */
@@ -281,6 +294,14 @@ export interface ResultsSession {
   }[];
   /** Condition ids in block order, for blocked-latin-square. */
   blockOrder?: number[];
+  /** For each head of the protocol that samples the catalogue (a list or a query): the catalogue heads it resolved to when the session started, in Latin-square order, and the square's row this participant got (seed mod rows). Absent when no head samples the catalogue. */
+  headSamples?: {
+    [k: string]: {
+      heads: SampledHead[];
+      /** Row of the balanced Latin square over the heads (seed mod rows). */
+      squareRow: number;
+    };
+  };
   startedAt: string;
   completedAt: string | null;
   userAgent?: string;
@@ -298,6 +319,8 @@ export interface TrialRecord {
   practice: boolean;
   conditionId: number;
   condition: TrialCondition;
+  /** The catalogue head shown, when the condition's head samples the catalogue (session.headSamples); absent otherwise. */
+  identity?: HeadIdentity;
   expression: string;
   /** Label id → scale point (1 … points). */
   ratings: {
@@ -342,6 +365,23 @@ export interface ShowRecord {
   timingOk?: boolean;
   /** true when a replay cut this show short. */
   interrupted?: boolean;
+}
+
+/** A head of the catalogue (heads/heads.json): its id and identity. */
+export interface HeadIdentity {
+  id: string;
+  sex: "female" | "male";
+  age: "baby" | "child" | "young" | "old";
+  ancestry: "african" | "asian" | "caucasian";
+}
+
+/** A catalogue head a sample resolved to: its identity and the URL of its .glb (relative to the app, like the protocol's head URLs). */
+export interface SampledHead {
+  id: string;
+  sex: "female" | "male";
+  age: "baby" | "child" | "young" | "old";
+  ancestry: "african" | "asian" | "caucasian";
+  url: string;
 }
 
 /** Step 1 of Broekens, Qu & Brinkman (feature instrumentation) for one head: 18 anchors on the neutral mesh with their weighted vertex regions (the weights themselves are the glb's basis morph targets), pivots, blink angles and target names. One schema, two variants told apart by `format`: without it, a bundled head's rig (scripts/build-heads.ts, $defs/bundled); with format emoface-rig-editor/1, a rig editor's rig ($defs/editor). Both share the region parameters ($defs/regionParams), pivots, blink and target names. Units: metres; frame: head looking along +z, +y up, +x the character's left. See docs/heads.md and docs/rig-editor.md. */

@@ -4,16 +4,722 @@
 import { fullFormats } from "ajv-formats/dist/formats.js";
 
 export const validateSessionCreate = validate20;
-const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/session-create.schema.json","title":"emoface session-create body: a results document without trials","description":"A results document (schemas/results.schema.json) before its first trial.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials.","maxItems":100},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string","maxLength":64}}},"maxItems":10000},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square.","maxItems":100},"startedAt":{"type":"string","format":"date-time","maxLength":64},"completedAt":{"type":["string","null"],"format":"date-time","maxLength":64},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":0,"description":"Absent or empty: trials are PUT one by one."}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}}}};
+const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/session-create.schema.json","title":"emoface session-create body: a results document without trials","description":"A results document (schemas/results.schema.json) before its first trial.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials.","maxItems":100},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string","maxLength":64}}},"maxItems":10000},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square.","maxItems":100},"headSamples":{"type":"object","description":"For each head of the protocol that samples the catalogue (a list or a query): the catalogue heads it resolved to when the session started, in Latin-square order, and the square's row this participant got (seed mod rows). Absent when no head samples the catalogue.","propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"maxProperties":50,"additionalProperties":{"type":"object","additionalProperties":false,"required":["heads","squareRow"],"properties":{"heads":{"type":"array","minItems":1,"maxItems":200,"items":{"$ref":"#/$defs/sampledHead"}},"squareRow":{"type":"integer","minimum":0,"maximum":399,"description":"Row of the balanced Latin square over the heads (seed mod rows)."}}}},"startedAt":{"type":"string","format":"date-time","maxLength":64},"completedAt":{"type":["string","null"],"format":"date-time","maxLength":64},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":0,"description":"Absent or empty: trials are PUT one by one."}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"identity":{"$ref":"#/$defs/identity","description":"The catalogue head shown, when the condition's head samples the catalogue (session.headSamples); absent otherwise."},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}},"identity":{"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry"],"description":"A head of the catalogue (heads/heads.json): its id and identity.","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}},"sampledHead":{"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry","url"],"description":"A catalogue head a sample resolved to: its identity and the URL of its .glb (relative to the app, like the protocol's head URLs).","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"url":{"type":"string","minLength":1,"maxLength":2000}}}}};
 const func1 = (s) => { let n = 0; for (const _ of s) n++; return n; };
 const func3 = Object.prototype.hasOwnProperty;
-const schema32 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"string","minLength":1,"maxLength":2000},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false}}};
-const schema33 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
-const schema34 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false};
+const schema32 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → where its head comes from: the URL of a rigged .glb (relative to the app or absolute), or a sample of the head catalogue (heads/heads.json, same origin): a list of catalogue ids or aliases, or a query over the catalogue's sex, age and ancestry. A condition names a head by its name; for a sample, each participant sees one of its heads per condition, counterbalanced across participants by a balanced Latin square (docs/study.md).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"$ref":"#/$defs/headSource"},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads (a .glb or a sample of the catalogue).","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false},"headSource":{"description":"A .glb URL (a string), a list of catalogue head ids or aliases (an array), or a catalogue query (an object).","if":{"type":"string"},"then":{"type":"string","minLength":1,"maxLength":2000},"else":{"if":{"type":"array"},"then":{"type":"array","description":"Catalogue head ids or aliases, in the order the Latin square uses.","minItems":1,"maxItems":200,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64}},"else":{"$ref":"#/$defs/headQuery"}}},"headQuery":{"type":"object","description":"The catalogue heads whose fields match: each field given is one value or a list of values (any of); fields left out match every head; {} is every head. Matches are taken in id order.","additionalProperties":false,"properties":{"sex":{"description":"One sex or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/sex"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/sex"}},"age":{"description":"One age or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/age"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/age"}},"ancestry":{"description":"One ancestry or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}}}}};
+const schema43 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads (a .glb or a sample of the catalogue).","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
+const schema44 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false};
 const pattern4 = new RegExp("^[a-z0-9][a-z0-9_-]{0,63}$", "u");
 const pattern5 = new RegExp("^[a-z0-9][a-z0-9_-]*$", "u");
-const pattern7 = new RegExp("^[a-z][a-z0-9_-]*$", "u");
-const pattern9 = new RegExp("^[1-9][0-9]?$", "u");
+const pattern13 = new RegExp("^[a-z][a-z0-9_-]*$", "u");
+const pattern15 = new RegExp("^[1-9][0-9]?$", "u");
+const schema33 = {"description":"A .glb URL (a string), a list of catalogue head ids or aliases (an array), or a catalogue query (an object).","if":{"type":"string"},"then":{"type":"string","minLength":1,"maxLength":2000},"else":{"if":{"type":"array"},"then":{"type":"array","description":"Catalogue head ids or aliases, in the order the Latin square uses.","minItems":1,"maxItems":200,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64}},"else":{"$ref":"#/$defs/headQuery"}}};
+const schema34 = {"type":"object","description":"The catalogue heads whose fields match: each field given is one value or a list of values (any of); fields left out match every head; {} is every head. Matches are taken in id order.","additionalProperties":false,"properties":{"sex":{"description":"One sex or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/sex"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/sex"}},"age":{"description":"One age or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/age"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/age"}},"ancestry":{"description":"One ancestry or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}}};
+const schema37 = {"enum":["female","male"]};
+const schema39 = {"enum":["baby","child","young","old"]};
+const schema41 = {"enum":["african","asian","caucasian"]};
+
+function validate23(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate23.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+if(data && typeof data == "object" && !Array.isArray(data)){
+for(const key0 in data){
+if(!(((key0 === "sex") || (key0 === "age")) || (key0 === "ancestry"))){
+const err0 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+}
+if(data.sex !== undefined){
+let data0 = data.sex;
+const _errs3 = errors;
+let valid1 = true;
+const _errs4 = errors;
+if(!(Array.isArray(data0))){
+const err1 = {};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+var _valid0 = _errs4 === errors;
+errors = _errs3;
+if(vErrors !== null){
+if(_errs3){
+vErrors.length = _errs3;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause0;
+if(_valid0){
+const _errs6 = errors;
+if(Array.isArray(data0)){
+if(data0.length > 10){
+const err2 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/maxItems",keyword:"maxItems",params:{limit: 10},message:"must NOT have more than 10 items"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+if(data0.length < 1){
+const err3 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+const len0 = data0.length;
+for(let i0=0; i0<len0; i0++){
+let data1 = data0[i0];
+if(typeof data1 !== "string"){
+const err4 = {instancePath:instancePath+"/sex/" + i0,schemaPath:"#/properties/sex/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+if(!((data1 === "female") || (data1 === "male"))){
+const err5 = {instancePath:instancePath+"/sex/" + i0,schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema37.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+}
+let i1 = data0.length;
+let j0;
+if(i1 > 1){
+const indices0 = {};
+for(;i1--;){
+let item0 = data0[i1];
+if(typeof item0 !== "string"){
+continue;
+}
+if(typeof indices0[item0] == "number"){
+j0 = indices0[item0];
+const err6 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+break;
+}
+indices0[item0] = i1;
+}
+}
+}
+else {
+const err7 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+var _valid0 = _errs6 === errors;
+valid1 = _valid0;
+ifClause0 = "then";
+}
+else {
+const _errs11 = errors;
+if(!((data0 === "female") || (data0 === "male"))){
+const err8 = {instancePath:instancePath+"/sex",schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema37.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+var _valid0 = _errs11 === errors;
+valid1 = _valid0;
+ifClause0 = "else";
+}
+if(!valid1){
+const err9 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/if",keyword:"if",params:{failingKeyword: ifClause0},message:"must match \""+ifClause0+"\" schema"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+if(data.age !== undefined){
+let data2 = data.age;
+const _errs14 = errors;
+let valid7 = true;
+const _errs15 = errors;
+if(!(Array.isArray(data2))){
+const err10 = {};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+}
+var _valid1 = _errs15 === errors;
+errors = _errs14;
+if(vErrors !== null){
+if(_errs14){
+vErrors.length = _errs14;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause1;
+if(_valid1){
+const _errs17 = errors;
+if(Array.isArray(data2)){
+if(data2.length > 10){
+const err11 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/maxItems",keyword:"maxItems",params:{limit: 10},message:"must NOT have more than 10 items"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+if(data2.length < 1){
+const err12 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+const len1 = data2.length;
+for(let i2=0; i2<len1; i2++){
+let data3 = data2[i2];
+if(typeof data3 !== "string"){
+const err13 = {instancePath:instancePath+"/age/" + i2,schemaPath:"#/properties/age/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+if(!((((data3 === "baby") || (data3 === "child")) || (data3 === "young")) || (data3 === "old"))){
+const err14 = {instancePath:instancePath+"/age/" + i2,schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema39.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err14];
+}
+else {
+vErrors.push(err14);
+}
+errors++;
+}
+}
+let i3 = data2.length;
+let j1;
+if(i3 > 1){
+const indices1 = {};
+for(;i3--;){
+let item1 = data2[i3];
+if(typeof item1 !== "string"){
+continue;
+}
+if(typeof indices1[item1] == "number"){
+j1 = indices1[item1];
+const err15 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/uniqueItems",keyword:"uniqueItems",params:{i: i3, j: j1},message:"must NOT have duplicate items (items ## "+j1+" and "+i3+" are identical)"};
+if(vErrors === null){
+vErrors = [err15];
+}
+else {
+vErrors.push(err15);
+}
+errors++;
+break;
+}
+indices1[item1] = i3;
+}
+}
+}
+else {
+const err16 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err16];
+}
+else {
+vErrors.push(err16);
+}
+errors++;
+}
+var _valid1 = _errs17 === errors;
+valid7 = _valid1;
+ifClause1 = "then";
+}
+else {
+const _errs22 = errors;
+if(!((((data2 === "baby") || (data2 === "child")) || (data2 === "young")) || (data2 === "old"))){
+const err17 = {instancePath:instancePath+"/age",schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema39.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err17];
+}
+else {
+vErrors.push(err17);
+}
+errors++;
+}
+var _valid1 = _errs22 === errors;
+valid7 = _valid1;
+ifClause1 = "else";
+}
+if(!valid7){
+const err18 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/if",keyword:"if",params:{failingKeyword: ifClause1},message:"must match \""+ifClause1+"\" schema"};
+if(vErrors === null){
+vErrors = [err18];
+}
+else {
+vErrors.push(err18);
+}
+errors++;
+}
+}
+if(data.ancestry !== undefined){
+let data4 = data.ancestry;
+const _errs25 = errors;
+let valid13 = true;
+const _errs26 = errors;
+if(!(Array.isArray(data4))){
+const err19 = {};
+if(vErrors === null){
+vErrors = [err19];
+}
+else {
+vErrors.push(err19);
+}
+errors++;
+}
+var _valid2 = _errs26 === errors;
+errors = _errs25;
+if(vErrors !== null){
+if(_errs25){
+vErrors.length = _errs25;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause2;
+if(_valid2){
+const _errs28 = errors;
+if(Array.isArray(data4)){
+if(data4.length > 10){
+const err20 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/maxItems",keyword:"maxItems",params:{limit: 10},message:"must NOT have more than 10 items"};
+if(vErrors === null){
+vErrors = [err20];
+}
+else {
+vErrors.push(err20);
+}
+errors++;
+}
+if(data4.length < 1){
+const err21 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err21];
+}
+else {
+vErrors.push(err21);
+}
+errors++;
+}
+const len2 = data4.length;
+for(let i4=0; i4<len2; i4++){
+let data5 = data4[i4];
+if(typeof data5 !== "string"){
+const err22 = {instancePath:instancePath+"/ancestry/" + i4,schemaPath:"#/properties/ancestry/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err22];
+}
+else {
+vErrors.push(err22);
+}
+errors++;
+}
+if(!(((data5 === "african") || (data5 === "asian")) || (data5 === "caucasian"))){
+const err23 = {instancePath:instancePath+"/ancestry/" + i4,schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema41.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err23];
+}
+else {
+vErrors.push(err23);
+}
+errors++;
+}
+}
+let i5 = data4.length;
+let j2;
+if(i5 > 1){
+const indices2 = {};
+for(;i5--;){
+let item2 = data4[i5];
+if(typeof item2 !== "string"){
+continue;
+}
+if(typeof indices2[item2] == "number"){
+j2 = indices2[item2];
+const err24 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/uniqueItems",keyword:"uniqueItems",params:{i: i5, j: j2},message:"must NOT have duplicate items (items ## "+j2+" and "+i5+" are identical)"};
+if(vErrors === null){
+vErrors = [err24];
+}
+else {
+vErrors.push(err24);
+}
+errors++;
+break;
+}
+indices2[item2] = i5;
+}
+}
+}
+else {
+const err25 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err25];
+}
+else {
+vErrors.push(err25);
+}
+errors++;
+}
+var _valid2 = _errs28 === errors;
+valid13 = _valid2;
+ifClause2 = "then";
+}
+else {
+const _errs33 = errors;
+if(!(((data4 === "african") || (data4 === "asian")) || (data4 === "caucasian"))){
+const err26 = {instancePath:instancePath+"/ancestry",schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema41.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err26];
+}
+else {
+vErrors.push(err26);
+}
+errors++;
+}
+var _valid2 = _errs33 === errors;
+valid13 = _valid2;
+ifClause2 = "else";
+}
+if(!valid13){
+const err27 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/if",keyword:"if",params:{failingKeyword: ifClause2},message:"must match \""+ifClause2+"\" schema"};
+if(vErrors === null){
+vErrors = [err27];
+}
+else {
+vErrors.push(err27);
+}
+errors++;
+}
+}
+}
+else {
+const err28 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err28];
+}
+else {
+vErrors.push(err28);
+}
+errors++;
+}
+validate23.errors = vErrors;
+return errors === 0;
+}
+validate23.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+
+
+function validate22(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate22.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+const _errs0 = errors;
+let valid0 = true;
+const _errs1 = errors;
+if(typeof data !== "string"){
+const err0 = {};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+var _valid0 = _errs1 === errors;
+errors = _errs0;
+if(vErrors !== null){
+if(_errs0){
+vErrors.length = _errs0;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause0;
+if(_valid0){
+const _errs3 = errors;
+if(typeof data === "string"){
+if(func1(data) > 2000){
+const err1 = {instancePath,schemaPath:"#/then/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+if(func1(data) < 1){
+const err2 = {instancePath,schemaPath:"#/then/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+}
+else {
+const err3 = {instancePath,schemaPath:"#/then/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+var _valid0 = _errs3 === errors;
+valid0 = _valid0;
+ifClause0 = "then";
+}
+else {
+const _errs5 = errors;
+const _errs6 = errors;
+let valid1 = true;
+const _errs7 = errors;
+if(!(Array.isArray(data))){
+const err4 = {};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+var _valid1 = _errs7 === errors;
+errors = _errs6;
+if(vErrors !== null){
+if(_errs6){
+vErrors.length = _errs6;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause1;
+if(_valid1){
+const _errs9 = errors;
+if(Array.isArray(data)){
+if(data.length > 200){
+const err5 = {instancePath,schemaPath:"#/else/then/maxItems",keyword:"maxItems",params:{limit: 200},message:"must NOT have more than 200 items"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+if(data.length < 1){
+const err6 = {instancePath,schemaPath:"#/else/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+}
+const len0 = data.length;
+for(let i0=0; i0<len0; i0++){
+let data0 = data[i0];
+if(typeof data0 === "string"){
+if(func1(data0) > 64){
+const err7 = {instancePath:instancePath+"/" + i0,schemaPath:"#/else/then/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+if(!pattern5.test(data0)){
+const err8 = {instancePath:instancePath+"/" + i0,schemaPath:"#/else/then/items/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+}
+else {
+const err9 = {instancePath:instancePath+"/" + i0,schemaPath:"#/else/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+let i1 = data.length;
+let j0;
+if(i1 > 1){
+const indices0 = {};
+for(;i1--;){
+let item0 = data[i1];
+if(typeof item0 !== "string"){
+continue;
+}
+if(typeof indices0[item0] == "number"){
+j0 = indices0[item0];
+const err10 = {instancePath,schemaPath:"#/else/then/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+break;
+}
+indices0[item0] = i1;
+}
+}
+}
+else {
+const err11 = {instancePath,schemaPath:"#/else/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+var _valid1 = _errs9 === errors;
+valid1 = _valid1;
+if(valid1){
+var items0 = true;
+}
+ifClause1 = "then";
+}
+else {
+const _errs13 = errors;
+if(!(validate23(data, {instancePath,parentData,parentDataProperty,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate23.errors : vErrors.concat(validate23.errors);
+errors = vErrors.length;
+}
+var _valid1 = _errs13 === errors;
+valid1 = _valid1;
+if(valid1){
+var props0 = true;
+}
+ifClause1 = "else";
+}
+if(!valid1){
+const err12 = {instancePath,schemaPath:"#/else/if",keyword:"if",params:{failingKeyword: ifClause1},message:"must match \""+ifClause1+"\" schema"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+var _valid0 = _errs5 === errors;
+valid0 = _valid0;
+ifClause0 = "else";
+}
+if(!valid0){
+const err13 = {instancePath,schemaPath:"#/if",keyword:"if",params:{failingKeyword: ifClause0},message:"must match \""+ifClause0+"\" schema"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+validate22.errors = vErrors;
+evaluated0.props = props0;
+evaluated0.items = items0;
+return errors === 0;
+}
+validate22.evaluated = {"dynamicProps":true,"dynamicItems":true};
+
 
 function validate21(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
 /*# sourceURL="https://emoface.dev/schemas/protocol.schema.json" */;
@@ -388,10 +1094,14 @@ errors++;
 }
 }
 for(const key2 in data5){
-let data6 = data5[key2];
-if(typeof data6 === "string"){
-if(func1(data6) > 2000){
-const err33 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(!(validate22(data5[key2], {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),parentData:data5,parentDataProperty:key2,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate22.errors : vErrors.concat(validate22.errors);
+errors = vErrors.length;
+}
+}
+}
+else {
+const err33 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err33];
 }
@@ -400,8 +1110,12 @@ vErrors.push(err33);
 }
 errors++;
 }
-if(func1(data6) < 1){
-const err34 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data.gains !== undefined){
+let data7 = data.gains;
+if(data7 && typeof data7 == "object" && !Array.isArray(data7)){
+if(Object.keys(data7).length > 50){
+const err34 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
 if(vErrors === null){
 vErrors = [err34];
 }
@@ -410,9 +1124,8 @@ vErrors.push(err34);
 }
 errors++;
 }
-}
-else {
-const err35 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(Object.keys(data7).length < 1){
+const err35 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err35];
 }
@@ -421,10 +1134,11 @@ vErrors.push(err35);
 }
 errors++;
 }
-}
-}
-else {
-const err36 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key3 in data7){
+const _errs18 = errors;
+if(typeof key3 === "string"){
+if(func1(key3) > 64){
+const err36 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key3};
 if(vErrors === null){
 vErrors = [err36];
 }
@@ -433,12 +1147,8 @@ vErrors.push(err36);
 }
 errors++;
 }
-}
-if(data.gains !== undefined){
-let data7 = data.gains;
-if(data7 && typeof data7 == "object" && !Array.isArray(data7)){
-if(Object.keys(data7).length > 50){
-const err37 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
+if(!pattern5.test(key3)){
+const err37 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key3};
 if(vErrors === null){
 vErrors = [err37];
 }
@@ -447,8 +1157,10 @@ vErrors.push(err37);
 }
 errors++;
 }
-if(Object.keys(data7).length < 1){
-const err38 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+}
+var valid3 = _errs18 === errors;
+if(!valid3){
+const err38 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames",keyword:"propertyNames",params:{propertyName: key3},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err38];
 }
@@ -457,11 +1169,12 @@ vErrors.push(err38);
 }
 errors++;
 }
-for(const key3 in data7){
-const _errs19 = errors;
-if(typeof key3 === "string"){
-if(func1(key3) > 64){
-const err39 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key3};
+}
+for(const key4 in data7){
+let data8 = data7[key4];
+if((typeof data8 == "number") && (isFinite(data8))){
+if(data8 > 10 || isNaN(data8)){
+const err39 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err39];
 }
@@ -470,8 +1183,8 @@ vErrors.push(err39);
 }
 errors++;
 }
-if(!pattern5.test(key3)){
-const err40 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key3};
+if(data8 <= 0 || isNaN(data8)){
+const err40 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err40];
 }
@@ -481,9 +1194,8 @@ vErrors.push(err40);
 errors++;
 }
 }
-var valid3 = _errs19 === errors;
-if(!valid3){
-const err41 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames",keyword:"propertyNames",params:{propertyName: key3},message:"property name must be valid"};
+else {
+const err41 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err41];
 }
@@ -493,11 +1205,9 @@ vErrors.push(err41);
 errors++;
 }
 }
-for(const key4 in data7){
-let data8 = data7[key4];
-if((typeof data8 == "number") && (isFinite(data8))){
-if(data8 > 10 || isNaN(data8)){
-const err42 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+}
+else {
+const err42 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err42];
 }
@@ -506,8 +1216,12 @@ vErrors.push(err42);
 }
 errors++;
 }
-if(data8 <= 0 || isNaN(data8)){
-const err43 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+if(data.timing !== undefined){
+let data9 = data.timing;
+if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
+if(data9.onset === undefined){
+const err43 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "onset"},message:"must have required property '"+"onset"+"'"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -516,9 +1230,8 @@ vErrors.push(err43);
 }
 errors++;
 }
-}
-else {
-const err44 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data9.hold === undefined){
+const err44 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "hold"},message:"must have required property '"+"hold"+"'"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -527,10 +1240,8 @@ vErrors.push(err44);
 }
 errors++;
 }
-}
-}
-else {
-const err45 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data9.decay === undefined){
+const err45 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "decay"},message:"must have required property '"+"decay"+"'"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -539,12 +1250,9 @@ vErrors.push(err45);
 }
 errors++;
 }
-}
-if(data.timing !== undefined){
-let data9 = data.timing;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(data9.onset === undefined){
-const err46 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "onset"},message:"must have required property '"+"onset"+"'"};
+for(const key5 in data9){
+if(!(((key5 === "onset") || (key5 === "hold")) || (key5 === "decay"))){
+const err46 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -553,8 +1261,12 @@ vErrors.push(err46);
 }
 errors++;
 }
-if(data9.hold === undefined){
-const err47 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "hold"},message:"must have required property '"+"hold"+"'"};
+}
+if(data9.onset !== undefined){
+let data10 = data9.onset;
+if((typeof data10 == "number") && (isFinite(data10))){
+if(data10 > 10 || isNaN(data10)){
+const err47 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -563,8 +1275,8 @@ vErrors.push(err47);
 }
 errors++;
 }
-if(data9.decay === undefined){
-const err48 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "decay"},message:"must have required property '"+"decay"+"'"};
+if(data10 < 0 || isNaN(data10)){
+const err48 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -573,9 +1285,9 @@ vErrors.push(err48);
 }
 errors++;
 }
-for(const key5 in data9){
-if(!(((key5 === "onset") || (key5 === "hold")) || (key5 === "decay"))){
-const err49 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
+}
+else {
+const err49 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -585,11 +1297,11 @@ vErrors.push(err49);
 errors++;
 }
 }
-if(data9.onset !== undefined){
-let data10 = data9.onset;
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 10 || isNaN(data10)){
-const err50 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data9.hold !== undefined){
+let data11 = data9.hold;
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 10 || isNaN(data11)){
+const err50 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -598,8 +1310,8 @@ vErrors.push(err50);
 }
 errors++;
 }
-if(data10 < 0 || isNaN(data10)){
-const err51 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data11 < 0 || isNaN(data11)){
+const err51 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -610,7 +1322,7 @@ errors++;
 }
 }
 else {
-const err52 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err52 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -620,11 +1332,11 @@ vErrors.push(err52);
 errors++;
 }
 }
-if(data9.hold !== undefined){
-let data11 = data9.hold;
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 10 || isNaN(data11)){
-const err53 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data9.decay !== undefined){
+let data12 = data9.decay;
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 10 || isNaN(data12)){
+const err53 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -633,8 +1345,8 @@ vErrors.push(err53);
 }
 errors++;
 }
-if(data11 < 0 || isNaN(data11)){
-const err54 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data12 < 0 || isNaN(data12)){
+const err54 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -645,7 +1357,7 @@ errors++;
 }
 }
 else {
-const err55 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err55 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -655,11 +1367,9 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data9.decay !== undefined){
-let data12 = data9.decay;
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 > 10 || isNaN(data12)){
-const err56 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+}
+else {
+const err56 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -668,8 +1378,10 @@ vErrors.push(err56);
 }
 errors++;
 }
-if(data12 < 0 || isNaN(data12)){
-const err57 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data.idle !== undefined){
+if(typeof data.idle !== "boolean"){
+const err57 = {instancePath:instancePath+"/idle",schemaPath:"#/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -679,8 +1391,10 @@ vErrors.push(err57);
 errors++;
 }
 }
-else {
-const err58 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data.light !== undefined){
+let data14 = data.light;
+if(!((data14 === "studio") || (data14 === "flat"))){
+const err58 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema32.properties.light.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -690,9 +1404,11 @@ vErrors.push(err58);
 errors++;
 }
 }
-}
-else {
-const err59 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data.expressions !== undefined){
+let data15 = data.expressions;
+if(Array.isArray(data15)){
+if(data15.length > 100){
+const err59 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err59];
 }
@@ -701,10 +1417,8 @@ vErrors.push(err59);
 }
 errors++;
 }
-}
-if(data.idle !== undefined){
-if(typeof data.idle !== "boolean"){
-const err60 = {instancePath:instancePath+"/idle",schemaPath:"#/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(data15.length < 1){
+const err60 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -713,11 +1427,12 @@ vErrors.push(err60);
 }
 errors++;
 }
-}
-if(data.light !== undefined){
-let data14 = data.light;
-if(!((data14 === "studio") || (data14 === "flat"))){
-const err61 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema32.properties.light.enum},message:"must be equal to one of the allowed values"};
+const len0 = data15.length;
+for(let i0=0; i0<len0; i0++){
+let data16 = data15[i0];
+if(typeof data16 === "string"){
+if(func1(data16) > 64){
+const err61 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -726,12 +1441,8 @@ vErrors.push(err61);
 }
 errors++;
 }
-}
-if(data.expressions !== undefined){
-let data15 = data.expressions;
-if(Array.isArray(data15)){
-if(data15.length > 100){
-const err62 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(!pattern13.test(data16)){
+const err62 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -740,48 +1451,14 @@ vErrors.push(err62);
 }
 errors++;
 }
-if(data15.length < 1){
-const err63 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+else {
+const err63 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err63];
 }
 else {
 vErrors.push(err63);
-}
-errors++;
-}
-const len0 = data15.length;
-for(let i0=0; i0<len0; i0++){
-let data16 = data15[i0];
-if(typeof data16 === "string"){
-if(func1(data16) > 64){
-const err64 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
-if(vErrors === null){
-vErrors = [err64];
-}
-else {
-vErrors.push(err64);
-}
-errors++;
-}
-if(!pattern7.test(data16)){
-const err65 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
-if(vErrors === null){
-vErrors = [err65];
-}
-else {
-vErrors.push(err65);
-}
-errors++;
-}
-}
-else {
-const err66 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
-if(vErrors === null){
-vErrors = [err66];
-}
-else {
-vErrors.push(err66);
 }
 errors++;
 }
@@ -797,12 +1474,12 @@ continue;
 }
 if(typeof indices0[item0] == "number"){
 j0 = indices0[item0];
-const err67 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+const err64 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
 if(vErrors === null){
-vErrors = [err67];
+vErrors = [err64];
 }
 else {
-vErrors.push(err67);
+vErrors.push(err64);
 }
 errors++;
 break;
@@ -812,12 +1489,12 @@ indices0[item0] = i1;
 }
 }
 else {
-const err68 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err65 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
-vErrors = [err68];
+vErrors = [err65];
 }
 else {
-vErrors.push(err68);
+vErrors.push(err65);
 }
 errors++;
 }
@@ -826,22 +1503,22 @@ if(data.conditions !== undefined){
 let data17 = data.conditions;
 if(Array.isArray(data17)){
 if(data17.length > 100){
-const err69 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+const err66 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
-vErrors = [err69];
+vErrors = [err66];
 }
 else {
-vErrors.push(err69);
+vErrors.push(err66);
 }
 errors++;
 }
 if(data17.length < 1){
-const err70 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+const err67 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
-vErrors = [err70];
+vErrors = [err67];
 }
 else {
-vErrors.push(err70);
+vErrors.push(err67);
 }
 errors++;
 }
@@ -850,7 +1527,37 @@ for(let i2=0; i2<len1; i2++){
 let data18 = data17[i2];
 if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
 if(data18.id === undefined){
-const err71 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+const err68 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(vErrors === null){
+vErrors = [err68];
+}
+else {
+vErrors.push(err68);
+}
+errors++;
+}
+if(data18.gain === undefined){
+const err69 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
+if(vErrors === null){
+vErrors = [err69];
+}
+else {
+vErrors.push(err69);
+}
+errors++;
+}
+if(data18.head === undefined){
+const err70 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
+if(vErrors === null){
+vErrors = [err70];
+}
+else {
+vErrors.push(err70);
+}
+errors++;
+}
+if(data18.distance === undefined){
+const err71 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -859,8 +1566,8 @@ vErrors.push(err71);
 }
 errors++;
 }
-if(data18.gain === undefined){
-const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
+if(data18.view === undefined){
+const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -869,8 +1576,9 @@ vErrors.push(err72);
 }
 errors++;
 }
-if(data18.head === undefined){
-const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
+for(const key6 in data18){
+if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
+const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -879,8 +1587,11 @@ vErrors.push(err73);
 }
 errors++;
 }
-if(data18.distance === undefined){
-const err74 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
+}
+if(data18.id !== undefined){
+let data19 = data18.id;
+if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
+const err74 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -889,48 +1600,14 @@ vErrors.push(err74);
 }
 errors++;
 }
-if(data18.view === undefined){
-const err75 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 1 || isNaN(data19)){
+const err75 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err75];
 }
 else {
 vErrors.push(err75);
-}
-errors++;
-}
-for(const key6 in data18){
-if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
-const err76 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
-if(vErrors === null){
-vErrors = [err76];
-}
-else {
-vErrors.push(err76);
-}
-errors++;
-}
-}
-if(data18.id !== undefined){
-let data19 = data18.id;
-if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
-const err77 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
-if(vErrors === null){
-vErrors = [err77];
-}
-else {
-vErrors.push(err77);
-}
-errors++;
-}
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 1 || isNaN(data19)){
-const err78 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
-if(vErrors === null){
-vErrors = [err78];
-}
-else {
-vErrors.push(err78);
 }
 errors++;
 }
@@ -940,7 +1617,43 @@ if(data18.name !== undefined){
 let data20 = data18.name;
 if(typeof data20 === "string"){
 if(func1(data20) > 200){
-const err79 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+const err76 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(vErrors === null){
+vErrors = [err76];
+}
+else {
+vErrors.push(err76);
+}
+errors++;
+}
+}
+else {
+const err77 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err77];
+}
+else {
+vErrors.push(err77);
+}
+errors++;
+}
+}
+if(data18.gain !== undefined){
+let data21 = data18.gain;
+if(typeof data21 === "string"){
+if(func1(data21) > 64){
+const err78 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err78];
+}
+else {
+vErrors.push(err78);
+}
+errors++;
+}
+}
+else {
+const err79 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -950,8 +1663,11 @@ vErrors.push(err79);
 errors++;
 }
 }
-else {
-const err80 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.head !== undefined){
+let data22 = data18.head;
+if(typeof data22 === "string"){
+if(func1(data22) > 64){
+const err80 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -961,11 +1677,8 @@ vErrors.push(err80);
 errors++;
 }
 }
-if(data18.gain !== undefined){
-let data21 = data18.gain;
-if(typeof data21 === "string"){
-if(func1(data21) > 64){
-const err81 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+else {
+const err81 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -975,8 +1688,11 @@ vErrors.push(err81);
 errors++;
 }
 }
-else {
-const err82 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.distance !== undefined){
+let data23 = data18.distance;
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 > 20 || isNaN(data23)){
+const err82 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -985,12 +1701,8 @@ vErrors.push(err82);
 }
 errors++;
 }
-}
-if(data18.head !== undefined){
-let data22 = data18.head;
-if(typeof data22 === "string"){
-if(func1(data22) > 64){
-const err83 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data23 <= 0 || isNaN(data23)){
+const err83 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -1001,7 +1713,7 @@ errors++;
 }
 }
 else {
-const err84 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err84 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -1011,11 +1723,10 @@ vErrors.push(err84);
 errors++;
 }
 }
-if(data18.distance !== undefined){
-let data23 = data18.distance;
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 > 20 || isNaN(data23)){
-const err85 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
+if(data18.view !== undefined){
+let data24 = data18.view;
+if(!((data24 === "frontal") || (data24 === "lateral"))){
+const err85 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema43.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err85];
 }
@@ -1024,8 +1735,10 @@ vErrors.push(err85);
 }
 errors++;
 }
-if(data23 <= 0 || isNaN(data23)){
-const err86 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+}
+else {
+const err86 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err86];
 }
@@ -1035,8 +1748,9 @@ vErrors.push(err86);
 errors++;
 }
 }
+}
 else {
-const err87 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err87 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err87];
 }
@@ -1046,10 +1760,11 @@ vErrors.push(err87);
 errors++;
 }
 }
-if(data18.view !== undefined){
-let data24 = data18.view;
-if(!((data24 === "frontal") || (data24 === "lateral"))){
-const err88 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema33.properties.view.enum},message:"must be equal to one of the allowed values"};
+if(data.labels !== undefined){
+let data25 = data.labels;
+if(Array.isArray(data25)){
+if(data25.length > 100){
+const err88 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err88];
 }
@@ -1058,10 +1773,8 @@ vErrors.push(err88);
 }
 errors++;
 }
-}
-}
-else {
-const err89 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data25.length < 1){
+const err89 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err89];
 }
@@ -1070,10 +1783,12 @@ vErrors.push(err89);
 }
 errors++;
 }
-}
-}
-else {
-const err90 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const len2 = data25.length;
+for(let i3=0; i3<len2; i3++){
+let data26 = data25[i3];
+if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
+if(data26.id === undefined){
+const err90 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err90];
 }
@@ -1082,12 +1797,8 @@ vErrors.push(err90);
 }
 errors++;
 }
-}
-if(data.labels !== undefined){
-let data25 = data.labels;
-if(Array.isArray(data25)){
-if(data25.length > 100){
-const err91 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(data26.text === undefined){
+const err91 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
 if(vErrors === null){
 vErrors = [err91];
 }
@@ -1096,8 +1807,9 @@ vErrors.push(err91);
 }
 errors++;
 }
-if(data25.length < 1){
-const err92 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+for(const key7 in data26){
+if(!((key7 === "id") || (key7 === "text"))){
+const err92 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err92];
 }
@@ -1106,12 +1818,12 @@ vErrors.push(err92);
 }
 errors++;
 }
-const len2 = data25.length;
-for(let i3=0; i3<len2; i3++){
-let data26 = data25[i3];
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.id === undefined){
-const err93 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+}
+if(data26.id !== undefined){
+let data27 = data26.id;
+if(typeof data27 === "string"){
+if(func1(data27) > 64){
+const err93 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err93];
 }
@@ -1120,8 +1832,8 @@ vErrors.push(err93);
 }
 errors++;
 }
-if(data26.text === undefined){
-const err94 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
+if(!pattern13.test(data27)){
+const err94 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err94];
 }
@@ -1130,9 +1842,9 @@ vErrors.push(err94);
 }
 errors++;
 }
-for(const key7 in data26){
-if(!((key7 === "id") || (key7 === "text"))){
-const err95 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
+}
+else {
+const err95 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err95];
 }
@@ -1142,11 +1854,11 @@ vErrors.push(err95);
 errors++;
 }
 }
-if(data26.id !== undefined){
-let data27 = data26.id;
-if(typeof data27 === "string"){
-if(func1(data27) > 64){
-const err96 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data26.text !== undefined){
+let data28 = data26.text;
+if(typeof data28 === "string"){
+if(func1(data28) > 100){
+const err96 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
 if(vErrors === null){
 vErrors = [err96];
 }
@@ -1155,8 +1867,8 @@ vErrors.push(err96);
 }
 errors++;
 }
-if(!pattern7.test(data27)){
-const err97 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+if(func1(data28) < 1){
+const err97 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err97];
 }
@@ -1167,7 +1879,7 @@ errors++;
 }
 }
 else {
-const err98 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err98 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err98];
 }
@@ -1177,11 +1889,9 @@ vErrors.push(err98);
 errors++;
 }
 }
-if(data26.text !== undefined){
-let data28 = data26.text;
-if(typeof data28 === "string"){
-if(func1(data28) > 100){
-const err99 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
+}
+else {
+const err99 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err99];
 }
@@ -1190,8 +1900,10 @@ vErrors.push(err99);
 }
 errors++;
 }
-if(func1(data28) < 1){
-const err100 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+}
+else {
+const err100 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err100];
 }
@@ -1201,8 +1913,11 @@ vErrors.push(err100);
 errors++;
 }
 }
-else {
-const err101 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data.scale !== undefined){
+let data29 = data.scale;
+if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
+if(data29.points === undefined){
+const err101 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err101];
 }
@@ -1211,10 +1926,8 @@ vErrors.push(err101);
 }
 errors++;
 }
-}
-}
-else {
-const err102 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data29.anchors === undefined){
+const err102 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err102];
 }
@@ -1223,10 +1936,9 @@ vErrors.push(err102);
 }
 errors++;
 }
-}
-}
-else {
-const err103 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
+for(const key8 in data29){
+if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
+const err103 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err103];
 }
@@ -1236,11 +1948,10 @@ vErrors.push(err103);
 errors++;
 }
 }
-if(data.scale !== undefined){
-let data29 = data.scale;
-if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
-if(data29.points === undefined){
-const err104 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+if(data29.points !== undefined){
+let data30 = data29.points;
+if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
+const err104 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err104];
 }
@@ -1249,8 +1960,9 @@ vErrors.push(err104);
 }
 errors++;
 }
-if(data29.anchors === undefined){
-const err105 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+if((typeof data30 == "number") && (isFinite(data30))){
+if(data30 > 11 || isNaN(data30)){
+const err105 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err105];
 }
@@ -1259,9 +1971,8 @@ vErrors.push(err105);
 }
 errors++;
 }
-for(const key8 in data29){
-if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
-const err106 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+if(data30 < 2 || isNaN(data30)){
+const err106 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err106];
 }
@@ -1271,10 +1982,12 @@ vErrors.push(err106);
 errors++;
 }
 }
-if(data29.points !== undefined){
-let data30 = data29.points;
-if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
-const err107 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data29.anchors !== undefined){
+let data31 = data29.anchors;
+if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
+if(Object.keys(data31).length > 11){
+const err107 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err107];
 }
@@ -1283,9 +1996,11 @@ vErrors.push(err107);
 }
 errors++;
 }
-if((typeof data30 == "number") && (isFinite(data30))){
-if(data30 > 11 || isNaN(data30)){
-const err108 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key9 in data31){
+const _errs72 = errors;
+if(typeof key9 === "string"){
+if(!pattern15.test(key9)){
+const err108 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
 if(vErrors === null){
 vErrors = [err108];
 }
@@ -1294,8 +2009,10 @@ vErrors.push(err108);
 }
 errors++;
 }
-if(data30 < 2 || isNaN(data30)){
-const err109 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+}
+var valid18 = _errs72 === errors;
+if(!valid18){
+const err109 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err109];
 }
@@ -1305,12 +2022,11 @@ vErrors.push(err109);
 errors++;
 }
 }
-}
-if(data29.anchors !== undefined){
-let data31 = data29.anchors;
-if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
-if(Object.keys(data31).length > 11){
-const err110 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
+for(const key10 in data31){
+let data32 = data31[key10];
+if(typeof data32 === "string"){
+if(func1(data32) > 200){
+const err110 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err110];
 }
@@ -1319,11 +2035,9 @@ vErrors.push(err110);
 }
 errors++;
 }
-for(const key9 in data31){
-const _errs73 = errors;
-if(typeof key9 === "string"){
-if(!pattern9.test(key9)){
-const err111 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
+}
+else {
+const err111 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err111];
 }
@@ -1333,9 +2047,9 @@ vErrors.push(err111);
 errors++;
 }
 }
-var valid18 = _errs73 === errors;
-if(!valid18){
-const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
+}
+else {
+const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err112];
 }
@@ -1345,11 +2059,11 @@ vErrors.push(err112);
 errors++;
 }
 }
-for(const key10 in data31){
-let data32 = data31[key10];
-if(typeof data32 === "string"){
-if(func1(data32) > 200){
-const err113 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(data29.question !== undefined){
+let data33 = data29.question;
+if(typeof data33 === "string"){
+if(func1(data33) > 1000){
+const err113 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err113];
 }
@@ -1360,7 +2074,7 @@ errors++;
 }
 }
 else {
-const err114 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err114 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err114];
 }
@@ -1372,7 +2086,7 @@ errors++;
 }
 }
 else {
-const err115 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err115 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err115];
 }
@@ -1382,11 +2096,11 @@ vErrors.push(err115);
 errors++;
 }
 }
-if(data29.question !== undefined){
-let data33 = data29.question;
-if(typeof data33 === "string"){
-if(func1(data33) > 1000){
-const err116 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+if(data.naturalness !== undefined){
+let data34 = data.naturalness;
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.points === undefined){
+const err116 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err116];
 }
@@ -1395,9 +2109,8 @@ vErrors.push(err116);
 }
 errors++;
 }
-}
-else {
-const err117 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data34.anchors === undefined){
+const err117 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err117];
 }
@@ -1406,10 +2119,9 @@ vErrors.push(err117);
 }
 errors++;
 }
-}
-}
-else {
-const err118 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key11 in data34){
+if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
+const err118 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err118];
 }
@@ -1419,11 +2131,10 @@ vErrors.push(err118);
 errors++;
 }
 }
-if(data.naturalness !== undefined){
-let data34 = data.naturalness;
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.points === undefined){
-const err119 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+if(data34.points !== undefined){
+let data35 = data34.points;
+if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
+const err119 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err119];
 }
@@ -1432,8 +2143,9 @@ vErrors.push(err119);
 }
 errors++;
 }
-if(data34.anchors === undefined){
-const err120 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+if((typeof data35 == "number") && (isFinite(data35))){
+if(data35 > 11 || isNaN(data35)){
+const err120 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err120];
 }
@@ -1442,9 +2154,8 @@ vErrors.push(err120);
 }
 errors++;
 }
-for(const key11 in data34){
-if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
-const err121 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
+if(data35 < 2 || isNaN(data35)){
+const err121 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err121];
 }
@@ -1454,10 +2165,12 @@ vErrors.push(err121);
 errors++;
 }
 }
-if(data34.points !== undefined){
-let data35 = data34.points;
-if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
-const err122 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data34.anchors !== undefined){
+let data36 = data34.anchors;
+if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
+if(Object.keys(data36).length > 11){
+const err122 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err122];
 }
@@ -1466,9 +2179,11 @@ vErrors.push(err122);
 }
 errors++;
 }
-if((typeof data35 == "number") && (isFinite(data35))){
-if(data35 > 11 || isNaN(data35)){
-const err123 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key12 in data36){
+const _errs86 = errors;
+if(typeof key12 === "string"){
+if(!pattern15.test(key12)){
+const err123 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
 if(vErrors === null){
 vErrors = [err123];
 }
@@ -1477,8 +2192,10 @@ vErrors.push(err123);
 }
 errors++;
 }
-if(data35 < 2 || isNaN(data35)){
-const err124 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+}
+var valid22 = _errs86 === errors;
+if(!valid22){
+const err124 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err124];
 }
@@ -1488,12 +2205,11 @@ vErrors.push(err124);
 errors++;
 }
 }
-}
-if(data34.anchors !== undefined){
-let data36 = data34.anchors;
-if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
-if(Object.keys(data36).length > 11){
-const err125 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
+for(const key13 in data36){
+let data37 = data36[key13];
+if(typeof data37 === "string"){
+if(func1(data37) > 200){
+const err125 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err125];
 }
@@ -1502,11 +2218,9 @@ vErrors.push(err125);
 }
 errors++;
 }
-for(const key12 in data36){
-const _errs87 = errors;
-if(typeof key12 === "string"){
-if(!pattern9.test(key12)){
-const err126 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
+}
+else {
+const err126 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err126];
 }
@@ -1516,9 +2230,9 @@ vErrors.push(err126);
 errors++;
 }
 }
-var valid22 = _errs87 === errors;
-if(!valid22){
-const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
+}
+else {
+const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err127];
 }
@@ -1528,11 +2242,11 @@ vErrors.push(err127);
 errors++;
 }
 }
-for(const key13 in data36){
-let data37 = data36[key13];
-if(typeof data37 === "string"){
-if(func1(data37) > 200){
-const err128 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(data34.question !== undefined){
+let data38 = data34.question;
+if(typeof data38 === "string"){
+if(func1(data38) > 1000){
+const err128 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err128];
 }
@@ -1543,7 +2257,7 @@ errors++;
 }
 }
 else {
-const err129 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err129 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err129];
 }
@@ -1555,7 +2269,7 @@ errors++;
 }
 }
 else {
-const err130 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err130 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err130];
 }
@@ -1564,12 +2278,9 @@ vErrors.push(err130);
 }
 errors++;
 }
-}
-if(data34.question !== undefined){
-let data38 = data34.question;
-if(typeof data38 === "string"){
-if(func1(data38) > 1000){
-const err131 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.question === undefined){
+const err131 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
 if(vErrors === null){
 vErrors = [err131];
 }
@@ -1578,9 +2289,11 @@ vErrors.push(err131);
 }
 errors++;
 }
-}
-else {
-const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data34.question !== undefined){
+let data39 = data34.question;
+if(typeof data39 === "string"){
+if(func1(data39) > 1000){
+const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err132];
 }
@@ -1589,10 +2302,8 @@ vErrors.push(err132);
 }
 errors++;
 }
-}
-}
-else {
-const err133 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(func1(data39) < 1){
+const err133 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err133];
 }
@@ -1601,9 +2312,9 @@ vErrors.push(err133);
 }
 errors++;
 }
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.question === undefined){
-const err134 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
+}
+else {
+const err134 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err134];
 }
@@ -1612,11 +2323,10 @@ vErrors.push(err134);
 }
 errors++;
 }
-if(data34.question !== undefined){
-let data39 = data34.question;
-if(typeof data39 === "string"){
-if(func1(data39) > 1000){
-const err135 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+}
+}
+else {
+const err135 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err135];
 }
@@ -1625,8 +2335,12 @@ vErrors.push(err135);
 }
 errors++;
 }
-if(func1(data39) < 1){
-const err136 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data.order !== undefined){
+let data40 = data.order;
+if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
+if(data40.trials === undefined){
+const err136 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
 if(vErrors === null){
 vErrors = [err136];
 }
@@ -1635,9 +2349,8 @@ vErrors.push(err136);
 }
 errors++;
 }
-}
-else {
-const err137 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data40.labels === undefined){
+const err137 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
 if(vErrors === null){
 vErrors = [err137];
 }
@@ -1646,10 +2359,9 @@ vErrors.push(err137);
 }
 errors++;
 }
-}
-}
-else {
-const err138 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key14 in data40){
+if(!((key14 === "trials") || (key14 === "labels"))){
+const err138 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err138];
 }
@@ -1659,11 +2371,10 @@ vErrors.push(err138);
 errors++;
 }
 }
-if(data.order !== undefined){
-let data40 = data.order;
-if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
-if(data40.trials === undefined){
-const err139 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
+if(data40.trials !== undefined){
+let data41 = data40.trials;
+if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
+const err139 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err139];
 }
@@ -1672,8 +2383,11 @@ vErrors.push(err139);
 }
 errors++;
 }
-if(data40.labels === undefined){
-const err140 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
+}
+if(data40.labels !== undefined){
+let data42 = data40.labels;
+if(!((data42 === "random") || (data42 === "fixed"))){
+const err140 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err140];
 }
@@ -1682,9 +2396,10 @@ vErrors.push(err140);
 }
 errors++;
 }
-for(const key14 in data40){
-if(!((key14 === "trials") || (key14 === "labels"))){
-const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
+}
+}
+else {
+const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err141];
 }
@@ -1694,10 +2409,11 @@ vErrors.push(err141);
 errors++;
 }
 }
-if(data40.trials !== undefined){
-let data41 = data40.trials;
-if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
-const err142 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
+if(data.practice !== undefined){
+let data43 = data.practice;
+if(Array.isArray(data43)){
+if(data43.length > 100){
+const err142 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err142];
 }
@@ -1706,11 +2422,12 @@ vErrors.push(err142);
 }
 errors++;
 }
-}
-if(data40.labels !== undefined){
-let data42 = data40.labels;
-if(!((data42 === "random") || (data42 === "fixed"))){
-const err143 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
+const len3 = data43.length;
+for(let i4=0; i4<len3; i4++){
+let data44 = data43[i4];
+if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
+if(data44.expression === undefined){
+const err143 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
 if(vErrors === null){
 vErrors = [err143];
 }
@@ -1719,10 +2436,8 @@ vErrors.push(err143);
 }
 errors++;
 }
-}
-}
-else {
-const err144 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data44.conditionId === undefined){
+const err144 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
 if(vErrors === null){
 vErrors = [err144];
 }
@@ -1731,12 +2446,9 @@ vErrors.push(err144);
 }
 errors++;
 }
-}
-if(data.practice !== undefined){
-let data43 = data.practice;
-if(Array.isArray(data43)){
-if(data43.length > 100){
-const err145 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+for(const key15 in data44){
+if(!((key15 === "expression") || (key15 === "conditionId"))){
+const err145 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err145];
 }
@@ -1745,12 +2457,12 @@ vErrors.push(err145);
 }
 errors++;
 }
-const len3 = data43.length;
-for(let i4=0; i4<len3; i4++){
-let data44 = data43[i4];
-if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
-if(data44.expression === undefined){
-const err146 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
+}
+if(data44.expression !== undefined){
+let data45 = data44.expression;
+if(typeof data45 === "string"){
+if(func1(data45) > 64){
+const err146 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err146];
 }
@@ -1759,8 +2471,9 @@ vErrors.push(err146);
 }
 errors++;
 }
-if(data44.conditionId === undefined){
-const err147 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
+}
+else {
+const err147 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err147];
 }
@@ -1769,9 +2482,11 @@ vErrors.push(err147);
 }
 errors++;
 }
-for(const key15 in data44){
-if(!((key15 === "expression") || (key15 === "conditionId"))){
-const err148 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
+}
+if(data44.conditionId !== undefined){
+let data46 = data44.conditionId;
+if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
+const err148 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err148];
 }
@@ -1780,12 +2495,9 @@ vErrors.push(err148);
 }
 errors++;
 }
-}
-if(data44.expression !== undefined){
-let data45 = data44.expression;
-if(typeof data45 === "string"){
-if(func1(data45) > 64){
-const err149 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if((typeof data46 == "number") && (isFinite(data46))){
+if(data46 < 1 || isNaN(data46)){
+const err149 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err149];
 }
@@ -1795,8 +2507,10 @@ vErrors.push(err149);
 errors++;
 }
 }
+}
+}
 else {
-const err150 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err150 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err150];
 }
@@ -1806,10 +2520,9 @@ vErrors.push(err150);
 errors++;
 }
 }
-if(data44.conditionId !== undefined){
-let data46 = data44.conditionId;
-if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
-const err151 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+else {
+const err151 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err151];
 }
@@ -1818,9 +2531,12 @@ vErrors.push(err151);
 }
 errors++;
 }
-if((typeof data46 == "number") && (isFinite(data46))){
-if(data46 < 1 || isNaN(data46)){
-const err152 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data.screen !== undefined){
+let data47 = data.screen;
+if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
+if(data47.minWidth === undefined){
+const err152 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
 if(vErrors === null){
 vErrors = [err152];
 }
@@ -1829,11 +2545,8 @@ vErrors.push(err152);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err153 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data47.minHeight === undefined){
+const err153 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
 if(vErrors === null){
 vErrors = [err153];
 }
@@ -1842,10 +2555,9 @@ vErrors.push(err153);
 }
 errors++;
 }
-}
-}
-else {
-const err154 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
+for(const key16 in data47){
+if(!((key16 === "minWidth") || (key16 === "minHeight"))){
+const err154 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err154];
 }
@@ -1855,11 +2567,10 @@ vErrors.push(err154);
 errors++;
 }
 }
-if(data.screen !== undefined){
-let data47 = data.screen;
-if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
-if(data47.minWidth === undefined){
-const err155 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
+if(data47.minWidth !== undefined){
+let data48 = data47.minWidth;
+if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
+const err155 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err155];
 }
@@ -1868,8 +2579,9 @@ vErrors.push(err155);
 }
 errors++;
 }
-if(data47.minHeight === undefined){
-const err156 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
+if((typeof data48 == "number") && (isFinite(data48))){
+if(data48 < 1 || isNaN(data48)){
+const err156 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err156];
 }
@@ -1878,9 +2590,12 @@ vErrors.push(err156);
 }
 errors++;
 }
-for(const key16 in data47){
-if(!((key16 === "minWidth") || (key16 === "minHeight"))){
-const err157 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
+}
+}
+if(data47.minHeight !== undefined){
+let data49 = data47.minHeight;
+if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
+const err157 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err157];
 }
@@ -1889,11 +2604,9 @@ vErrors.push(err157);
 }
 errors++;
 }
-}
-if(data47.minWidth !== undefined){
-let data48 = data47.minWidth;
-if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
-const err158 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if((typeof data49 == "number") && (isFinite(data49))){
+if(data49 < 1 || isNaN(data49)){
+const err158 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err158];
 }
@@ -1902,9 +2615,11 @@ vErrors.push(err158);
 }
 errors++;
 }
-if((typeof data48 == "number") && (isFinite(data48))){
-if(data48 < 1 || isNaN(data48)){
-const err159 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+}
+}
+else {
+const err159 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err159];
 }
@@ -1914,11 +2629,12 @@ vErrors.push(err159);
 errors++;
 }
 }
-}
-if(data47.minHeight !== undefined){
-let data49 = data47.minHeight;
-if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
-const err160 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data.completion !== undefined){
+let data50 = data.completion;
+if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
+for(const key17 in data50){
+if(!((key17 === "code") || (key17 === "redirectUrl"))){
+const err160 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err160];
 }
@@ -1927,9 +2643,12 @@ vErrors.push(err160);
 }
 errors++;
 }
-if((typeof data49 == "number") && (isFinite(data49))){
-if(data49 < 1 || isNaN(data49)){
-const err161 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data50.code !== undefined){
+let data51 = data50.code;
+if(typeof data51 === "string"){
+if(func1(data51) > 200){
+const err161 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err161];
 }
@@ -1939,10 +2658,8 @@ vErrors.push(err161);
 errors++;
 }
 }
-}
-}
 else {
-const err162 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err162 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err162];
 }
@@ -1952,12 +2669,11 @@ vErrors.push(err162);
 errors++;
 }
 }
-if(data.completion !== undefined){
-let data50 = data.completion;
-if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
-for(const key17 in data50){
-if(!((key17 === "code") || (key17 === "redirectUrl"))){
-const err163 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
+if(data50.redirectUrl !== undefined){
+let data52 = data50.redirectUrl;
+if(typeof data52 === "string"){
+if(func1(data52) > 2000){
+const err163 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
 if(vErrors === null){
 vErrors = [err163];
 }
@@ -1967,11 +2683,8 @@ vErrors.push(err163);
 errors++;
 }
 }
-if(data50.code !== undefined){
-let data51 = data50.code;
-if(typeof data51 === "string"){
-if(func1(data51) > 200){
-const err164 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+else {
+const err164 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err164];
 }
@@ -1981,8 +2694,9 @@ vErrors.push(err164);
 errors++;
 }
 }
+}
 else {
-const err165 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err165 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err165];
 }
@@ -1992,11 +2706,11 @@ vErrors.push(err165);
 errors++;
 }
 }
-if(data50.redirectUrl !== undefined){
-let data52 = data50.redirectUrl;
-if(typeof data52 === "string"){
-if(func1(data52) > 2000){
-const err166 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(data.texts !== undefined){
+let data53 = data.texts;
+if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
+if(Object.keys(data53).length > 100){
+const err166 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err166];
 }
@@ -2005,9 +2719,8 @@ vErrors.push(err166);
 }
 errors++;
 }
-}
-else {
-const err167 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.welcome === undefined){
+const err167 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
 if(vErrors === null){
 vErrors = [err167];
 }
@@ -2016,10 +2729,8 @@ vErrors.push(err167);
 }
 errors++;
 }
-}
-}
-else {
-const err168 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data53.consent === undefined){
+const err168 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
 if(vErrors === null){
 vErrors = [err168];
 }
@@ -2028,12 +2739,8 @@ vErrors.push(err168);
 }
 errors++;
 }
-}
-if(data.texts !== undefined){
-let data53 = data.texts;
-if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
-if(Object.keys(data53).length > 100){
-const err169 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
+if(data53.consentCheckbox === undefined){
+const err169 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
 if(vErrors === null){
 vErrors = [err169];
 }
@@ -2042,8 +2749,8 @@ vErrors.push(err169);
 }
 errors++;
 }
-if(data53.welcome === undefined){
-const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
+if(data53.continue === undefined){
+const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
 if(vErrors === null){
 vErrors = [err170];
 }
@@ -2052,8 +2759,8 @@ vErrors.push(err170);
 }
 errors++;
 }
-if(data53.consent === undefined){
-const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
+if(data53.participantForm === undefined){
+const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
 if(vErrors === null){
 vErrors = [err171];
 }
@@ -2062,8 +2769,8 @@ vErrors.push(err171);
 }
 errors++;
 }
-if(data53.consentCheckbox === undefined){
-const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
+if(data53.screenTooSmall === undefined){
+const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
 if(vErrors === null){
 vErrors = [err172];
 }
@@ -2072,8 +2779,8 @@ vErrors.push(err172);
 }
 errors++;
 }
-if(data53.continue === undefined){
-const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
+if(data53.instructions === undefined){
+const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
 if(vErrors === null){
 vErrors = [err173];
 }
@@ -2082,8 +2789,8 @@ vErrors.push(err173);
 }
 errors++;
 }
-if(data53.participantForm === undefined){
-const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
+if(data53.practice === undefined){
+const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
 if(vErrors === null){
 vErrors = [err174];
 }
@@ -2092,8 +2799,8 @@ vErrors.push(err174);
 }
 errors++;
 }
-if(data53.screenTooSmall === undefined){
-const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
+if(data53.trialHelp === undefined){
+const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
 if(vErrors === null){
 vErrors = [err175];
 }
@@ -2102,8 +2809,8 @@ vErrors.push(err175);
 }
 errors++;
 }
-if(data53.instructions === undefined){
-const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
+if(data53.missing === undefined){
+const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
 if(vErrors === null){
 vErrors = [err176];
 }
@@ -2112,8 +2819,8 @@ vErrors.push(err176);
 }
 errors++;
 }
-if(data53.practice === undefined){
-const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
+if(data53.thanks === undefined){
+const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
 if(vErrors === null){
 vErrors = [err177];
 }
@@ -2122,8 +2829,12 @@ vErrors.push(err177);
 }
 errors++;
 }
-if(data53.trialHelp === undefined){
-const err178 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
+for(const key18 in data53){
+if(!(func3.call(schema32.properties.texts.properties, key18))){
+let data54 = data53[key18];
+if(typeof data54 === "string"){
+if(func1(data54) > 20000){
+const err178 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err178];
 }
@@ -2132,8 +2843,9 @@ vErrors.push(err178);
 }
 errors++;
 }
-if(data53.missing === undefined){
-const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
+}
+else {
+const err179 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err179];
 }
@@ -2142,8 +2854,13 @@ vErrors.push(err179);
 }
 errors++;
 }
-if(data53.thanks === undefined){
-const err180 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
+}
+}
+if(data53.welcome !== undefined){
+let data55 = data53.welcome;
+if(typeof data55 === "string"){
+if(func1(data55) > 20000){
+const err180 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err180];
 }
@@ -2152,12 +2869,8 @@ vErrors.push(err180);
 }
 errors++;
 }
-for(const key18 in data53){
-if(!(func3.call(schema32.properties.texts.properties, key18))){
-let data54 = data53[key18];
-if(typeof data54 === "string"){
-if(func1(data54) > 20000){
-const err181 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(func1(data55) < 1){
+const err181 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err181];
 }
@@ -2168,7 +2881,7 @@ errors++;
 }
 }
 else {
-const err182 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err182 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err182];
 }
@@ -2178,12 +2891,11 @@ vErrors.push(err182);
 errors++;
 }
 }
-}
-if(data53.welcome !== undefined){
-let data55 = data53.welcome;
-if(typeof data55 === "string"){
-if(func1(data55) > 20000){
-const err183 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.consent !== undefined){
+let data56 = data53.consent;
+if(typeof data56 === "string"){
+if(func1(data56) > 20000){
+const err183 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err183];
 }
@@ -2192,8 +2904,8 @@ vErrors.push(err183);
 }
 errors++;
 }
-if(func1(data55) < 1){
-const err184 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data56) < 1){
+const err184 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err184];
 }
@@ -2204,7 +2916,7 @@ errors++;
 }
 }
 else {
-const err185 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err185 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err185];
 }
@@ -2214,11 +2926,11 @@ vErrors.push(err185);
 errors++;
 }
 }
-if(data53.consent !== undefined){
-let data56 = data53.consent;
-if(typeof data56 === "string"){
-if(func1(data56) > 20000){
-const err186 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.consentCheckbox !== undefined){
+let data57 = data53.consentCheckbox;
+if(typeof data57 === "string"){
+if(func1(data57) > 20000){
+const err186 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err186];
 }
@@ -2227,8 +2939,8 @@ vErrors.push(err186);
 }
 errors++;
 }
-if(func1(data56) < 1){
-const err187 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data57) < 1){
+const err187 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err187];
 }
@@ -2239,7 +2951,7 @@ errors++;
 }
 }
 else {
-const err188 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err188 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err188];
 }
@@ -2249,11 +2961,11 @@ vErrors.push(err188);
 errors++;
 }
 }
-if(data53.consentCheckbox !== undefined){
-let data57 = data53.consentCheckbox;
-if(typeof data57 === "string"){
-if(func1(data57) > 20000){
-const err189 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.continue !== undefined){
+let data58 = data53.continue;
+if(typeof data58 === "string"){
+if(func1(data58) > 20000){
+const err189 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err189];
 }
@@ -2262,8 +2974,8 @@ vErrors.push(err189);
 }
 errors++;
 }
-if(func1(data57) < 1){
-const err190 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data58) < 1){
+const err190 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err190];
 }
@@ -2274,7 +2986,7 @@ errors++;
 }
 }
 else {
-const err191 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err191 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err191];
 }
@@ -2284,11 +2996,11 @@ vErrors.push(err191);
 errors++;
 }
 }
-if(data53.continue !== undefined){
-let data58 = data53.continue;
-if(typeof data58 === "string"){
-if(func1(data58) > 20000){
-const err192 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.participantForm !== undefined){
+let data59 = data53.participantForm;
+if(typeof data59 === "string"){
+if(func1(data59) > 20000){
+const err192 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err192];
 }
@@ -2297,8 +3009,8 @@ vErrors.push(err192);
 }
 errors++;
 }
-if(func1(data58) < 1){
-const err193 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data59) < 1){
+const err193 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err193];
 }
@@ -2309,7 +3021,7 @@ errors++;
 }
 }
 else {
-const err194 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err194 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err194];
 }
@@ -2319,11 +3031,11 @@ vErrors.push(err194);
 errors++;
 }
 }
-if(data53.participantForm !== undefined){
-let data59 = data53.participantForm;
-if(typeof data59 === "string"){
-if(func1(data59) > 20000){
-const err195 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.screenTooSmall !== undefined){
+let data60 = data53.screenTooSmall;
+if(typeof data60 === "string"){
+if(func1(data60) > 20000){
+const err195 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err195];
 }
@@ -2332,8 +3044,8 @@ vErrors.push(err195);
 }
 errors++;
 }
-if(func1(data59) < 1){
-const err196 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data60) < 1){
+const err196 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err196];
 }
@@ -2344,7 +3056,7 @@ errors++;
 }
 }
 else {
-const err197 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err197 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err197];
 }
@@ -2354,11 +3066,11 @@ vErrors.push(err197);
 errors++;
 }
 }
-if(data53.screenTooSmall !== undefined){
-let data60 = data53.screenTooSmall;
-if(typeof data60 === "string"){
-if(func1(data60) > 20000){
-const err198 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.instructions !== undefined){
+let data61 = data53.instructions;
+if(typeof data61 === "string"){
+if(func1(data61) > 20000){
+const err198 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err198];
 }
@@ -2367,8 +3079,8 @@ vErrors.push(err198);
 }
 errors++;
 }
-if(func1(data60) < 1){
-const err199 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data61) < 1){
+const err199 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err199];
 }
@@ -2379,7 +3091,7 @@ errors++;
 }
 }
 else {
-const err200 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err200 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err200];
 }
@@ -2389,11 +3101,11 @@ vErrors.push(err200);
 errors++;
 }
 }
-if(data53.instructions !== undefined){
-let data61 = data53.instructions;
-if(typeof data61 === "string"){
-if(func1(data61) > 20000){
-const err201 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.practice !== undefined){
+let data62 = data53.practice;
+if(typeof data62 === "string"){
+if(func1(data62) > 20000){
+const err201 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err201];
 }
@@ -2402,8 +3114,8 @@ vErrors.push(err201);
 }
 errors++;
 }
-if(func1(data61) < 1){
-const err202 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data62) < 1){
+const err202 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err202];
 }
@@ -2414,7 +3126,7 @@ errors++;
 }
 }
 else {
-const err203 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err203 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err203];
 }
@@ -2424,11 +3136,11 @@ vErrors.push(err203);
 errors++;
 }
 }
-if(data53.practice !== undefined){
-let data62 = data53.practice;
-if(typeof data62 === "string"){
-if(func1(data62) > 20000){
-const err204 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.trialHelp !== undefined){
+let data63 = data53.trialHelp;
+if(typeof data63 === "string"){
+if(func1(data63) > 20000){
+const err204 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err204];
 }
@@ -2437,8 +3149,8 @@ vErrors.push(err204);
 }
 errors++;
 }
-if(func1(data62) < 1){
-const err205 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data63) < 1){
+const err205 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err205];
 }
@@ -2449,7 +3161,7 @@ errors++;
 }
 }
 else {
-const err206 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err206 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err206];
 }
@@ -2459,11 +3171,11 @@ vErrors.push(err206);
 errors++;
 }
 }
-if(data53.trialHelp !== undefined){
-let data63 = data53.trialHelp;
-if(typeof data63 === "string"){
-if(func1(data63) > 20000){
-const err207 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.missing !== undefined){
+let data64 = data53.missing;
+if(typeof data64 === "string"){
+if(func1(data64) > 20000){
+const err207 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err207];
 }
@@ -2472,8 +3184,8 @@ vErrors.push(err207);
 }
 errors++;
 }
-if(func1(data63) < 1){
-const err208 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data64) < 1){
+const err208 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err208];
 }
@@ -2484,7 +3196,7 @@ errors++;
 }
 }
 else {
-const err209 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err209 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err209];
 }
@@ -2494,11 +3206,11 @@ vErrors.push(err209);
 errors++;
 }
 }
-if(data53.missing !== undefined){
-let data64 = data53.missing;
-if(typeof data64 === "string"){
-if(func1(data64) > 20000){
-const err210 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.thanks !== undefined){
+let data65 = data53.thanks;
+if(typeof data65 === "string"){
+if(func1(data65) > 20000){
+const err210 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err210];
 }
@@ -2507,8 +3219,8 @@ vErrors.push(err210);
 }
 errors++;
 }
-if(func1(data64) < 1){
-const err211 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func1(data65) < 1){
+const err211 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err211];
 }
@@ -2519,7 +3231,7 @@ errors++;
 }
 }
 else {
-const err212 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err212 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err212];
 }
@@ -2529,11 +3241,9 @@ vErrors.push(err212);
 errors++;
 }
 }
-if(data53.thanks !== undefined){
-let data65 = data53.thanks;
-if(typeof data65 === "string"){
-if(func1(data65) > 20000){
-const err213 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+}
+else {
+const err213 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err213];
 }
@@ -2542,8 +3252,10 @@ vErrors.push(err213);
 }
 errors++;
 }
-if(func1(data65) < 1){
-const err214 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+}
+else {
+const err214 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err214];
 }
@@ -2552,45 +3264,212 @@ vErrors.push(err214);
 }
 errors++;
 }
-}
-else {
-const err215 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
-if(vErrors === null){
-vErrors = [err215];
-}
-else {
-vErrors.push(err215);
-}
-errors++;
-}
-}
-}
-else {
-const err216 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
-if(vErrors === null){
-vErrors = [err216];
-}
-else {
-vErrors.push(err216);
-}
-errors++;
-}
-}
-}
-else {
-const err217 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
-if(vErrors === null){
-vErrors = [err217];
-}
-else {
-vErrors.push(err217);
-}
-errors++;
-}
 validate21.errors = vErrors;
 return errors === 0;
 }
 validate21.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+
+const schema46 = {"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry","url"],"description":"A catalogue head a sample resolved to: its identity and the URL of its .glb (relative to the app, like the protocol's head URLs).","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"url":{"type":"string","minLength":1,"maxLength":2000}}};
+const schema47 = {"type":"string","pattern":"^[a-z0-9][a-z0-9-]*$","maxLength":64,"description":"<sex>-<age>-<ancestry>, e.g. female-old-asian."};
+const pattern8 = new RegExp("^[a-z0-9][a-z0-9-]*$", "u");
+
+function validate28(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate28.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+if(data && typeof data == "object" && !Array.isArray(data)){
+if(data.id === undefined){
+const err0 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+if(data.sex === undefined){
+const err1 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "sex"},message:"must have required property '"+"sex"+"'"};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+if(data.age === undefined){
+const err2 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "age"},message:"must have required property '"+"age"+"'"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+if(data.ancestry === undefined){
+const err3 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "ancestry"},message:"must have required property '"+"ancestry"+"'"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+if(data.url === undefined){
+const err4 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "url"},message:"must have required property '"+"url"+"'"};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+for(const key0 in data){
+if(!(((((key0 === "id") || (key0 === "sex")) || (key0 === "age")) || (key0 === "ancestry")) || (key0 === "url"))){
+const err5 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+}
+if(data.id !== undefined){
+let data0 = data.id;
+if(typeof data0 === "string"){
+if(func1(data0) > 64){
+const err6 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+}
+if(!pattern8.test(data0)){
+const err7 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+}
+else {
+const err8 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+}
+if(data.sex !== undefined){
+let data1 = data.sex;
+if(!((data1 === "female") || (data1 === "male"))){
+const err9 = {instancePath:instancePath+"/sex",schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema37.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+if(data.age !== undefined){
+let data2 = data.age;
+if(!((((data2 === "baby") || (data2 === "child")) || (data2 === "young")) || (data2 === "old"))){
+const err10 = {instancePath:instancePath+"/age",schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema39.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+}
+}
+if(data.ancestry !== undefined){
+let data3 = data.ancestry;
+if(!(((data3 === "african") || (data3 === "asian")) || (data3 === "caucasian"))){
+const err11 = {instancePath:instancePath+"/ancestry",schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema41.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+}
+if(data.url !== undefined){
+let data4 = data.url;
+if(typeof data4 === "string"){
+if(func1(data4) > 2000){
+const err12 = {instancePath:instancePath+"/url",schemaPath:"#/properties/url/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+if(func1(data4) < 1){
+const err13 = {instancePath:instancePath+"/url",schemaPath:"#/properties/url/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+}
+else {
+const err14 = {instancePath:instancePath+"/url",schemaPath:"#/properties/url/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err14];
+}
+else {
+vErrors.push(err14);
+}
+errors++;
+}
+}
+}
+else {
+const err15 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err15];
+}
+else {
+vErrors.push(err15);
+}
+errors++;
+}
+validate28.errors = vErrors;
+return errors === 0;
+}
+validate28.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
 const formats0 = fullFormats["date-time"];
 
@@ -3332,11 +4211,11 @@ vErrors.push(err60);
 errors++;
 }
 }
-if(data11.startedAt !== undefined){
-let data23 = data11.startedAt;
-if(typeof data23 === "string"){
-if(func1(data23) > 64){
-const err61 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data11.headSamples !== undefined){
+let data23 = data11.headSamples;
+if(data23 && typeof data23 == "object" && !Array.isArray(data23)){
+if(Object.keys(data23).length > 50){
+const err61 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -3345,8 +4224,11 @@ vErrors.push(err61);
 }
 errors++;
 }
-if(!(formats0.validate(data23))){
-const err62 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+for(const key5 in data23){
+const _errs52 = errors;
+if(typeof key5 === "string"){
+if(func1(key5) > 64){
+const err62 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key5};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -3355,9 +4237,8 @@ vErrors.push(err62);
 }
 errors++;
 }
-}
-else {
-const err63 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(!pattern5.test(key5)){
+const err63 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key5};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -3367,10 +4248,9 @@ vErrors.push(err63);
 errors++;
 }
 }
-if(data11.completedAt !== undefined){
-let data24 = data11.completedAt;
-if((typeof data24 !== "string") && (data24 !== null)){
-const err64 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/type",keyword:"type",params:{type: schema31.properties.session.properties.completedAt.type},message:"must be string,null"};
+var valid11 = _errs52 === errors;
+if(!valid11){
+const err64 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/propertyNames",keyword:"propertyNames",params:{propertyName: key5},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -3379,9 +4259,12 @@ vErrors.push(err64);
 }
 errors++;
 }
-if(typeof data24 === "string"){
-if(func1(data24) > 64){
-const err65 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+}
+for(const key6 in data23){
+let data24 = data23[key6];
+if(data24 && typeof data24 == "object" && !Array.isArray(data24)){
+if(data24.heads === undefined){
+const err65 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/required",keyword:"required",params:{missingProperty: "heads"},message:"must have required property '"+"heads"+"'"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -3390,8 +4273,8 @@ vErrors.push(err65);
 }
 errors++;
 }
-if(!(formats0.validate(data24))){
-const err66 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if(data24.squareRow === undefined){
+const err66 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/required",keyword:"required",params:{missingProperty: "squareRow"},message:"must have required property '"+"squareRow"+"'"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -3400,13 +4283,9 @@ vErrors.push(err66);
 }
 errors++;
 }
-}
-}
-if(data11.userAgent !== undefined){
-let data25 = data11.userAgent;
-if(typeof data25 === "string"){
-if(func1(data25) > 1000){
-const err67 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+for(const key7 in data24){
+if(!((key7 === "heads") || (key7 === "squareRow"))){
+const err67 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -3416,8 +4295,11 @@ vErrors.push(err67);
 errors++;
 }
 }
-else {
-const err68 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data24.heads !== undefined){
+let data25 = data24.heads;
+if(Array.isArray(data25)){
+if(data25.length > 200){
+const err68 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/heads/maxItems",keyword:"maxItems",params:{limit: 200},message:"must NOT have more than 200 items"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -3426,12 +4308,8 @@ vErrors.push(err68);
 }
 errors++;
 }
-}
-if(data11.viewport !== undefined){
-let data26 = data11.viewport;
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.width === undefined){
-const err69 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "width"},message:"must have required property '"+"width"+"'"};
+if(data25.length < 1){
+const err69 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/heads/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -3440,8 +4318,16 @@ vErrors.push(err69);
 }
 errors++;
 }
-if(data26.height === undefined){
-const err70 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "height"},message:"must have required property '"+"height"+"'"};
+const len3 = data25.length;
+for(let i3=0; i3<len3; i3++){
+if(!(validate28(data25[i3], {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads/" + i3,parentData:data25,parentDataProperty:i3,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate28.errors : vErrors.concat(validate28.errors);
+errors = vErrors.length;
+}
+}
+}
+else {
+const err70 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/heads/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -3450,9 +4336,11 @@ vErrors.push(err70);
 }
 errors++;
 }
-for(const key5 in data26){
-if(!((key5 === "width") || (key5 === "height"))){
-const err71 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
+}
+if(data24.squareRow !== undefined){
+let data27 = data24.squareRow;
+if(!(((typeof data27 == "number") && (!(data27 % 1) && !isNaN(data27))) && (isFinite(data27)))){
+const err71 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/squareRow",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/squareRow/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -3461,12 +4349,9 @@ vErrors.push(err71);
 }
 errors++;
 }
-}
-if(data26.width !== undefined){
-let data27 = data26.width;
 if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 < 0 || isNaN(data27)){
-const err72 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data27 > 399 || isNaN(data27)){
+const err72 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/squareRow",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/squareRow/maximum",keyword:"maximum",params:{comparison: "<=", limit: 399},message:"must be <= 399"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -3475,9 +4360,8 @@ vErrors.push(err72);
 }
 errors++;
 }
-}
-else {
-const err73 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data27 < 0 || isNaN(data27)){
+const err73 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/squareRow",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/squareRow/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -3487,11 +4371,10 @@ vErrors.push(err73);
 errors++;
 }
 }
-if(data26.height !== undefined){
-let data28 = data26.height;
-if((typeof data28 == "number") && (isFinite(data28))){
-if(data28 < 0 || isNaN(data28)){
-const err74 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+}
+else {
+const err74 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -3501,8 +4384,9 @@ vErrors.push(err74);
 errors++;
 }
 }
+}
 else {
-const err75 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err75 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -3512,9 +4396,11 @@ vErrors.push(err75);
 errors++;
 }
 }
-}
-else {
-const err76 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data11.startedAt !== undefined){
+let data28 = data11.startedAt;
+if(typeof data28 === "string"){
+if(func1(data28) > 64){
+const err76 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err76];
 }
@@ -3523,12 +4409,8 @@ vErrors.push(err76);
 }
 errors++;
 }
-}
-if(data11.devicePixelRatio !== undefined){
-let data29 = data11.devicePixelRatio;
-if((typeof data29 == "number") && (isFinite(data29))){
-if(data29 <= 0 || isNaN(data29)){
-const err77 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(!(formats0.validate(data28))){
+const err77 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err77];
 }
@@ -3539,7 +4421,7 @@ errors++;
 }
 }
 else {
-const err78 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err78 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err78];
 }
@@ -3549,11 +4431,10 @@ vErrors.push(err78);
 errors++;
 }
 }
-if(data11.webglRenderer !== undefined){
-let data30 = data11.webglRenderer;
-if(typeof data30 === "string"){
-if(func1(data30) > 500){
-const err79 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/maxLength",keyword:"maxLength",params:{limit: 500},message:"must NOT have more than 500 characters"};
+if(data11.completedAt !== undefined){
+let data29 = data11.completedAt;
+if((typeof data29 !== "string") && (data29 !== null)){
+const err79 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/type",keyword:"type",params:{type: schema31.properties.session.properties.completedAt.type},message:"must be string,null"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -3562,9 +4443,9 @@ vErrors.push(err79);
 }
 errors++;
 }
-}
-else {
-const err80 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(typeof data29 === "string"){
+if(func1(data29) > 64){
+const err80 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -3573,10 +4454,8 @@ vErrors.push(err80);
 }
 errors++;
 }
-}
-}
-else {
-const err81 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(!(formats0.validate(data29))){
+const err81 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -3586,11 +4465,12 @@ vErrors.push(err81);
 errors++;
 }
 }
-if(data.trials !== undefined){
-let data31 = data.trials;
-if(Array.isArray(data31)){
-if(data31.length > 0){
-const err82 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/maxItems",keyword:"maxItems",params:{limit: 0},message:"must NOT have more than 0 items"};
+}
+if(data11.userAgent !== undefined){
+let data30 = data11.userAgent;
+if(typeof data30 === "string"){
+if(func1(data30) > 1000){
+const err82 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -3601,7 +4481,7 @@ errors++;
 }
 }
 else {
-const err83 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err83 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -3611,9 +4491,11 @@ vErrors.push(err83);
 errors++;
 }
 }
-}
-else {
-const err84 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data11.viewport !== undefined){
+let data31 = data11.viewport;
+if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
+if(data31.width === undefined){
+const err84 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "width"},message:"must have required property '"+"width"+"'"};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -3622,19 +4504,201 @@ vErrors.push(err84);
 }
 errors++;
 }
+if(data31.height === undefined){
+const err85 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "height"},message:"must have required property '"+"height"+"'"};
+if(vErrors === null){
+vErrors = [err85];
+}
+else {
+vErrors.push(err85);
+}
+errors++;
+}
+for(const key8 in data31){
+if(!((key8 === "width") || (key8 === "height"))){
+const err86 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err86];
+}
+else {
+vErrors.push(err86);
+}
+errors++;
+}
+}
+if(data31.width !== undefined){
+let data32 = data31.width;
+if((typeof data32 == "number") && (isFinite(data32))){
+if(data32 < 0 || isNaN(data32)){
+const err87 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err87];
+}
+else {
+vErrors.push(err87);
+}
+errors++;
+}
+}
+else {
+const err88 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err88];
+}
+else {
+vErrors.push(err88);
+}
+errors++;
+}
+}
+if(data31.height !== undefined){
+let data33 = data31.height;
+if((typeof data33 == "number") && (isFinite(data33))){
+if(data33 < 0 || isNaN(data33)){
+const err89 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err89];
+}
+else {
+vErrors.push(err89);
+}
+errors++;
+}
+}
+else {
+const err90 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err90];
+}
+else {
+vErrors.push(err90);
+}
+errors++;
+}
+}
+}
+else {
+const err91 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err91];
+}
+else {
+vErrors.push(err91);
+}
+errors++;
+}
+}
+if(data11.devicePixelRatio !== undefined){
+let data34 = data11.devicePixelRatio;
+if((typeof data34 == "number") && (isFinite(data34))){
+if(data34 <= 0 || isNaN(data34)){
+const err92 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(vErrors === null){
+vErrors = [err92];
+}
+else {
+vErrors.push(err92);
+}
+errors++;
+}
+}
+else {
+const err93 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err93];
+}
+else {
+vErrors.push(err93);
+}
+errors++;
+}
+}
+if(data11.webglRenderer !== undefined){
+let data35 = data11.webglRenderer;
+if(typeof data35 === "string"){
+if(func1(data35) > 500){
+const err94 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/maxLength",keyword:"maxLength",params:{limit: 500},message:"must NOT have more than 500 characters"};
+if(vErrors === null){
+vErrors = [err94];
+}
+else {
+vErrors.push(err94);
+}
+errors++;
+}
+}
+else {
+const err95 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err95];
+}
+else {
+vErrors.push(err95);
+}
+errors++;
+}
+}
+}
+else {
+const err96 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err96];
+}
+else {
+vErrors.push(err96);
+}
+errors++;
+}
+}
+if(data.trials !== undefined){
+let data36 = data.trials;
+if(Array.isArray(data36)){
+if(data36.length > 0){
+const err97 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/maxItems",keyword:"maxItems",params:{limit: 0},message:"must NOT have more than 0 items"};
+if(vErrors === null){
+vErrors = [err97];
+}
+else {
+vErrors.push(err97);
+}
+errors++;
+}
+}
+else {
+const err98 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err98];
+}
+else {
+vErrors.push(err98);
+}
+errors++;
+}
+}
+}
+else {
+const err99 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err99];
+}
+else {
+vErrors.push(err99);
+}
+errors++;
+}
 validate20.errors = vErrors;
 return errors === 0;
 }
 validate20.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
-export const validateSessionComplete = validate23;
-const schema36 = {"$id":"https://emoface.dev/schemas/session-complete.schema.json","title":"emoface session-complete body","type":"object","additionalProperties":false,"properties":{"completedAt":{"type":"string","format":"date-time"}}};
+export const validateSessionComplete = validate30;
+const schema51 = {"$id":"https://emoface.dev/schemas/session-complete.schema.json","title":"emoface session-complete body","type":"object","additionalProperties":false,"properties":{"completedAt":{"type":"string","format":"date-time"}}};
 
-function validate23(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+function validate30(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
 /*# sourceURL="https://emoface.dev/schemas/session-complete.schema.json" */;
 let vErrors = null;
 let errors = 0;
-const evaluated0 = validate23.evaluated;
+const evaluated0 = validate30.evaluated;
 if(evaluated0.dynamicProps){
 evaluated0.props = undefined;
 }
@@ -3690,7 +4754,7 @@ vErrors.push(err3);
 }
 errors++;
 }
-validate23.errors = vErrors;
+validate30.errors = vErrors;
 return errors === 0;
 }
-validate23.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+validate30.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};

@@ -4,15 +4,721 @@
 import { fullFormats } from "ajv-formats/dist/formats.js";
 
 export const validateProtocol = validate20;
-const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"string","minLength":1,"maxLength":2000},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false}}};
-const schema32 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
-const schema33 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false};
+const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → where its head comes from: the URL of a rigged .glb (relative to the app or absolute), or a sample of the head catalogue (heads/heads.json, same origin): a list of catalogue ids or aliases, or a query over the catalogue's sex, age and ancestry. A condition names a head by its name; for a sample, each participant sees one of its heads per condition, counterbalanced across participants by a balanced Latin square (docs/study.md).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"$ref":"#/$defs/headSource"},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads (a .glb or a sample of the catalogue).","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false},"headSource":{"description":"A .glb URL (a string), a list of catalogue head ids or aliases (an array), or a catalogue query (an object).","if":{"type":"string"},"then":{"type":"string","minLength":1,"maxLength":2000},"else":{"if":{"type":"array"},"then":{"type":"array","description":"Catalogue head ids or aliases, in the order the Latin square uses.","minItems":1,"maxItems":200,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64}},"else":{"$ref":"#/$defs/headQuery"}}},"headQuery":{"type":"object","description":"The catalogue heads whose fields match: each field given is one value or a list of values (any of); fields left out match every head; {} is every head. Matches are taken in id order.","additionalProperties":false,"properties":{"sex":{"description":"One sex or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/sex"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/sex"}},"age":{"description":"One age or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/age"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/age"}},"ancestry":{"description":"One ancestry or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}}}}};
+const schema42 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads (a .glb or a sample of the catalogue).","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
+const schema43 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false};
 const func1 = Object.prototype.hasOwnProperty;
 const func2 = (s) => { let n = 0; for (const _ of s) n++; return n; };
 const pattern4 = new RegExp("^[a-z0-9][a-z0-9_-]{0,63}$", "u");
 const pattern5 = new RegExp("^[a-z0-9][a-z0-9_-]*$", "u");
-const pattern7 = new RegExp("^[a-z][a-z0-9_-]*$", "u");
-const pattern9 = new RegExp("^[1-9][0-9]?$", "u");
+const pattern13 = new RegExp("^[a-z][a-z0-9_-]*$", "u");
+const pattern15 = new RegExp("^[1-9][0-9]?$", "u");
+const schema32 = {"description":"A .glb URL (a string), a list of catalogue head ids or aliases (an array), or a catalogue query (an object).","if":{"type":"string"},"then":{"type":"string","minLength":1,"maxLength":2000},"else":{"if":{"type":"array"},"then":{"type":"array","description":"Catalogue head ids or aliases, in the order the Latin square uses.","minItems":1,"maxItems":200,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64}},"else":{"$ref":"#/$defs/headQuery"}}};
+const schema33 = {"type":"object","description":"The catalogue heads whose fields match: each field given is one value or a list of values (any of); fields left out match every head; {} is every head. Matches are taken in id order.","additionalProperties":false,"properties":{"sex":{"description":"One sex or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/sex"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/sex"}},"age":{"description":"One age or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/age"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/age"}},"ancestry":{"description":"One ancestry or a list of them (any of).","if":{"type":"array"},"then":{"type":"array","minItems":1,"uniqueItems":true,"items":{"type":"string","$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"maxItems":10},"else":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}}};
+const schema36 = {"enum":["female","male"]};
+const schema38 = {"enum":["baby","child","young","old"]};
+const schema40 = {"enum":["african","asian","caucasian"]};
+
+function validate22(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate22.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+if(data && typeof data == "object" && !Array.isArray(data)){
+for(const key0 in data){
+if(!(((key0 === "sex") || (key0 === "age")) || (key0 === "ancestry"))){
+const err0 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+}
+if(data.sex !== undefined){
+let data0 = data.sex;
+const _errs3 = errors;
+let valid1 = true;
+const _errs4 = errors;
+if(!(Array.isArray(data0))){
+const err1 = {};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+var _valid0 = _errs4 === errors;
+errors = _errs3;
+if(vErrors !== null){
+if(_errs3){
+vErrors.length = _errs3;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause0;
+if(_valid0){
+const _errs6 = errors;
+if(Array.isArray(data0)){
+if(data0.length > 10){
+const err2 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/maxItems",keyword:"maxItems",params:{limit: 10},message:"must NOT have more than 10 items"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+if(data0.length < 1){
+const err3 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+const len0 = data0.length;
+for(let i0=0; i0<len0; i0++){
+let data1 = data0[i0];
+if(typeof data1 !== "string"){
+const err4 = {instancePath:instancePath+"/sex/" + i0,schemaPath:"#/properties/sex/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+if(!((data1 === "female") || (data1 === "male"))){
+const err5 = {instancePath:instancePath+"/sex/" + i0,schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema36.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+}
+let i1 = data0.length;
+let j0;
+if(i1 > 1){
+const indices0 = {};
+for(;i1--;){
+let item0 = data0[i1];
+if(typeof item0 !== "string"){
+continue;
+}
+if(typeof indices0[item0] == "number"){
+j0 = indices0[item0];
+const err6 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+break;
+}
+indices0[item0] = i1;
+}
+}
+}
+else {
+const err7 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+var _valid0 = _errs6 === errors;
+valid1 = _valid0;
+ifClause0 = "then";
+}
+else {
+const _errs11 = errors;
+if(!((data0 === "female") || (data0 === "male"))){
+const err8 = {instancePath:instancePath+"/sex",schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema36.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+var _valid0 = _errs11 === errors;
+valid1 = _valid0;
+ifClause0 = "else";
+}
+if(!valid1){
+const err9 = {instancePath:instancePath+"/sex",schemaPath:"#/properties/sex/if",keyword:"if",params:{failingKeyword: ifClause0},message:"must match \""+ifClause0+"\" schema"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+if(data.age !== undefined){
+let data2 = data.age;
+const _errs14 = errors;
+let valid7 = true;
+const _errs15 = errors;
+if(!(Array.isArray(data2))){
+const err10 = {};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+}
+var _valid1 = _errs15 === errors;
+errors = _errs14;
+if(vErrors !== null){
+if(_errs14){
+vErrors.length = _errs14;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause1;
+if(_valid1){
+const _errs17 = errors;
+if(Array.isArray(data2)){
+if(data2.length > 10){
+const err11 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/maxItems",keyword:"maxItems",params:{limit: 10},message:"must NOT have more than 10 items"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+if(data2.length < 1){
+const err12 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+const len1 = data2.length;
+for(let i2=0; i2<len1; i2++){
+let data3 = data2[i2];
+if(typeof data3 !== "string"){
+const err13 = {instancePath:instancePath+"/age/" + i2,schemaPath:"#/properties/age/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+if(!((((data3 === "baby") || (data3 === "child")) || (data3 === "young")) || (data3 === "old"))){
+const err14 = {instancePath:instancePath+"/age/" + i2,schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema38.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err14];
+}
+else {
+vErrors.push(err14);
+}
+errors++;
+}
+}
+let i3 = data2.length;
+let j1;
+if(i3 > 1){
+const indices1 = {};
+for(;i3--;){
+let item1 = data2[i3];
+if(typeof item1 !== "string"){
+continue;
+}
+if(typeof indices1[item1] == "number"){
+j1 = indices1[item1];
+const err15 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/uniqueItems",keyword:"uniqueItems",params:{i: i3, j: j1},message:"must NOT have duplicate items (items ## "+j1+" and "+i3+" are identical)"};
+if(vErrors === null){
+vErrors = [err15];
+}
+else {
+vErrors.push(err15);
+}
+errors++;
+break;
+}
+indices1[item1] = i3;
+}
+}
+}
+else {
+const err16 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err16];
+}
+else {
+vErrors.push(err16);
+}
+errors++;
+}
+var _valid1 = _errs17 === errors;
+valid7 = _valid1;
+ifClause1 = "then";
+}
+else {
+const _errs22 = errors;
+if(!((((data2 === "baby") || (data2 === "child")) || (data2 === "young")) || (data2 === "old"))){
+const err17 = {instancePath:instancePath+"/age",schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema38.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err17];
+}
+else {
+vErrors.push(err17);
+}
+errors++;
+}
+var _valid1 = _errs22 === errors;
+valid7 = _valid1;
+ifClause1 = "else";
+}
+if(!valid7){
+const err18 = {instancePath:instancePath+"/age",schemaPath:"#/properties/age/if",keyword:"if",params:{failingKeyword: ifClause1},message:"must match \""+ifClause1+"\" schema"};
+if(vErrors === null){
+vErrors = [err18];
+}
+else {
+vErrors.push(err18);
+}
+errors++;
+}
+}
+if(data.ancestry !== undefined){
+let data4 = data.ancestry;
+const _errs25 = errors;
+let valid13 = true;
+const _errs26 = errors;
+if(!(Array.isArray(data4))){
+const err19 = {};
+if(vErrors === null){
+vErrors = [err19];
+}
+else {
+vErrors.push(err19);
+}
+errors++;
+}
+var _valid2 = _errs26 === errors;
+errors = _errs25;
+if(vErrors !== null){
+if(_errs25){
+vErrors.length = _errs25;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause2;
+if(_valid2){
+const _errs28 = errors;
+if(Array.isArray(data4)){
+if(data4.length > 10){
+const err20 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/maxItems",keyword:"maxItems",params:{limit: 10},message:"must NOT have more than 10 items"};
+if(vErrors === null){
+vErrors = [err20];
+}
+else {
+vErrors.push(err20);
+}
+errors++;
+}
+if(data4.length < 1){
+const err21 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err21];
+}
+else {
+vErrors.push(err21);
+}
+errors++;
+}
+const len2 = data4.length;
+for(let i4=0; i4<len2; i4++){
+let data5 = data4[i4];
+if(typeof data5 !== "string"){
+const err22 = {instancePath:instancePath+"/ancestry/" + i4,schemaPath:"#/properties/ancestry/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err22];
+}
+else {
+vErrors.push(err22);
+}
+errors++;
+}
+if(!(((data5 === "african") || (data5 === "asian")) || (data5 === "caucasian"))){
+const err23 = {instancePath:instancePath+"/ancestry/" + i4,schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema40.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err23];
+}
+else {
+vErrors.push(err23);
+}
+errors++;
+}
+}
+let i5 = data4.length;
+let j2;
+if(i5 > 1){
+const indices2 = {};
+for(;i5--;){
+let item2 = data4[i5];
+if(typeof item2 !== "string"){
+continue;
+}
+if(typeof indices2[item2] == "number"){
+j2 = indices2[item2];
+const err24 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/uniqueItems",keyword:"uniqueItems",params:{i: i5, j: j2},message:"must NOT have duplicate items (items ## "+j2+" and "+i5+" are identical)"};
+if(vErrors === null){
+vErrors = [err24];
+}
+else {
+vErrors.push(err24);
+}
+errors++;
+break;
+}
+indices2[item2] = i5;
+}
+}
+}
+else {
+const err25 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err25];
+}
+else {
+vErrors.push(err25);
+}
+errors++;
+}
+var _valid2 = _errs28 === errors;
+valid13 = _valid2;
+ifClause2 = "then";
+}
+else {
+const _errs33 = errors;
+if(!(((data4 === "african") || (data4 === "asian")) || (data4 === "caucasian"))){
+const err26 = {instancePath:instancePath+"/ancestry",schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema40.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err26];
+}
+else {
+vErrors.push(err26);
+}
+errors++;
+}
+var _valid2 = _errs33 === errors;
+valid13 = _valid2;
+ifClause2 = "else";
+}
+if(!valid13){
+const err27 = {instancePath:instancePath+"/ancestry",schemaPath:"#/properties/ancestry/if",keyword:"if",params:{failingKeyword: ifClause2},message:"must match \""+ifClause2+"\" schema"};
+if(vErrors === null){
+vErrors = [err27];
+}
+else {
+vErrors.push(err27);
+}
+errors++;
+}
+}
+}
+else {
+const err28 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err28];
+}
+else {
+vErrors.push(err28);
+}
+errors++;
+}
+validate22.errors = vErrors;
+return errors === 0;
+}
+validate22.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+
+
+function validate21(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate21.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+const _errs0 = errors;
+let valid0 = true;
+const _errs1 = errors;
+if(typeof data !== "string"){
+const err0 = {};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+var _valid0 = _errs1 === errors;
+errors = _errs0;
+if(vErrors !== null){
+if(_errs0){
+vErrors.length = _errs0;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause0;
+if(_valid0){
+const _errs3 = errors;
+if(typeof data === "string"){
+if(func2(data) > 2000){
+const err1 = {instancePath,schemaPath:"#/then/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+if(func2(data) < 1){
+const err2 = {instancePath,schemaPath:"#/then/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+}
+else {
+const err3 = {instancePath,schemaPath:"#/then/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+var _valid0 = _errs3 === errors;
+valid0 = _valid0;
+ifClause0 = "then";
+}
+else {
+const _errs5 = errors;
+const _errs6 = errors;
+let valid1 = true;
+const _errs7 = errors;
+if(!(Array.isArray(data))){
+const err4 = {};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+var _valid1 = _errs7 === errors;
+errors = _errs6;
+if(vErrors !== null){
+if(_errs6){
+vErrors.length = _errs6;
+}
+else {
+vErrors = null;
+}
+}
+let ifClause1;
+if(_valid1){
+const _errs9 = errors;
+if(Array.isArray(data)){
+if(data.length > 200){
+const err5 = {instancePath,schemaPath:"#/else/then/maxItems",keyword:"maxItems",params:{limit: 200},message:"must NOT have more than 200 items"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+if(data.length < 1){
+const err6 = {instancePath,schemaPath:"#/else/then/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+}
+const len0 = data.length;
+for(let i0=0; i0<len0; i0++){
+let data0 = data[i0];
+if(typeof data0 === "string"){
+if(func2(data0) > 64){
+const err7 = {instancePath:instancePath+"/" + i0,schemaPath:"#/else/then/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+if(!pattern5.test(data0)){
+const err8 = {instancePath:instancePath+"/" + i0,schemaPath:"#/else/then/items/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+}
+else {
+const err9 = {instancePath:instancePath+"/" + i0,schemaPath:"#/else/then/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+let i1 = data.length;
+let j0;
+if(i1 > 1){
+const indices0 = {};
+for(;i1--;){
+let item0 = data[i1];
+if(typeof item0 !== "string"){
+continue;
+}
+if(typeof indices0[item0] == "number"){
+j0 = indices0[item0];
+const err10 = {instancePath,schemaPath:"#/else/then/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+break;
+}
+indices0[item0] = i1;
+}
+}
+}
+else {
+const err11 = {instancePath,schemaPath:"#/else/then/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+var _valid1 = _errs9 === errors;
+valid1 = _valid1;
+if(valid1){
+var items0 = true;
+}
+ifClause1 = "then";
+}
+else {
+const _errs13 = errors;
+if(!(validate22(data, {instancePath,parentData,parentDataProperty,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate22.errors : vErrors.concat(validate22.errors);
+errors = vErrors.length;
+}
+var _valid1 = _errs13 === errors;
+valid1 = _valid1;
+if(valid1){
+var props0 = true;
+}
+ifClause1 = "else";
+}
+if(!valid1){
+const err12 = {instancePath,schemaPath:"#/else/if",keyword:"if",params:{failingKeyword: ifClause1},message:"must match \""+ifClause1+"\" schema"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+var _valid0 = _errs5 === errors;
+valid0 = _valid0;
+ifClause0 = "else";
+}
+if(!valid0){
+const err13 = {instancePath,schemaPath:"#/if",keyword:"if",params:{failingKeyword: ifClause0},message:"must match \""+ifClause0+"\" schema"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+validate21.errors = vErrors;
+evaluated0.props = props0;
+evaluated0.items = items0;
+return errors === 0;
+}
+validate21.evaluated = {"dynamicProps":true,"dynamicItems":true};
+
 
 function validate20(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
 /*# sourceURL="https://emoface.dev/schemas/protocol.schema.json" */;
@@ -387,10 +1093,14 @@ errors++;
 }
 }
 for(const key2 in data5){
-let data6 = data5[key2];
-if(typeof data6 === "string"){
-if(func2(data6) > 2000){
-const err33 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(!(validate21(data5[key2], {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),parentData:data5,parentDataProperty:key2,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate21.errors : vErrors.concat(validate21.errors);
+errors = vErrors.length;
+}
+}
+}
+else {
+const err33 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err33];
 }
@@ -399,8 +1109,12 @@ vErrors.push(err33);
 }
 errors++;
 }
-if(func2(data6) < 1){
-const err34 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data.gains !== undefined){
+let data7 = data.gains;
+if(data7 && typeof data7 == "object" && !Array.isArray(data7)){
+if(Object.keys(data7).length > 50){
+const err34 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
 if(vErrors === null){
 vErrors = [err34];
 }
@@ -409,9 +1123,8 @@ vErrors.push(err34);
 }
 errors++;
 }
-}
-else {
-const err35 = {instancePath:instancePath+"/heads/" + key2.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/heads/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(Object.keys(data7).length < 1){
+const err35 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err35];
 }
@@ -420,10 +1133,11 @@ vErrors.push(err35);
 }
 errors++;
 }
-}
-}
-else {
-const err36 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key3 in data7){
+const _errs18 = errors;
+if(typeof key3 === "string"){
+if(func2(key3) > 64){
+const err36 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key3};
 if(vErrors === null){
 vErrors = [err36];
 }
@@ -432,12 +1146,8 @@ vErrors.push(err36);
 }
 errors++;
 }
-}
-if(data.gains !== undefined){
-let data7 = data.gains;
-if(data7 && typeof data7 == "object" && !Array.isArray(data7)){
-if(Object.keys(data7).length > 50){
-const err37 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
+if(!pattern5.test(key3)){
+const err37 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key3};
 if(vErrors === null){
 vErrors = [err37];
 }
@@ -446,8 +1156,10 @@ vErrors.push(err37);
 }
 errors++;
 }
-if(Object.keys(data7).length < 1){
-const err38 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+}
+var valid3 = _errs18 === errors;
+if(!valid3){
+const err38 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames",keyword:"propertyNames",params:{propertyName: key3},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err38];
 }
@@ -456,11 +1168,12 @@ vErrors.push(err38);
 }
 errors++;
 }
-for(const key3 in data7){
-const _errs19 = errors;
-if(typeof key3 === "string"){
-if(func2(key3) > 64){
-const err39 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key3};
+}
+for(const key4 in data7){
+let data8 = data7[key4];
+if((typeof data8 == "number") && (isFinite(data8))){
+if(data8 > 10 || isNaN(data8)){
+const err39 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err39];
 }
@@ -469,8 +1182,8 @@ vErrors.push(err39);
 }
 errors++;
 }
-if(!pattern5.test(key3)){
-const err40 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key3};
+if(data8 <= 0 || isNaN(data8)){
+const err40 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err40];
 }
@@ -480,9 +1193,8 @@ vErrors.push(err40);
 errors++;
 }
 }
-var valid3 = _errs19 === errors;
-if(!valid3){
-const err41 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/propertyNames",keyword:"propertyNames",params:{propertyName: key3},message:"property name must be valid"};
+else {
+const err41 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err41];
 }
@@ -492,11 +1204,9 @@ vErrors.push(err41);
 errors++;
 }
 }
-for(const key4 in data7){
-let data8 = data7[key4];
-if((typeof data8 == "number") && (isFinite(data8))){
-if(data8 > 10 || isNaN(data8)){
-const err42 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+}
+else {
+const err42 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err42];
 }
@@ -505,8 +1215,12 @@ vErrors.push(err42);
 }
 errors++;
 }
-if(data8 <= 0 || isNaN(data8)){
-const err43 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+if(data.timing !== undefined){
+let data9 = data.timing;
+if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
+if(data9.onset === undefined){
+const err43 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "onset"},message:"must have required property '"+"onset"+"'"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -515,9 +1229,8 @@ vErrors.push(err43);
 }
 errors++;
 }
-}
-else {
-const err44 = {instancePath:instancePath+"/gains/" + key4.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/gains/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data9.hold === undefined){
+const err44 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "hold"},message:"must have required property '"+"hold"+"'"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -526,10 +1239,8 @@ vErrors.push(err44);
 }
 errors++;
 }
-}
-}
-else {
-const err45 = {instancePath:instancePath+"/gains",schemaPath:"#/properties/gains/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data9.decay === undefined){
+const err45 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "decay"},message:"must have required property '"+"decay"+"'"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -538,12 +1249,9 @@ vErrors.push(err45);
 }
 errors++;
 }
-}
-if(data.timing !== undefined){
-let data9 = data.timing;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(data9.onset === undefined){
-const err46 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "onset"},message:"must have required property '"+"onset"+"'"};
+for(const key5 in data9){
+if(!(((key5 === "onset") || (key5 === "hold")) || (key5 === "decay"))){
+const err46 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -552,8 +1260,12 @@ vErrors.push(err46);
 }
 errors++;
 }
-if(data9.hold === undefined){
-const err47 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "hold"},message:"must have required property '"+"hold"+"'"};
+}
+if(data9.onset !== undefined){
+let data10 = data9.onset;
+if((typeof data10 == "number") && (isFinite(data10))){
+if(data10 > 10 || isNaN(data10)){
+const err47 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -562,8 +1274,8 @@ vErrors.push(err47);
 }
 errors++;
 }
-if(data9.decay === undefined){
-const err48 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/required",keyword:"required",params:{missingProperty: "decay"},message:"must have required property '"+"decay"+"'"};
+if(data10 < 0 || isNaN(data10)){
+const err48 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -572,9 +1284,9 @@ vErrors.push(err48);
 }
 errors++;
 }
-for(const key5 in data9){
-if(!(((key5 === "onset") || (key5 === "hold")) || (key5 === "decay"))){
-const err49 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
+}
+else {
+const err49 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -584,11 +1296,11 @@ vErrors.push(err49);
 errors++;
 }
 }
-if(data9.onset !== undefined){
-let data10 = data9.onset;
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 10 || isNaN(data10)){
-const err50 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data9.hold !== undefined){
+let data11 = data9.hold;
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 10 || isNaN(data11)){
+const err50 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -597,8 +1309,8 @@ vErrors.push(err50);
 }
 errors++;
 }
-if(data10 < 0 || isNaN(data10)){
-const err51 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data11 < 0 || isNaN(data11)){
+const err51 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -609,7 +1321,7 @@ errors++;
 }
 }
 else {
-const err52 = {instancePath:instancePath+"/timing/onset",schemaPath:"#/properties/timing/properties/onset/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err52 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -619,11 +1331,11 @@ vErrors.push(err52);
 errors++;
 }
 }
-if(data9.hold !== undefined){
-let data11 = data9.hold;
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 10 || isNaN(data11)){
-const err53 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data9.decay !== undefined){
+let data12 = data9.decay;
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 10 || isNaN(data12)){
+const err53 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -632,8 +1344,8 @@ vErrors.push(err53);
 }
 errors++;
 }
-if(data11 < 0 || isNaN(data11)){
-const err54 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data12 < 0 || isNaN(data12)){
+const err54 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -644,7 +1356,7 @@ errors++;
 }
 }
 else {
-const err55 = {instancePath:instancePath+"/timing/hold",schemaPath:"#/properties/timing/properties/hold/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err55 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -654,11 +1366,9 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data9.decay !== undefined){
-let data12 = data9.decay;
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 > 10 || isNaN(data12)){
-const err56 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+}
+else {
+const err56 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -667,8 +1377,10 @@ vErrors.push(err56);
 }
 errors++;
 }
-if(data12 < 0 || isNaN(data12)){
-const err57 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data.idle !== undefined){
+if(typeof data.idle !== "boolean"){
+const err57 = {instancePath:instancePath+"/idle",schemaPath:"#/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -678,8 +1390,10 @@ vErrors.push(err57);
 errors++;
 }
 }
-else {
-const err58 = {instancePath:instancePath+"/timing/decay",schemaPath:"#/properties/timing/properties/decay/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data.light !== undefined){
+let data14 = data.light;
+if(!((data14 === "studio") || (data14 === "flat"))){
+const err58 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema31.properties.light.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -689,9 +1403,11 @@ vErrors.push(err58);
 errors++;
 }
 }
-}
-else {
-const err59 = {instancePath:instancePath+"/timing",schemaPath:"#/properties/timing/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data.expressions !== undefined){
+let data15 = data.expressions;
+if(Array.isArray(data15)){
+if(data15.length > 100){
+const err59 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err59];
 }
@@ -700,10 +1416,8 @@ vErrors.push(err59);
 }
 errors++;
 }
-}
-if(data.idle !== undefined){
-if(typeof data.idle !== "boolean"){
-const err60 = {instancePath:instancePath+"/idle",schemaPath:"#/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(data15.length < 1){
+const err60 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -712,11 +1426,12 @@ vErrors.push(err60);
 }
 errors++;
 }
-}
-if(data.light !== undefined){
-let data14 = data.light;
-if(!((data14 === "studio") || (data14 === "flat"))){
-const err61 = {instancePath:instancePath+"/light",schemaPath:"#/properties/light/enum",keyword:"enum",params:{allowedValues: schema31.properties.light.enum},message:"must be equal to one of the allowed values"};
+const len0 = data15.length;
+for(let i0=0; i0<len0; i0++){
+let data16 = data15[i0];
+if(typeof data16 === "string"){
+if(func2(data16) > 64){
+const err61 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -725,12 +1440,8 @@ vErrors.push(err61);
 }
 errors++;
 }
-}
-if(data.expressions !== undefined){
-let data15 = data.expressions;
-if(Array.isArray(data15)){
-if(data15.length > 100){
-const err62 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(!pattern13.test(data16)){
+const err62 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -739,48 +1450,14 @@ vErrors.push(err62);
 }
 errors++;
 }
-if(data15.length < 1){
-const err63 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+else {
+const err63 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err63];
 }
 else {
 vErrors.push(err63);
-}
-errors++;
-}
-const len0 = data15.length;
-for(let i0=0; i0<len0; i0++){
-let data16 = data15[i0];
-if(typeof data16 === "string"){
-if(func2(data16) > 64){
-const err64 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
-if(vErrors === null){
-vErrors = [err64];
-}
-else {
-vErrors.push(err64);
-}
-errors++;
-}
-if(!pattern7.test(data16)){
-const err65 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
-if(vErrors === null){
-vErrors = [err65];
-}
-else {
-vErrors.push(err65);
-}
-errors++;
-}
-}
-else {
-const err66 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
-if(vErrors === null){
-vErrors = [err66];
-}
-else {
-vErrors.push(err66);
 }
 errors++;
 }
@@ -796,12 +1473,12 @@ continue;
 }
 if(typeof indices0[item0] == "number"){
 j0 = indices0[item0];
-const err67 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+const err64 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
 if(vErrors === null){
-vErrors = [err67];
+vErrors = [err64];
 }
 else {
-vErrors.push(err67);
+vErrors.push(err64);
 }
 errors++;
 break;
@@ -811,12 +1488,12 @@ indices0[item0] = i1;
 }
 }
 else {
-const err68 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err65 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
-vErrors = [err68];
+vErrors = [err65];
 }
 else {
-vErrors.push(err68);
+vErrors.push(err65);
 }
 errors++;
 }
@@ -825,22 +1502,22 @@ if(data.conditions !== undefined){
 let data17 = data.conditions;
 if(Array.isArray(data17)){
 if(data17.length > 100){
-const err69 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+const err66 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
-vErrors = [err69];
+vErrors = [err66];
 }
 else {
-vErrors.push(err69);
+vErrors.push(err66);
 }
 errors++;
 }
 if(data17.length < 1){
-const err70 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+const err67 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
-vErrors = [err70];
+vErrors = [err67];
 }
 else {
-vErrors.push(err70);
+vErrors.push(err67);
 }
 errors++;
 }
@@ -849,7 +1526,37 @@ for(let i2=0; i2<len1; i2++){
 let data18 = data17[i2];
 if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
 if(data18.id === undefined){
-const err71 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+const err68 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(vErrors === null){
+vErrors = [err68];
+}
+else {
+vErrors.push(err68);
+}
+errors++;
+}
+if(data18.gain === undefined){
+const err69 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
+if(vErrors === null){
+vErrors = [err69];
+}
+else {
+vErrors.push(err69);
+}
+errors++;
+}
+if(data18.head === undefined){
+const err70 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
+if(vErrors === null){
+vErrors = [err70];
+}
+else {
+vErrors.push(err70);
+}
+errors++;
+}
+if(data18.distance === undefined){
+const err71 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -858,8 +1565,8 @@ vErrors.push(err71);
 }
 errors++;
 }
-if(data18.gain === undefined){
-const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
+if(data18.view === undefined){
+const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -868,8 +1575,9 @@ vErrors.push(err72);
 }
 errors++;
 }
-if(data18.head === undefined){
-const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
+for(const key6 in data18){
+if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
+const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -878,8 +1586,11 @@ vErrors.push(err73);
 }
 errors++;
 }
-if(data18.distance === undefined){
-const err74 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
+}
+if(data18.id !== undefined){
+let data19 = data18.id;
+if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
+const err74 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -888,48 +1599,14 @@ vErrors.push(err74);
 }
 errors++;
 }
-if(data18.view === undefined){
-const err75 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 1 || isNaN(data19)){
+const err75 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err75];
 }
 else {
 vErrors.push(err75);
-}
-errors++;
-}
-for(const key6 in data18){
-if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
-const err76 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
-if(vErrors === null){
-vErrors = [err76];
-}
-else {
-vErrors.push(err76);
-}
-errors++;
-}
-}
-if(data18.id !== undefined){
-let data19 = data18.id;
-if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
-const err77 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
-if(vErrors === null){
-vErrors = [err77];
-}
-else {
-vErrors.push(err77);
-}
-errors++;
-}
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 1 || isNaN(data19)){
-const err78 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
-if(vErrors === null){
-vErrors = [err78];
-}
-else {
-vErrors.push(err78);
 }
 errors++;
 }
@@ -939,7 +1616,43 @@ if(data18.name !== undefined){
 let data20 = data18.name;
 if(typeof data20 === "string"){
 if(func2(data20) > 200){
-const err79 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+const err76 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(vErrors === null){
+vErrors = [err76];
+}
+else {
+vErrors.push(err76);
+}
+errors++;
+}
+}
+else {
+const err77 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err77];
+}
+else {
+vErrors.push(err77);
+}
+errors++;
+}
+}
+if(data18.gain !== undefined){
+let data21 = data18.gain;
+if(typeof data21 === "string"){
+if(func2(data21) > 64){
+const err78 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err78];
+}
+else {
+vErrors.push(err78);
+}
+errors++;
+}
+}
+else {
+const err79 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -949,8 +1662,11 @@ vErrors.push(err79);
 errors++;
 }
 }
-else {
-const err80 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.head !== undefined){
+let data22 = data18.head;
+if(typeof data22 === "string"){
+if(func2(data22) > 64){
+const err80 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -960,11 +1676,8 @@ vErrors.push(err80);
 errors++;
 }
 }
-if(data18.gain !== undefined){
-let data21 = data18.gain;
-if(typeof data21 === "string"){
-if(func2(data21) > 64){
-const err81 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+else {
+const err81 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -974,8 +1687,11 @@ vErrors.push(err81);
 errors++;
 }
 }
-else {
-const err82 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data18.distance !== undefined){
+let data23 = data18.distance;
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 > 20 || isNaN(data23)){
+const err82 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -984,12 +1700,8 @@ vErrors.push(err82);
 }
 errors++;
 }
-}
-if(data18.head !== undefined){
-let data22 = data18.head;
-if(typeof data22 === "string"){
-if(func2(data22) > 64){
-const err83 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data23 <= 0 || isNaN(data23)){
+const err83 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -1000,7 +1712,7 @@ errors++;
 }
 }
 else {
-const err84 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err84 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -1010,11 +1722,10 @@ vErrors.push(err84);
 errors++;
 }
 }
-if(data18.distance !== undefined){
-let data23 = data18.distance;
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 > 20 || isNaN(data23)){
-const err85 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
+if(data18.view !== undefined){
+let data24 = data18.view;
+if(!((data24 === "frontal") || (data24 === "lateral"))){
+const err85 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema42.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err85];
 }
@@ -1023,8 +1734,10 @@ vErrors.push(err85);
 }
 errors++;
 }
-if(data23 <= 0 || isNaN(data23)){
-const err86 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+}
+else {
+const err86 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err86];
 }
@@ -1034,8 +1747,9 @@ vErrors.push(err86);
 errors++;
 }
 }
+}
 else {
-const err87 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err87 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err87];
 }
@@ -1045,10 +1759,11 @@ vErrors.push(err87);
 errors++;
 }
 }
-if(data18.view !== undefined){
-let data24 = data18.view;
-if(!((data24 === "frontal") || (data24 === "lateral"))){
-const err88 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
+if(data.labels !== undefined){
+let data25 = data.labels;
+if(Array.isArray(data25)){
+if(data25.length > 100){
+const err88 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err88];
 }
@@ -1057,10 +1772,8 @@ vErrors.push(err88);
 }
 errors++;
 }
-}
-}
-else {
-const err89 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data25.length < 1){
+const err89 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err89];
 }
@@ -1069,10 +1782,12 @@ vErrors.push(err89);
 }
 errors++;
 }
-}
-}
-else {
-const err90 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const len2 = data25.length;
+for(let i3=0; i3<len2; i3++){
+let data26 = data25[i3];
+if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
+if(data26.id === undefined){
+const err90 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err90];
 }
@@ -1081,12 +1796,8 @@ vErrors.push(err90);
 }
 errors++;
 }
-}
-if(data.labels !== undefined){
-let data25 = data.labels;
-if(Array.isArray(data25)){
-if(data25.length > 100){
-const err91 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(data26.text === undefined){
+const err91 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
 if(vErrors === null){
 vErrors = [err91];
 }
@@ -1095,8 +1806,9 @@ vErrors.push(err91);
 }
 errors++;
 }
-if(data25.length < 1){
-const err92 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+for(const key7 in data26){
+if(!((key7 === "id") || (key7 === "text"))){
+const err92 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err92];
 }
@@ -1105,12 +1817,12 @@ vErrors.push(err92);
 }
 errors++;
 }
-const len2 = data25.length;
-for(let i3=0; i3<len2; i3++){
-let data26 = data25[i3];
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.id === undefined){
-const err93 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+}
+if(data26.id !== undefined){
+let data27 = data26.id;
+if(typeof data27 === "string"){
+if(func2(data27) > 64){
+const err93 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err93];
 }
@@ -1119,8 +1831,8 @@ vErrors.push(err93);
 }
 errors++;
 }
-if(data26.text === undefined){
-const err94 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
+if(!pattern13.test(data27)){
+const err94 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err94];
 }
@@ -1129,9 +1841,9 @@ vErrors.push(err94);
 }
 errors++;
 }
-for(const key7 in data26){
-if(!((key7 === "id") || (key7 === "text"))){
-const err95 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
+}
+else {
+const err95 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err95];
 }
@@ -1141,11 +1853,11 @@ vErrors.push(err95);
 errors++;
 }
 }
-if(data26.id !== undefined){
-let data27 = data26.id;
-if(typeof data27 === "string"){
-if(func2(data27) > 64){
-const err96 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data26.text !== undefined){
+let data28 = data26.text;
+if(typeof data28 === "string"){
+if(func2(data28) > 100){
+const err96 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
 if(vErrors === null){
 vErrors = [err96];
 }
@@ -1154,8 +1866,8 @@ vErrors.push(err96);
 }
 errors++;
 }
-if(!pattern7.test(data27)){
-const err97 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+if(func2(data28) < 1){
+const err97 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err97];
 }
@@ -1166,7 +1878,7 @@ errors++;
 }
 }
 else {
-const err98 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err98 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err98];
 }
@@ -1176,11 +1888,9 @@ vErrors.push(err98);
 errors++;
 }
 }
-if(data26.text !== undefined){
-let data28 = data26.text;
-if(typeof data28 === "string"){
-if(func2(data28) > 100){
-const err99 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
+}
+else {
+const err99 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err99];
 }
@@ -1189,8 +1899,10 @@ vErrors.push(err99);
 }
 errors++;
 }
-if(func2(data28) < 1){
-const err100 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+}
+else {
+const err100 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err100];
 }
@@ -1200,8 +1912,11 @@ vErrors.push(err100);
 errors++;
 }
 }
-else {
-const err101 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data.scale !== undefined){
+let data29 = data.scale;
+if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
+if(data29.points === undefined){
+const err101 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err101];
 }
@@ -1210,10 +1925,8 @@ vErrors.push(err101);
 }
 errors++;
 }
-}
-}
-else {
-const err102 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data29.anchors === undefined){
+const err102 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err102];
 }
@@ -1222,10 +1935,9 @@ vErrors.push(err102);
 }
 errors++;
 }
-}
-}
-else {
-const err103 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
+for(const key8 in data29){
+if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
+const err103 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err103];
 }
@@ -1235,11 +1947,10 @@ vErrors.push(err103);
 errors++;
 }
 }
-if(data.scale !== undefined){
-let data29 = data.scale;
-if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
-if(data29.points === undefined){
-const err104 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+if(data29.points !== undefined){
+let data30 = data29.points;
+if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
+const err104 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err104];
 }
@@ -1248,8 +1959,9 @@ vErrors.push(err104);
 }
 errors++;
 }
-if(data29.anchors === undefined){
-const err105 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+if((typeof data30 == "number") && (isFinite(data30))){
+if(data30 > 11 || isNaN(data30)){
+const err105 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err105];
 }
@@ -1258,9 +1970,8 @@ vErrors.push(err105);
 }
 errors++;
 }
-for(const key8 in data29){
-if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
-const err106 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+if(data30 < 2 || isNaN(data30)){
+const err106 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err106];
 }
@@ -1270,10 +1981,12 @@ vErrors.push(err106);
 errors++;
 }
 }
-if(data29.points !== undefined){
-let data30 = data29.points;
-if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
-const err107 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data29.anchors !== undefined){
+let data31 = data29.anchors;
+if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
+if(Object.keys(data31).length > 11){
+const err107 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err107];
 }
@@ -1282,9 +1995,11 @@ vErrors.push(err107);
 }
 errors++;
 }
-if((typeof data30 == "number") && (isFinite(data30))){
-if(data30 > 11 || isNaN(data30)){
-const err108 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key9 in data31){
+const _errs72 = errors;
+if(typeof key9 === "string"){
+if(!pattern15.test(key9)){
+const err108 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
 if(vErrors === null){
 vErrors = [err108];
 }
@@ -1293,8 +2008,10 @@ vErrors.push(err108);
 }
 errors++;
 }
-if(data30 < 2 || isNaN(data30)){
-const err109 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+}
+var valid18 = _errs72 === errors;
+if(!valid18){
+const err109 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err109];
 }
@@ -1304,12 +2021,11 @@ vErrors.push(err109);
 errors++;
 }
 }
-}
-if(data29.anchors !== undefined){
-let data31 = data29.anchors;
-if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
-if(Object.keys(data31).length > 11){
-const err110 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
+for(const key10 in data31){
+let data32 = data31[key10];
+if(typeof data32 === "string"){
+if(func2(data32) > 200){
+const err110 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err110];
 }
@@ -1318,11 +2034,9 @@ vErrors.push(err110);
 }
 errors++;
 }
-for(const key9 in data31){
-const _errs73 = errors;
-if(typeof key9 === "string"){
-if(!pattern9.test(key9)){
-const err111 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
+}
+else {
+const err111 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err111];
 }
@@ -1332,9 +2046,9 @@ vErrors.push(err111);
 errors++;
 }
 }
-var valid18 = _errs73 === errors;
-if(!valid18){
-const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
+}
+else {
+const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err112];
 }
@@ -1344,11 +2058,11 @@ vErrors.push(err112);
 errors++;
 }
 }
-for(const key10 in data31){
-let data32 = data31[key10];
-if(typeof data32 === "string"){
-if(func2(data32) > 200){
-const err113 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(data29.question !== undefined){
+let data33 = data29.question;
+if(typeof data33 === "string"){
+if(func2(data33) > 1000){
+const err113 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err113];
 }
@@ -1359,7 +2073,7 @@ errors++;
 }
 }
 else {
-const err114 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err114 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err114];
 }
@@ -1371,7 +2085,7 @@ errors++;
 }
 }
 else {
-const err115 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err115 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err115];
 }
@@ -1381,11 +2095,11 @@ vErrors.push(err115);
 errors++;
 }
 }
-if(data29.question !== undefined){
-let data33 = data29.question;
-if(typeof data33 === "string"){
-if(func2(data33) > 1000){
-const err116 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+if(data.naturalness !== undefined){
+let data34 = data.naturalness;
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.points === undefined){
+const err116 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err116];
 }
@@ -1394,9 +2108,8 @@ vErrors.push(err116);
 }
 errors++;
 }
-}
-else {
-const err117 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data34.anchors === undefined){
+const err117 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err117];
 }
@@ -1405,10 +2118,9 @@ vErrors.push(err117);
 }
 errors++;
 }
-}
-}
-else {
-const err118 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key11 in data34){
+if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
+const err118 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err118];
 }
@@ -1418,11 +2130,10 @@ vErrors.push(err118);
 errors++;
 }
 }
-if(data.naturalness !== undefined){
-let data34 = data.naturalness;
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.points === undefined){
-const err119 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+if(data34.points !== undefined){
+let data35 = data34.points;
+if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
+const err119 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err119];
 }
@@ -1431,8 +2142,9 @@ vErrors.push(err119);
 }
 errors++;
 }
-if(data34.anchors === undefined){
-const err120 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+if((typeof data35 == "number") && (isFinite(data35))){
+if(data35 > 11 || isNaN(data35)){
+const err120 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err120];
 }
@@ -1441,9 +2153,8 @@ vErrors.push(err120);
 }
 errors++;
 }
-for(const key11 in data34){
-if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
-const err121 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
+if(data35 < 2 || isNaN(data35)){
+const err121 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err121];
 }
@@ -1453,10 +2164,12 @@ vErrors.push(err121);
 errors++;
 }
 }
-if(data34.points !== undefined){
-let data35 = data34.points;
-if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
-const err122 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+if(data34.anchors !== undefined){
+let data36 = data34.anchors;
+if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
+if(Object.keys(data36).length > 11){
+const err122 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err122];
 }
@@ -1465,9 +2178,11 @@ vErrors.push(err122);
 }
 errors++;
 }
-if((typeof data35 == "number") && (isFinite(data35))){
-if(data35 > 11 || isNaN(data35)){
-const err123 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+for(const key12 in data36){
+const _errs86 = errors;
+if(typeof key12 === "string"){
+if(!pattern15.test(key12)){
+const err123 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
 if(vErrors === null){
 vErrors = [err123];
 }
@@ -1476,8 +2191,10 @@ vErrors.push(err123);
 }
 errors++;
 }
-if(data35 < 2 || isNaN(data35)){
-const err124 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+}
+var valid22 = _errs86 === errors;
+if(!valid22){
+const err124 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err124];
 }
@@ -1487,12 +2204,11 @@ vErrors.push(err124);
 errors++;
 }
 }
-}
-if(data34.anchors !== undefined){
-let data36 = data34.anchors;
-if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
-if(Object.keys(data36).length > 11){
-const err125 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
+for(const key13 in data36){
+let data37 = data36[key13];
+if(typeof data37 === "string"){
+if(func2(data37) > 200){
+const err125 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err125];
 }
@@ -1501,11 +2217,9 @@ vErrors.push(err125);
 }
 errors++;
 }
-for(const key12 in data36){
-const _errs87 = errors;
-if(typeof key12 === "string"){
-if(!pattern9.test(key12)){
-const err126 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
+}
+else {
+const err126 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err126];
 }
@@ -1515,9 +2229,9 @@ vErrors.push(err126);
 errors++;
 }
 }
-var valid22 = _errs87 === errors;
-if(!valid22){
-const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
+}
+else {
+const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err127];
 }
@@ -1527,11 +2241,11 @@ vErrors.push(err127);
 errors++;
 }
 }
-for(const key13 in data36){
-let data37 = data36[key13];
-if(typeof data37 === "string"){
-if(func2(data37) > 200){
-const err128 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(data34.question !== undefined){
+let data38 = data34.question;
+if(typeof data38 === "string"){
+if(func2(data38) > 1000){
+const err128 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err128];
 }
@@ -1542,7 +2256,7 @@ errors++;
 }
 }
 else {
-const err129 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err129 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err129];
 }
@@ -1554,7 +2268,7 @@ errors++;
 }
 }
 else {
-const err130 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err130 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err130];
 }
@@ -1563,12 +2277,9 @@ vErrors.push(err130);
 }
 errors++;
 }
-}
-if(data34.question !== undefined){
-let data38 = data34.question;
-if(typeof data38 === "string"){
-if(func2(data38) > 1000){
-const err131 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
+if(data34.question === undefined){
+const err131 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
 if(vErrors === null){
 vErrors = [err131];
 }
@@ -1577,9 +2288,11 @@ vErrors.push(err131);
 }
 errors++;
 }
-}
-else {
-const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data34.question !== undefined){
+let data39 = data34.question;
+if(typeof data39 === "string"){
+if(func2(data39) > 1000){
+const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err132];
 }
@@ -1588,10 +2301,8 @@ vErrors.push(err132);
 }
 errors++;
 }
-}
-}
-else {
-const err133 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(func2(data39) < 1){
+const err133 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err133];
 }
@@ -1600,9 +2311,9 @@ vErrors.push(err133);
 }
 errors++;
 }
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.question === undefined){
-const err134 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
+}
+else {
+const err134 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err134];
 }
@@ -1611,11 +2322,10 @@ vErrors.push(err134);
 }
 errors++;
 }
-if(data34.question !== undefined){
-let data39 = data34.question;
-if(typeof data39 === "string"){
-if(func2(data39) > 1000){
-const err135 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+}
+}
+else {
+const err135 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err135];
 }
@@ -1624,8 +2334,12 @@ vErrors.push(err135);
 }
 errors++;
 }
-if(func2(data39) < 1){
-const err136 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data.order !== undefined){
+let data40 = data.order;
+if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
+if(data40.trials === undefined){
+const err136 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
 if(vErrors === null){
 vErrors = [err136];
 }
@@ -1634,9 +2348,8 @@ vErrors.push(err136);
 }
 errors++;
 }
-}
-else {
-const err137 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data40.labels === undefined){
+const err137 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
 if(vErrors === null){
 vErrors = [err137];
 }
@@ -1645,10 +2358,9 @@ vErrors.push(err137);
 }
 errors++;
 }
-}
-}
-else {
-const err138 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
+for(const key14 in data40){
+if(!((key14 === "trials") || (key14 === "labels"))){
+const err138 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err138];
 }
@@ -1658,11 +2370,10 @@ vErrors.push(err138);
 errors++;
 }
 }
-if(data.order !== undefined){
-let data40 = data.order;
-if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
-if(data40.trials === undefined){
-const err139 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
+if(data40.trials !== undefined){
+let data41 = data40.trials;
+if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
+const err139 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err139];
 }
@@ -1671,8 +2382,11 @@ vErrors.push(err139);
 }
 errors++;
 }
-if(data40.labels === undefined){
-const err140 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
+}
+if(data40.labels !== undefined){
+let data42 = data40.labels;
+if(!((data42 === "random") || (data42 === "fixed"))){
+const err140 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err140];
 }
@@ -1681,9 +2395,10 @@ vErrors.push(err140);
 }
 errors++;
 }
-for(const key14 in data40){
-if(!((key14 === "trials") || (key14 === "labels"))){
-const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
+}
+}
+else {
+const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err141];
 }
@@ -1693,10 +2408,11 @@ vErrors.push(err141);
 errors++;
 }
 }
-if(data40.trials !== undefined){
-let data41 = data40.trials;
-if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
-const err142 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
+if(data.practice !== undefined){
+let data43 = data.practice;
+if(Array.isArray(data43)){
+if(data43.length > 100){
+const err142 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err142];
 }
@@ -1705,11 +2421,12 @@ vErrors.push(err142);
 }
 errors++;
 }
-}
-if(data40.labels !== undefined){
-let data42 = data40.labels;
-if(!((data42 === "random") || (data42 === "fixed"))){
-const err143 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema31.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
+const len3 = data43.length;
+for(let i4=0; i4<len3; i4++){
+let data44 = data43[i4];
+if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
+if(data44.expression === undefined){
+const err143 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
 if(vErrors === null){
 vErrors = [err143];
 }
@@ -1718,10 +2435,8 @@ vErrors.push(err143);
 }
 errors++;
 }
-}
-}
-else {
-const err144 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data44.conditionId === undefined){
+const err144 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
 if(vErrors === null){
 vErrors = [err144];
 }
@@ -1730,12 +2445,9 @@ vErrors.push(err144);
 }
 errors++;
 }
-}
-if(data.practice !== undefined){
-let data43 = data.practice;
-if(Array.isArray(data43)){
-if(data43.length > 100){
-const err145 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+for(const key15 in data44){
+if(!((key15 === "expression") || (key15 === "conditionId"))){
+const err145 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err145];
 }
@@ -1744,12 +2456,12 @@ vErrors.push(err145);
 }
 errors++;
 }
-const len3 = data43.length;
-for(let i4=0; i4<len3; i4++){
-let data44 = data43[i4];
-if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
-if(data44.expression === undefined){
-const err146 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
+}
+if(data44.expression !== undefined){
+let data45 = data44.expression;
+if(typeof data45 === "string"){
+if(func2(data45) > 64){
+const err146 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err146];
 }
@@ -1758,8 +2470,9 @@ vErrors.push(err146);
 }
 errors++;
 }
-if(data44.conditionId === undefined){
-const err147 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
+}
+else {
+const err147 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err147];
 }
@@ -1768,9 +2481,11 @@ vErrors.push(err147);
 }
 errors++;
 }
-for(const key15 in data44){
-if(!((key15 === "expression") || (key15 === "conditionId"))){
-const err148 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
+}
+if(data44.conditionId !== undefined){
+let data46 = data44.conditionId;
+if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
+const err148 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err148];
 }
@@ -1779,12 +2494,9 @@ vErrors.push(err148);
 }
 errors++;
 }
-}
-if(data44.expression !== undefined){
-let data45 = data44.expression;
-if(typeof data45 === "string"){
-if(func2(data45) > 64){
-const err149 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if((typeof data46 == "number") && (isFinite(data46))){
+if(data46 < 1 || isNaN(data46)){
+const err149 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err149];
 }
@@ -1794,8 +2506,10 @@ vErrors.push(err149);
 errors++;
 }
 }
+}
+}
 else {
-const err150 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err150 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err150];
 }
@@ -1805,10 +2519,9 @@ vErrors.push(err150);
 errors++;
 }
 }
-if(data44.conditionId !== undefined){
-let data46 = data44.conditionId;
-if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
-const err151 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+}
+else {
+const err151 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err151];
 }
@@ -1817,9 +2530,12 @@ vErrors.push(err151);
 }
 errors++;
 }
-if((typeof data46 == "number") && (isFinite(data46))){
-if(data46 < 1 || isNaN(data46)){
-const err152 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data.screen !== undefined){
+let data47 = data.screen;
+if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
+if(data47.minWidth === undefined){
+const err152 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
 if(vErrors === null){
 vErrors = [err152];
 }
@@ -1828,11 +2544,8 @@ vErrors.push(err152);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err153 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data47.minHeight === undefined){
+const err153 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
 if(vErrors === null){
 vErrors = [err153];
 }
@@ -1841,10 +2554,9 @@ vErrors.push(err153);
 }
 errors++;
 }
-}
-}
-else {
-const err154 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
+for(const key16 in data47){
+if(!((key16 === "minWidth") || (key16 === "minHeight"))){
+const err154 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err154];
 }
@@ -1854,11 +2566,10 @@ vErrors.push(err154);
 errors++;
 }
 }
-if(data.screen !== undefined){
-let data47 = data.screen;
-if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
-if(data47.minWidth === undefined){
-const err155 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
+if(data47.minWidth !== undefined){
+let data48 = data47.minWidth;
+if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
+const err155 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err155];
 }
@@ -1867,8 +2578,9 @@ vErrors.push(err155);
 }
 errors++;
 }
-if(data47.minHeight === undefined){
-const err156 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
+if((typeof data48 == "number") && (isFinite(data48))){
+if(data48 < 1 || isNaN(data48)){
+const err156 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err156];
 }
@@ -1877,9 +2589,12 @@ vErrors.push(err156);
 }
 errors++;
 }
-for(const key16 in data47){
-if(!((key16 === "minWidth") || (key16 === "minHeight"))){
-const err157 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
+}
+}
+if(data47.minHeight !== undefined){
+let data49 = data47.minHeight;
+if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
+const err157 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err157];
 }
@@ -1888,11 +2603,9 @@ vErrors.push(err157);
 }
 errors++;
 }
-}
-if(data47.minWidth !== undefined){
-let data48 = data47.minWidth;
-if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
-const err158 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if((typeof data49 == "number") && (isFinite(data49))){
+if(data49 < 1 || isNaN(data49)){
+const err158 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err158];
 }
@@ -1901,9 +2614,11 @@ vErrors.push(err158);
 }
 errors++;
 }
-if((typeof data48 == "number") && (isFinite(data48))){
-if(data48 < 1 || isNaN(data48)){
-const err159 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+}
+}
+else {
+const err159 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err159];
 }
@@ -1913,11 +2628,12 @@ vErrors.push(err159);
 errors++;
 }
 }
-}
-if(data47.minHeight !== undefined){
-let data49 = data47.minHeight;
-if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
-const err160 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data.completion !== undefined){
+let data50 = data.completion;
+if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
+for(const key17 in data50){
+if(!((key17 === "code") || (key17 === "redirectUrl"))){
+const err160 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err160];
 }
@@ -1926,9 +2642,12 @@ vErrors.push(err160);
 }
 errors++;
 }
-if((typeof data49 == "number") && (isFinite(data49))){
-if(data49 < 1 || isNaN(data49)){
-const err161 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data50.code !== undefined){
+let data51 = data50.code;
+if(typeof data51 === "string"){
+if(func2(data51) > 200){
+const err161 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err161];
 }
@@ -1938,10 +2657,8 @@ vErrors.push(err161);
 errors++;
 }
 }
-}
-}
 else {
-const err162 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err162 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err162];
 }
@@ -1951,12 +2668,11 @@ vErrors.push(err162);
 errors++;
 }
 }
-if(data.completion !== undefined){
-let data50 = data.completion;
-if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
-for(const key17 in data50){
-if(!((key17 === "code") || (key17 === "redirectUrl"))){
-const err163 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
+if(data50.redirectUrl !== undefined){
+let data52 = data50.redirectUrl;
+if(typeof data52 === "string"){
+if(func2(data52) > 2000){
+const err163 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
 if(vErrors === null){
 vErrors = [err163];
 }
@@ -1966,11 +2682,8 @@ vErrors.push(err163);
 errors++;
 }
 }
-if(data50.code !== undefined){
-let data51 = data50.code;
-if(typeof data51 === "string"){
-if(func2(data51) > 200){
-const err164 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+else {
+const err164 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err164];
 }
@@ -1980,8 +2693,9 @@ vErrors.push(err164);
 errors++;
 }
 }
+}
 else {
-const err165 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err165 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err165];
 }
@@ -1991,11 +2705,11 @@ vErrors.push(err165);
 errors++;
 }
 }
-if(data50.redirectUrl !== undefined){
-let data52 = data50.redirectUrl;
-if(typeof data52 === "string"){
-if(func2(data52) > 2000){
-const err166 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(data.texts !== undefined){
+let data53 = data.texts;
+if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
+if(Object.keys(data53).length > 100){
+const err166 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err166];
 }
@@ -2004,9 +2718,8 @@ vErrors.push(err166);
 }
 errors++;
 }
-}
-else {
-const err167 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data53.welcome === undefined){
+const err167 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
 if(vErrors === null){
 vErrors = [err167];
 }
@@ -2015,10 +2728,8 @@ vErrors.push(err167);
 }
 errors++;
 }
-}
-}
-else {
-const err168 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data53.consent === undefined){
+const err168 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
 if(vErrors === null){
 vErrors = [err168];
 }
@@ -2027,12 +2738,8 @@ vErrors.push(err168);
 }
 errors++;
 }
-}
-if(data.texts !== undefined){
-let data53 = data.texts;
-if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
-if(Object.keys(data53).length > 100){
-const err169 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
+if(data53.consentCheckbox === undefined){
+const err169 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
 if(vErrors === null){
 vErrors = [err169];
 }
@@ -2041,8 +2748,8 @@ vErrors.push(err169);
 }
 errors++;
 }
-if(data53.welcome === undefined){
-const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
+if(data53.continue === undefined){
+const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
 if(vErrors === null){
 vErrors = [err170];
 }
@@ -2051,8 +2758,8 @@ vErrors.push(err170);
 }
 errors++;
 }
-if(data53.consent === undefined){
-const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
+if(data53.participantForm === undefined){
+const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
 if(vErrors === null){
 vErrors = [err171];
 }
@@ -2061,8 +2768,8 @@ vErrors.push(err171);
 }
 errors++;
 }
-if(data53.consentCheckbox === undefined){
-const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
+if(data53.screenTooSmall === undefined){
+const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
 if(vErrors === null){
 vErrors = [err172];
 }
@@ -2071,8 +2778,8 @@ vErrors.push(err172);
 }
 errors++;
 }
-if(data53.continue === undefined){
-const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
+if(data53.instructions === undefined){
+const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
 if(vErrors === null){
 vErrors = [err173];
 }
@@ -2081,8 +2788,8 @@ vErrors.push(err173);
 }
 errors++;
 }
-if(data53.participantForm === undefined){
-const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
+if(data53.practice === undefined){
+const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
 if(vErrors === null){
 vErrors = [err174];
 }
@@ -2091,8 +2798,8 @@ vErrors.push(err174);
 }
 errors++;
 }
-if(data53.screenTooSmall === undefined){
-const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
+if(data53.trialHelp === undefined){
+const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
 if(vErrors === null){
 vErrors = [err175];
 }
@@ -2101,8 +2808,8 @@ vErrors.push(err175);
 }
 errors++;
 }
-if(data53.instructions === undefined){
-const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
+if(data53.missing === undefined){
+const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
 if(vErrors === null){
 vErrors = [err176];
 }
@@ -2111,8 +2818,8 @@ vErrors.push(err176);
 }
 errors++;
 }
-if(data53.practice === undefined){
-const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
+if(data53.thanks === undefined){
+const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
 if(vErrors === null){
 vErrors = [err177];
 }
@@ -2121,8 +2828,12 @@ vErrors.push(err177);
 }
 errors++;
 }
-if(data53.trialHelp === undefined){
-const err178 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
+for(const key18 in data53){
+if(!(func1.call(schema31.properties.texts.properties, key18))){
+let data54 = data53[key18];
+if(typeof data54 === "string"){
+if(func2(data54) > 20000){
+const err178 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err178];
 }
@@ -2131,8 +2842,9 @@ vErrors.push(err178);
 }
 errors++;
 }
-if(data53.missing === undefined){
-const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
+}
+else {
+const err179 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err179];
 }
@@ -2141,8 +2853,13 @@ vErrors.push(err179);
 }
 errors++;
 }
-if(data53.thanks === undefined){
-const err180 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
+}
+}
+if(data53.welcome !== undefined){
+let data55 = data53.welcome;
+if(typeof data55 === "string"){
+if(func2(data55) > 20000){
+const err180 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err180];
 }
@@ -2151,12 +2868,8 @@ vErrors.push(err180);
 }
 errors++;
 }
-for(const key18 in data53){
-if(!(func1.call(schema31.properties.texts.properties, key18))){
-let data54 = data53[key18];
-if(typeof data54 === "string"){
-if(func2(data54) > 20000){
-const err181 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(func2(data55) < 1){
+const err181 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err181];
 }
@@ -2167,7 +2880,7 @@ errors++;
 }
 }
 else {
-const err182 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err182 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err182];
 }
@@ -2177,12 +2890,11 @@ vErrors.push(err182);
 errors++;
 }
 }
-}
-if(data53.welcome !== undefined){
-let data55 = data53.welcome;
-if(typeof data55 === "string"){
-if(func2(data55) > 20000){
-const err183 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.consent !== undefined){
+let data56 = data53.consent;
+if(typeof data56 === "string"){
+if(func2(data56) > 20000){
+const err183 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err183];
 }
@@ -2191,8 +2903,8 @@ vErrors.push(err183);
 }
 errors++;
 }
-if(func2(data55) < 1){
-const err184 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data56) < 1){
+const err184 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err184];
 }
@@ -2203,7 +2915,7 @@ errors++;
 }
 }
 else {
-const err185 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err185 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err185];
 }
@@ -2213,11 +2925,11 @@ vErrors.push(err185);
 errors++;
 }
 }
-if(data53.consent !== undefined){
-let data56 = data53.consent;
-if(typeof data56 === "string"){
-if(func2(data56) > 20000){
-const err186 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.consentCheckbox !== undefined){
+let data57 = data53.consentCheckbox;
+if(typeof data57 === "string"){
+if(func2(data57) > 20000){
+const err186 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err186];
 }
@@ -2226,8 +2938,8 @@ vErrors.push(err186);
 }
 errors++;
 }
-if(func2(data56) < 1){
-const err187 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data57) < 1){
+const err187 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err187];
 }
@@ -2238,7 +2950,7 @@ errors++;
 }
 }
 else {
-const err188 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err188 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err188];
 }
@@ -2248,11 +2960,11 @@ vErrors.push(err188);
 errors++;
 }
 }
-if(data53.consentCheckbox !== undefined){
-let data57 = data53.consentCheckbox;
-if(typeof data57 === "string"){
-if(func2(data57) > 20000){
-const err189 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.continue !== undefined){
+let data58 = data53.continue;
+if(typeof data58 === "string"){
+if(func2(data58) > 20000){
+const err189 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err189];
 }
@@ -2261,8 +2973,8 @@ vErrors.push(err189);
 }
 errors++;
 }
-if(func2(data57) < 1){
-const err190 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data58) < 1){
+const err190 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err190];
 }
@@ -2273,7 +2985,7 @@ errors++;
 }
 }
 else {
-const err191 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err191 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err191];
 }
@@ -2283,11 +2995,11 @@ vErrors.push(err191);
 errors++;
 }
 }
-if(data53.continue !== undefined){
-let data58 = data53.continue;
-if(typeof data58 === "string"){
-if(func2(data58) > 20000){
-const err192 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.participantForm !== undefined){
+let data59 = data53.participantForm;
+if(typeof data59 === "string"){
+if(func2(data59) > 20000){
+const err192 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err192];
 }
@@ -2296,8 +3008,8 @@ vErrors.push(err192);
 }
 errors++;
 }
-if(func2(data58) < 1){
-const err193 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data59) < 1){
+const err193 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err193];
 }
@@ -2308,7 +3020,7 @@ errors++;
 }
 }
 else {
-const err194 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err194 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err194];
 }
@@ -2318,11 +3030,11 @@ vErrors.push(err194);
 errors++;
 }
 }
-if(data53.participantForm !== undefined){
-let data59 = data53.participantForm;
-if(typeof data59 === "string"){
-if(func2(data59) > 20000){
-const err195 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.screenTooSmall !== undefined){
+let data60 = data53.screenTooSmall;
+if(typeof data60 === "string"){
+if(func2(data60) > 20000){
+const err195 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err195];
 }
@@ -2331,8 +3043,8 @@ vErrors.push(err195);
 }
 errors++;
 }
-if(func2(data59) < 1){
-const err196 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data60) < 1){
+const err196 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err196];
 }
@@ -2343,7 +3055,7 @@ errors++;
 }
 }
 else {
-const err197 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err197 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err197];
 }
@@ -2353,11 +3065,11 @@ vErrors.push(err197);
 errors++;
 }
 }
-if(data53.screenTooSmall !== undefined){
-let data60 = data53.screenTooSmall;
-if(typeof data60 === "string"){
-if(func2(data60) > 20000){
-const err198 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.instructions !== undefined){
+let data61 = data53.instructions;
+if(typeof data61 === "string"){
+if(func2(data61) > 20000){
+const err198 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err198];
 }
@@ -2366,8 +3078,8 @@ vErrors.push(err198);
 }
 errors++;
 }
-if(func2(data60) < 1){
-const err199 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data61) < 1){
+const err199 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err199];
 }
@@ -2378,7 +3090,7 @@ errors++;
 }
 }
 else {
-const err200 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err200 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err200];
 }
@@ -2388,11 +3100,11 @@ vErrors.push(err200);
 errors++;
 }
 }
-if(data53.instructions !== undefined){
-let data61 = data53.instructions;
-if(typeof data61 === "string"){
-if(func2(data61) > 20000){
-const err201 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.practice !== undefined){
+let data62 = data53.practice;
+if(typeof data62 === "string"){
+if(func2(data62) > 20000){
+const err201 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err201];
 }
@@ -2401,8 +3113,8 @@ vErrors.push(err201);
 }
 errors++;
 }
-if(func2(data61) < 1){
-const err202 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data62) < 1){
+const err202 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err202];
 }
@@ -2413,7 +3125,7 @@ errors++;
 }
 }
 else {
-const err203 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err203 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err203];
 }
@@ -2423,11 +3135,11 @@ vErrors.push(err203);
 errors++;
 }
 }
-if(data53.practice !== undefined){
-let data62 = data53.practice;
-if(typeof data62 === "string"){
-if(func2(data62) > 20000){
-const err204 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.trialHelp !== undefined){
+let data63 = data53.trialHelp;
+if(typeof data63 === "string"){
+if(func2(data63) > 20000){
+const err204 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err204];
 }
@@ -2436,8 +3148,8 @@ vErrors.push(err204);
 }
 errors++;
 }
-if(func2(data62) < 1){
-const err205 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data63) < 1){
+const err205 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err205];
 }
@@ -2448,7 +3160,7 @@ errors++;
 }
 }
 else {
-const err206 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err206 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err206];
 }
@@ -2458,11 +3170,11 @@ vErrors.push(err206);
 errors++;
 }
 }
-if(data53.trialHelp !== undefined){
-let data63 = data53.trialHelp;
-if(typeof data63 === "string"){
-if(func2(data63) > 20000){
-const err207 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.missing !== undefined){
+let data64 = data53.missing;
+if(typeof data64 === "string"){
+if(func2(data64) > 20000){
+const err207 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err207];
 }
@@ -2471,8 +3183,8 @@ vErrors.push(err207);
 }
 errors++;
 }
-if(func2(data63) < 1){
-const err208 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data64) < 1){
+const err208 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err208];
 }
@@ -2483,7 +3195,7 @@ errors++;
 }
 }
 else {
-const err209 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err209 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err209];
 }
@@ -2493,11 +3205,11 @@ vErrors.push(err209);
 errors++;
 }
 }
-if(data53.missing !== undefined){
-let data64 = data53.missing;
-if(typeof data64 === "string"){
-if(func2(data64) > 20000){
-const err210 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data53.thanks !== undefined){
+let data65 = data53.thanks;
+if(typeof data65 === "string"){
+if(func2(data65) > 20000){
+const err210 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err210];
 }
@@ -2506,8 +3218,8 @@ vErrors.push(err210);
 }
 errors++;
 }
-if(func2(data64) < 1){
-const err211 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(func2(data65) < 1){
+const err211 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err211];
 }
@@ -2518,7 +3230,7 @@ errors++;
 }
 }
 else {
-const err212 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const err212 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err212];
 }
@@ -2528,11 +3240,9 @@ vErrors.push(err212);
 errors++;
 }
 }
-if(data53.thanks !== undefined){
-let data65 = data53.thanks;
-if(typeof data65 === "string"){
-if(func2(data65) > 20000){
-const err213 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+}
+else {
+const err213 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err213];
 }
@@ -2541,8 +3251,10 @@ vErrors.push(err213);
 }
 errors++;
 }
-if(func2(data65) < 1){
-const err214 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+}
+else {
+const err214 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err214];
 }
@@ -2551,56 +3263,1195 @@ vErrors.push(err214);
 }
 errors++;
 }
-}
-else {
-const err215 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
-if(vErrors === null){
-vErrors = [err215];
-}
-else {
-vErrors.push(err215);
-}
-errors++;
-}
-}
-}
-else {
-const err216 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
-if(vErrors === null){
-vErrors = [err216];
-}
-else {
-vErrors.push(err216);
-}
-errors++;
-}
-}
-}
-else {
-const err217 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
-if(vErrors === null){
-vErrors = [err217];
-}
-else {
-vErrors.push(err217);
-}
-errors++;
-}
 validate20.errors = vErrors;
 return errors === 0;
 }
 validate20.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
-export const validateResults = validate21;
-const schema35 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/results.schema.json","title":"emoface study results: one document per participant session","description":"Written by the study runner (src/study), stored by the results server (src/server), read by the analysis package (analysis/). Ratings are raw scale points (1 … points); the analysis rescales them.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session","trials"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials.","maxItems":100},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string","maxLength":64}}},"maxItems":10000},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square.","maxItems":100},"startedAt":{"type":"string","format":"date-time","maxLength":64},"completedAt":{"type":["string","null"],"format":"date-time","maxLength":64},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":10000,"items":{"$ref":"#/$defs/trial"}}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}}}};
-const schema36 = {"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}};
-const schema37 = {"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}};
-const formats0 = fullFormats["date-time"];
+export const validateHeads = validate23;
+const schema34 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/heads.schema.json","title":"emoface head catalogue (public/heads/heads.json, written by npm run heads)","description":"Every head `npm run heads` builds from the CC0 MakeHuman data: identity (sex, age, ancestry), the macro-target weights it was built from, its files and their sizes and digests, and the machine observer's check of its neutral face. Protocols refer to a head by id or alias, by a list of ids, or by a query over these fields. See docs/heads.md.","type":"object","additionalProperties":false,"required":["schemaVersion","source","heads","aliases"],"properties":{"schemaVersion":{"const":"emoface-heads/1"},"source":{"type":"object","description":"The data the set was built from.","additionalProperties":false,"required":["wheel","sha256"],"properties":{"wheel":{"type":"string","minLength":1,"description":"e.g. anny-0.6.2-py3-none-any.whl"},"sha256":{"type":"string","pattern":"^[0-9a-f]{64}$"}}},"heads":{"type":"array","minItems":1,"maxItems":200,"items":{"$ref":"#/$defs/head"}},"aliases":{"type":"object","description":"Short name → head id (\"male\" and \"female\" name today's two heads, so existing protocols keep working).","propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"string","pattern":"^[a-z0-9][a-z0-9-]*$","maxLength":64}}},"$defs":{"head":{"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry","macro","file","rig","bytes","sha256","bundled"],"properties":{"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9-]*$","maxLength":64,"description":"<sex>-<age>-<ancestry>, e.g. female-old-asian."},"sex":{"enum":["female","male"]},"age":{"enum":["baby","child","young","old"]},"ancestry":{"enum":["african","asian","caucasian"]},"macro":{"type":"object","description":"MakeHuman macrodetails target name → weight (0–1) applied to the base mesh.","minProperties":1,"additionalProperties":{"type":"number","minimum":0,"maximum":1}},"file":{"type":"string","minLength":1,"description":"The .glb, relative to the catalogue."},"rig":{"type":"string","minLength":1,"description":"The rig JSON, relative to the catalogue."},"bytes":{"type":"integer","minimum":1,"description":"Size of the .glb in bytes."},"sha256":{"type":"string","pattern":"^[0-9a-f]{64}$","description":"Digest of the .glb."},"bundled":{"type":"boolean","description":"Shipped in the npm package and in public/heads of a plain checkout (the default two); the others are an optional download or build step (docs/heads.md)."},"skin":{"type":"string","description":"A few words on the skin tone and eye colour used."},"neutral":{"type":"object","description":"The machine observer's reading of the head's neutral face (frontal, 1 m, studio light).","additionalProperties":false,"required":["reads","score","flagged"],"properties":{"reads":{"type":"string","description":"The top label."},"score":{"type":"number","minimum":0,"maximum":1,"description":"Its probability."},"flagged":{"type":"boolean","description":"True when the neutral does not read as neutral: researchers should know before using the head."}}}}}}};
+const schema35 = {"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry","macro","file","rig","bytes","sha256","bundled"],"properties":{"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9-]*$","maxLength":64,"description":"<sex>-<age>-<ancestry>, e.g. female-old-asian."},"sex":{"enum":["female","male"]},"age":{"enum":["baby","child","young","old"]},"ancestry":{"enum":["african","asian","caucasian"]},"macro":{"type":"object","description":"MakeHuman macrodetails target name → weight (0–1) applied to the base mesh.","minProperties":1,"additionalProperties":{"type":"number","minimum":0,"maximum":1}},"file":{"type":"string","minLength":1,"description":"The .glb, relative to the catalogue."},"rig":{"type":"string","minLength":1,"description":"The rig JSON, relative to the catalogue."},"bytes":{"type":"integer","minimum":1,"description":"Size of the .glb in bytes."},"sha256":{"type":"string","pattern":"^[0-9a-f]{64}$","description":"Digest of the .glb."},"bundled":{"type":"boolean","description":"Shipped in the npm package and in public/heads of a plain checkout (the default two); the others are an optional download or build step (docs/heads.md)."},"skin":{"type":"string","description":"A few words on the skin tone and eye colour used."},"neutral":{"type":"object","description":"The machine observer's reading of the head's neutral face (frontal, 1 m, studio light).","additionalProperties":false,"required":["reads","score","flagged"],"properties":{"reads":{"type":"string","description":"The top label."},"score":{"type":"number","minimum":0,"maximum":1,"description":"Its probability."},"flagged":{"type":"boolean","description":"True when the neutral does not read as neutral: researchers should know before using the head."}}}}};
+const pattern7 = new RegExp("^[0-9a-f]{64}$", "u");
+const pattern8 = new RegExp("^[a-z0-9][a-z0-9-]*$", "u");
 
 function validate23(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+/*# sourceURL="https://emoface.dev/schemas/heads.schema.json" */;
 let vErrors = null;
 let errors = 0;
 const evaluated0 = validate23.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+if(data && typeof data == "object" && !Array.isArray(data)){
+if(data.schemaVersion === undefined){
+const err0 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "schemaVersion"},message:"must have required property '"+"schemaVersion"+"'"};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+if(data.source === undefined){
+const err1 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "source"},message:"must have required property '"+"source"+"'"};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+if(data.heads === undefined){
+const err2 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "heads"},message:"must have required property '"+"heads"+"'"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+if(data.aliases === undefined){
+const err3 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "aliases"},message:"must have required property '"+"aliases"+"'"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+for(const key0 in data){
+if(!((((key0 === "schemaVersion") || (key0 === "source")) || (key0 === "heads")) || (key0 === "aliases"))){
+const err4 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+}
+if(data.schemaVersion !== undefined){
+if("emoface-heads/1" !== data.schemaVersion){
+const err5 = {instancePath:instancePath+"/schemaVersion",schemaPath:"#/properties/schemaVersion/const",keyword:"const",params:{allowedValue: "emoface-heads/1"},message:"must be equal to constant"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+}
+if(data.source !== undefined){
+let data1 = data.source;
+if(data1 && typeof data1 == "object" && !Array.isArray(data1)){
+if(data1.wheel === undefined){
+const err6 = {instancePath:instancePath+"/source",schemaPath:"#/properties/source/required",keyword:"required",params:{missingProperty: "wheel"},message:"must have required property '"+"wheel"+"'"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+}
+if(data1.sha256 === undefined){
+const err7 = {instancePath:instancePath+"/source",schemaPath:"#/properties/source/required",keyword:"required",params:{missingProperty: "sha256"},message:"must have required property '"+"sha256"+"'"};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+for(const key1 in data1){
+if(!((key1 === "wheel") || (key1 === "sha256"))){
+const err8 = {instancePath:instancePath+"/source",schemaPath:"#/properties/source/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key1},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+}
+if(data1.wheel !== undefined){
+let data2 = data1.wheel;
+if(typeof data2 === "string"){
+if(func2(data2) < 1){
+const err9 = {instancePath:instancePath+"/source/wheel",schemaPath:"#/properties/source/properties/wheel/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+else {
+const err10 = {instancePath:instancePath+"/source/wheel",schemaPath:"#/properties/source/properties/wheel/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+}
+}
+if(data1.sha256 !== undefined){
+let data3 = data1.sha256;
+if(typeof data3 === "string"){
+if(!pattern7.test(data3)){
+const err11 = {instancePath:instancePath+"/source/sha256",schemaPath:"#/properties/source/properties/sha256/pattern",keyword:"pattern",params:{pattern: "^[0-9a-f]{64}$"},message:"must match pattern \""+"^[0-9a-f]{64}$"+"\""};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+}
+else {
+const err12 = {instancePath:instancePath+"/source/sha256",schemaPath:"#/properties/source/properties/sha256/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+}
+}
+else {
+const err13 = {instancePath:instancePath+"/source",schemaPath:"#/properties/source/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+}
+if(data.heads !== undefined){
+let data4 = data.heads;
+if(Array.isArray(data4)){
+if(data4.length > 200){
+const err14 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/maxItems",keyword:"maxItems",params:{limit: 200},message:"must NOT have more than 200 items"};
+if(vErrors === null){
+vErrors = [err14];
+}
+else {
+vErrors.push(err14);
+}
+errors++;
+}
+if(data4.length < 1){
+const err15 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+if(vErrors === null){
+vErrors = [err15];
+}
+else {
+vErrors.push(err15);
+}
+errors++;
+}
+const len0 = data4.length;
+for(let i0=0; i0<len0; i0++){
+let data5 = data4[i0];
+if(data5 && typeof data5 == "object" && !Array.isArray(data5)){
+if(data5.id === undefined){
+const err16 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(vErrors === null){
+vErrors = [err16];
+}
+else {
+vErrors.push(err16);
+}
+errors++;
+}
+if(data5.sex === undefined){
+const err17 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "sex"},message:"must have required property '"+"sex"+"'"};
+if(vErrors === null){
+vErrors = [err17];
+}
+else {
+vErrors.push(err17);
+}
+errors++;
+}
+if(data5.age === undefined){
+const err18 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "age"},message:"must have required property '"+"age"+"'"};
+if(vErrors === null){
+vErrors = [err18];
+}
+else {
+vErrors.push(err18);
+}
+errors++;
+}
+if(data5.ancestry === undefined){
+const err19 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "ancestry"},message:"must have required property '"+"ancestry"+"'"};
+if(vErrors === null){
+vErrors = [err19];
+}
+else {
+vErrors.push(err19);
+}
+errors++;
+}
+if(data5.macro === undefined){
+const err20 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "macro"},message:"must have required property '"+"macro"+"'"};
+if(vErrors === null){
+vErrors = [err20];
+}
+else {
+vErrors.push(err20);
+}
+errors++;
+}
+if(data5.file === undefined){
+const err21 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "file"},message:"must have required property '"+"file"+"'"};
+if(vErrors === null){
+vErrors = [err21];
+}
+else {
+vErrors.push(err21);
+}
+errors++;
+}
+if(data5.rig === undefined){
+const err22 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "rig"},message:"must have required property '"+"rig"+"'"};
+if(vErrors === null){
+vErrors = [err22];
+}
+else {
+vErrors.push(err22);
+}
+errors++;
+}
+if(data5.bytes === undefined){
+const err23 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "bytes"},message:"must have required property '"+"bytes"+"'"};
+if(vErrors === null){
+vErrors = [err23];
+}
+else {
+vErrors.push(err23);
+}
+errors++;
+}
+if(data5.sha256 === undefined){
+const err24 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "sha256"},message:"must have required property '"+"sha256"+"'"};
+if(vErrors === null){
+vErrors = [err24];
+}
+else {
+vErrors.push(err24);
+}
+errors++;
+}
+if(data5.bundled === undefined){
+const err25 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/required",keyword:"required",params:{missingProperty: "bundled"},message:"must have required property '"+"bundled"+"'"};
+if(vErrors === null){
+vErrors = [err25];
+}
+else {
+vErrors.push(err25);
+}
+errors++;
+}
+for(const key2 in data5){
+if(!(func1.call(schema35.properties, key2))){
+const err26 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key2},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err26];
+}
+else {
+vErrors.push(err26);
+}
+errors++;
+}
+}
+if(data5.id !== undefined){
+let data6 = data5.id;
+if(typeof data6 === "string"){
+if(func2(data6) > 64){
+const err27 = {instancePath:instancePath+"/heads/" + i0+"/id",schemaPath:"#/$defs/head/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err27];
+}
+else {
+vErrors.push(err27);
+}
+errors++;
+}
+if(!pattern8.test(data6)){
+const err28 = {instancePath:instancePath+"/heads/" + i0+"/id",schemaPath:"#/$defs/head/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err28];
+}
+else {
+vErrors.push(err28);
+}
+errors++;
+}
+}
+else {
+const err29 = {instancePath:instancePath+"/heads/" + i0+"/id",schemaPath:"#/$defs/head/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err29];
+}
+else {
+vErrors.push(err29);
+}
+errors++;
+}
+}
+if(data5.sex !== undefined){
+let data7 = data5.sex;
+if(!((data7 === "female") || (data7 === "male"))){
+const err30 = {instancePath:instancePath+"/heads/" + i0+"/sex",schemaPath:"#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema35.properties.sex.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err30];
+}
+else {
+vErrors.push(err30);
+}
+errors++;
+}
+}
+if(data5.age !== undefined){
+let data8 = data5.age;
+if(!((((data8 === "baby") || (data8 === "child")) || (data8 === "young")) || (data8 === "old"))){
+const err31 = {instancePath:instancePath+"/heads/" + i0+"/age",schemaPath:"#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema35.properties.age.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err31];
+}
+else {
+vErrors.push(err31);
+}
+errors++;
+}
+}
+if(data5.ancestry !== undefined){
+let data9 = data5.ancestry;
+if(!(((data9 === "african") || (data9 === "asian")) || (data9 === "caucasian"))){
+const err32 = {instancePath:instancePath+"/heads/" + i0+"/ancestry",schemaPath:"#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema35.properties.ancestry.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err32];
+}
+else {
+vErrors.push(err32);
+}
+errors++;
+}
+}
+if(data5.macro !== undefined){
+let data10 = data5.macro;
+if(data10 && typeof data10 == "object" && !Array.isArray(data10)){
+if(Object.keys(data10).length < 1){
+const err33 = {instancePath:instancePath+"/heads/" + i0+"/macro",schemaPath:"#/$defs/head/properties/macro/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
+if(vErrors === null){
+vErrors = [err33];
+}
+else {
+vErrors.push(err33);
+}
+errors++;
+}
+for(const key3 in data10){
+let data11 = data10[key3];
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 1 || isNaN(data11)){
+const err34 = {instancePath:instancePath+"/heads/" + i0+"/macro/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/head/properties/macro/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 1},message:"must be <= 1"};
+if(vErrors === null){
+vErrors = [err34];
+}
+else {
+vErrors.push(err34);
+}
+errors++;
+}
+if(data11 < 0 || isNaN(data11)){
+const err35 = {instancePath:instancePath+"/heads/" + i0+"/macro/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/head/properties/macro/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err35];
+}
+else {
+vErrors.push(err35);
+}
+errors++;
+}
+}
+else {
+const err36 = {instancePath:instancePath+"/heads/" + i0+"/macro/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/head/properties/macro/additionalProperties/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err36];
+}
+else {
+vErrors.push(err36);
+}
+errors++;
+}
+}
+}
+else {
+const err37 = {instancePath:instancePath+"/heads/" + i0+"/macro",schemaPath:"#/$defs/head/properties/macro/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err37];
+}
+else {
+vErrors.push(err37);
+}
+errors++;
+}
+}
+if(data5.file !== undefined){
+let data12 = data5.file;
+if(typeof data12 === "string"){
+if(func2(data12) < 1){
+const err38 = {instancePath:instancePath+"/heads/" + i0+"/file",schemaPath:"#/$defs/head/properties/file/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err38];
+}
+else {
+vErrors.push(err38);
+}
+errors++;
+}
+}
+else {
+const err39 = {instancePath:instancePath+"/heads/" + i0+"/file",schemaPath:"#/$defs/head/properties/file/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err39];
+}
+else {
+vErrors.push(err39);
+}
+errors++;
+}
+}
+if(data5.rig !== undefined){
+let data13 = data5.rig;
+if(typeof data13 === "string"){
+if(func2(data13) < 1){
+const err40 = {instancePath:instancePath+"/heads/" + i0+"/rig",schemaPath:"#/$defs/head/properties/rig/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err40];
+}
+else {
+vErrors.push(err40);
+}
+errors++;
+}
+}
+else {
+const err41 = {instancePath:instancePath+"/heads/" + i0+"/rig",schemaPath:"#/$defs/head/properties/rig/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err41];
+}
+else {
+vErrors.push(err41);
+}
+errors++;
+}
+}
+if(data5.bytes !== undefined){
+let data14 = data5.bytes;
+if(!(((typeof data14 == "number") && (!(data14 % 1) && !isNaN(data14))) && (isFinite(data14)))){
+const err42 = {instancePath:instancePath+"/heads/" + i0+"/bytes",schemaPath:"#/$defs/head/properties/bytes/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(vErrors === null){
+vErrors = [err42];
+}
+else {
+vErrors.push(err42);
+}
+errors++;
+}
+if((typeof data14 == "number") && (isFinite(data14))){
+if(data14 < 1 || isNaN(data14)){
+const err43 = {instancePath:instancePath+"/heads/" + i0+"/bytes",schemaPath:"#/$defs/head/properties/bytes/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+if(vErrors === null){
+vErrors = [err43];
+}
+else {
+vErrors.push(err43);
+}
+errors++;
+}
+}
+}
+if(data5.sha256 !== undefined){
+let data15 = data5.sha256;
+if(typeof data15 === "string"){
+if(!pattern7.test(data15)){
+const err44 = {instancePath:instancePath+"/heads/" + i0+"/sha256",schemaPath:"#/$defs/head/properties/sha256/pattern",keyword:"pattern",params:{pattern: "^[0-9a-f]{64}$"},message:"must match pattern \""+"^[0-9a-f]{64}$"+"\""};
+if(vErrors === null){
+vErrors = [err44];
+}
+else {
+vErrors.push(err44);
+}
+errors++;
+}
+}
+else {
+const err45 = {instancePath:instancePath+"/heads/" + i0+"/sha256",schemaPath:"#/$defs/head/properties/sha256/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err45];
+}
+else {
+vErrors.push(err45);
+}
+errors++;
+}
+}
+if(data5.bundled !== undefined){
+if(typeof data5.bundled !== "boolean"){
+const err46 = {instancePath:instancePath+"/heads/" + i0+"/bundled",schemaPath:"#/$defs/head/properties/bundled/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(vErrors === null){
+vErrors = [err46];
+}
+else {
+vErrors.push(err46);
+}
+errors++;
+}
+}
+if(data5.skin !== undefined){
+if(typeof data5.skin !== "string"){
+const err47 = {instancePath:instancePath+"/heads/" + i0+"/skin",schemaPath:"#/$defs/head/properties/skin/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err47];
+}
+else {
+vErrors.push(err47);
+}
+errors++;
+}
+}
+if(data5.neutral !== undefined){
+let data18 = data5.neutral;
+if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
+if(data18.reads === undefined){
+const err48 = {instancePath:instancePath+"/heads/" + i0+"/neutral",schemaPath:"#/$defs/head/properties/neutral/required",keyword:"required",params:{missingProperty: "reads"},message:"must have required property '"+"reads"+"'"};
+if(vErrors === null){
+vErrors = [err48];
+}
+else {
+vErrors.push(err48);
+}
+errors++;
+}
+if(data18.score === undefined){
+const err49 = {instancePath:instancePath+"/heads/" + i0+"/neutral",schemaPath:"#/$defs/head/properties/neutral/required",keyword:"required",params:{missingProperty: "score"},message:"must have required property '"+"score"+"'"};
+if(vErrors === null){
+vErrors = [err49];
+}
+else {
+vErrors.push(err49);
+}
+errors++;
+}
+if(data18.flagged === undefined){
+const err50 = {instancePath:instancePath+"/heads/" + i0+"/neutral",schemaPath:"#/$defs/head/properties/neutral/required",keyword:"required",params:{missingProperty: "flagged"},message:"must have required property '"+"flagged"+"'"};
+if(vErrors === null){
+vErrors = [err50];
+}
+else {
+vErrors.push(err50);
+}
+errors++;
+}
+for(const key4 in data18){
+if(!(((key4 === "reads") || (key4 === "score")) || (key4 === "flagged"))){
+const err51 = {instancePath:instancePath+"/heads/" + i0+"/neutral",schemaPath:"#/$defs/head/properties/neutral/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err51];
+}
+else {
+vErrors.push(err51);
+}
+errors++;
+}
+}
+if(data18.reads !== undefined){
+if(typeof data18.reads !== "string"){
+const err52 = {instancePath:instancePath+"/heads/" + i0+"/neutral/reads",schemaPath:"#/$defs/head/properties/neutral/properties/reads/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err52];
+}
+else {
+vErrors.push(err52);
+}
+errors++;
+}
+}
+if(data18.score !== undefined){
+let data20 = data18.score;
+if((typeof data20 == "number") && (isFinite(data20))){
+if(data20 > 1 || isNaN(data20)){
+const err53 = {instancePath:instancePath+"/heads/" + i0+"/neutral/score",schemaPath:"#/$defs/head/properties/neutral/properties/score/maximum",keyword:"maximum",params:{comparison: "<=", limit: 1},message:"must be <= 1"};
+if(vErrors === null){
+vErrors = [err53];
+}
+else {
+vErrors.push(err53);
+}
+errors++;
+}
+if(data20 < 0 || isNaN(data20)){
+const err54 = {instancePath:instancePath+"/heads/" + i0+"/neutral/score",schemaPath:"#/$defs/head/properties/neutral/properties/score/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err54];
+}
+else {
+vErrors.push(err54);
+}
+errors++;
+}
+}
+else {
+const err55 = {instancePath:instancePath+"/heads/" + i0+"/neutral/score",schemaPath:"#/$defs/head/properties/neutral/properties/score/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err55];
+}
+else {
+vErrors.push(err55);
+}
+errors++;
+}
+}
+if(data18.flagged !== undefined){
+if(typeof data18.flagged !== "boolean"){
+const err56 = {instancePath:instancePath+"/heads/" + i0+"/neutral/flagged",schemaPath:"#/$defs/head/properties/neutral/properties/flagged/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(vErrors === null){
+vErrors = [err56];
+}
+else {
+vErrors.push(err56);
+}
+errors++;
+}
+}
+}
+else {
+const err57 = {instancePath:instancePath+"/heads/" + i0+"/neutral",schemaPath:"#/$defs/head/properties/neutral/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err57];
+}
+else {
+vErrors.push(err57);
+}
+errors++;
+}
+}
+}
+else {
+const err58 = {instancePath:instancePath+"/heads/" + i0,schemaPath:"#/$defs/head/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err58];
+}
+else {
+vErrors.push(err58);
+}
+errors++;
+}
+}
+}
+else {
+const err59 = {instancePath:instancePath+"/heads",schemaPath:"#/properties/heads/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err59];
+}
+else {
+vErrors.push(err59);
+}
+errors++;
+}
+}
+if(data.aliases !== undefined){
+let data22 = data.aliases;
+if(data22 && typeof data22 == "object" && !Array.isArray(data22)){
+for(const key5 in data22){
+const _errs49 = errors;
+if(typeof key5 === "string"){
+if(func2(key5) > 64){
+const err60 = {instancePath:instancePath+"/aliases",schemaPath:"#/properties/aliases/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key5};
+if(vErrors === null){
+vErrors = [err60];
+}
+else {
+vErrors.push(err60);
+}
+errors++;
+}
+if(!pattern5.test(key5)){
+const err61 = {instancePath:instancePath+"/aliases",schemaPath:"#/properties/aliases/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key5};
+if(vErrors === null){
+vErrors = [err61];
+}
+else {
+vErrors.push(err61);
+}
+errors++;
+}
+}
+var valid8 = _errs49 === errors;
+if(!valid8){
+const err62 = {instancePath:instancePath+"/aliases",schemaPath:"#/properties/aliases/propertyNames",keyword:"propertyNames",params:{propertyName: key5},message:"property name must be valid"};
+if(vErrors === null){
+vErrors = [err62];
+}
+else {
+vErrors.push(err62);
+}
+errors++;
+}
+}
+for(const key6 in data22){
+let data23 = data22[key6];
+if(typeof data23 === "string"){
+if(func2(data23) > 64){
+const err63 = {instancePath:instancePath+"/aliases/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/aliases/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err63];
+}
+else {
+vErrors.push(err63);
+}
+errors++;
+}
+if(!pattern8.test(data23)){
+const err64 = {instancePath:instancePath+"/aliases/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/aliases/additionalProperties/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err64];
+}
+else {
+vErrors.push(err64);
+}
+errors++;
+}
+}
+else {
+const err65 = {instancePath:instancePath+"/aliases/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/aliases/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err65];
+}
+else {
+vErrors.push(err65);
+}
+errors++;
+}
+}
+}
+else {
+const err66 = {instancePath:instancePath+"/aliases",schemaPath:"#/properties/aliases/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err66];
+}
+else {
+vErrors.push(err66);
+}
+errors++;
+}
+}
+}
+else {
+const err67 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err67];
+}
+else {
+vErrors.push(err67);
+}
+errors++;
+}
+validate23.errors = vErrors;
+return errors === 0;
+}
+validate23.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+
+export const validateResults = validate26;
+const schema45 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/results.schema.json","title":"emoface study results: one document per participant session","description":"Written by the study runner (src/study), stored by the results server (src/server), read by the analysis package (analysis/). Ratings are raw scale points (1 … points); the analysis rescales them.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session","trials"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials.","maxItems":100},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string","maxLength":64}}},"maxItems":10000},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square.","maxItems":100},"headSamples":{"type":"object","description":"For each head of the protocol that samples the catalogue (a list or a query): the catalogue heads it resolved to when the session started, in Latin-square order, and the square's row this participant got (seed mod rows). Absent when no head samples the catalogue.","propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"maxProperties":50,"additionalProperties":{"type":"object","additionalProperties":false,"required":["heads","squareRow"],"properties":{"heads":{"type":"array","minItems":1,"maxItems":200,"items":{"$ref":"#/$defs/sampledHead"}},"squareRow":{"type":"integer","minimum":0,"maximum":399,"description":"Row of the balanced Latin square over the heads (seed mod rows)."}}}},"startedAt":{"type":"string","format":"date-time","maxLength":64},"completedAt":{"type":["string","null"],"format":"date-time","maxLength":64},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":10000,"items":{"$ref":"#/$defs/trial"}}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"identity":{"$ref":"#/$defs/identity","description":"The catalogue head shown, when the condition's head samples the catalogue (session.headSamples); absent otherwise."},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}},"identity":{"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry"],"description":"A head of the catalogue (heads/heads.json): its id and identity.","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}},"sampledHead":{"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry","url"],"description":"A catalogue head a sample resolved to: its identity and the URL of its .glb (relative to the app, like the protocol's head URLs).","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"url":{"type":"string","minLength":1,"maxLength":2000}}}}};
+const schema46 = {"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry","url"],"description":"A catalogue head a sample resolved to: its identity and the URL of its .glb (relative to the app, like the protocol's head URLs).","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"},"url":{"type":"string","minLength":1,"maxLength":2000}}};
+const schema47 = {"type":"string","pattern":"^[a-z0-9][a-z0-9-]*$","maxLength":64,"description":"<sex>-<age>-<ancestry>, e.g. female-old-asian."};
+
+function validate28(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate28.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+if(data && typeof data == "object" && !Array.isArray(data)){
+if(data.id === undefined){
+const err0 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+if(data.sex === undefined){
+const err1 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "sex"},message:"must have required property '"+"sex"+"'"};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+if(data.age === undefined){
+const err2 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "age"},message:"must have required property '"+"age"+"'"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+if(data.ancestry === undefined){
+const err3 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "ancestry"},message:"must have required property '"+"ancestry"+"'"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+if(data.url === undefined){
+const err4 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "url"},message:"must have required property '"+"url"+"'"};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+for(const key0 in data){
+if(!(((((key0 === "id") || (key0 === "sex")) || (key0 === "age")) || (key0 === "ancestry")) || (key0 === "url"))){
+const err5 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+}
+if(data.id !== undefined){
+let data0 = data.id;
+if(typeof data0 === "string"){
+if(func2(data0) > 64){
+const err6 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+}
+if(!pattern8.test(data0)){
+const err7 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+}
+else {
+const err8 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+}
+if(data.sex !== undefined){
+let data1 = data.sex;
+if(!((data1 === "female") || (data1 === "male"))){
+const err9 = {instancePath:instancePath+"/sex",schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema36.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+if(data.age !== undefined){
+let data2 = data.age;
+if(!((((data2 === "baby") || (data2 === "child")) || (data2 === "young")) || (data2 === "old"))){
+const err10 = {instancePath:instancePath+"/age",schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema38.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+}
+}
+if(data.ancestry !== undefined){
+let data3 = data.ancestry;
+if(!(((data3 === "african") || (data3 === "asian")) || (data3 === "caucasian"))){
+const err11 = {instancePath:instancePath+"/ancestry",schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema40.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+}
+if(data.url !== undefined){
+let data4 = data.url;
+if(typeof data4 === "string"){
+if(func2(data4) > 2000){
+const err12 = {instancePath:instancePath+"/url",schemaPath:"#/properties/url/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+if(vErrors === null){
+vErrors = [err12];
+}
+else {
+vErrors.push(err12);
+}
+errors++;
+}
+if(func2(data4) < 1){
+const err13 = {instancePath:instancePath+"/url",schemaPath:"#/properties/url/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(vErrors === null){
+vErrors = [err13];
+}
+else {
+vErrors.push(err13);
+}
+errors++;
+}
+}
+else {
+const err14 = {instancePath:instancePath+"/url",schemaPath:"#/properties/url/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err14];
+}
+else {
+vErrors.push(err14);
+}
+errors++;
+}
+}
+}
+else {
+const err15 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err15];
+}
+else {
+vErrors.push(err15);
+}
+errors++;
+}
+validate28.errors = vErrors;
+return errors === 0;
+}
+validate28.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+
+const schema51 = {"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"identity":{"$ref":"#/$defs/identity","description":"The catalogue head shown, when the condition's head samples the catalogue (session.headSamples); absent otherwise."},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}};
+const schema57 = {"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}};
+const schema52 = {"type":"object","additionalProperties":false,"required":["id","sex","age","ancestry"],"description":"A head of the catalogue (heads/heads.json): its id and identity.","properties":{"id":{"$ref":"heads.schema.json#/$defs/head/properties/id"},"sex":{"$ref":"heads.schema.json#/$defs/head/properties/sex"},"age":{"$ref":"heads.schema.json#/$defs/head/properties/age"},"ancestry":{"$ref":"heads.schema.json#/$defs/head/properties/ancestry"}}};
+
+function validate31(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate31.evaluated;
+if(evaluated0.dynamicProps){
+evaluated0.props = undefined;
+}
+if(evaluated0.dynamicItems){
+evaluated0.items = undefined;
+}
+if(data && typeof data == "object" && !Array.isArray(data)){
+if(data.id === undefined){
+const err0 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(vErrors === null){
+vErrors = [err0];
+}
+else {
+vErrors.push(err0);
+}
+errors++;
+}
+if(data.sex === undefined){
+const err1 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "sex"},message:"must have required property '"+"sex"+"'"};
+if(vErrors === null){
+vErrors = [err1];
+}
+else {
+vErrors.push(err1);
+}
+errors++;
+}
+if(data.age === undefined){
+const err2 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "age"},message:"must have required property '"+"age"+"'"};
+if(vErrors === null){
+vErrors = [err2];
+}
+else {
+vErrors.push(err2);
+}
+errors++;
+}
+if(data.ancestry === undefined){
+const err3 = {instancePath,schemaPath:"#/required",keyword:"required",params:{missingProperty: "ancestry"},message:"must have required property '"+"ancestry"+"'"};
+if(vErrors === null){
+vErrors = [err3];
+}
+else {
+vErrors.push(err3);
+}
+errors++;
+}
+for(const key0 in data){
+if(!((((key0 === "id") || (key0 === "sex")) || (key0 === "age")) || (key0 === "ancestry"))){
+const err4 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err4];
+}
+else {
+vErrors.push(err4);
+}
+errors++;
+}
+}
+if(data.id !== undefined){
+let data0 = data.id;
+if(typeof data0 === "string"){
+if(func2(data0) > 64){
+const err5 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(vErrors === null){
+vErrors = [err5];
+}
+else {
+vErrors.push(err5);
+}
+errors++;
+}
+if(!pattern8.test(data0)){
+const err6 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9-]*$"+"\""};
+if(vErrors === null){
+vErrors = [err6];
+}
+else {
+vErrors.push(err6);
+}
+errors++;
+}
+}
+else {
+const err7 = {instancePath:instancePath+"/id",schemaPath:"heads.schema.json#/$defs/head/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err7];
+}
+else {
+vErrors.push(err7);
+}
+errors++;
+}
+}
+if(data.sex !== undefined){
+let data1 = data.sex;
+if(!((data1 === "female") || (data1 === "male"))){
+const err8 = {instancePath:instancePath+"/sex",schemaPath:"heads.schema.json#/$defs/head/properties/sex/enum",keyword:"enum",params:{allowedValues: schema36.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err8];
+}
+else {
+vErrors.push(err8);
+}
+errors++;
+}
+}
+if(data.age !== undefined){
+let data2 = data.age;
+if(!((((data2 === "baby") || (data2 === "child")) || (data2 === "young")) || (data2 === "old"))){
+const err9 = {instancePath:instancePath+"/age",schemaPath:"heads.schema.json#/$defs/head/properties/age/enum",keyword:"enum",params:{allowedValues: schema38.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err9];
+}
+else {
+vErrors.push(err9);
+}
+errors++;
+}
+}
+if(data.ancestry !== undefined){
+let data3 = data.ancestry;
+if(!(((data3 === "african") || (data3 === "asian")) || (data3 === "caucasian"))){
+const err10 = {instancePath:instancePath+"/ancestry",schemaPath:"heads.schema.json#/$defs/head/properties/ancestry/enum",keyword:"enum",params:{allowedValues: schema40.enum},message:"must be equal to one of the allowed values"};
+if(vErrors === null){
+vErrors = [err10];
+}
+else {
+vErrors.push(err10);
+}
+errors++;
+}
+}
+}
+else {
+const err11 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err11];
+}
+else {
+vErrors.push(err11);
+}
+errors++;
+}
+validate31.errors = vErrors;
+return errors === 0;
+}
+validate31.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+
+const formats0 = fullFormats["date-time"];
+
+function validate30(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+let vErrors = null;
+let errors = 0;
+const evaluated0 = validate30.evaluated;
 if(evaluated0.dynamicProps){
 evaluated0.props = undefined;
 }
@@ -2709,7 +4560,7 @@ vErrors.push(err9);
 errors++;
 }
 for(const key0 in data){
-if(!(func1.call(schema36.properties, key0))){
+if(!(func1.call(schema51.properties, key0))){
 const err10 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err10];
@@ -2910,7 +4761,7 @@ errors++;
 if(data3.view !== undefined){
 let data6 = data3.view;
 if(!((data6 === "frontal") || (data6 === "lateral"))){
-const err27 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema36.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
+const err27 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema51.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err27];
 }
@@ -2967,10 +4818,16 @@ vErrors.push(err31);
 errors++;
 }
 }
+if(data.identity !== undefined){
+if(!(validate31(data.identity, {instancePath:instancePath+"/identity",parentData:data,parentDataProperty:"identity",rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate31.errors : vErrors.concat(validate31.errors);
+errors = vErrors.length;
+}
+}
 if(data.expression !== undefined){
-let data8 = data.expression;
-if(typeof data8 === "string"){
-if(func2(data8) > 64){
+let data9 = data.expression;
+if(typeof data9 === "string"){
+if(func2(data9) > 64){
 const err32 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err32];
@@ -2980,7 +4837,7 @@ vErrors.push(err32);
 }
 errors++;
 }
-if(!pattern7.test(data8)){
+if(!pattern13.test(data9)){
 const err33 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err33];
@@ -3003,9 +4860,9 @@ errors++;
 }
 }
 if(data.ratings !== undefined){
-let data9 = data.ratings;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(Object.keys(data9).length > 100){
+let data10 = data.ratings;
+if(data10 && typeof data10 == "object" && !Array.isArray(data10)){
+if(Object.keys(data10).length > 100){
 const err35 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err35];
@@ -3015,7 +4872,7 @@ vErrors.push(err35);
 }
 errors++;
 }
-if(Object.keys(data9).length < 1){
+if(Object.keys(data10).length < 1){
 const err36 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err36];
@@ -3025,8 +4882,8 @@ vErrors.push(err36);
 }
 errors++;
 }
-for(const key2 in data9){
-const _errs22 = errors;
+for(const key2 in data10){
+const _errs23 = errors;
 if(typeof key2 === "string"){
 if(func2(key2) > 64){
 const err37 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key2};
@@ -3039,7 +4896,7 @@ vErrors.push(err37);
 errors++;
 }
 }
-var valid2 = _errs22 === errors;
+var valid2 = _errs23 === errors;
 if(!valid2){
 const err38 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames",keyword:"propertyNames",params:{propertyName: key2},message:"property name must be valid"};
 if(vErrors === null){
@@ -3051,9 +4908,9 @@ vErrors.push(err38);
 errors++;
 }
 }
-for(const key3 in data9){
-let data10 = data9[key3];
-if(!(((typeof data10 == "number") && (!(data10 % 1) && !isNaN(data10))) && (isFinite(data10)))){
+for(const key3 in data10){
+let data11 = data10[key3];
+if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
 const err39 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err39];
@@ -3063,8 +4920,8 @@ vErrors.push(err39);
 }
 errors++;
 }
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 11 || isNaN(data10)){
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 11 || isNaN(data11)){
 const err40 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err40];
@@ -3074,7 +4931,7 @@ vErrors.push(err40);
 }
 errors++;
 }
-if(data10 < 1 || isNaN(data10)){
+if(data11 < 1 || isNaN(data11)){
 const err41 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err41];
@@ -3099,8 +4956,8 @@ errors++;
 }
 }
 if(data.naturalness !== undefined){
-let data11 = data.naturalness;
-if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
+let data12 = data.naturalness;
+if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
 const err43 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err43];
@@ -3110,8 +4967,8 @@ vErrors.push(err43);
 }
 errors++;
 }
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 11 || isNaN(data11)){
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 11 || isNaN(data12)){
 const err44 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err44];
@@ -3121,7 +4978,7 @@ vErrors.push(err44);
 }
 errors++;
 }
-if(data11 < 1 || isNaN(data11)){
+if(data12 < 1 || isNaN(data12)){
 const err45 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err45];
@@ -3134,8 +4991,8 @@ errors++;
 }
 }
 if(data.nrShows !== undefined){
-let data12 = data.nrShows;
-if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
+let data13 = data.nrShows;
+if(!(((typeof data13 == "number") && (!(data13 % 1) && !isNaN(data13))) && (isFinite(data13)))){
 const err46 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err46];
@@ -3145,8 +5002,8 @@ vErrors.push(err46);
 }
 errors++;
 }
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 > 1000 || isNaN(data12)){
+if((typeof data13 == "number") && (isFinite(data13))){
+if(data13 > 1000 || isNaN(data13)){
 const err47 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/maximum",keyword:"maximum",params:{comparison: "<=", limit: 1000},message:"must be <= 1000"};
 if(vErrors === null){
 vErrors = [err47];
@@ -3156,7 +5013,7 @@ vErrors.push(err47);
 }
 errors++;
 }
-if(data12 < 1 || isNaN(data12)){
+if(data13 < 1 || isNaN(data13)){
 const err48 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err48];
@@ -3169,9 +5026,9 @@ errors++;
 }
 }
 if(data.shows !== undefined){
-let data13 = data.shows;
-if(Array.isArray(data13)){
-if(data13.length > 1000){
+let data14 = data.shows;
+if(Array.isArray(data14)){
+if(data14.length > 1000){
 const err49 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/maxItems",keyword:"maxItems",params:{limit: 1000},message:"must NOT have more than 1000 items"};
 if(vErrors === null){
 vErrors = [err49];
@@ -3181,7 +5038,7 @@ vErrors.push(err49);
 }
 errors++;
 }
-if(data13.length < 1){
+if(data14.length < 1){
 const err50 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err50];
@@ -3191,11 +5048,11 @@ vErrors.push(err50);
 }
 errors++;
 }
-const len0 = data13.length;
+const len0 = data14.length;
 for(let i0=0; i0<len0; i0++){
-let data14 = data13[i0];
-if(data14 && typeof data14 == "object" && !Array.isArray(data14)){
-if(data14.startedAt === undefined){
+let data15 = data14[i0];
+if(data15 && typeof data15 == "object" && !Array.isArray(data15)){
+if(data15.startedAt === undefined){
 const err51 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/required",keyword:"required",params:{missingProperty: "startedAt"},message:"must have required property '"+"startedAt"+"'"};
 if(vErrors === null){
 vErrors = [err51];
@@ -3205,8 +5062,8 @@ vErrors.push(err51);
 }
 errors++;
 }
-for(const key4 in data14){
-if(!(func1.call(schema37.properties, key4))){
+for(const key4 in data15){
+if(!(func1.call(schema57.properties, key4))){
 const err52 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err52];
@@ -3217,10 +5074,10 @@ vErrors.push(err52);
 errors++;
 }
 }
-if(data14.startedAt !== undefined){
-let data15 = data14.startedAt;
-if(typeof data15 === "string"){
-if(func2(data15) > 64){
+if(data15.startedAt !== undefined){
+let data16 = data15.startedAt;
+if(typeof data16 === "string"){
+if(func2(data16) > 64){
 const err53 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err53];
@@ -3230,7 +5087,7 @@ vErrors.push(err53);
 }
 errors++;
 }
-if(!(formats0.validate(data15))){
+if(!(formats0.validate(data16))){
 const err54 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err54];
@@ -3252,9 +5109,9 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data14.startMs !== undefined){
-let data16 = data14.startMs;
-if(!((typeof data16 == "number") && (isFinite(data16)))){
+if(data15.startMs !== undefined){
+let data17 = data15.startMs;
+if(!((typeof data17 == "number") && (isFinite(data17)))){
 const err56 = {instancePath:instancePath+"/shows/" + i0+"/startMs",schemaPath:"#/$defs/show/properties/startMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err56];
@@ -3265,10 +5122,10 @@ vErrors.push(err56);
 errors++;
 }
 }
-if(data14.trigger !== undefined){
-let data17 = data14.trigger;
-if(!((data17 === "auto") || (data17 === "replay"))){
-const err57 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema37.properties.trigger.enum},message:"must be equal to one of the allowed values"};
+if(data15.trigger !== undefined){
+let data18 = data15.trigger;
+if(!((data18 === "auto") || (data18 === "replay"))){
+const err57 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema57.properties.trigger.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -3278,10 +5135,10 @@ vErrors.push(err57);
 errors++;
 }
 }
-if(data14.onsetMs !== undefined){
-let data18 = data14.onsetMs;
-if((!((typeof data18 == "number") && (isFinite(data18)))) && (data18 !== null)){
-const err58 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema37.properties.onsetMs.type},message:"must be number,null"};
+if(data15.onsetMs !== undefined){
+let data19 = data15.onsetMs;
+if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
+const err58 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema57.properties.onsetMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -3290,8 +5147,8 @@ vErrors.push(err58);
 }
 errors++;
 }
-if((typeof data18 == "number") && (isFinite(data18))){
-if(data18 < 0 || isNaN(data18)){
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 0 || isNaN(data19)){
 const err59 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err59];
@@ -3303,10 +5160,10 @@ errors++;
 }
 }
 }
-if(data14.holdMs !== undefined){
-let data19 = data14.holdMs;
-if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
-const err60 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema37.properties.holdMs.type},message:"must be number,null"};
+if(data15.holdMs !== undefined){
+let data20 = data15.holdMs;
+if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
+const err60 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema57.properties.holdMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -3315,8 +5172,8 @@ vErrors.push(err60);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 0 || isNaN(data19)){
+if((typeof data20 == "number") && (isFinite(data20))){
+if(data20 < 0 || isNaN(data20)){
 const err61 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err61];
@@ -3328,10 +5185,10 @@ errors++;
 }
 }
 }
-if(data14.decayMs !== undefined){
-let data20 = data14.decayMs;
-if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
-const err62 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema37.properties.decayMs.type},message:"must be number,null"};
+if(data15.decayMs !== undefined){
+let data21 = data15.decayMs;
+if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
+const err62 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema57.properties.decayMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -3340,8 +5197,8 @@ vErrors.push(err62);
 }
 errors++;
 }
-if((typeof data20 == "number") && (isFinite(data20))){
-if(data20 < 0 || isNaN(data20)){
+if((typeof data21 == "number") && (isFinite(data21))){
+if(data21 < 0 || isNaN(data21)){
 const err63 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err63];
@@ -3353,10 +5210,10 @@ errors++;
 }
 }
 }
-if(data14.totalMs !== undefined){
-let data21 = data14.totalMs;
-if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
-const err64 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema37.properties.totalMs.type},message:"must be number,null"};
+if(data15.totalMs !== undefined){
+let data22 = data15.totalMs;
+if((!((typeof data22 == "number") && (isFinite(data22)))) && (data22 !== null)){
+const err64 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema57.properties.totalMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -3365,8 +5222,8 @@ vErrors.push(err64);
 }
 errors++;
 }
-if((typeof data21 == "number") && (isFinite(data21))){
-if(data21 < 0 || isNaN(data21)){
+if((typeof data22 == "number") && (isFinite(data22))){
+if(data22 < 0 || isNaN(data22)){
 const err65 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err65];
@@ -3378,9 +5235,9 @@ errors++;
 }
 }
 }
-if(data14.frames !== undefined){
-let data22 = data14.frames;
-if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
+if(data15.frames !== undefined){
+let data23 = data15.frames;
+if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
 const err66 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err66];
@@ -3390,8 +5247,8 @@ vErrors.push(err66);
 }
 errors++;
 }
-if((typeof data22 == "number") && (isFinite(data22))){
-if(data22 < 0 || isNaN(data22)){
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 < 0 || isNaN(data23)){
 const err67 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err67];
@@ -3403,9 +5260,9 @@ errors++;
 }
 }
 }
-if(data14.droppedFrames !== undefined){
-let data23 = data14.droppedFrames;
-if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
+if(data15.droppedFrames !== undefined){
+let data24 = data15.droppedFrames;
+if(!(((typeof data24 == "number") && (!(data24 % 1) && !isNaN(data24))) && (isFinite(data24)))){
 const err68 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err68];
@@ -3415,8 +5272,8 @@ vErrors.push(err68);
 }
 errors++;
 }
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 < 0 || isNaN(data23)){
+if((typeof data24 == "number") && (isFinite(data24))){
+if(data24 < 0 || isNaN(data24)){
 const err69 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err69];
@@ -3428,10 +5285,10 @@ errors++;
 }
 }
 }
-if(data14.refreshHz !== undefined){
-let data24 = data14.refreshHz;
-if((!((typeof data24 == "number") && (isFinite(data24)))) && (data24 !== null)){
-const err70 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema37.properties.refreshHz.type},message:"must be number,null"};
+if(data15.refreshHz !== undefined){
+let data25 = data15.refreshHz;
+if((!((typeof data25 == "number") && (isFinite(data25)))) && (data25 !== null)){
+const err70 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema57.properties.refreshHz.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -3440,8 +5297,8 @@ vErrors.push(err70);
 }
 errors++;
 }
-if((typeof data24 == "number") && (isFinite(data24))){
-if(data24 < 0 || isNaN(data24)){
+if((typeof data25 == "number") && (isFinite(data25))){
+if(data25 < 0 || isNaN(data25)){
 const err71 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err71];
@@ -3453,8 +5310,8 @@ errors++;
 }
 }
 }
-if(data14.timingOk !== undefined){
-if(typeof data14.timingOk !== "boolean"){
+if(data15.timingOk !== undefined){
+if(typeof data15.timingOk !== "boolean"){
 const err72 = {instancePath:instancePath+"/shows/" + i0+"/timingOk",schemaPath:"#/$defs/show/properties/timingOk/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err72];
@@ -3465,8 +5322,8 @@ vErrors.push(err72);
 errors++;
 }
 }
-if(data14.interrupted !== undefined){
-if(typeof data14.interrupted !== "boolean"){
+if(data15.interrupted !== undefined){
+if(typeof data15.interrupted !== "boolean"){
 const err73 = {instancePath:instancePath+"/shows/" + i0+"/interrupted",schemaPath:"#/$defs/show/properties/interrupted/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err73];
@@ -3502,9 +5359,9 @@ errors++;
 }
 }
 if(data.responseTimeMs !== undefined){
-let data27 = data.responseTimeMs;
-if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 > 86400000 || isNaN(data27)){
+let data28 = data.responseTimeMs;
+if((typeof data28 == "number") && (isFinite(data28))){
+if(data28 > 86400000 || isNaN(data28)){
 const err76 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/maximum",keyword:"maximum",params:{comparison: "<=", limit: 86400000},message:"must be <= 86400000"};
 if(vErrors === null){
 vErrors = [err76];
@@ -3514,7 +5371,7 @@ vErrors.push(err76);
 }
 errors++;
 }
-if(data27 < 0 || isNaN(data27)){
+if(data28 < 0 || isNaN(data28)){
 const err77 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err77];
@@ -3537,9 +5394,9 @@ errors++;
 }
 }
 if(data.labelOrder !== undefined){
-let data28 = data.labelOrder;
-if(Array.isArray(data28)){
-if(data28.length > 100){
+let data29 = data.labelOrder;
+if(Array.isArray(data29)){
+if(data29.length > 100){
 const err79 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err79];
@@ -3549,11 +5406,11 @@ vErrors.push(err79);
 }
 errors++;
 }
-const len1 = data28.length;
+const len1 = data29.length;
 for(let i1=0; i1<len1; i1++){
-let data29 = data28[i1];
-if(typeof data29 === "string"){
-if(func2(data29) > 64){
+let data30 = data29[i1];
+if(typeof data30 === "string"){
+if(func2(data30) > 64){
 const err80 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err80];
@@ -3588,9 +5445,9 @@ errors++;
 }
 }
 if(data.savedAt !== undefined){
-let data30 = data.savedAt;
-if(typeof data30 === "string"){
-if(func2(data30) > 64){
+let data31 = data.savedAt;
+if(typeof data31 === "string"){
+if(func2(data31) > 64){
 const err83 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err83];
@@ -3600,7 +5457,7 @@ vErrors.push(err83);
 }
 errors++;
 }
-if(!(formats0.validate(data30))){
+if(!(formats0.validate(data31))){
 const err84 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err84];
@@ -3633,17 +5490,17 @@ vErrors.push(err86);
 }
 errors++;
 }
-validate23.errors = vErrors;
+validate30.errors = vErrors;
 return errors === 0;
 }
-validate23.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+validate30.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
 
-function validate21(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+function validate26(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
 /*# sourceURL="https://emoface.dev/schemas/results.schema.json" */;
 let vErrors = null;
 let errors = 0;
-const evaluated0 = validate21.evaluated;
+const evaluated0 = validate26.evaluated;
 if(evaluated0.dynamicProps){
 evaluated0.props = undefined;
 }
@@ -3851,7 +5708,7 @@ errors++;
 if(data4.age !== undefined){
 let data6 = data4.age;
 if((!(((typeof data6 == "number") && (!(data6 % 1) && !isNaN(data6))) && (isFinite(data6)))) && (data6 !== null)){
-const err17 = {instancePath:instancePath+"/participant/age",schemaPath:"#/properties/participant/properties/age/type",keyword:"type",params:{type: schema35.properties.participant.properties.age.type},message:"must be integer,null"};
+const err17 = {instancePath:instancePath+"/participant/age",schemaPath:"#/properties/participant/properties/age/type",keyword:"type",params:{type: schema45.properties.participant.properties.age.type},message:"must be integer,null"};
 if(vErrors === null){
 vErrors = [err17];
 }
@@ -3886,7 +5743,7 @@ errors++;
 if(data4.gender !== undefined){
 let data7 = data4.gender;
 if((typeof data7 !== "string") && (data7 !== null)){
-const err20 = {instancePath:instancePath+"/participant/gender",schemaPath:"#/properties/participant/properties/gender/type",keyword:"type",params:{type: schema35.properties.participant.properties.gender.type},message:"must be string,null"};
+const err20 = {instancePath:instancePath+"/participant/gender",schemaPath:"#/properties/participant/properties/gender/type",keyword:"type",params:{type: schema45.properties.participant.properties.gender.type},message:"must be string,null"};
 if(vErrors === null){
 vErrors = [err20];
 }
@@ -3911,7 +5768,7 @@ errors++;
 if(data4.culture !== undefined){
 let data8 = data4.culture;
 if((typeof data8 !== "string") && (data8 !== null)){
-const err22 = {instancePath:instancePath+"/participant/culture",schemaPath:"#/properties/participant/properties/culture/type",keyword:"type",params:{type: schema35.properties.participant.properties.culture.type},message:"must be string,null"};
+const err22 = {instancePath:instancePath+"/participant/culture",schemaPath:"#/properties/participant/properties/culture/type",keyword:"type",params:{type: schema45.properties.participant.properties.culture.type},message:"must be string,null"};
 if(vErrors === null){
 vErrors = [err22];
 }
@@ -4059,7 +5916,7 @@ vErrors.push(err34);
 errors++;
 }
 for(const key3 in data11){
-if(!(func1.call(schema35.properties.session.properties, key3))){
+if(!(func1.call(schema45.properties.session.properties, key3))){
 const err35 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key3},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err35];
@@ -4387,11 +6244,11 @@ vErrors.push(err61);
 errors++;
 }
 }
-if(data11.startedAt !== undefined){
-let data23 = data11.startedAt;
-if(typeof data23 === "string"){
-if(func2(data23) > 64){
-const err62 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data11.headSamples !== undefined){
+let data23 = data11.headSamples;
+if(data23 && typeof data23 == "object" && !Array.isArray(data23)){
+if(Object.keys(data23).length > 50){
+const err62 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/maxProperties",keyword:"maxProperties",params:{limit: 50},message:"must NOT have more than 50 properties"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -4400,8 +6257,11 @@ vErrors.push(err62);
 }
 errors++;
 }
-if(!(formats0.validate(data23))){
-const err63 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+for(const key5 in data23){
+const _errs52 = errors;
+if(typeof key5 === "string"){
+if(func2(key5) > 64){
+const err63 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key5};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -4410,9 +6270,8 @@ vErrors.push(err63);
 }
 errors++;
 }
-}
-else {
-const err64 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(!pattern5.test(key5)){
+const err64 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[a-z0-9][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z0-9][a-z0-9_-]*$"+"\"",propertyName:key5};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -4422,10 +6281,9 @@ vErrors.push(err64);
 errors++;
 }
 }
-if(data11.completedAt !== undefined){
-let data24 = data11.completedAt;
-if((typeof data24 !== "string") && (data24 !== null)){
-const err65 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/type",keyword:"type",params:{type: schema35.properties.session.properties.completedAt.type},message:"must be string,null"};
+var valid11 = _errs52 === errors;
+if(!valid11){
+const err65 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/propertyNames",keyword:"propertyNames",params:{propertyName: key5},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -4434,9 +6292,12 @@ vErrors.push(err65);
 }
 errors++;
 }
-if(typeof data24 === "string"){
-if(func2(data24) > 64){
-const err66 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+}
+for(const key6 in data23){
+let data24 = data23[key6];
+if(data24 && typeof data24 == "object" && !Array.isArray(data24)){
+if(data24.heads === undefined){
+const err66 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/required",keyword:"required",params:{missingProperty: "heads"},message:"must have required property '"+"heads"+"'"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -4445,8 +6306,8 @@ vErrors.push(err66);
 }
 errors++;
 }
-if(!(formats0.validate(data24))){
-const err67 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
+if(data24.squareRow === undefined){
+const err67 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/required",keyword:"required",params:{missingProperty: "squareRow"},message:"must have required property '"+"squareRow"+"'"};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -4455,13 +6316,9 @@ vErrors.push(err67);
 }
 errors++;
 }
-}
-}
-if(data11.userAgent !== undefined){
-let data25 = data11.userAgent;
-if(typeof data25 === "string"){
-if(func2(data25) > 1000){
-const err68 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+for(const key7 in data24){
+if(!((key7 === "heads") || (key7 === "squareRow"))){
+const err68 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -4471,8 +6328,11 @@ vErrors.push(err68);
 errors++;
 }
 }
-else {
-const err69 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data24.heads !== undefined){
+let data25 = data24.heads;
+if(Array.isArray(data25)){
+if(data25.length > 200){
+const err69 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/heads/maxItems",keyword:"maxItems",params:{limit: 200},message:"must NOT have more than 200 items"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -4481,12 +6341,8 @@ vErrors.push(err69);
 }
 errors++;
 }
-}
-if(data11.viewport !== undefined){
-let data26 = data11.viewport;
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.width === undefined){
-const err70 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "width"},message:"must have required property '"+"width"+"'"};
+if(data25.length < 1){
+const err70 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/heads/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -4495,8 +6351,16 @@ vErrors.push(err70);
 }
 errors++;
 }
-if(data26.height === undefined){
-const err71 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "height"},message:"must have required property '"+"height"+"'"};
+const len3 = data25.length;
+for(let i3=0; i3<len3; i3++){
+if(!(validate28(data25[i3], {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads/" + i3,parentData:data25,parentDataProperty:i3,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate28.errors : vErrors.concat(validate28.errors);
+errors = vErrors.length;
+}
+}
+}
+else {
+const err71 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/heads",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/heads/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -4505,9 +6369,11 @@ vErrors.push(err71);
 }
 errors++;
 }
-for(const key5 in data26){
-if(!((key5 === "width") || (key5 === "height"))){
-const err72 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key5},message:"must NOT have additional properties"};
+}
+if(data24.squareRow !== undefined){
+let data27 = data24.squareRow;
+if(!(((typeof data27 == "number") && (!(data27 % 1) && !isNaN(data27))) && (isFinite(data27)))){
+const err72 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/squareRow",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/squareRow/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -4516,12 +6382,9 @@ vErrors.push(err72);
 }
 errors++;
 }
-}
-if(data26.width !== undefined){
-let data27 = data26.width;
 if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 < 0 || isNaN(data27)){
-const err73 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(data27 > 399 || isNaN(data27)){
+const err73 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/squareRow",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/squareRow/maximum",keyword:"maximum",params:{comparison: "<=", limit: 399},message:"must be <= 399"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -4530,9 +6393,8 @@ vErrors.push(err73);
 }
 errors++;
 }
-}
-else {
-const err74 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data27 < 0 || isNaN(data27)){
+const err74 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1")+"/squareRow",schemaPath:"#/properties/session/properties/headSamples/additionalProperties/properties/squareRow/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -4542,11 +6404,10 @@ vErrors.push(err74);
 errors++;
 }
 }
-if(data26.height !== undefined){
-let data28 = data26.height;
-if((typeof data28 == "number") && (isFinite(data28))){
-if(data28 < 0 || isNaN(data28)){
-const err75 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+}
+else {
+const err75 = {instancePath:instancePath+"/session/headSamples/" + key6.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/session/properties/headSamples/additionalProperties/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -4556,8 +6417,9 @@ vErrors.push(err75);
 errors++;
 }
 }
+}
 else {
-const err76 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err76 = {instancePath:instancePath+"/session/headSamples",schemaPath:"#/properties/session/properties/headSamples/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err76];
 }
@@ -4567,9 +6429,11 @@ vErrors.push(err76);
 errors++;
 }
 }
-}
-else {
-const err77 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data11.startedAt !== undefined){
+let data28 = data11.startedAt;
+if(typeof data28 === "string"){
+if(func2(data28) > 64){
+const err77 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err77];
 }
@@ -4578,12 +6442,8 @@ vErrors.push(err77);
 }
 errors++;
 }
-}
-if(data11.devicePixelRatio !== undefined){
-let data29 = data11.devicePixelRatio;
-if((typeof data29 == "number") && (isFinite(data29))){
-if(data29 <= 0 || isNaN(data29)){
-const err78 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(!(formats0.validate(data28))){
+const err78 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err78];
 }
@@ -4594,7 +6454,7 @@ errors++;
 }
 }
 else {
-const err79 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/type",keyword:"type",params:{type: "number"},message:"must be number"};
+const err79 = {instancePath:instancePath+"/session/startedAt",schemaPath:"#/properties/session/properties/startedAt/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -4604,11 +6464,10 @@ vErrors.push(err79);
 errors++;
 }
 }
-if(data11.webglRenderer !== undefined){
-let data30 = data11.webglRenderer;
-if(typeof data30 === "string"){
-if(func2(data30) > 500){
-const err80 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/maxLength",keyword:"maxLength",params:{limit: 500},message:"must NOT have more than 500 characters"};
+if(data11.completedAt !== undefined){
+let data29 = data11.completedAt;
+if((typeof data29 !== "string") && (data29 !== null)){
+const err80 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/type",keyword:"type",params:{type: schema45.properties.session.properties.completedAt.type},message:"must be string,null"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -4617,9 +6476,9 @@ vErrors.push(err80);
 }
 errors++;
 }
-}
-else {
-const err81 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(typeof data29 === "string"){
+if(func2(data29) > 64){
+const err81 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -4628,10 +6487,8 @@ vErrors.push(err81);
 }
 errors++;
 }
-}
-}
-else {
-const err82 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(!(formats0.validate(data29))){
+const err82 = {instancePath:instancePath+"/session/completedAt",schemaPath:"#/properties/session/properties/completedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -4641,11 +6498,12 @@ vErrors.push(err82);
 errors++;
 }
 }
-if(data.trials !== undefined){
-let data31 = data.trials;
-if(Array.isArray(data31)){
-if(data31.length > 10000){
-const err83 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/maxItems",keyword:"maxItems",params:{limit: 10000},message:"must NOT have more than 10000 items"};
+}
+if(data11.userAgent !== undefined){
+let data30 = data11.userAgent;
+if(typeof data30 === "string"){
+if(func2(data30) > 1000){
+const err83 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -4654,16 +6512,9 @@ vErrors.push(err83);
 }
 errors++;
 }
-const len3 = data31.length;
-for(let i3=0; i3<len3; i3++){
-if(!(validate23(data31[i3], {instancePath:instancePath+"/trials/" + i3,parentData:data31,parentDataProperty:i3,rootData,dynamicAnchors}))){
-vErrors = vErrors === null ? validate23.errors : vErrors.concat(validate23.errors);
-errors = vErrors.length;
-}
-}
 }
 else {
-const err84 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err84 = {instancePath:instancePath+"/session/userAgent",schemaPath:"#/properties/session/properties/userAgent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -4673,9 +6524,11 @@ vErrors.push(err84);
 errors++;
 }
 }
-}
-else {
-const err85 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data11.viewport !== undefined){
+let data31 = data11.viewport;
+if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
+if(data31.width === undefined){
+const err85 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "width"},message:"must have required property '"+"width"+"'"};
 if(vErrors === null){
 vErrors = [err85];
 }
@@ -4684,17 +6537,206 @@ vErrors.push(err85);
 }
 errors++;
 }
-validate21.errors = vErrors;
+if(data31.height === undefined){
+const err86 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/required",keyword:"required",params:{missingProperty: "height"},message:"must have required property '"+"height"+"'"};
+if(vErrors === null){
+vErrors = [err86];
+}
+else {
+vErrors.push(err86);
+}
+errors++;
+}
+for(const key8 in data31){
+if(!((key8 === "width") || (key8 === "height"))){
+const err87 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+if(vErrors === null){
+vErrors = [err87];
+}
+else {
+vErrors.push(err87);
+}
+errors++;
+}
+}
+if(data31.width !== undefined){
+let data32 = data31.width;
+if((typeof data32 == "number") && (isFinite(data32))){
+if(data32 < 0 || isNaN(data32)){
+const err88 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err88];
+}
+else {
+vErrors.push(err88);
+}
+errors++;
+}
+}
+else {
+const err89 = {instancePath:instancePath+"/session/viewport/width",schemaPath:"#/properties/session/properties/viewport/properties/width/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err89];
+}
+else {
+vErrors.push(err89);
+}
+errors++;
+}
+}
+if(data31.height !== undefined){
+let data33 = data31.height;
+if((typeof data33 == "number") && (isFinite(data33))){
+if(data33 < 0 || isNaN(data33)){
+const err90 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if(vErrors === null){
+vErrors = [err90];
+}
+else {
+vErrors.push(err90);
+}
+errors++;
+}
+}
+else {
+const err91 = {instancePath:instancePath+"/session/viewport/height",schemaPath:"#/properties/session/properties/viewport/properties/height/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err91];
+}
+else {
+vErrors.push(err91);
+}
+errors++;
+}
+}
+}
+else {
+const err92 = {instancePath:instancePath+"/session/viewport",schemaPath:"#/properties/session/properties/viewport/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err92];
+}
+else {
+vErrors.push(err92);
+}
+errors++;
+}
+}
+if(data11.devicePixelRatio !== undefined){
+let data34 = data11.devicePixelRatio;
+if((typeof data34 == "number") && (isFinite(data34))){
+if(data34 <= 0 || isNaN(data34)){
+const err93 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+if(vErrors === null){
+vErrors = [err93];
+}
+else {
+vErrors.push(err93);
+}
+errors++;
+}
+}
+else {
+const err94 = {instancePath:instancePath+"/session/devicePixelRatio",schemaPath:"#/properties/session/properties/devicePixelRatio/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(vErrors === null){
+vErrors = [err94];
+}
+else {
+vErrors.push(err94);
+}
+errors++;
+}
+}
+if(data11.webglRenderer !== undefined){
+let data35 = data11.webglRenderer;
+if(typeof data35 === "string"){
+if(func2(data35) > 500){
+const err95 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/maxLength",keyword:"maxLength",params:{limit: 500},message:"must NOT have more than 500 characters"};
+if(vErrors === null){
+vErrors = [err95];
+}
+else {
+vErrors.push(err95);
+}
+errors++;
+}
+}
+else {
+const err96 = {instancePath:instancePath+"/session/webglRenderer",schemaPath:"#/properties/session/properties/webglRenderer/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(vErrors === null){
+vErrors = [err96];
+}
+else {
+vErrors.push(err96);
+}
+errors++;
+}
+}
+}
+else {
+const err97 = {instancePath:instancePath+"/session",schemaPath:"#/properties/session/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err97];
+}
+else {
+vErrors.push(err97);
+}
+errors++;
+}
+}
+if(data.trials !== undefined){
+let data36 = data.trials;
+if(Array.isArray(data36)){
+if(data36.length > 10000){
+const err98 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/maxItems",keyword:"maxItems",params:{limit: 10000},message:"must NOT have more than 10000 items"};
+if(vErrors === null){
+vErrors = [err98];
+}
+else {
+vErrors.push(err98);
+}
+errors++;
+}
+const len4 = data36.length;
+for(let i4=0; i4<len4; i4++){
+if(!(validate30(data36[i4], {instancePath:instancePath+"/trials/" + i4,parentData:data36,parentDataProperty:i4,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate30.errors : vErrors.concat(validate30.errors);
+errors = vErrors.length;
+}
+}
+}
+else {
+const err99 = {instancePath:instancePath+"/trials",schemaPath:"#/properties/trials/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err99];
+}
+else {
+vErrors.push(err99);
+}
+errors++;
+}
+}
+}
+else {
+const err100 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err100];
+}
+else {
+vErrors.push(err100);
+}
+errors++;
+}
+validate26.errors = vErrors;
 return errors === 0;
 }
-validate21.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+validate26.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
-export const validateTrial = validate25;
+export const validateTrial = validate34;
 
-function validate25(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+function validate34(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
 let vErrors = null;
 let errors = 0;
-const evaluated0 = validate25.evaluated;
+const evaluated0 = validate34.evaluated;
 if(evaluated0.dynamicProps){
 evaluated0.props = undefined;
 }
@@ -4803,7 +6845,7 @@ vErrors.push(err9);
 errors++;
 }
 for(const key0 in data){
-if(!(func1.call(schema36.properties, key0))){
+if(!(func1.call(schema51.properties, key0))){
 const err10 = {instancePath,schemaPath:"#/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key0},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err10];
@@ -5004,7 +7046,7 @@ errors++;
 if(data3.view !== undefined){
 let data6 = data3.view;
 if(!((data6 === "frontal") || (data6 === "lateral"))){
-const err27 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema36.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
+const err27 = {instancePath:instancePath+"/condition/view",schemaPath:"#/properties/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema51.properties.condition.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err27];
 }
@@ -5061,10 +7103,16 @@ vErrors.push(err31);
 errors++;
 }
 }
+if(data.identity !== undefined){
+if(!(validate31(data.identity, {instancePath:instancePath+"/identity",parentData:data,parentDataProperty:"identity",rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate31.errors : vErrors.concat(validate31.errors);
+errors = vErrors.length;
+}
+}
 if(data.expression !== undefined){
-let data8 = data.expression;
-if(typeof data8 === "string"){
-if(func2(data8) > 64){
+let data9 = data.expression;
+if(typeof data9 === "string"){
+if(func2(data9) > 64){
 const err32 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err32];
@@ -5074,7 +7122,7 @@ vErrors.push(err32);
 }
 errors++;
 }
-if(!pattern7.test(data8)){
+if(!pattern13.test(data9)){
 const err33 = {instancePath:instancePath+"/expression",schemaPath:"#/properties/expression/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err33];
@@ -5097,9 +7145,9 @@ errors++;
 }
 }
 if(data.ratings !== undefined){
-let data9 = data.ratings;
-if(data9 && typeof data9 == "object" && !Array.isArray(data9)){
-if(Object.keys(data9).length > 100){
+let data10 = data.ratings;
+if(data10 && typeof data10 == "object" && !Array.isArray(data10)){
+if(Object.keys(data10).length > 100){
 const err35 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err35];
@@ -5109,7 +7157,7 @@ vErrors.push(err35);
 }
 errors++;
 }
-if(Object.keys(data9).length < 1){
+if(Object.keys(data10).length < 1){
 const err36 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/minProperties",keyword:"minProperties",params:{limit: 1},message:"must NOT have fewer than 1 properties"};
 if(vErrors === null){
 vErrors = [err36];
@@ -5119,8 +7167,8 @@ vErrors.push(err36);
 }
 errors++;
 }
-for(const key2 in data9){
-const _errs22 = errors;
+for(const key2 in data10){
+const _errs23 = errors;
 if(typeof key2 === "string"){
 if(func2(key2) > 64){
 const err37 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters",propertyName:key2};
@@ -5133,7 +7181,7 @@ vErrors.push(err37);
 errors++;
 }
 }
-var valid2 = _errs22 === errors;
+var valid2 = _errs23 === errors;
 if(!valid2){
 const err38 = {instancePath:instancePath+"/ratings",schemaPath:"#/properties/ratings/propertyNames",keyword:"propertyNames",params:{propertyName: key2},message:"property name must be valid"};
 if(vErrors === null){
@@ -5145,9 +7193,9 @@ vErrors.push(err38);
 errors++;
 }
 }
-for(const key3 in data9){
-let data10 = data9[key3];
-if(!(((typeof data10 == "number") && (!(data10 % 1) && !isNaN(data10))) && (isFinite(data10)))){
+for(const key3 in data10){
+let data11 = data10[key3];
+if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
 const err39 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err39];
@@ -5157,8 +7205,8 @@ vErrors.push(err39);
 }
 errors++;
 }
-if((typeof data10 == "number") && (isFinite(data10))){
-if(data10 > 11 || isNaN(data10)){
+if((typeof data11 == "number") && (isFinite(data11))){
+if(data11 > 11 || isNaN(data11)){
 const err40 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err40];
@@ -5168,7 +7216,7 @@ vErrors.push(err40);
 }
 errors++;
 }
-if(data10 < 1 || isNaN(data10)){
+if(data11 < 1 || isNaN(data11)){
 const err41 = {instancePath:instancePath+"/ratings/" + key3.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/ratings/additionalProperties/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err41];
@@ -5193,8 +7241,8 @@ errors++;
 }
 }
 if(data.naturalness !== undefined){
-let data11 = data.naturalness;
-if(!(((typeof data11 == "number") && (!(data11 % 1) && !isNaN(data11))) && (isFinite(data11)))){
+let data12 = data.naturalness;
+if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
 const err43 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err43];
@@ -5204,8 +7252,8 @@ vErrors.push(err43);
 }
 errors++;
 }
-if((typeof data11 == "number") && (isFinite(data11))){
-if(data11 > 11 || isNaN(data11)){
+if((typeof data12 == "number") && (isFinite(data12))){
+if(data12 > 11 || isNaN(data12)){
 const err44 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err44];
@@ -5215,7 +7263,7 @@ vErrors.push(err44);
 }
 errors++;
 }
-if(data11 < 1 || isNaN(data11)){
+if(data12 < 1 || isNaN(data12)){
 const err45 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err45];
@@ -5228,8 +7276,8 @@ errors++;
 }
 }
 if(data.nrShows !== undefined){
-let data12 = data.nrShows;
-if(!(((typeof data12 == "number") && (!(data12 % 1) && !isNaN(data12))) && (isFinite(data12)))){
+let data13 = data.nrShows;
+if(!(((typeof data13 == "number") && (!(data13 % 1) && !isNaN(data13))) && (isFinite(data13)))){
 const err46 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err46];
@@ -5239,8 +7287,8 @@ vErrors.push(err46);
 }
 errors++;
 }
-if((typeof data12 == "number") && (isFinite(data12))){
-if(data12 > 1000 || isNaN(data12)){
+if((typeof data13 == "number") && (isFinite(data13))){
+if(data13 > 1000 || isNaN(data13)){
 const err47 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/maximum",keyword:"maximum",params:{comparison: "<=", limit: 1000},message:"must be <= 1000"};
 if(vErrors === null){
 vErrors = [err47];
@@ -5250,7 +7298,7 @@ vErrors.push(err47);
 }
 errors++;
 }
-if(data12 < 1 || isNaN(data12)){
+if(data13 < 1 || isNaN(data13)){
 const err48 = {instancePath:instancePath+"/nrShows",schemaPath:"#/properties/nrShows/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err48];
@@ -5263,9 +7311,9 @@ errors++;
 }
 }
 if(data.shows !== undefined){
-let data13 = data.shows;
-if(Array.isArray(data13)){
-if(data13.length > 1000){
+let data14 = data.shows;
+if(Array.isArray(data14)){
+if(data14.length > 1000){
 const err49 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/maxItems",keyword:"maxItems",params:{limit: 1000},message:"must NOT have more than 1000 items"};
 if(vErrors === null){
 vErrors = [err49];
@@ -5275,7 +7323,7 @@ vErrors.push(err49);
 }
 errors++;
 }
-if(data13.length < 1){
+if(data14.length < 1){
 const err50 = {instancePath:instancePath+"/shows",schemaPath:"#/properties/shows/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err50];
@@ -5285,11 +7333,11 @@ vErrors.push(err50);
 }
 errors++;
 }
-const len0 = data13.length;
+const len0 = data14.length;
 for(let i0=0; i0<len0; i0++){
-let data14 = data13[i0];
-if(data14 && typeof data14 == "object" && !Array.isArray(data14)){
-if(data14.startedAt === undefined){
+let data15 = data14[i0];
+if(data15 && typeof data15 == "object" && !Array.isArray(data15)){
+if(data15.startedAt === undefined){
 const err51 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/required",keyword:"required",params:{missingProperty: "startedAt"},message:"must have required property '"+"startedAt"+"'"};
 if(vErrors === null){
 vErrors = [err51];
@@ -5299,8 +7347,8 @@ vErrors.push(err51);
 }
 errors++;
 }
-for(const key4 in data14){
-if(!(func1.call(schema37.properties, key4))){
+for(const key4 in data15){
+if(!(func1.call(schema57.properties, key4))){
 const err52 = {instancePath:instancePath+"/shows/" + i0,schemaPath:"#/$defs/show/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key4},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err52];
@@ -5311,10 +7359,10 @@ vErrors.push(err52);
 errors++;
 }
 }
-if(data14.startedAt !== undefined){
-let data15 = data14.startedAt;
-if(typeof data15 === "string"){
-if(func2(data15) > 64){
+if(data15.startedAt !== undefined){
+let data16 = data15.startedAt;
+if(typeof data16 === "string"){
+if(func2(data16) > 64){
 const err53 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err53];
@@ -5324,7 +7372,7 @@ vErrors.push(err53);
 }
 errors++;
 }
-if(!(formats0.validate(data15))){
+if(!(formats0.validate(data16))){
 const err54 = {instancePath:instancePath+"/shows/" + i0+"/startedAt",schemaPath:"#/$defs/show/properties/startedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err54];
@@ -5346,9 +7394,9 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data14.startMs !== undefined){
-let data16 = data14.startMs;
-if(!((typeof data16 == "number") && (isFinite(data16)))){
+if(data15.startMs !== undefined){
+let data17 = data15.startMs;
+if(!((typeof data17 == "number") && (isFinite(data17)))){
 const err56 = {instancePath:instancePath+"/shows/" + i0+"/startMs",schemaPath:"#/$defs/show/properties/startMs/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err56];
@@ -5359,10 +7407,10 @@ vErrors.push(err56);
 errors++;
 }
 }
-if(data14.trigger !== undefined){
-let data17 = data14.trigger;
-if(!((data17 === "auto") || (data17 === "replay"))){
-const err57 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema37.properties.trigger.enum},message:"must be equal to one of the allowed values"};
+if(data15.trigger !== undefined){
+let data18 = data15.trigger;
+if(!((data18 === "auto") || (data18 === "replay"))){
+const err57 = {instancePath:instancePath+"/shows/" + i0+"/trigger",schemaPath:"#/$defs/show/properties/trigger/enum",keyword:"enum",params:{allowedValues: schema57.properties.trigger.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -5372,10 +7420,10 @@ vErrors.push(err57);
 errors++;
 }
 }
-if(data14.onsetMs !== undefined){
-let data18 = data14.onsetMs;
-if((!((typeof data18 == "number") && (isFinite(data18)))) && (data18 !== null)){
-const err58 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema37.properties.onsetMs.type},message:"must be number,null"};
+if(data15.onsetMs !== undefined){
+let data19 = data15.onsetMs;
+if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
+const err58 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/type",keyword:"type",params:{type: schema57.properties.onsetMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -5384,8 +7432,8 @@ vErrors.push(err58);
 }
 errors++;
 }
-if((typeof data18 == "number") && (isFinite(data18))){
-if(data18 < 0 || isNaN(data18)){
+if((typeof data19 == "number") && (isFinite(data19))){
+if(data19 < 0 || isNaN(data19)){
 const err59 = {instancePath:instancePath+"/shows/" + i0+"/onsetMs",schemaPath:"#/$defs/show/properties/onsetMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err59];
@@ -5397,10 +7445,10 @@ errors++;
 }
 }
 }
-if(data14.holdMs !== undefined){
-let data19 = data14.holdMs;
-if((!((typeof data19 == "number") && (isFinite(data19)))) && (data19 !== null)){
-const err60 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema37.properties.holdMs.type},message:"must be number,null"};
+if(data15.holdMs !== undefined){
+let data20 = data15.holdMs;
+if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
+const err60 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/type",keyword:"type",params:{type: schema57.properties.holdMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -5409,8 +7457,8 @@ vErrors.push(err60);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 0 || isNaN(data19)){
+if((typeof data20 == "number") && (isFinite(data20))){
+if(data20 < 0 || isNaN(data20)){
 const err61 = {instancePath:instancePath+"/shows/" + i0+"/holdMs",schemaPath:"#/$defs/show/properties/holdMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err61];
@@ -5422,10 +7470,10 @@ errors++;
 }
 }
 }
-if(data14.decayMs !== undefined){
-let data20 = data14.decayMs;
-if((!((typeof data20 == "number") && (isFinite(data20)))) && (data20 !== null)){
-const err62 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema37.properties.decayMs.type},message:"must be number,null"};
+if(data15.decayMs !== undefined){
+let data21 = data15.decayMs;
+if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
+const err62 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/type",keyword:"type",params:{type: schema57.properties.decayMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -5434,8 +7482,8 @@ vErrors.push(err62);
 }
 errors++;
 }
-if((typeof data20 == "number") && (isFinite(data20))){
-if(data20 < 0 || isNaN(data20)){
+if((typeof data21 == "number") && (isFinite(data21))){
+if(data21 < 0 || isNaN(data21)){
 const err63 = {instancePath:instancePath+"/shows/" + i0+"/decayMs",schemaPath:"#/$defs/show/properties/decayMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err63];
@@ -5447,10 +7495,10 @@ errors++;
 }
 }
 }
-if(data14.totalMs !== undefined){
-let data21 = data14.totalMs;
-if((!((typeof data21 == "number") && (isFinite(data21)))) && (data21 !== null)){
-const err64 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema37.properties.totalMs.type},message:"must be number,null"};
+if(data15.totalMs !== undefined){
+let data22 = data15.totalMs;
+if((!((typeof data22 == "number") && (isFinite(data22)))) && (data22 !== null)){
+const err64 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/type",keyword:"type",params:{type: schema57.properties.totalMs.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -5459,8 +7507,8 @@ vErrors.push(err64);
 }
 errors++;
 }
-if((typeof data21 == "number") && (isFinite(data21))){
-if(data21 < 0 || isNaN(data21)){
+if((typeof data22 == "number") && (isFinite(data22))){
+if(data22 < 0 || isNaN(data22)){
 const err65 = {instancePath:instancePath+"/shows/" + i0+"/totalMs",schemaPath:"#/$defs/show/properties/totalMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err65];
@@ -5472,9 +7520,9 @@ errors++;
 }
 }
 }
-if(data14.frames !== undefined){
-let data22 = data14.frames;
-if(!(((typeof data22 == "number") && (!(data22 % 1) && !isNaN(data22))) && (isFinite(data22)))){
+if(data15.frames !== undefined){
+let data23 = data15.frames;
+if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
 const err66 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err66];
@@ -5484,8 +7532,8 @@ vErrors.push(err66);
 }
 errors++;
 }
-if((typeof data22 == "number") && (isFinite(data22))){
-if(data22 < 0 || isNaN(data22)){
+if((typeof data23 == "number") && (isFinite(data23))){
+if(data23 < 0 || isNaN(data23)){
 const err67 = {instancePath:instancePath+"/shows/" + i0+"/frames",schemaPath:"#/$defs/show/properties/frames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err67];
@@ -5497,9 +7545,9 @@ errors++;
 }
 }
 }
-if(data14.droppedFrames !== undefined){
-let data23 = data14.droppedFrames;
-if(!(((typeof data23 == "number") && (!(data23 % 1) && !isNaN(data23))) && (isFinite(data23)))){
+if(data15.droppedFrames !== undefined){
+let data24 = data15.droppedFrames;
+if(!(((typeof data24 == "number") && (!(data24 % 1) && !isNaN(data24))) && (isFinite(data24)))){
 const err68 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err68];
@@ -5509,8 +7557,8 @@ vErrors.push(err68);
 }
 errors++;
 }
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 < 0 || isNaN(data23)){
+if((typeof data24 == "number") && (isFinite(data24))){
+if(data24 < 0 || isNaN(data24)){
 const err69 = {instancePath:instancePath+"/shows/" + i0+"/droppedFrames",schemaPath:"#/$defs/show/properties/droppedFrames/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err69];
@@ -5522,10 +7570,10 @@ errors++;
 }
 }
 }
-if(data14.refreshHz !== undefined){
-let data24 = data14.refreshHz;
-if((!((typeof data24 == "number") && (isFinite(data24)))) && (data24 !== null)){
-const err70 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema37.properties.refreshHz.type},message:"must be number,null"};
+if(data15.refreshHz !== undefined){
+let data25 = data15.refreshHz;
+if((!((typeof data25 == "number") && (isFinite(data25)))) && (data25 !== null)){
+const err70 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/type",keyword:"type",params:{type: schema57.properties.refreshHz.type},message:"must be number,null"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -5534,8 +7582,8 @@ vErrors.push(err70);
 }
 errors++;
 }
-if((typeof data24 == "number") && (isFinite(data24))){
-if(data24 < 0 || isNaN(data24)){
+if((typeof data25 == "number") && (isFinite(data25))){
+if(data25 < 0 || isNaN(data25)){
 const err71 = {instancePath:instancePath+"/shows/" + i0+"/refreshHz",schemaPath:"#/$defs/show/properties/refreshHz/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err71];
@@ -5547,8 +7595,8 @@ errors++;
 }
 }
 }
-if(data14.timingOk !== undefined){
-if(typeof data14.timingOk !== "boolean"){
+if(data15.timingOk !== undefined){
+if(typeof data15.timingOk !== "boolean"){
 const err72 = {instancePath:instancePath+"/shows/" + i0+"/timingOk",schemaPath:"#/$defs/show/properties/timingOk/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err72];
@@ -5559,8 +7607,8 @@ vErrors.push(err72);
 errors++;
 }
 }
-if(data14.interrupted !== undefined){
-if(typeof data14.interrupted !== "boolean"){
+if(data15.interrupted !== undefined){
+if(typeof data15.interrupted !== "boolean"){
 const err73 = {instancePath:instancePath+"/shows/" + i0+"/interrupted",schemaPath:"#/$defs/show/properties/interrupted/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err73];
@@ -5596,9 +7644,9 @@ errors++;
 }
 }
 if(data.responseTimeMs !== undefined){
-let data27 = data.responseTimeMs;
-if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 > 86400000 || isNaN(data27)){
+let data28 = data.responseTimeMs;
+if((typeof data28 == "number") && (isFinite(data28))){
+if(data28 > 86400000 || isNaN(data28)){
 const err76 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/maximum",keyword:"maximum",params:{comparison: "<=", limit: 86400000},message:"must be <= 86400000"};
 if(vErrors === null){
 vErrors = [err76];
@@ -5608,7 +7656,7 @@ vErrors.push(err76);
 }
 errors++;
 }
-if(data27 < 0 || isNaN(data27)){
+if(data28 < 0 || isNaN(data28)){
 const err77 = {instancePath:instancePath+"/responseTimeMs",schemaPath:"#/properties/responseTimeMs/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err77];
@@ -5631,9 +7679,9 @@ errors++;
 }
 }
 if(data.labelOrder !== undefined){
-let data28 = data.labelOrder;
-if(Array.isArray(data28)){
-if(data28.length > 100){
+let data29 = data.labelOrder;
+if(Array.isArray(data29)){
+if(data29.length > 100){
 const err79 = {instancePath:instancePath+"/labelOrder",schemaPath:"#/properties/labelOrder/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err79];
@@ -5643,11 +7691,11 @@ vErrors.push(err79);
 }
 errors++;
 }
-const len1 = data28.length;
+const len1 = data29.length;
 for(let i1=0; i1<len1; i1++){
-let data29 = data28[i1];
-if(typeof data29 === "string"){
-if(func2(data29) > 64){
+let data30 = data29[i1];
+if(typeof data30 === "string"){
+if(func2(data30) > 64){
 const err80 = {instancePath:instancePath+"/labelOrder/" + i1,schemaPath:"#/properties/labelOrder/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err80];
@@ -5682,9 +7730,9 @@ errors++;
 }
 }
 if(data.savedAt !== undefined){
-let data30 = data.savedAt;
-if(typeof data30 === "string"){
-if(func2(data30) > 64){
+let data31 = data.savedAt;
+if(typeof data31 === "string"){
+if(func2(data31) > 64){
 const err83 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err83];
@@ -5694,7 +7742,7 @@ vErrors.push(err83);
 }
 errors++;
 }
-if(!(formats0.validate(data30))){
+if(!(formats0.validate(data31))){
 const err84 = {instancePath:instancePath+"/savedAt",schemaPath:"#/properties/savedAt/format",keyword:"format",params:{format: "date-time"},message:"must match format \""+"date-time"+"\""};
 if(vErrors === null){
 vErrors = [err84];
@@ -5727,19 +7775,19 @@ vErrors.push(err86);
 }
 errors++;
 }
-validate25.errors = vErrors;
+validate34.errors = vErrors;
 return errors === 0;
 }
-validate25.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+validate34.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
 
-export const validateExport = validate26;
-const schema40 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/results-export.schema.json","title":"emoface results export (the server's admin JSON export)","type":"object","additionalProperties":false,"required":["schemaVersion","exportedAt","results"],"properties":{"schemaVersion":{"const":"emoface-results-export/1"},"exportedAt":{"type":"string","format":"date-time"},"results":{"type":"array","items":{"$ref":"results.schema.json"}}}};
+export const validateExport = validate36;
+const schema60 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/results-export.schema.json","title":"emoface results export (the server's admin JSON export)","type":"object","additionalProperties":false,"required":["schemaVersion","exportedAt","results"],"properties":{"schemaVersion":{"const":"emoface-results-export/1"},"exportedAt":{"type":"string","format":"date-time"},"results":{"type":"array","items":{"$ref":"results.schema.json"}}}};
 
-function validate26(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
+function validate36(data, {instancePath="", parentData, parentDataProperty, rootData=data, dynamicAnchors={}}={}){
 /*# sourceURL="https://emoface.dev/schemas/results-export.schema.json" */;
 let vErrors = null;
 let errors = 0;
-const evaluated0 = validate26.evaluated;
+const evaluated0 = validate36.evaluated;
 if(evaluated0.dynamicProps){
 evaluated0.props = undefined;
 }
@@ -5831,8 +7879,8 @@ let data2 = data.results;
 if(Array.isArray(data2)){
 const len0 = data2.length;
 for(let i0=0; i0<len0; i0++){
-if(!(validate21(data2[i0], {instancePath:instancePath+"/results/" + i0,parentData:data2,parentDataProperty:i0,rootData,dynamicAnchors}))){
-vErrors = vErrors === null ? validate21.errors : vErrors.concat(validate21.errors);
+if(!(validate26(data2[i0], {instancePath:instancePath+"/results/" + i0,parentData:data2,parentDataProperty:i0,rootData,dynamicAnchors}))){
+vErrors = vErrors === null ? validate26.errors : vErrors.concat(validate26.errors);
 errors = vErrors.length;
 }
 }
@@ -5859,7 +7907,7 @@ vErrors.push(err8);
 }
 errors++;
 }
-validate26.errors = vErrors;
+validate36.errors = vErrors;
 return errors === 0;
 }
-validate26.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};
+validate36.evaluated = {"props":true,"dynamicProps":false,"dynamicItems":false};

@@ -10,6 +10,7 @@ import { ParameterType, type JsPsych, type JsPsychPlugin, type TrialType } from 
 import { defaultExpressions } from '../engine/index.js';
 import { loadHead, type HeadRig, type LightPresetName } from '../render/index.js';
 import { createStimulusPlayer, type StimulusPlayer } from '../study/player.js';
+import { headUrl as protocolHeadUrl, type HeadIdentity } from '../study/head-sample.js';
 import { DEFAULT_PROTOCOL } from '../study/protocol.js';
 import { createRatingPanel } from '../study/ratings.js';
 import { respond } from '../study/respond.js';
@@ -25,9 +26,11 @@ const info = {
   version: EMOFACE_VERSION,
   parameters: {
     /** URL of a rigged .glb head, resolved against the page. */
-    head: { type: ParameterType.STRING, default: P.heads.male },
+    head: { type: ParameterType.STRING, default: protocolHeadUrl(P, 'male') },
     /** The head's name in the data (`head`, `condition.head`). Default: the file name without `.glb`. */
     head_name: { type: ParameterType.STRING, default: null },
+    /** The catalogue head shown, `{ id, sex, age, ancestry }`, recorded as `identity` (the timeline helper sets it for sampled heads). Default null. */
+    identity: { type: ParameterType.OBJECT, default: null },
     /** Expression id (`joy`, …, `evil`). With `blend`, only its name in the data (default: the blend). */
     expression: { type: ParameterType.STRING, default: null },
     /** Blend weights by expression id, e.g. `{ joy: 0.5, angry: 0.5 }`; overrides `expression`'s field. */
@@ -82,6 +85,8 @@ const info = {
     /** The blend weights, when the stimulus was a blend (else null). */
     blend: { type: ParameterType.OBJECT },
     head: { type: ParameterType.STRING },
+    /** The catalogue head shown (`{ id, sex, age, ancestry }`); only when the head samples the catalogue. */
+    identity: { type: ParameterType.OBJECT },
     label_order: { type: ParameterType.STRING, array: true },
     practice: { type: ParameterType.BOOL },
     condition_id: { type: ParameterType.INT },
@@ -109,6 +114,8 @@ export interface EmofaceTrialData {
   readonly expression: string;
   readonly blend: Record<string, number> | null;
   readonly head: string;
+  /** Only when the head samples the catalogue. */
+  readonly identity?: HeadIdentity;
   readonly label_order: string[];
   readonly practice: boolean;
   readonly condition_id: number | null;
@@ -118,6 +125,7 @@ export interface EmofaceTrialData {
 interface Spec {
   readonly headUrl: string;
   readonly headName: string;
+  readonly identity: HeadIdentity | null;
   readonly expression: string;
   readonly blend: Record<string, number> | null;
   readonly intensity: number;
@@ -219,6 +227,7 @@ export function checkParameters(t: EmofaceTrialParameters): Spec {
   return {
     headUrl,
     headName,
+    identity: (t.identity as HeadIdentity | null | undefined) ?? null,
     expression,
     blend,
     intensity: t.intensity,
@@ -400,6 +409,7 @@ function dataOf(spec: Spec, outcome: TrialOutcome): EmofaceTrialData {
     expression: spec.expression,
     blend: spec.blend,
     head: spec.headName,
+    ...(spec.identity ? { identity: spec.identity } : {}),
     label_order: f.labelOrder,
     practice: spec.practice,
     condition_id: spec.conditionId,

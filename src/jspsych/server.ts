@@ -16,6 +16,7 @@ import {
   type TrialPlan,
   type TrialRecord,
 } from '../study/session.js';
+import type { Heads } from '../study/head-sample.js';
 import type { Protocol } from '../study/protocol.js';
 import type { KeyValueStorage } from '../study/storage.js';
 
@@ -69,6 +70,10 @@ export interface ServerBridgeOptions extends EmofaceServerOptions {
   readonly protocol: Protocol;
   readonly participantId: string;
   readonly seed?: number;
+  /** The head catalogue, when a protocol head samples it (see `protocolTimeline`'s `catalogue`). */
+  readonly catalogue?: Heads;
+  /** The catalogue's URL, which its head files are relative to. Default heads/heads.json. */
+  readonly catalogueUrl?: string;
   /** The session id (default crypto.randomUUID()) and the clock (default Date.now), for tests. */
   readonly sessionId?: string;
   readonly now?: () => number;
@@ -98,6 +103,8 @@ export function createServerBridge(o: ServerBridgeOptions): EmofaceServerBridge 
     sessionId: o.sessionId ?? crypto.randomUUID(),
     startedAt: iso(),
     ...(o.seed !== undefined ? { seed: o.seed } : {}),
+    ...(o.catalogue ? { catalogue: o.catalogue } : {}),
+    ...(o.catalogueUrl ? { catalogueUrl: o.catalogueUrl } : {}),
     ...(o.pilot ? { pilot: true } : {}),
     ...env,
   });

@@ -4,6 +4,7 @@
  * `planTrials`, so the same participant id (or seed) gives the same trials as study.html.
  */
 import { BUNDLED_PROTOCOLS, parseProtocol, type Protocol } from '../study/protocol.js';
+import { conditionHead, conditionIdentity, headUrl, type Heads } from '../study/head-sample.js';
 import { createResults, planTrials, trialCondition } from '../study/session.js';
 import { EmofaceTrialPlugin } from './plugin.js';
 import {
@@ -27,6 +28,14 @@ export interface ProtocolTimelineOptions {
   readonly trials?: number;
   /** Base URL the protocol's head paths are resolved against. Default: the page (relative paths). */
   readonly headsBase?: string;
+  /**
+   * The head catalogue (heads/heads.json, e.g. `parseHeadCatalogue(await (await fetch(url)).json())`),
+   * needed when a protocol head is a list or a query: each participant's heads are then the study
+   * runner's (the same Latin-square row for the same seed), and every trial gets `identity`.
+   */
+  readonly catalogue?: Heads;
+  /** The catalogue's URL, which its head files are relative to (like the protocol's head URLs). Default heads/heads.json. */
+  readonly catalogueUrl?: string;
   /**
    * Upload every trial to the emoface results server as the study runner does (docs/jspsych.md):
    * `{ url }` ("" for the page's own origin). Default none: the data stay with jsPsych.
@@ -82,6 +91,8 @@ export function protocolTimeline(o: ProtocolTimelineOptions): ProtocolTimeline {
     sessionId: 'jspsych',
     startedAt: new Date(0).toISOString(),
     ...(o.seed !== undefined ? { seed: o.seed } : {}),
+    ...(o.catalogue ? { catalogue: o.catalogue } : {}),
+    ...(o.catalogueUrl ? { catalogueUrl: o.catalogueUrl } : {}),
   });
   const plans = planTrials(doc);
   const practice = o.practice === false ? [] : plans.filter((p) => p.practice);
@@ -93,15 +104,20 @@ export function protocolTimeline(o: ProtocolTimelineOptions): ProtocolTimeline {
         protocol,
         participantId: o.participantId,
         ...(o.seed !== undefined ? { seed: o.seed } : {}),
+        ...(o.catalogue ? { catalogue: o.catalogue } : {}),
+        ...(o.catalogueUrl ? { catalogueUrl: o.catalogueUrl } : {}),
       })
     : null;
   const url = (path: string) => (o.headsBase ? new URL(path, o.headsBase).href : path);
   const trials = [...practice, ...real].map((plan) => {
     const c = trialCondition(doc, plan.conditionId);
+    const sampled = conditionHead(protocol, doc.session.headSamples, plan.conditionId);
+    const identity = conditionIdentity(protocol, doc.session.headSamples, plan.conditionId);
     return {
       type: EmofaceTrialPlugin,
-      head: url(protocol.heads[c.head]!),
+      head: url(sampled?.url ?? headUrl(protocol, c.head)),
       head_name: c.head,
+      ...(identity ? { identity } : {}),
       expression: plan.expression,
       intensity: c.intensity,
       distance: c.distance,

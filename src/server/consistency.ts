@@ -7,6 +7,8 @@
 import type { SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { parseProtocol, ProtocolError, type Protocol } from '../study/protocol.js';
 import { planTrials, trialCondition, type TrialPlan } from '../study/session.js';
+import { conditionIdentity, sampledHeadNames, type HeadQuery } from '../study/head-sample.js';
+import { balancedLatinSquare } from '../study/order.js';
 import { canonicalJson } from '../study/canonical.js';
 import { HttpError } from './http.js';
 
@@ -82,6 +84,60 @@ export function checkSessionCreate(body: SessionCreateBody): void {
       p.conditions.map((c) => c.id),
       'the protocol’s condition ids',
     );
+  checkHeadSamples(body);
+}
+
+/**
+ * The session's head samples against its protocol: one per head that samples the catalogue (none
+ * otherwise); a list's heads as many as the list names, a query's each matching the query; no head
+ * twice; the square row `seed mod rows`.
+ */
+function checkHeadSamples(body: SessionCreateBody): void {
+  const what = 'session';
+  const p = body.protocol;
+  const samples = body.session.headSamples;
+  const names = sampledHeadNames(p);
+  if (!names.length) {
+    if (samples !== undefined)
+      invalid(what, '/session/headSamples', 'must be absent: no head of the protocol samples the catalogue');
+    return;
+  }
+  if (samples === undefined)
+    invalid(what, '/session/headSamples', `is required: protocol heads ${list(names)} sample the catalogue`);
+  checkPermutation(what, '/session/headSamples', Object.keys(samples), names, 'the protocol’s sampled heads');
+  for (const name of names) {
+    const field = `/session/headSamples/${seg(name)}`;
+    const { heads, squareRow } = samples[name]!;
+    const source = p.heads[name]!;
+    if (Array.isArray(source)) {
+      if (heads.length !== source.length)
+        invalid(
+          what,
+          `${field}/heads`,
+          `has ${heads.length} heads; the protocol lists ${source.length} (${list(source)})`,
+        );
+    } else {
+      const q = source as HeadQuery;
+      heads.forEach((h, i) => {
+        for (const f of ['sex', 'age', 'ancestry'] as const)
+          if (q[f] !== undefined && ![q[f]].flat().includes(h[f] as never))
+            invalid(
+              what,
+              `${field}/heads/${i}/${f}`,
+              `is ${JSON.stringify(h[f])}; the query allows ${list([q[f]].flat())}`,
+            );
+      });
+    }
+    const ids = new Set<string>();
+    heads.forEach((h, i) => {
+      if (ids.has(h.id)) invalid(what, `${field}/heads/${i}/id`, `${JSON.stringify(h.id)} appears twice`);
+      ids.add(h.id);
+    });
+    const rows = balancedLatinSquare(heads.length).length;
+    const want = (body.session.seed >>> 0) % rows;
+    if (squareRow !== want)
+      invalid(what, `${field}/squareRow`, `must be ${want}: the seed ${body.session.seed} mod ${rows} rows`);
+  }
 }
 
 function checkPermutation<T extends string | number>(
@@ -111,7 +167,8 @@ export function plannedTrials(doc: SessionDoc): number {
 /**
  * Checks a schema-valid trial against its session: the index within the plan; practice, condition
  * id and expression equal to the plan at that index; the recorded condition (head, distance, view,
- * intensity) the protocol's; the ratings' keys exactly the session's label order (each once), each an
+ * intensity) the protocol's; the identity (catalogue head) the one the session's head samples
+ * assign to the condition, absent when its head is a .glb URL; the ratings' keys exactly the session's label order (each once), each an
  * integer on the protocol's scale; naturalness on the naturalness scale; `nrShows` the number of
  * shows; `labelOrder` (when present) the session's.
  * @throws HttpError 400 naming the field.
@@ -149,6 +206,15 @@ export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
         `/condition/${k}`,
         `must be ${JSON.stringify(c[k])}, condition ${plan.conditionId}'s in the protocol`,
       );
+  const identity = conditionIdentity(p, doc.session.headSamples, plan.conditionId);
+  if (canonicalJson(trial.identity ?? null) !== canonicalJson(identity ?? null))
+    invalid(
+      what,
+      '/identity',
+      identity
+        ? `must be ${JSON.stringify(identity)}, the head this session shows in condition ${plan.conditionId} (session.headSamples.${c.head})`
+        : `must be absent: condition ${plan.conditionId}'s head "${c.head}" does not sample the catalogue`,
+    );
   const labels = doc.session.labelOrder;
   const want = new Set(labels);
   const keys = Object.keys(trial.ratings);

@@ -5,6 +5,14 @@
  * {@link runStudy} puts them in order and keeps the results document.
  */
 import { loadHead, type HeadRig } from '../render/index.js';
+import {
+  HEAD_CATALOGUE_URL,
+  conditionHeadUrls,
+  parseHeadCatalogue,
+  resolveHeadSamples,
+  sampledHeadNames,
+  type Heads,
+} from './head-sample.js';
 import { createStimulusPlayer } from './player.js';
 import {
   BUNDLED_PROTOCOLS,
@@ -126,8 +134,10 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   });
   const sink = settings.pilot ? null : (options.sink ?? null);
   let protocol: Protocol;
+  let catalogue: Heads | undefined;
   try {
     protocol = await resolveProtocol(settings.protocol);
+    catalogue = await loadCatalogue(protocol);
   } catch (err) {
     protocolErrorScreen(root, err instanceof ProtocolError ? err.problems : [String(err)]);
     return;
@@ -135,8 +145,11 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   document.title = protocol.title;
 
   const saved = loadSession(storage, protocol.id, settings.participantId);
-  const heads = loadHeads(protocol);
+  // Heads load while the participant reads: at once when no head samples the catalogue (or the
+  // session is resumed), else from consent on, when the session's samples are known.
+  let heads = saved || !catalogue ? loadHeads(conditionHeadUrls(protocol, saved?.session.headSamples)) : null;
   let doc = saved ?? (await consent());
+  heads ??= loadHeads(conditionHeadUrls(protocol, doc.session.headSamples));
   if (!('age' in doc.participant)) doc = await participantForm(doc);
   if (!doc.session.completedAt) {
     await screenCheck(root, protocol, viewport);
@@ -161,6 +174,7 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
       startedAt: isoNow(),
       pilot: settings.pilot,
       ...(settings.seed !== null ? { seed: settings.seed } : {}),
+      ...(catalogue ? { catalogue } : {}),
       environment: {
         userAgent: navigator.userAgent,
         viewport: { width: window.innerWidth, height: window.innerHeight },
@@ -183,7 +197,7 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   }
 
   /** Runs every trial not yet recorded; each is saved and queued for upload the moment it is rated. */
-  async function trials(start: ResultsDocument, loaded: Map<string, HeadRig>): Promise<ResultsDocument> {
+  async function trials(start: ResultsDocument, loaded: Map<number, HeadRig>): Promise<ResultsDocument> {
     let current = start;
     const screen = mountTrialScreen(root, {
       protocol,
@@ -237,12 +251,41 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   }
 }
 
-/** Loads every head of a protocol, by name, resolving URLs against the page. */
-async function loadHeads(protocol: Protocol): Promise<Map<string, HeadRig>> {
-  const entries = await Promise.all(
-    Object.entries(protocol.heads).map(
-      async ([name, url]) => [name, await loadHead(new URL(url, document.baseURI).href)] as const,
-    ),
-  );
+/**
+ * The head catalogue (heads/heads.json next to the page), validated, when a protocol head samples it;
+ * the protocol's samples are resolved at once so that a bad list or query is reported before consent.
+ * @throws ProtocolError naming the catalogue or the head.
+ */
+export async function loadCatalogue(
+  protocol: Protocol,
+  fetchImpl: typeof fetch = fetch,
+): Promise<Heads | undefined> {
+  if (!sampledHeadNames(protocol).length) return undefined;
+  const url = new URL(HEAD_CATALOGUE_URL, document.baseURI).href;
+  const res = await fetchImpl(url);
+  if (!res.ok)
+    throw new ProtocolError(
+      [
+        `could not load the head catalogue ${HEAD_CATALOGUE_URL}: HTTP ${res.status} (heads ${sampledHeadNames(protocol).join(', ')} sample it)`,
+      ],
+      protocol.id,
+    );
+  let json: unknown;
+  try {
+    json = await res.json();
+  } catch (err) {
+    throw new ProtocolError([`${HEAD_CATALOGUE_URL} is not JSON: ${(err as Error).message}`], protocol.id);
+  }
+  const catalogue = parseHeadCatalogue(json, HEAD_CATALOGUE_URL);
+  resolveHeadSamples(protocol, catalogue);
+  return catalogue;
+}
+
+/** Loads the head of every condition (each file once), by condition id, resolving URLs against the page. */
+async function loadHeads(urls: ReadonlyMap<number, string>): Promise<Map<number, HeadRig>> {
+  const files = new Map<string, Promise<HeadRig>>();
+  for (const url of urls.values())
+    if (!files.has(url)) files.set(url, loadHead(new URL(url, document.baseURI).href));
+  const entries = await Promise.all([...urls].map(async ([id, url]) => [id, await files.get(url)!] as const));
   return new Map(entries);
 }

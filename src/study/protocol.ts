@@ -35,7 +35,8 @@ export function parseProtocol(
   options: { expressions?: ExpressionSet; source?: string } = {},
 ): Protocol {
   const source = options.source ?? 'protocol';
-  if (!validateProtocol(doc)) throw new ProtocolError(formatSchemaErrors(validateProtocol.errors), source);
+  if (!validateProtocol(doc))
+    throw new ProtocolError(formatSchemaErrors(validateProtocol.errors, doc), source);
   const p = doc;
   const set = options.expressions ?? defaultExpressions;
   const problems: string[] = [];

@@ -7,6 +7,14 @@ import type {
   TrialCondition,
   TrialRecord,
 } from '../generated/schema-types.js';
+import {
+  HEAD_CATALOGUE_URL,
+  conditionIdentity,
+  resolveHeadSamples,
+  sampleRows,
+  sampledHeadNames,
+  type Heads,
+} from './head-sample.js';
 import { labelOrder, trialOrder } from './order.js';
 import { findCondition, type Protocol } from './protocol.js';
 
@@ -50,9 +58,21 @@ export interface CreateResultsOptions {
     ResultsDocument['session'],
     'userAgent' | 'viewport' | 'devicePixelRatio' | 'webglRenderer'
   >;
+  /**
+   * The head catalogue (heads/heads.json, parsed by parseHeadCatalogue), needed when a protocol head
+   * is a list or a query: the session records what they resolve to (`session.headSamples`).
+   */
+  readonly catalogue?: Heads;
+  /** URL of the catalogue, which its head files are relative to. Default `heads/heads.json`. */
+  readonly catalogueUrl?: string;
 }
 
-/** A new results document with the participant's seeded label and trial orders and no trials yet. */
+/**
+ * A new results document with the participant's seeded label and trial orders, the heads sampled from
+ * the catalogue (each with its Latin-square row), and no trials yet.
+ * @throws Error when a protocol head samples the catalogue and no catalogue is given; ProtocolError
+ *   when a sample does not resolve ({@link resolveHeadSamples}).
+ */
 export function createResults(o: CreateResultsOptions): ResultsDocument {
   const seed = (o.seed ?? hashSeed(o.participant.id)) >>> 0;
   const p = o.protocol;
@@ -67,6 +87,15 @@ export function createResults(o: CreateResultsOptions): ResultsDocument {
     seed,
     p.order.trials,
   );
+  const sampled = sampledHeadNames(p);
+  if (sampled.length && !o.catalogue)
+    throw new Error(
+      `protocol ${p.id}: head ${sampled.map((n) => `"${n}"`).join(', ')} samples the head catalogue; pass the catalogue (${HEAD_CATALOGUE_URL})`,
+    );
+  const headSamples =
+    sampled.length && o.catalogue
+      ? sampleRows(resolveHeadSamples(p, o.catalogue, o.catalogueUrl ?? HEAD_CATALOGUE_URL), seed)
+      : null;
   return {
     schemaVersion: RESULTS_SCHEMA_VERSION,
     emofaceVersion: EMOFACE_VERSION,
@@ -79,6 +108,7 @@ export function createResults(o: CreateResultsOptions): ResultsDocument {
       labelOrder: labels,
       trialOrder: order.trials,
       ...(order.blockOrder ? { blockOrder: order.blockOrder } : {}),
+      ...(headSamples ? { headSamples } : {}),
       startedAt: o.startedAt,
       completedAt: null,
       ...o.environment,
@@ -146,7 +176,8 @@ export interface TrialOutcome {
 }
 
 /**
- * The record of a rated trial: the plan it ran, its condition as recorded in the data, the ratings
+ * The record of a rated trial: the plan it ran, its condition as recorded in the data (and the
+ * catalogue head shown, `identity`, when the condition's head samples the catalogue), the ratings
  * in the session's label order, the naturalness, the shows, and `savedAt` (ISO time, the moment it
  * was rated). Pure: the same arguments give the same record.
  */
@@ -160,11 +191,13 @@ export function trialRecord(
     doc.session.labelOrder,
     outcome,
   );
+  const identity = conditionIdentity(doc.protocol, doc.session.headSamples, plan.conditionId);
   return {
     index: plan.index,
     practice: plan.practice,
     conditionId: plan.conditionId,
     condition: trialCondition(doc, plan.conditionId),
+    ...(identity ? { identity } : {}),
     expression: plan.expression,
     ratings,
     naturalness,

@@ -1,4 +1,5 @@
 import { createRng, hashSeed, type Rng } from '../engine/index.js';
+import type { Heads } from './head-sample.js';
 import type { Protocol } from './protocol.js';
 import type { ShowRecord } from './session.js';
 import {
@@ -26,6 +27,8 @@ export interface SimulateOptions {
   readonly noise?: number;
   /** Stop after this many trials (to simulate a session cut short). Default all. */
   readonly trials?: number;
+  /** The head catalogue, when a protocol head samples it (createResults' `catalogue`). */
+  readonly catalogue?: Heads;
 }
 
 /** A standard normal draw (Box–Muller) from a seeded generator. */
@@ -56,6 +59,7 @@ export function simulateParticipant(o: SimulateOptions): ResultsDocument {
     sessionId: `sim-${o.participantId}`,
     startedAt: new Date(start).toISOString(),
     ...(o.seed !== undefined ? { seed: o.seed } : {}),
+    ...(o.catalogue ? { catalogue: o.catalogue } : {}),
   });
   const plans = planTrials(doc).slice(0, o.trials ?? Infinity);
   let clock = start + 60_000;

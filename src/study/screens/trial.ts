@@ -18,8 +18,8 @@ export interface TrialScreenOptions {
   readonly realTotal: number;
   /** Seed of the idle motion (the session's seed). */
   readonly seed: number;
-  /** The protocol's heads by name, loaded. */
-  readonly heads: ReadonlyMap<string, HeadRig>;
+  /** The head each condition shows, loaded, by condition id (conditionHeadUrls). */
+  readonly heads: ReadonlyMap<number, HeadRig>;
   /** Creates the stimulus player on the screen's canvas (createStimulusPlayer in the page). */
   readonly createPlayer: (canvas: HTMLCanvasElement, options: StimulusPlayerOptions) => StimulusPlayer;
   /** Monotonic clock in ms for the response time (performance.now in the page). */
@@ -63,7 +63,7 @@ export function mountTrialScreen(root: HTMLElement, o: TrialScreenOptions): Tria
 
   function run(doc: ResultsDocument, plan: TrialPlan): Promise<TrialOutcome> {
     const condition = trialCondition(doc, plan.conditionId);
-    const head = o.heads.get(condition.head)!;
+    const head = o.heads.get(plan.conditionId)!;
     const panel = createRatingPanel(
       doc.session.labelOrder.map((id) => ({ id, text: labelTexts.get(id) ?? id })),
       protocol.scale,
