@@ -144,7 +144,7 @@ describe('Psych-DS export', { timeout: 60_000 }, () => {
       'data/trials_data.csv: the name is not keyword formatted (key-value_…_data.csv, keys a-z, values a-zA-Z0-9)',
     ]);
     expect(broken((m) => m.set(dataPath, dataText + 'only,three,cells\r\n'))[0]).toMatch(
-      /has 3 cells, the header 21/,
+      /has 3 cells, the header 25/,
     );
     expect(broken((m) => m.set(dataPath, 'extra_column\r\n1\r\n'))).toEqual([
       `${dataPath}: column "extra_column" is not in variableMeasured`,

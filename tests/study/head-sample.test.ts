@@ -10,7 +10,7 @@
  */
 import { createHash } from 'node:crypto';
 import { describe, expect, it } from 'vitest';
-import catalogueJson from '../fixtures/heads.json' with { type: 'json' };
+import { catalogue, catalogueJson, identityProtocol } from '../fixtures/sampled-protocol.js';
 import { validateResults } from '../../src/generated/validators.js';
 import {
   conditionHeadUrls,
@@ -23,28 +23,6 @@ import { DEFAULT_PROTOCOL, ProtocolError, parseProtocol, type Protocol } from '.
 import { formatSchemaErrors } from '../../src/study/schema-errors.js';
 import { createResults } from '../../src/study/session.js';
 import { simulateParticipant } from '../../src/study/simulate.js';
-
-const catalogue = parseHeadCatalogue(catalogueJson);
-
-/** The paper's protocol plus an "adults" query (conditions 7 and 8) and a three-head list (condition 9). */
-export function identityProtocol(heads: Record<string, unknown> = {}): Protocol {
-  return parseProtocol({
-    ...DEFAULT_PROTOCOL,
-    id: 'identity',
-    heads: {
-      ...DEFAULT_PROTOCOL.heads,
-      adults: { age: ['young', 'old'] },
-      pair: ['female', 'male-old-asian', 'male-young-african'],
-      ...heads,
-    },
-    conditions: [
-      ...DEFAULT_PROTOCOL.conditions.slice(0, 2),
-      { id: 7, gain: 'high', head: 'adults', distance: 1, view: 'frontal' },
-      { id: 8, gain: 'low', head: 'adults', distance: 1, view: 'frontal' },
-      { id: 9, gain: 'high', head: 'pair', distance: 1, view: 'frontal' },
-    ],
-  });
-}
 
 const problems = (fn: () => unknown): readonly string[] => {
   try {

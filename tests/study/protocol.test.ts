@@ -49,7 +49,7 @@ describe('parseProtocol', () => {
           '(document): unknown property "extra"',
           'gains.high: must be > 0',
           'texts: missing required "welcome"',
-          'conditions[2].view: must be one of "frontal", "lateral"',
+          'conditions[2].view: "oblique" is not allowed; must be one of "frontal", "lateral"',
         ]),
       );
       expect(e.message).toMatch(/^my\.json is invalid:\n {2}- /);
@@ -99,6 +99,6 @@ describe('parseProtocol', () => {
     p.light = 'flat';
     expect(parseProtocol(p).light).toBe('flat');
     p.light = 'spot';
-    expect(() => parseProtocol(p)).toThrow('light: must be one of "studio", "flat"');
+    expect(() => parseProtocol(p)).toThrow('light: "spot" is not allowed; must be one of "studio", "flat"');
   });
 });
