@@ -54,10 +54,10 @@ describe('a session of a protocol with sampled heads', () => {
 
   it('of the paper’s protocol is refused with head samples', () => {
     const paper = simulateParticipant({ protocol: DEFAULT_PROTOCOL, participantId: 'S2' });
-    const { trials: _t, ...rest } = paper;
     const b = {
-      ...rest,
-      session: { ...rest.session, headSamples: body.session.headSamples },
+      ...paper,
+      trials: [],
+      session: { ...paper.session, headSamples: body.session.headSamples },
     } as SessionCreateBody;
     expect(message(() => checkSessionCreate(b))).toBe(
       'session: /session/headSamples must be absent: no head of the protocol samples the catalogue',
