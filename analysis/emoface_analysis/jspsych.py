@@ -33,7 +33,7 @@ __all__ = ["is_jspsych_rows", "read_jspsych_file", "jspsych_documents", "parse_j
 TRIAL_TYPE = "emoface-trial"
 PARTICIPANT_COLUMNS = ("participant", "subject", "subject_id", "PROLIFIC_PID", "participant_id")
 # Columns of the plugin's data that are objects or arrays (JSON text in jsPsych's CSV).
-_JSON_COLUMNS = ("ratings", "shows", "condition", "label_order", "blend")
+_JSON_COLUMNS = ("ratings", "shows", "condition", "label_order", "blend", "identity")
 _INT_COLUMNS = ("naturalness", "nr_shows", "response_time_ms", "condition_id", "emoface_index", "seed", "trial_index")
 
 
@@ -187,6 +187,7 @@ def _trial_record(t: dict[str, Any], index: int, cid: int, source: str, where: s
         "practice": bool(t.get("practice", False)),
         "conditionId": cid,
         "condition": t["condition"],
+        **({"identity": t["identity"]} if t.get("identity") else {}),
         "expression": t["expression"],
         "ratings": t["ratings"],
         "naturalness": t["naturalness"],

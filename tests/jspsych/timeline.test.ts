@@ -15,6 +15,8 @@ import {
 } from '../../src/jspsych/index.js';
 import { DEFAULT_PROTOCOL } from '../../src/study/protocol.js';
 import { createResults, planTrials } from '../../src/study/session.js';
+import { conditionIdentity } from '../../src/study/head-sample.js';
+import { catalogue, identityProtocol } from '../fixtures/sampled-protocol.js';
 
 /** The study runner's plan for a participant (what study.html runs). */
 const studyPlan = (participantId: string, seed?: number) => {
@@ -71,6 +73,40 @@ describe('protocolTimeline (emoface/jspsych)', () => {
     expect(byCondition.get(3)).toMatchObject({ head_name: 'female', intensity: 2.4, distance: 1 });
     expect(byCondition.get(5)).toMatchObject({ intensity: 1.2, distance: 3 });
     expect(byCondition.get(6)).toMatchObject({ view: 'lateral', distance: 1 });
+  });
+
+  it('expands sampled heads as the study runner does: the same heads for the seed, with identity', () => {
+    const protocol = identityProtocol();
+    const t = protocolTimeline({
+      protocol,
+      participantId: 'P9',
+      seed: 3,
+      catalogue,
+      headsBase: 'https://s.example/app/',
+    });
+    const doc = createResults({
+      protocol,
+      participant: { id: 'P9' },
+      sessionId: 's',
+      startedAt: '2026-01-01T00:00:00.000Z',
+      seed: 3,
+      catalogue,
+    });
+    const byCondition = new Map(t.trials.map((x) => [x.condition_id as number, x]));
+    expect(byCondition.get(9)!.identity).toEqual({
+      id: 'male-young-african',
+      sex: 'male',
+      age: 'young',
+      ancestry: 'african',
+    });
+    expect(byCondition.get(9)!.identity).toEqual(conditionIdentity(protocol, doc.session.headSamples, 9));
+    expect(byCondition.get(9)!.head).toBe('https://s.example/app/heads/male.glb');
+    expect(byCondition.get(9)!.head_name).toBe('pair');
+    expect(byCondition.get(7)!.identity).toEqual(conditionIdentity(protocol, doc.session.headSamples, 7));
+    expect(byCondition.get(1)!.identity).toBeUndefined();
+    expect(() => protocolTimeline({ protocol, participantId: 'P9' })).toThrow(
+      'head "adults", "pair" samples the head catalogue; pass the catalogue',
+    );
   });
 
   it('keeps the first N trials and can drop the practice', () => {
