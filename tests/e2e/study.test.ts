@@ -4,6 +4,7 @@ import { validateResults } from '../../src/generated/validators.js';
 import { formatSchemaErrors } from '../../src/study/schema-errors.js';
 import type { ResultsDocument } from '../../src/study/session.js';
 import { collectErrors, launch, serveDist } from './browser.js';
+import { catalogueJson, identityProtocol } from '../fixtures/sampled-protocol.js';
 
 let server: Awaited<ReturnType<typeof serveDist>>;
 let browser: Browser;
@@ -191,6 +192,89 @@ describe('the study, taken as a participant would', () => {
     const alert = page.getByRole('alert');
     await alert.waitFor();
     expect(await alert.textContent()).toMatch(/missing required "version"/);
+    await context.close();
+  });
+
+  /** A page that serves `protocol` as /sampled.json and the fixture catalogue as heads/heads.json. */
+  async function sampledPage(protocol: unknown) {
+    const context = await browser.newContext({
+      viewport: { width: 1024, height: 768 },
+      serviceWorkers: 'block',
+    });
+    const page = await context.newPage();
+    const requested: string[] = [];
+    page.on('request', (r) => requested.push(new URL(r.url()).pathname));
+    await page.route('**/sampled.json', (route) => route.fulfill({ json: protocol }));
+    await page.route('**/heads/heads.json', (route) => route.fulfill({ json: catalogueJson }));
+    return { context, page, requested };
+  }
+
+  it(
+    'a protocol whose heads sample the catalogue records each trial’s head id, sex, age and ancestry',
+    { timeout: 240_000 },
+    async () => {
+      const base = identityProtocol();
+      const protocol = {
+        ...base,
+        id: 'sampled',
+        expressions: ['joy', 'sad'],
+        conditions: base.conditions.filter((c) => c.id === 7 || c.id === 9),
+        practice: [],
+      };
+      const { context, page, requested } = await sampledPage(protocol);
+      const errors = collectErrors(page);
+      await page.goto(
+        `${server.url}/study.html?participant=s-1&seed=3&protocol=${encodeURIComponent(`${server.url}/sampled.json`)}`,
+      );
+      await page.getByRole('checkbox', { name: 'I agree to take part' }).check();
+      await page.getByRole('button', { name: 'Continue' }).click();
+      await page.getByLabel('Age').fill('30');
+      await page.getByLabel('Gender').fill('male');
+      await page.getByLabel('Cultural background').fill('Kenyan');
+      await page.getByRole('button', { name: 'Continue' }).click();
+      await page.getByRole('heading', { name: 'Instructions' }).waitFor();
+      await page.getByRole('button', { name: 'Continue' }).click();
+      await page.getByRole('img', { name: 'Stimulus' }).waitFor();
+      for (let i = 0; i < 4; i++) {
+        await expect.poll(() => currentIndex(page)).toBe(i);
+        await rateByClicks(page, '12345432123');
+        await page.keyboard.press('Space');
+      }
+      await page.getByRole('heading', { name: 'Thank you' }).waitFor();
+      const doc = JSON.parse(
+        (await page.evaluate(() => localStorage.getItem('emoface:study:sampled:s-1')))!,
+      ) as ResultsDocument;
+      expect(validateResults(doc), formatSchemaErrors(validateResults.errors).join('\n')).toBe(true);
+      expect(doc.session.headSamples!.adults!.squareRow).toBe(3);
+      expect(doc.session.headSamples!.pair!.squareRow).toBe(3);
+      // Seed 3: row 3 of the 6 adults' square starts with male-old-asian; row 3 of the pair's (its mirror) with male-young-african.
+      const ids = new Map(doc.trials.map((t) => [t.conditionId, t.identity]));
+      expect(ids.get(7)).toEqual({ id: 'male-old-asian', sex: 'male', age: 'old', ancestry: 'asian' });
+      expect(ids.get(9)).toEqual({
+        id: 'male-young-african',
+        sex: 'male',
+        age: 'young',
+        ancestry: 'african',
+      });
+      expect(doc.trials.map((t) => t.condition.head).sort()).toEqual(['adults', 'adults', 'pair', 'pair']);
+      // Only the file of the heads this participant sees is fetched.
+      expect(requested.filter((p) => p.endsWith('.glb'))).toEqual(['/heads/male.glb']);
+      expect(errors, errors.join('\n')).toEqual([]);
+      await context.close();
+    },
+  );
+
+  it('a query that matches no catalogue head is named on the protocol error screen', async () => {
+    const { context, page } = await sampledPage({
+      ...identityProtocol(),
+      heads: { ...identityProtocol().heads, adults: { age: 'child' } },
+    });
+    await page.goto(`${server.url}/study.html?protocol=${encodeURIComponent(`${server.url}/sampled.json`)}`);
+    const alert = page.getByRole('alert');
+    await alert.waitFor();
+    expect(await alert.textContent()).toMatch(
+      /heads\.adults: the query \{"age":"child"\} matches none of the catalogue's 6 heads/,
+    );
     await context.close();
   });
 });
