@@ -18,6 +18,7 @@ import pandas as pd
 
 from . import sections as S
 from .factors import FACTORS
+from .identity import identity_tests
 from .multivariate import multivariate_tests
 from .paper import PaperColumns
 from .tables import (
@@ -118,6 +119,17 @@ ANALYSES: list[Analysis] = [
                 "Repeated-measures MANOVA on participant means over the ten expressions; for two-level effects this "
                 "is Hotelling's T² of the contrast scores, F(13, n − 13).",
             ),
+        ),
+    ),
+    Analysis(
+        "identity",
+        lambda c: identity_tests(c.trials, c.design),
+        "Hotelling T² tests of the catalogue head shown: head, sex, age, ancestry (protocols that sample heads)",
+        None,
+        Section(
+            "1b. Identity: the catalogue head shown (Hotelling's T² on the 13 independent outcomes)",
+            "identity",
+            S.identity,
         ),
     ),
     Analysis(

@@ -14,7 +14,7 @@ import pandas as pd
 from .factors import FACTORS
 from .markup import Doc, display
 
-__all__ = ["Render", "table", "main_effects", "factorial_effects", "interactions", "paired_tests"]
+__all__ = ["Render", "table", "identity", "main_effects", "factorial_effects", "interactions", "paired_tests"]
 
 #: A section body: writes ``table`` (an analysis's result) into ``doc``.
 Render = Callable[[Doc, pd.DataFrame], None]
@@ -30,6 +30,24 @@ def table(columns: Sequence[str], intro: str | None = None, rename: dict[str, st
         doc.table(display(df, columns, rename))
 
     return render
+
+
+def identity(doc: Doc, df: pd.DataFrame) -> None:
+    """The identity tests, or a line saying that no trial showed a head sampled from the catalogue."""
+    if df.empty:
+        doc.p(
+            "No trial showed a head sampled from the head catalogue (no protocol head is a list or a query), "
+            "so there is no identity factor."
+        )
+        return
+    doc.p(
+        "Per factor of the catalogue head shown in the sampled conditions (head id, sex, age, ancestry), "
+        "participant means over the expressions. between: each participant saw one level; one-way MANOVA, "
+        "Hotelling–Lawley trace with R's F (exact for two levels: Hotelling's two-sample T²). within: every "
+        "participant saw every level; Hotelling's T² of the contrast scores (each level − the first), as for "
+        "morphology."
+    )
+    doc.table(display(df, ["factor", "design", "levels", "n", "trace", "T2", "F", "df1", "df2", "p", "note"]))
 
 
 def main_effects(doc: Doc, df: pd.DataFrame) -> None:

@@ -71,6 +71,10 @@ class Effects:
         Correlation of a participant's naturalness trait with their rating bias.
     replays : float
         Mean number of replays (nrShows − 1).
+    identity : dict
+        Proportional changes by catalogue head id or by a value of its sex, age or ancestry
+        (e.g. ``{"old": -0.2}``), for trials that show a sampled head (``heads`` of
+        :func:`simulate_participant`); the changes of a head's id and values multiply.
     """
 
     intensity: float = 0.0
@@ -81,11 +85,14 @@ class Effects:
     bias_sd: float = 0.08
     trait_correlation: float = 0.5
     replays: float = 0.8
+    identity: dict[str, float] = field(default_factory=dict)
     profile: dict[str, dict[str, float]] = field(default_factory=lambda: BASE_PROFILE)
 
 
-def _gain(cond: dict[str, Any], eff: Effects) -> float:
+def _gain(cond: dict[str, Any], eff: Effects, identity: dict[str, Any] | None = None) -> float:
     g = 1.0
+    for k in ("id", "sex", "age", "ancestry") if identity else ():
+        g *= 1 + eff.identity.get(identity[k], 0.0)
     if cond["gain"] == "low":
         g *= 1 - eff.intensity
     if cond["distance"] >= 3:
@@ -108,6 +115,7 @@ def simulate_participant(
     protocol: dict[str, Any] | None = None,
     start: datetime = datetime(2026, 1, 5, 9, 0, tzinfo=timezone.utc),
     detail: bool = True,
+    heads: dict[str, list[dict[str, Any]]] | None = None,
 ) -> dict[str, Any]:
     """One results document for participant ``index`` (ids ``sim-001`` …).
 
@@ -124,10 +132,22 @@ def simulate_participant(
     detail : bool
         False leaves out the optional per-show timing fields and the per-trial label order and
         save time (smaller files, e.g. for committed fixtures).
+    heads : dict, optional
+        For protocol heads that sample the catalogue: head name → its catalogue heads
+        (``id``, ``sex``, ``age``, ``ancestry``). Participant ``index`` sees, in the j-th condition
+        naming that head (protocol order), head ``(index + j) mod k`` (a cyclic Latin square; the
+        study's own counterbalancing is src/study/head-sample.ts), recorded as the trial's
+        ``identity``.
     """
     proto = protocol or load_default_protocol()
     labels = [lab["id"] for lab in proto["labels"]]
     conds = {c["id"]: c for c in proto["conditions"]}
+    shown: dict[int, dict[str, Any]] = {}
+    for name, hs in (heads or {}).items():
+        naming = [c["id"] for c in proto["conditions"] if c["head"] == name]
+        for j, cid in enumerate(naming):
+            h = hs[(index + j) % len(hs)]
+            shown[cid] = {k: h[k] for k in ("id", "sex", "age", "ancestry")}
     pts = proto["scale"]["points"]
     npts = proto["naturalness"]["points"]
     z = rng.standard_normal(2)
@@ -144,7 +164,7 @@ def simulate_participant(
     def trial(i: int, cid: int, expr: str, practice: bool) -> dict[str, Any]:
         nonlocal clock
         c = conds[cid]
-        g = _gain(c, effects)
+        g = _gain(c, effects, shown.get(cid))
         prof = effects.profile.get(expr, {})
         ratings = {}
         for lab in labels:
@@ -189,6 +209,7 @@ def simulate_participant(
                 "view": c["view"],
                 "intensity": proto["gains"][c["gain"]],
             },
+            **({"identity": shown[cid]} if cid in shown else {}),
             "expression": expr,
             "ratings": ratings,
             "naturalness": int(np.clip(np.rint(1 + (npts - 1) * nat), 1, npts)),
@@ -233,11 +254,13 @@ def simulate_study(
     seed: int = 0,
     protocol: dict[str, Any] | None = None,
     detail: bool = True,
+    heads: dict[str, list[dict[str, Any]]] | None = None,
 ) -> list[dict[str, Any]]:
-    """``n`` participants' documents from one seeded generator (same seed → same documents)."""
+    """``n`` participants' documents from one seeded generator (same seed → same documents);
+    ``heads`` as in :func:`simulate_participant`."""
     rng = np.random.default_rng(seed)
     proto = protocol or load_default_protocol()
-    return [simulate_participant(rng, i, effects, proto, detail=detail) for i in range(n)]
+    return [simulate_participant(rng, i, effects, proto, detail=detail, heads=heads) for i in range(n)]
 
 
 def write_study(docs: list[dict[str, Any]], out: str | Path, export: bool = False) -> list[Path]:

@@ -9,6 +9,10 @@ Outcomes per (non-practice) trial, all on 0–1 except nrShows:
 * ``mean_intensity``: the mean of the label columns;
 * ``target_intensity``: the label column whose id equals the expression id (NaN when the
   expression has no label of its own).
+
+Design columns include the catalogue head a trial showed (``head_id``, ``head_sex``,
+``head_age``, ``head_ancestry``, from the trial's ``identity``) when the protocol's head samples
+the head catalogue; they are empty (None) otherwise.
 """
 
 from __future__ import annotations
@@ -30,6 +34,10 @@ DESIGN_COLUMNS = [
     "trial",
     "condition_id",
     "head",
+    "head_id",
+    "head_sex",
+    "head_age",
+    "head_ancestry",
     "distance",
     "view",
     "gain",
@@ -128,6 +136,7 @@ def trials_frame(docs: Sequence[ResultsDocument], progress=None) -> tuple[pd.Dat
                 "trial": t["index"],
                 "condition_id": t["conditionId"],
                 "head": t["condition"]["head"],
+                **{f"head_{k}": t.get("identity", {}).get(k) for k in ("id", "sex", "age", "ancestry")},
                 "distance": float(t["condition"]["distance"]),
                 "view": t["condition"]["view"],
                 "gain": float(t["condition"]["intensity"]),
