@@ -20,6 +20,12 @@ export {
   type ProtocolTimelineOptions,
 } from './timeline.js';
 export {
+  HEAD_CATALOGUE_URL,
+  parseHeadCatalogue,
+  type HeadIdentity,
+  type Heads,
+} from '../study/head-sample.js';
+export {
   createServerBridge,
   type EmofaceServerBridge,
   type EmofaceServerOptions,
