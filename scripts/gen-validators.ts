@@ -99,7 +99,12 @@ const MODULES: readonly ValidatorModule[] = [
   {
     file: 'validators',
     for: 'the study, the CLI and the tests',
-    schemas: ['heads.schema.json', 'protocol.schema.json', 'results.schema.json', 'results-export.schema.json'],
+    schemas: [
+      'heads.schema.json',
+      'protocol.schema.json',
+      'results.schema.json',
+      'results-export.schema.json',
+    ],
     exports: [
       { name: 'validateProtocol', ref: 'protocol.schema.json', type: 'Protocol' },
       { name: 'validateHeads', ref: 'heads.schema.json', type: 'Heads' },
@@ -111,7 +116,12 @@ const MODULES: readonly ValidatorModule[] = [
   {
     file: 'server-validators',
     for: 'the results server (src/server/validate.ts)',
-    schemas: ['heads.schema.json', 'protocol.schema.json', 'session-create.schema.json', 'session-complete.schema.json'],
+    schemas: [
+      'heads.schema.json',
+      'protocol.schema.json',
+      'session-create.schema.json',
+      'session-complete.schema.json',
+    ],
     exports: [
       { name: 'validateSessionCreate', ref: 'session-create.schema.json', type: 'SessionCreateBody' },
       { name: 'validateSessionComplete', ref: 'session-complete.schema.json', type: 'SessionCompleteBody' },

@@ -82,26 +82,27 @@ def _between(means: pd.DataFrame, outcomes: list[str]) -> dict:
     dropped = [c for c in outcomes if c not in keep]
     k = y["level"].nunique()
     n = len(y)
+    base = dict(n=n, levels=k, dropped=",".join(dropped))
     if n - k < len(keep) or k < 2:
-        return dict(n=n, levels=k, dropped=",".join(dropped), note=f"too few participants: {n} for {k} levels and {len(keep)} outcomes")
-    return dict(n=n, levels=k, dropped=",".join(dropped), note="", **hotelling_lawley(y[keep].to_numpy(float), y["level"].to_numpy()))
+        return dict(base, note=f"too few participants: {n} for {k} levels and {len(keep)} outcomes")
+    return dict(base, note="", **hotelling_lawley(y[keep].to_numpy(float), y["level"].to_numpy()))
 
 
 def _within(means: pd.DataFrame, outcomes: list[str]) -> dict:
     levels = sorted(means.index.get_level_values("level").unique())
     wide = means.unstack("level").dropna()  # participants who saw every level
     first = levels[0]
-    d = pd.concat(
-        {f"{lv}-{first}": wide.xs(lv, axis=1, level="level") - wide.xs(first, axis=1, level="level") for lv in levels[1:]},
-        axis=1,
-    )
+    base = wide.xs(first, axis=1, level="level")
+    d = pd.concat({f"{lv}-{first}": wide.xs(lv, axis=1, level="level") - base for lv in levels[1:]}, axis=1)
     d.columns = [f"{a}:{b}" for a, b in d.columns]
     res = hotelling_one_sample(d)
     note = "" if np.isfinite(res["F"]) else f"too few participants: {res['n']} for {d.shape[1]} contrast scores"
     return dict(levels=len(levels), trace=res["T2"] / (res["n"] - 1) if res["n"] > 1 else np.nan, note=note, **res)
 
 
-def identity_tests(trials: pd.DataFrame, design: Design, factors: tuple[str, ...] = tuple(IDENTITY_FACTORS)) -> pd.DataFrame:
+def identity_tests(
+    trials: pd.DataFrame, design: Design, factors: tuple[str, ...] = tuple(IDENTITY_FACTORS)
+) -> pd.DataFrame:
     """Hotelling's T² of each identity factor (head, sex, age, ancestry) on the 13 outcomes.
 
     Parameters

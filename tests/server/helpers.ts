@@ -64,7 +64,12 @@ export async function exportAll(
 export function exportValidator() {
   const ajv = new Ajv2020({ allErrors: true, strict: true });
   addFormats(ajv);
-  for (const f of ['heads.schema.json', 'protocol.schema.json', 'results.schema.json', 'results-export.schema.json'])
+  for (const f of [
+    'heads.schema.json',
+    'protocol.schema.json',
+    'results.schema.json',
+    'results-export.schema.json',
+  ])
     ajv.addSchema(readSchema(f));
   return ajv.getSchema('https://emoface.dev/schemas/results-export.schema.json')!;
 }
