@@ -26,6 +26,7 @@ from .means import (
     participant_means,
     profile_means,
 )
+from .identity import IDENTITY_FACTORS, identity_tests
 from .multivariate import hotelling_one_sample, multivariate_tests
 from .paper import PaperColumns, paper_significant, paper_values, with_paper_values
 from .pipeline import Results, run_all
@@ -73,6 +74,8 @@ __all__ = [
     "factor_means",
     "factorial_effects",
     "hotelling_one_sample",
+    "identity_tests",
+    "IDENTITY_FACTORS",
     "load_inputs",
     "long_frame",
     "main_effects",
