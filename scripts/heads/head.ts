@@ -14,7 +14,8 @@ import { normalTargets } from './normals.js';
 import type { LidOpening } from '../../src/rig/lids.js';
 import { facePrimitives, splitSkin } from './primitives.js';
 import { buildRig, openEyes } from './rig.js';
-import { skinTextures } from './skin-maps.js';
+import { skinTextures, type SkinAge } from './skin-maps.js';
+import { fitEyeOpening, lidMargins, type LidMargins } from './aperture.js';
 import { headPivots, rigJson } from './rig-json.js';
 import type { SourceFiles } from './source.js';
 import {
@@ -42,11 +43,31 @@ export interface HeadSpec {
    * upper lid margin 4 mm above the pupil centre (MRD1; over the top 2 mm of the iris) and the lower
    * one 5.5 mm below it (MRD2; at the bottom of the iris).
    */
-  readonly eyeOpening: LidOpening;
+  readonly eyeOpening: LidOpening | 'fit';
   readonly hairSeed: number;
   readonly browHairs: number;
   readonly browLength: number;
+  /** Who the head is (scripts/heads/set.ts); the catalogue's id, sex, age and ancestry. */
+  readonly identity?: {
+    readonly id: string;
+    readonly sex: 'female' | 'male';
+    readonly age: 'young' | 'old';
+    readonly ancestry: 'african' | 'asian' | 'caucasian';
+  };
+  /** Shipped in the npm package and a plain checkout (today's two). */
+  readonly bundled?: boolean;
+  /** A few words on the skin tone and eye colour (the catalogue's `skin`). */
+  readonly skinWords?: string;
+  /** Sclera colour (sRGB); default a light grey-white. */
+  readonly sclera?: Rgb;
+  /** Age spots and mottling of the skin detail map (default a young adult's). */
+  readonly skinAge?: SkinAge;
+  /** Wrinkle weights at rest (12: region-major, left then right; src/render/skin.ts); default none. */
+  readonly wrinkleRest?: readonly number[];
 }
+
+/** The default sclera (sRGB). */
+const SCLERA: Rgb = [0.74, 0.71, 0.68];
 
 /** The heads `npm run heads` builds. */
 export const HEADS: readonly HeadSpec[] = [
@@ -91,9 +112,34 @@ function eyeMesh(head: HeadBase, spec: HeadSpec) {
     irisInner: srgbToLinear(spec.irisInner),
     // A real sclera in ordinary light is a light grey-white (L* ≈ 74), not paper white; it darkens and
     // reddens towards the corners and under the upper lid (scleraShade).
-    sclera: srgbToLinear([0.74, 0.71, 0.68]),
+    sclera: srgbToLinear(spec.sclera ?? SCLERA),
     scleraShade: 1,
   });
+}
+
+/** A built head: the glb bytes, the rig JSON object and the lid opening it used. */
+export interface BuiltHead {
+  readonly glb: Uint8Array;
+  readonly rig: object;
+  readonly eyeOpening: LidOpening;
+}
+
+/**
+ * The lid margins of a bundled head (scripts/heads/aperture.ts): what a head of the same sex whose
+ * `eyeOpening` is `'fit'` is fitted to.
+ */
+export function bundledMargins(files: SourceFiles, sex: 'female' | 'male'): LidMargins {
+  const spec = HEADS.find((h) => h.name === sex)!;
+  const head = buildHeadBase(files, spec.macroTargets);
+  openEyes(head, spec.eyeOpening as LidOpening);
+  return lidMargins(head, buildRig(head));
+}
+
+/** The lid opening of a spec: its own, or fitted to the bundled head of the same sex. */
+export function eyeOpeningOf(files: SourceFiles, spec: HeadSpec): LidOpening {
+  if (spec.eyeOpening !== 'fit') return spec.eyeOpening;
+  if (!spec.identity) throw new Error(`${spec.name}: eyeOpening 'fit' needs an identity (its sex)`);
+  return fitEyeOpening(files, spec.macroTargets, bundledMargins(files, spec.identity.sex));
 }
 
 /** Builds the glb bytes and the rig JSON object of one head. */
@@ -101,9 +147,10 @@ export async function buildHead(
   files: SourceFiles,
   spec: HeadSpec,
   expressions: ExpressionSource,
-): Promise<{ glb: Uint8Array; rig: object }> {
+): Promise<BuiltHead> {
+  const eyeOpening = eyeOpeningOf(files, spec);
   const head = buildHeadBase(files, spec.macroTargets);
-  openEyes(head, spec.eyeOpening);
+  openEyes(head, eyeOpening);
   const rig = buildRig(head);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: spec.browHairs,
@@ -137,7 +184,7 @@ export async function buildHead(
     normalTargets: normalTargets(head, hair, targets, expressions),
   });
   const eye = eyeMesh(head, spec);
-  const skin = skinTextures(head, rig, spec.hairSeed);
+  const skin = skinTextures(head, rig, spec.hairSeed, spec.skinAge, spec.wrinkleRest);
   const glb = await writeHeadGlb({
     primitives,
     targetNames,
@@ -158,7 +205,7 @@ export async function buildHead(
     name: spec.name,
     description: spec.description,
     macroTargets: spec.macroTargets,
-    eyeOpening: spec.eyeOpening,
+    eyeOpening,
     head,
     rig,
     outerIndex: outer.local,
@@ -166,5 +213,5 @@ export async function buildHead(
     blink: blink.info,
     targetNames,
   });
-  return { glb, rig: rigObject };
+  return { glb, rig: rigObject, eyeOpening };
 }

@@ -100,7 +100,11 @@ export function rigJson(o: RigJsonInput): object {
       version: WHEEL.version,
       sha256: WHEEL.sha256,
       licence: 'CC0-1.0',
-      files: [...FILES_USED],
+      // The build reads FILES_USED for every head; a head of the set also reads its own macro targets.
+      files: [
+        ...FILES_USED,
+        ...o.macroTargets.map((t) => t.file).filter((f) => !(FILES_USED as readonly string[]).includes(f)),
+      ],
       macroTargets: o.macroTargets.map((t) => ({ file: t.file, weight: t.weight })),
     },
     method:

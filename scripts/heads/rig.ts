@@ -167,6 +167,12 @@ export function buildRig(
   const midline = (v: number) => Math.abs(x(v)) < 1e-4;
   const chin = argBest(n, (v) => (midline(v) && !upperFace(v) && y(v) < mouthY - 0.025 ? z(v) : -Infinity));
   const noseTip = argBest(n, (v) => (midline(v) && y(v) > mouthY ? z(v) : -Infinity));
+  // On the front surface: nothing of the skin in front of it (within 1 mm), seen along −z. Keeps the
+  // profile searches off the inside of the nostrils (the septum of the african targets' wider noses).
+  const onFront = (v: number) => {
+    const hit = castFromFront(P, skin.indices, x(v), y(v));
+    return hit !== null && hit.point[2] - z(v) < 0.001;
+  };
   // Subnasale: the deepest point of the front midline profile between the nose tip and the upper lip.
   const subnasale = argBest(n, (v) =>
     midline(v) &&
@@ -174,7 +180,8 @@ export function buildRig(
     y(v) < y(noseTip) - 0.005 &&
     y(v) > mouthY &&
     !lipsMask(v) &&
-    z(v) > z(noseTip) - 0.02
+    z(v) > z(noseTip) - 0.02 &&
+    onFront(v)
       ? -z(v)
       : -Infinity,
   );

@@ -36,6 +36,17 @@ export interface SkinTextures {
   readonly extras: Record<string, unknown>;
 }
 
+/** Age in the detail map: the share of 1.6 mm cells with a spot, and the mottling amplitude. */
+export interface SkinAge {
+  /** Default 0.015 (a young adult's). */
+  readonly spotRate: number;
+  /** Default 0.22. */
+  readonly mottle: number;
+}
+
+/** A young adult's skin (today's two heads). */
+export const YOUNG_SKIN: SkinAge = Object.freeze({ spotRate: 0.015, mottle: 0.22 });
+
 const anchorAt = (rig: Rig, feature: string) => {
   const a = rig.anchors.find((x) => x.feature === feature);
   if (!a) throw new Error(`rig has no anchor ${feature}`);
@@ -70,7 +81,7 @@ const clamp01 = (x: number) => Math.min(1, Math.max(0, x));
  * G absolute roughness (oilier, glossier T-zone and lips; rougher cheeks), B mottling (0.5 = none).
  * Everything fades to neutral at the window's edges (the seam at the back of the head).
  */
-function detailMap(m: FaceLandmarks, n: number, seed: number): Uint8Array {
+function detailMap(m: FaceLandmarks, n: number, seed: number, age: SkinAge): Uint8Array {
   const out = new Uint8Array(3 * n * n);
   const lipsCentre = [0, (m.lipUpper[1] + m.lipLower[1]) / 2];
   const lipsHalf = [
@@ -100,8 +111,9 @@ function detailMap(m: FaceLandmarks, n: number, seed: number): Uint8Array {
         0.17 * lips +
         0.05 * gauss(q, m.cheek, 0.02, 0.02) +
         0.08 * (blotch - 0.5);
-      const spots = hash01(Math.floor(p[0]! / 0.0016), Math.floor(p[1]! / 0.0016), seed) > 0.985 ? 0.06 : 0;
-      const mottle = 0.5 + 0.22 * (fbm2(p[0]! / 0.006, p[1]! / 0.006, seed + 9, 4) - 0.5) - spots;
+      const spots =
+        hash01(Math.floor(p[0]! / 0.0016), Math.floor(p[1]! / 0.0016), seed) > 1 - age.spotRate ? 0.06 : 0;
+      const mottle = 0.5 + age.mottle * (fbm2(p[0]! / 0.006, p[1]! / 0.006, seed + 9, 4) - 0.5) - spots;
       const [u, v] = [(i + 0.5) / n, (j + 0.5) / n];
       const edge = Math.min(1, 12 * Math.min(u, 1 - u, v, 1 - v));
       const k = 3 * (j * n + i);
@@ -176,14 +188,25 @@ function encodePng(rgba: Uint8Array, n: number): Uint8Array {
 }
 
 /** Builds the skin textures of one head. Deterministic: same head and seed, same bytes. */
-export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextures {
+/**
+ * The skin textures of a head.
+ * @param age spots and mottling (default {@link YOUNG_SKIN})
+ * @param wrinkleRest wrinkle weights at rest (12, src/render/skin.ts), recorded in the extras when given
+ */
+export function skinTextures(
+  head: HeadBase,
+  rig: Rig,
+  seed: number,
+  age: SkinAge = YOUNG_SKIN,
+  wrinkleRest?: readonly number[],
+): SkinTextures {
   const m = faceLandmarks(head, rig);
   const wrinkles = wrinkleMap(m, WRINKLE_SIZE, seed);
   const images: SkinImage[] = [
     {
       name: 'SkinDetail',
       mimeType: 'image/jpeg',
-      data: encodeJpeg(detailMap(m, DETAIL_SIZE, seed), DETAIL_SIZE, 90),
+      data: encodeJpeg(detailMap(m, DETAIL_SIZE, seed, age), DETAIL_SIZE, 90),
     },
     { name: 'SkinPores', mimeType: 'image/jpeg', data: encodeJpeg(poreMap(PORE_SIZE, seed), PORE_SIZE, 88) },
     { name: 'Wrinkles', mimeType: 'image/png', data: encodePng(wrinkles, WRINKLE_SIZE) },
@@ -207,6 +230,7 @@ export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextur
         Number(((0.5 + split.splitT / SKIN_UV.metresPerUv - w.v0) / w.size).toFixed(6)),
         Number((split.splitS / windowMetres).toFixed(6)),
       ],
+      ...(wrinkleRest ? { wrinkleRest: [...wrinkleRest] } : {}),
     },
   };
 }

@@ -71,6 +71,12 @@ interface SkinExtras {
   readonly wrinkleTexels: number;
   readonly wrinkleSplit: readonly [number, number];
   readonly textures: Readonly<Record<'detail' | 'pores' | 'wrinkles', string>>;
+  /**
+   * Wrinkle weights at rest (12, region-major, left then right, as the engine's `wrinkleWeights`), e.g.
+   * an old head's forehead lines and crow's feet; an expression deepens them to the full height:
+   * weight = rest + (1 − rest) × the expression's weight. Absent: 0 (no wrinkles at rest).
+   */
+  readonly wrinkleRest?: readonly number[];
 }
 
 const DEFAULTS = {
@@ -200,6 +206,20 @@ export function skinShadingOn(
 
   const weights = new Float32Array(WRINKLE_WEIGHT_COUNT);
   const { emoWA_L, emoWA_R, emoWB_L, emoWB_R } = uniforms;
+  const rest = ex.wrinkleRest;
+  if (rest !== undefined && rest.length !== WRINKLE_WEIGHT_COUNT)
+    throw new Error(
+      `extras.emoface.skin.wrinkleRest has ${rest.length} numbers; ${WRINKLE_WEIGHT_COUNT} are allowed (region-major, left then right)`,
+    );
+  const write = (w: Float32Array) => {
+    if (rest) for (let i = 0; i < w.length; i++) w[i] = rest[i]! + (1 - rest[i]!) * w[i]!;
+    // A = forehead, glabella, noseRoot, nasolabial; B = eyeCreases, chin (channels: skin-shader.ts).
+    emoWA_L.value.set(w[0]!, w[2]!, w[4]!, w[6]!);
+    emoWA_R.value.set(w[1]!, w[3]!, w[5]!, w[7]!);
+    emoWB_L.value.set(w[8]!, w[10]!, 0, 0);
+    emoWB_R.value.set(w[9]!, w[11]!, 0, 0);
+  };
+  write(weights);
   let on = true;
   return {
     mesh,
@@ -215,12 +235,7 @@ export function skinShadingOn(
     },
     update(field) {
       wrinkleWeights(field, weights);
-      const w = weights;
-      // A = forehead, glabella, noseRoot, nasolabial; B = eyeCreases, chin (channels: skin-shader.ts).
-      emoWA_L.value.set(w[0]!, w[2]!, w[4]!, w[6]!);
-      emoWA_R.value.set(w[1]!, w[3]!, w[5]!, w[7]!);
-      emoWB_L.value.set(w[8]!, w[10]!, 0, 0);
-      emoWB_R.value.set(w[9]!, w[11]!, 0, 0);
+      write(weights);
     },
   };
 }
