@@ -126,6 +126,43 @@ async function meshoptSizes(files: readonly string[]): Promise<{ raw: number; gz
   return { raw, gzip };
 }
 
+/**
+ * The worst case of the head set for one participant who sees two heads: the page's bytes without heads
+ * (`pageBytes`, as served) plus the two largest heads of the catalogue in `dist`/heads, brotli at the
+ * server's quality (src/server/static.ts: 9). Null without a catalogue.
+ */
+function setWorstCase(
+  dist: string,
+  pageBytes: number,
+): { bytes: number; headsMB: number; largest: string; count: number } | null {
+  let catalogue: { heads: { id: string; file: string }[] };
+  try {
+    catalogue = JSON.parse(readFileSync(join(dist, 'heads/heads.json'), 'utf8')) as typeof catalogue;
+  } catch {
+    return null;
+  }
+  const sizes = catalogue.heads
+    .map((h) => {
+      try {
+        const raw = readFileSync(join(dist, 'heads', h.file));
+        const br = brotliCompressSync(raw, { params: { [constants.BROTLI_PARAM_QUALITY]: 9 } }).length;
+        return { id: h.id, br };
+      } catch {
+        return null; // not in this checkout (an optional download)
+      }
+    })
+    .filter((x) => x !== null)
+    .sort((a, b) => b.br - a.br);
+  if (sizes.length < 2) return null;
+  const two = sizes[0]!.br + sizes[1]!.br;
+  return {
+    bytes: pageBytes + two,
+    headsMB: two / 1e6,
+    largest: `${sizes[0]!.id} and ${sizes[1]!.id}`,
+    count: sizes.length,
+  };
+}
+
 interface Load {
   bytes: number;
   requests: { url: string; bytes: number; body: number; encoding: string }[];
@@ -284,6 +321,7 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
     const encoded = first.requests.filter((r) => r.encoding !== 'identity').length;
     const MB = 1e6;
     const meshopt = await meshoptSizes(headFiles);
+    const set = setWorstCase(dist, first.bytes - headServed);
     return [
       {
         id: 'loading.bytes',
@@ -315,6 +353,20 @@ export async function benchLoading(o: BenchOptions): Promise<Figure[]> {
         detail: 'zlib brotli quality 11 of each file + the same headers, computed here',
         digits: 3,
       },
+      ...(set
+        ? [
+            {
+              id: 'loading.bytesSetWorst',
+              section: '2 loading',
+              label: 'study page + the two largest heads of the set, as served',
+              value: set.bytes / MB,
+              unit: 'MB',
+              goal: { op: '<=', value: 1.5 },
+              detail: `heads are fetched on demand (only those the protocol names), so a participant who sees two heads of the set (public/heads/heads.json, ${set.count} heads) gets the page without heads as measured above plus the heads' brotli at the server's quality 9: the two largest are ${set.largest} (${set.headsMB.toFixed(3)} MB)`,
+              digits: 3,
+            } satisfies Figure,
+          ]
+        : []),
       ...(meshopt
         ? [
             {

@@ -63,7 +63,9 @@ async function main(): Promise<void> {
   }
   const doc = catalogue(entries);
   if (!validateHeads(doc))
-    throw new Error(`heads.json does not match schemas/heads.schema.json: ${JSON.stringify(validateHeads.errors)}`);
+    throw new Error(
+      `heads.json does not match schemas/heads.schema.json: ${JSON.stringify(validateHeads.errors)}`,
+    );
   writeFileSync(join(outDir, CATALOGUE_FILE), catalogueText(doc));
   console.log(`${CATALOGUE_FILE}: ${entries.length} heads`);
   if (values['no-avatars']) return;

@@ -28,7 +28,11 @@ export function lidMargins(head: HeadBase, rig: Rig): LidMargins {
 }
 
 /** The margins of a head built from `targets` with the eyes opened by `opening`. */
-export function marginsAt(files: SourceFiles, targets: readonly MacroTarget[], opening: LidOpening): LidMargins {
+export function marginsAt(
+  files: SourceFiles,
+  targets: readonly MacroTarget[],
+  opening: LidOpening,
+): LidMargins {
   const head = buildHeadBase(files, targets);
   openEyes(head, opening);
   return lidMargins(head, buildRig(head));

@@ -1,5 +1,6 @@
 /** Vertex colours of the skin: base tone, flush, eye sockets, lips, mouth interior, brow and lash shade. */
 import { smoothstep } from '../../src/rig/falloff.js';
+import { castFromFront } from '../../src/rig/geometry.js';
 import type { HeadBase } from './base.js';
 import { srgbToLinear, type Rgb } from './eyes.js';
 import type { HairPart } from './hair.js';
@@ -36,7 +37,18 @@ export function mouthInterior(head: HeadBase, rig: Rig): MouthInterior {
   const cornerZ = (corners[0]!.position[2] + corners[1]!.position[2]) / 2;
   const cornerX = corners[0]!.position[0];
   const P = head.skin.positions;
+  // Skin seen from the front is never the mouth's inside (the chin of a flatter profile, e.g. the asian
+  // targets', lies behind the corners' depth too).
+  const onFront = (x: number, y: number, z: number) => {
+    const hit = castFromFront(P, head.skin.indices, x, y);
+    return hit !== null && hit.point[2] - z < 0.001;
+  };
+  const cache = new Float64Array(head.skin.source.length).fill(-1);
   const interior = (v: number) => {
+    if (cache[v]! < 0) cache[v] = interiorAt(v);
+    return cache[v]!;
+  };
+  const interiorAt = (v: number) => {
     const x = P[3 * v]!,
       y = P[3 * v + 1]!,
       z = P[3 * v + 2]!;
@@ -44,7 +56,8 @@ export function mouthInterior(head: HeadBase, rig: Rig): MouthInterior {
       Math.abs(x) < cornerX &&
       Math.abs(y - mouthY) < 0.03 &&
       z < cornerZ - 0.003 &&
-      head.skinData.lips[v]! < 0.3;
+      head.skinData.lips[v]! < 0.3 &&
+      !onFront(x, y, z);
     return Math.max(head.skinData.insideMouth[v]!, inside ? 1 : 0);
   };
   return { interior, cornerZ };

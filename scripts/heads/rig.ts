@@ -120,6 +120,9 @@ export const LIP_COUPLING = Object.freeze({
   midline: 0.02,
 });
 
+/** The CC0 lips mask value (0…1) a vertex needs to be a lip-corner candidate. */
+export const LIP_CORNER_MASK = 0.7;
+
 /**
  * Horizontal distance from the lid anchor (m) over which the lids' weights fade to 0 towards the eye
  * corners: 1 within the first, 0 beyond the second.
@@ -150,8 +153,12 @@ export function buildRig(
   const lidWeight = (v: number) => skinData.upperLid[v]! + skinData.lowerLid[v]!;
 
   // Landmarks.
-  const cornerL = argBest(n, (v) => (lipsMask(v) ? x(v) : -Infinity));
-  const cornerR = argBest(n, (v) => (lipsMask(v) ? -x(v) : -Infinity));
+  // Lip corners: the widest vertices of the red of the lips. The CC0 mask is not quite symmetric at the
+  // corners (hm08 425 on the right has 0.55, its mirror 10403 0.64: both on the front of the lip, 5 mm
+  // ahead of the commissure), so the corners use the mask's core (≥ 0.7): the commissure on both sides.
+  const lipCore = (v: number) => skinData.lips[v]! >= LIP_CORNER_MASK;
+  const cornerL = argBest(n, (v) => (lipCore(v) ? x(v) : -Infinity));
+  const cornerR = argBest(n, (v) => (lipCore(v) ? -x(v) : -Infinity));
   const mouthY = (y(cornerL) + y(cornerR)) / 2;
   const lipVertex = (side: 1 | -1, upper: boolean) => {
     const cx = side > 0 ? x(cornerL) : x(cornerR);

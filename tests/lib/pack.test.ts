@@ -9,6 +9,7 @@
 import { execFileSync } from 'node:child_process';
 import {
   copyFileSync,
+  existsSync,
   mkdirSync,
   mkdtempSync,
   readFileSync,
@@ -84,6 +85,12 @@ describe('npm pack → npm install → use', () => {
     ])
       expect(() => readFileSync(join(pkg, f)), f).not.toThrow();
     expect(readFileSync(join(pkg, 'public/heads/male.glb')).subarray(0, 4).toString()).toBe('glTF');
+    // The catalogue and the default two ship; the rest of the set is a build step (docs/heads.md).
+    const heads = JSON.parse(readFileSync(join(pkg, 'public/heads/heads.json'), 'utf8')) as {
+      heads: { file: string; bundled: boolean }[];
+    };
+    for (const h of heads.heads)
+      expect(existsSync(join(pkg, 'public/heads', h.file)), h.file).toBe(h.bundled);
     const manifest = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8')) as Record<string, unknown>;
     expect(manifest.dependencies).toBeUndefined(); // nothing but the peer three
   });
