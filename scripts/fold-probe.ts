@@ -13,7 +13,7 @@
 import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../src/engine/index.js';
 import { BUNDLED_REGIONS, type RegionSettings } from '../src/rig/params.js';
 import { buildHeadBase } from './heads/base.js';
-import { HEADS } from './heads/head.js';
+import { HEADS, eyeOpeningOf } from './heads/head.js';
 import { buildRig, openEyes } from './heads/rig.js';
 import { mouthInterior } from './heads/colors.js';
 import { ENGINE_EXPRESSIONS, basisTargets, expressionTargets } from './heads/targets.js';
@@ -31,7 +31,7 @@ const only = process.argv[2];
 for (const spec of HEADS) {
   if (only && spec.name !== only) continue;
   const head = buildHeadBase(files, spec.macroTargets);
-  openEyes(head, spec.eyeOpening);
+  openEyes(head, eyeOpeningOf(files, spec));
   const rig = buildRig(head, regions);
   const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
     browHairs: 10,
