@@ -3,7 +3,7 @@
  * expressions and blinks. Reads the glb with glTF Transform; numbers are asserted, so these fail when
  * the rig is wrong.
  */
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { Document, NodeIO, type Primitive } from '@gltf-transform/core';
 import { KHRMeshQuantization } from '@gltf-transform/extensions';
 import Ajv2020 from 'ajv/dist/2020.js';
@@ -14,7 +14,15 @@ import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
 
 /** Morph targets are normalised int16 over ±1 m (KHR_mesh_quantization). */
 const STEP = 1 / 32767;
-const HEADS = ['male', 'female'] as const;
+/**
+ * Every head of the catalogue (public/heads/heads.json) in this checkout, by file stem: today's two
+ * (`male`, `female`) and the rest of the set when present (docs/heads.md, "The head set").
+ */
+const HEADS = (
+  JSON.parse(readFileSync('public/heads/heads.json', 'utf8')) as { heads: { file: string }[] }
+).heads
+  .map((h) => h.file.replace(/\.glb$/, ''))
+  .filter((name) => existsSync(`public/heads/${name}.glb`));
 
 interface RigJson {
   pivots: { neck: number[]; eyeLeft: number[]; eyeRight: number[] };
@@ -88,6 +96,16 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
  * See docs/heads.md.
  */
 const FOLD_GUARD = { outside24: 0.012, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
+/**
+ * The same guards for the rest of the head set, at what it reaches (measured: outside at 2.4 ≤ 2.26 %,
+ * female-old-asian, the asian heads' narrower mouths under joy; all at 1.2 ≤ 0.91 %; glabella at 2.4
+ * ≤ 0.75 %, at 1.2 ≤ 0.075 %). Regression guards, not the goal (docs/heads.md, "The head set").
+ */
+const SET_FOLD_GUARD = { outside24: 0.025, total12: 0.01, glabella24: 0.008, glabella12: 0.001 };
+/** Largest gap (m) between the lid margins of a closed blink on the rest of the set (measured ≤ 2.0 mm, the asian heads). */
+const BLINK_GAP_SET = 0.0025;
+/** Today's two heads, whose guards are the tight ones. */
+const isBundled = (name: string) => name === 'male' || name === 'female';
 
 const support = (w: Float64Array) => new Set([...w.keys()].filter((v) => w[v]! > 0));
 
@@ -343,11 +361,12 @@ describe.each(HEADS)('%s head', (name) => {
       worst.glabella12 = Math.max(worst.glabella12, c12.inZone / c12.triangles);
     }
     // Regression guards at what the bundled heads reach (docs/heads.md; the goal is 0.5 % outside at 2.4).
-    expect(worst.outside24).toBeLessThan(FOLD_GUARD.outside24);
-    expect(worst.total12).toBeLessThan(FOLD_GUARD.total12);
+    const guard = isBundled(name) ? FOLD_GUARD : SET_FOLD_GUARD;
+    expect(worst.outside24).toBeLessThan(guard.outside24);
+    expect(worst.total12).toBeLessThan(guard.total12);
     // The forced glabella fold: Table 1 carries the inner brows past each other above a gain of ≈ 1.23.
-    expect(worst.glabella24).toBeLessThan(FOLD_GUARD.glabella24);
-    expect(worst.glabella12).toBeLessThan(FOLD_GUARD.glabella12);
+    expect(worst.glabella24).toBeLessThan(guard.glabella24);
+    expect(worst.glabella12).toBeLessThan(guard.glabella12);
   });
 
   it.each(['Left', 'Right'])(
@@ -366,7 +385,8 @@ describe.each(HEADS)('%s head', (name) => {
       const at = (v: number, t: number) =>
         [0, 1, 2].map((d) => P[3 * v + d]! + t * blink[3 * v + d]! - c[d]!);
       expect(at(up, 1)[1]! - at(up, 0)[1]!).toBeLessThan(-0.005); // upper margin comes down > 5 mm
-      expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(0.0015); // and meets the lower one
+      // and meets the lower one (within 1.5 mm on the bundled two; the rest of the set: BLINK_GAP_SET)
+      expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(isBundled(name) ? 0.0015 : BLINK_GAP_SET);
       for (let v = 0; v < P.length / 3; v++) {
         if (!(blink[3 * v + 1] || blink[3 * v + 2])) continue;
         const p0 = at(v, 0);
