@@ -13,7 +13,7 @@ import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import type { Heads, HeadsHead } from '../src/generated/schema-types.js';
-import { validateHeads } from '../src/generated/heads-validator.js';
+import { validateHeads } from '../src/generated/validators.js';
 import { AVATAR_FILE, buildArkitAvatar } from './heads/arkit-avatar.js';
 import { CATALOGUE_FILE, catalogue, catalogueEntry, catalogueText } from './heads/catalogue.js';
 import { buildHead } from './heads/head.js';

@@ -98,7 +98,7 @@ interface ValidatorModule {
 const MODULES: readonly ValidatorModule[] = [
   {
     file: 'validators',
-    for: 'the study, the CLI and the tests',
+    for: 'the study, the CLI, the heads build and the tests',
     schemas: [
       'heads.schema.json',
       'protocol.schema.json',
@@ -133,12 +133,6 @@ const MODULES: readonly ValidatorModule[] = [
     schemas: ['render-batch.schema.json'],
     strictRequired: false,
     exports: [{ name: 'validateRenderBatch', ref: 'render-batch.schema.json', type: 'RenderBatchSpec' }],
-  },
-  {
-    file: 'heads-validator',
-    for: 'the head catalogue (scripts/build-heads.ts, and any page that reads public/heads/heads.json)',
-    schemas: ['heads.schema.json'],
-    exports: [{ name: 'validateHeads', ref: 'heads.schema.json', type: 'Heads' }],
   },
 ];
 

@@ -14,7 +14,7 @@ import { readFileSync, writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { parseArgs } from 'node:util';
 import type { Heads } from '../src/generated/schema-types.js';
-import { validateHeads } from '../src/generated/heads-validator.js';
+import { validateHeads } from '../src/generated/validators.js';
 import { catalogueText } from './heads/catalogue.js';
 
 /** The basic six, in the paper's order, and their observer label. */

@@ -10,7 +10,7 @@
 import { createHash } from 'node:crypto';
 import { existsSync, readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { validateHeads } from '../src/generated/heads-validator.js';
+import { validateHeads } from '../src/generated/validators.js';
 import type { Heads } from '../src/generated/schema-types.js';
 import { buildHead } from '../scripts/heads/head.js';
 import { ALIASES, AGES, ANCESTRIES, HEAD_SET, SET_TARGET_FILES, SEXES } from '../scripts/heads/set.js';
