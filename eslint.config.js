@@ -27,7 +27,7 @@ const NO_TESTS = {
 const LAYERS = {
   engine: [],
   generated: [],
-  render: ['engine'],
+  render: ['engine', 'generated'],
   study: ['engine', 'render', 'generated'],
   element: ['engine', 'render', 'generated'],
   app: ['engine', 'render', 'generated'],

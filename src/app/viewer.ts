@@ -63,7 +63,7 @@ export async function startViewer(): Promise<void> {
       const url = BUNDLED[name] ?? (name === 'male' || name === 'female' ? `heads/${name}.glb` : name);
       const rigJson = url === `heads/${name}.glb` ? `heads/${name}.rig.json` : null;
       p = Promise.all([
-        loadHead(bytes ?? url),
+        loadHead(bytes ?? url, { name }),
         // Avatars carry no rig JSON; their anchors are in the fitted map (`npm run retarget`).
         rigJson
           ? fetch(rigJson).then((r) => {
@@ -98,7 +98,13 @@ export async function startViewer(): Promise<void> {
     overlay.setVisible(overlayOn);
     current = { head, overlay };
     face.setHead(head);
-    status.textContent = '';
+    // An ARKit avatar with no map in its file: the map was solved at load (or found cached).
+    const solved = head.arkit?.solved;
+    status.textContent = solved
+      ? `ARKit map ${solved.from === 'solved' ? 'solved at load' : `from the ${solved.from === 'memory' ? 'page' : 'browser'} cache`} (${Math.round(solved.ms)} ms)`
+      : '';
+    if (solved) document.body.dataset.arkitMap = solved.from;
+    else delete document.body.dataset.arkitMap;
     document.body.dataset.head = name;
   };
 

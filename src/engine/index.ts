@@ -73,3 +73,33 @@ export {
   wrinkleWeights,
   type WrinkleRegion,
 } from './wrinkles.js';
+export {
+  ARKIT_IDLE_SHAPES,
+  ARKIT_MAP_FORMAT,
+  ARKIT_SHAPES,
+  applyArkitMap,
+  arkitName,
+  parseArkitMap,
+  type ArkitMap,
+} from './arkit.js';
+export {
+  ArkitAnchorError,
+  anchorDeltas,
+  locateArkitAnchors,
+  type ArkitFace,
+  type LocatedAnchor,
+} from './arkit-anchors.js';
+export {
+  FIT_GAIN,
+  FIT_SPARSITY,
+  REPORT_GAINS,
+  STILL_SHAPE,
+  fitOf,
+  solveRetarget,
+  type ExpressionFit,
+  type NamedField,
+  type Retarget,
+  type RetargetOptions,
+} from './retarget.js';
+export { fitArkitFace, type ArkitFit, type ArkitFitOptions } from './arkit-fit.js';
+export { boundedLeastSquares, type BoundedLsqOptions } from './linalg.js';

@@ -8,7 +8,7 @@
  * heads are, so the camera presets (view.ts) frame its face exactly as theirs.
  */
 import { Bone, Box3, Euler, Group, Mesh, Object3D, Quaternion, Vector3 } from 'three';
-import { arkitName, parseArkitMap, type ArkitMap } from './arkit.js';
+import { arkitName, parseArkitMap, type ArkitMap } from '../engine/index.js';
 import { HeadFormatError, type HeadPivots, type HeadRig } from './head.js';
 
 /** One mesh's ARKit targets: its influence array and, per map shape, the target index there (−1 none). */
@@ -30,6 +30,11 @@ export interface ArkitBinding {
   readonly eyeBones: { readonly left: TurnedBone; readonly right: TurnedBone };
   /** The 18 anchors of the map (head frame, m, at rest), when the map names its mesh and vertices. */
   readonly anchors: readonly (readonly [number, number, number])[];
+  /**
+   * Present when the file embedded no map and it was solved at load (arkit-solve.ts): where the map
+   * came from (`solved`, or a cache: `memory`, `browser-cache`) and how long that took (ms).
+   */
+  readonly solved?: { readonly from: 'solved' | 'memory' | 'browser-cache'; readonly ms: number };
 }
 
 /** A node turned in the world frame about its own origin, on top of its rest rotation. */

@@ -2,10 +2,18 @@
  * Loading a head glb into a {@link HeadRig}: morph target names are resolved once, here.
  */
 import { Group, Mesh, Object3D, Vector3 } from 'three';
+import { LoaderUtils } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { VRMLoaderPlugin, VRMUtils, type VRM } from '@pixiv/three-vrm';
 import { withDecoders } from './decoders.js';
-import { bindArkitHead, sceneArkitShapes, type ArkitBinding, type AvatarBones } from './arkit-head.js';
+import {
+  bindArkitHead,
+  embeddedArkitMap,
+  sceneArkitShapes,
+  type ArkitBinding,
+  type AvatarBones,
+} from './arkit-head.js';
+import { arkitMapAtLoad } from './arkit-solve.js';
 import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
 
@@ -47,8 +55,13 @@ export interface HeadRig {
 
 /** Options of {@link loadHead}. */
 export interface LoadHeadOptions {
-  /** For an ARKit avatar: its fitted map (the JSON `npm run retarget` writes). Default: the one in the file. */
+  /**
+   * For an ARKit avatar: its fitted map (the JSON `npm run retarget` writes). Default: the one in the
+   * file, else one solved at load and cached by the file's content (arkit-solve.ts).
+   */
   readonly arkitMap?: unknown;
+  /** Name of a file given as bytes, for the solved map's `source.file` and error messages. */
+  readonly name?: string;
 }
 
 /** Thrown when a head file is malformed or lacks a required target. */
@@ -83,10 +96,20 @@ export async function loadHead(
   // VRM 0.x and 1.0 (three-vrm): the humanoid names the head, neck and eye bones.
   loader.register((parser) => new VRMLoaderPlugin(parser));
   let gltf;
+  let bytes: ArrayBuffer | null = null;
+  const where = typeof source === 'string' ? source : (options.name ?? `${source.byteLength}-byte buffer`);
   try {
-    gltf = typeof source === 'string' ? await loader.loadAsync(source) : await loader.parseAsync(source, '');
+    if (typeof source === 'string') {
+      // The bytes themselves, not three's FileLoader: they are the key of the solved-map cache.
+      const res = await fetch(source);
+      if (!res.ok) throw new Error(`HTTP ${res.status} ${res.statusText}`.trim());
+      bytes = await res.arrayBuffer();
+      gltf = await loader.parseAsync(bytes, LoaderUtils.extractUrlBase(source));
+    } else {
+      bytes = source;
+      gltf = await loader.parseAsync(source, '');
+    }
   } catch (e) {
-    const where = typeof source === 'string' ? source : `${source.byteLength}-byte buffer`;
     throw new HeadFormatError(`cannot read head ${where}: ${e instanceof Error ? e.message : String(e)}`);
   }
   // Not an emoface head: an ARKit avatar, or a clear one-line error naming what is missing.
@@ -103,7 +126,14 @@ export async function loadHead(
         eyeRight: h.getRawBoneNode('rightEye'),
       };
     }
-    if (sceneArkitShapes(gltf.scene).size > 0) return bindArkitHead(gltf.scene, options.arkitMap, bones);
+    if (sceneArkitShapes(gltf.scene).size > 0) {
+      const given = options.arkitMap ?? embeddedArkitMap(gltf.scene);
+      if (given !== undefined) return bindArkitHead(gltf.scene, given, bones);
+      // No map in the file: solve it here, once per file content.
+      const solved = await arkitMapAtLoad(gltf.scene, bytes, where);
+      const rig = bindArkitHead(gltf.scene, solved.json, bones);
+      return { ...rig, arkit: { ...rig.arkit!, solved: { from: solved.from, ms: solved.ms } } };
+    }
     if (vrm)
       throw new HeadFormatError(
         'VRM file has no perfect-sync ARKit blendshapes (jawOpen, mouthSmileLeft, …) and no emoface rig: rig its face in the rig editor (rig.html)',

@@ -25,10 +25,22 @@ export {
   ARKIT_SHAPES,
   applyArkitMap,
   arkitName,
+  arkitMapJson,
   parseArkitMap,
   type ArkitMap,
+  type ArkitMapFile,
 } from './arkit.js';
 export { bindArkitHead, type ArkitBinding, type AvatarBones } from './arkit-head.js';
+export { sceneArkitFace, type SceneArkitFace } from './arkit-face.js';
+export {
+  ARKIT_MAP_CACHE,
+  ARKIT_SOLVER_VERSION,
+  arkitMapAtLoad,
+  clearArkitMapCache,
+  contentKey,
+  type ArkitMapOrigin,
+  type SolvedArkitMap,
+} from './arkit-solve.js';
 export { setDracoDecoderPath } from './decoders.js';
 export {
   applyExpressionWeights,

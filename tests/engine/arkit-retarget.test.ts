@@ -1,12 +1,28 @@
 /**
- * The ARKit retargeting solver (src/rig/linalg.ts, src/rig/retarget.ts): known weights are recovered,
- * bounds hold, and rank-deficient avatars are reported.
+ * The ARKit retargeting core, pure maths in src/engine/ (linalg.ts, retarget.ts, arkit-anchors.ts,
+ * arkit-fit.ts), the one implementation behind `npm run retarget`, the rig editor and the browser's
+ * solve at load: known weights are recovered, bounds hold, rank-deficient avatars are reported, the
+ * anchors are found where the shapes move most, and what is missing is named.
  */
 import { describe, expect, it } from 'vitest';
-import { FIELD_LENGTH, createRng, defaultExpressions, BASIC_EXPRESSIONS } from '../src/engine/index.js';
-import { applyArkitMap, arkitName } from '../src/render/arkit.js';
-import { boundedLeastSquares, gram, symmetricEigen, times } from '../src/rig/linalg.js';
-import { FIT_GAIN, solveRetarget } from '../src/rig/retarget.js';
+import {
+  ArkitAnchorError,
+  BASIC_EXPRESSIONS,
+  FEATURES,
+  FIELD_LENGTH,
+  FIT_GAIN,
+  applyArkitMap,
+  arkitName,
+  createRng,
+  defaultExpressions,
+  fitArkitFace,
+  locateArkitAnchors,
+  solveRetarget,
+  type ArkitFace,
+} from '../../src/engine/index.js';
+import { boundedLeastSquares, gram, symmetricEigen, times } from '../../src/engine/linalg.js';
+import * as rigRetarget from '../../src/rig/retarget.js';
+import * as rigFit from '../../src/rig/arkit-fit.js';
 
 function randomMatrix(rows: number, cols: number, seed: number, scale = 1): Float64Array {
   const rng = createRng(seed);
@@ -195,5 +211,140 @@ describe('arkitName', () => {
     expect(arkitName('ARKit_jawOpen')).toBe('jawOpen');
     expect(arkitName('Joy')).toBeUndefined();
     expect(arkitName('Jaw.x')).toBeUndefined();
+  });
+});
+
+/**
+ * A synthetic ARKit face: a 2 mm grid on a gently curved front (x ±8 cm, y ±10 cm), each shape a
+ * Gaussian bump (σ 5 mm) centred on a known point, so the anchor each rule finds is known.
+ */
+function syntheticFace(): { face: ArkitFace; vertexAt: (x: number, y: number) => number } {
+  const xs = 81,
+    ys = 101;
+  const positions = new Float64Array(3 * xs * ys);
+  const at = (i: number, j: number) => j * xs + i;
+  for (let j = 0; j < ys; j++)
+    for (let i = 0; i < xs; i++) {
+      const x = -0.08 + 0.002 * i,
+        y = -0.1 + 0.002 * j;
+      positions.set([x, y, 0.05 - 2 * (x * x + y * y)], 3 * at(i, j));
+    }
+  const vertexAt = (x: number, y: number) =>
+    at(Math.round((x + 0.08) / 0.002), Math.round((y + 0.1) / 0.002));
+  const bump = (centres: [number, number][], dir: [number, number, number], peak = 0.008) => {
+    const d = new Float64Array(positions.length);
+    for (let v = 0; v < xs * ys; v++) {
+      let w = 0;
+      for (const [cx, cy] of centres)
+        w += Math.exp(
+          -((positions[3 * v]! - cx) ** 2 + (positions[3 * v + 1]! - cy) ** 2) / (2 * 0.005 ** 2),
+        );
+      for (let k = 0; k < 3; k++) d[3 * v + k] = peak * w * dir[k]!;
+    }
+    return d;
+  };
+  const sides = (name: string, x: number, y: number, dir: [number, number, number]) => [
+    [`${name}Left`, bump([[x, y]], dir)] as const,
+    [`${name}Right`, bump([[-x, y]], [-dir[0], dir[1], dir[2]])] as const,
+  ];
+  const jaw = new Float64Array(positions.length);
+  for (let v = 0; v < xs * ys; v++) {
+    const y = positions[3 * v + 1]!;
+    jaw[3 * v + 1] = y < -0.05 ? -0.012 * Math.min(1, (-0.05 - y) / 0.02) : 0;
+  }
+  const shapes = new Map<string, Float64Array>([
+    ...sides('mouthSmile', 0.024, -0.04, [0.5, 0.5, 0]),
+    ...sides('mouthUpperUp', 0.008, -0.032, [0, 1, 0]),
+    ...sides('mouthLowerDown', 0.008, -0.05, [0, -1, 0]),
+    ...sides('eyeBlink', 0.032, 0.03, [0, -1, 0]),
+    ...sides('eyeSquint', 0.032, 0.014, [0, 1, 0]),
+    ...sides('browOuterUp', 0.046, 0.05, [0, 1, 0]),
+    ...sides('cheekSquint', 0.036, -0.01, [0, 1, 0.3]),
+    [
+      'browInnerUp',
+      bump(
+        [
+          [0.012, 0.052],
+          [-0.012, 0.052],
+        ],
+        [0, 1, 0],
+      ),
+    ],
+    ['jawOpen', jaw],
+  ]);
+  return { face: { positions, shapes }, vertexAt };
+}
+
+describe('locateArkitAnchors', () => {
+  it('puts each anchor where the shape that acts on it moves the skin most', () => {
+    const { face, vertexAt } = syntheticFace();
+    const a = locateArkitAnchors(face);
+    expect(a.LipCornerLeft).toMatchObject({ vertex: vertexAt(0.024, -0.04), from: 'mouthSmileLeft' });
+    expect(a.LipCornerRight).toMatchObject({ vertex: vertexAt(-0.024, -0.04), from: 'mouthSmileRight' });
+    expect(a.LipUpperLeft.vertex).toBe(vertexAt(0.008, -0.032));
+    expect(a.LipLowerRight.vertex).toBe(vertexAt(-0.008, -0.05));
+    expect(a.LidUpperLeft.vertex).toBe(vertexAt(0.032, 0.03));
+    expect(a.LidLowerLeft).toMatchObject({ vertex: vertexAt(0.032, 0.014), from: 'eyeSquintLeft' });
+    expect(a.BrowOuterRight.vertex).toBe(vertexAt(-0.046, 0.05));
+    // One browInnerUp for both sides: each side's own maximum.
+    expect(a.BrowInnerLeft).toMatchObject({ vertex: vertexAt(0.012, 0.052), from: 'browInnerUp' });
+    expect(a.BrowInnerRight.vertex).toBe(vertexAt(-0.012, 0.052));
+    // The midline rules: the chin on x = 0 below the lower lip, the nostrils above the upper lip.
+    expect(a.Jaw.position[0]).toBeCloseTo(0, 9);
+    expect(a.Jaw.position[1]).toBeLessThan(-0.05 - 0.048 / 3 + 1e-9);
+    expect(a.Nostrils.position[0]).toBeCloseTo(0, 9);
+    const lift = a.Nostrils.position[1] - -0.032;
+    expect(lift).toBeGreaterThanOrEqual(0.12 * 0.048 - 1e-9);
+    expect(lift).toBeLessThanOrEqual(0.18 * 0.048 + 1e-9);
+    // Cheeks on their own side, between the lip corner and the lower lid.
+    expect(a.CheekLeft.position[0]).toBeGreaterThan(0);
+    expect(a.CheekRight.position[0]).toBeLessThan(0);
+    expect(a.CheekLeft.position[1]).toBeGreaterThan(-0.04);
+    expect(a.CheekLeft.position[1]).toBeLessThan(0.014);
+  });
+
+  it('names the shapes an anchor needs, and the rig editor, when the avatar has none of them', () => {
+    const { face } = syntheticFace();
+    const shapes = new Map(face.shapes);
+    shapes.delete('jawOpen');
+    expect(() => locateArkitAnchors({ ...face, shapes })).toThrow(ArkitAnchorError);
+    expect(() => locateArkitAnchors({ ...face, shapes })).toThrow(
+      /cannot place Jaw: the avatar has no jawOpen; place it in the rig editor/,
+    );
+    const noCorner = new Map(face.shapes);
+    noCorner.delete('mouthSmileLeft');
+    expect(() => locateArkitAnchors({ ...face, shapes: noCorner })).toThrow(
+      /cannot place LipCornerLeft: the avatar has none of mouthPressLeft, mouthSmileLeft/,
+    );
+  });
+});
+
+describe('fitArkitFace', () => {
+  it('fits on the located anchors, and on corrected ones when given (the rig editor)', () => {
+    const { face, vertexAt } = syntheticFace();
+    const fit = fitArkitFace(face);
+    expect(Object.keys(fit.anchors)).toEqual([...FEATURES]);
+    expect(fit.retarget.map.shapes).toContain('mouthSmileLeft');
+    expect(fit.retarget.map.shapes).not.toContain('eyeBlinkLeft'); // the idle layer's, never the map's
+    expect(fit.deltas).toHaveLength(FIELD_LENGTH * fit.retarget.map.shapes.length);
+    expect(fit.retarget.fits).toHaveLength(20); // ten expressions at 1.2 and 2.4
+    // Move the left lip corner 1 cm off the smile's peak: the smile moves it less, the fit changes.
+    const moved = vertexAt(0.035, -0.04);
+    const corrected = fitArkitFace(face, {
+      anchors: { LipCornerLeft: { vertex: moved, position: [0.035, -0.04, 0], from: 'editor' } },
+    });
+    expect(corrected.anchors.LipCornerLeft.vertex).toBe(moved);
+    expect(corrected.anchors.LipCornerRight).toEqual(fit.anchors.LipCornerRight);
+    const k = fit.retarget.map.shapes.indexOf('mouthSmileLeft');
+    const n = fit.retarget.map.shapes.length;
+    const row = 3 * FEATURES.indexOf('LipCornerLeft') + 1; // its x component
+    expect(Math.abs(corrected.deltas[row * n + k]!)).toBeLessThan(0.5 * Math.abs(fit.deltas[row * n + k]!));
+  });
+});
+
+describe('the old src/rig paths', () => {
+  it('re-export the same functions (one implementation)', () => {
+    expect(rigRetarget.solveRetarget).toBe(solveRetarget);
+    expect(rigFit.fitArkitFace).toBe(fitArkitFace);
   });
 });
