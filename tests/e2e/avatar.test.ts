@@ -1,18 +1,19 @@
 /**
  * The CC0 ARKit avatar (public/avatars/mh-arkit.glb) through the render command in real Chromium: the
- * fitted map moves its face, the meshopt twin renders identically, the camera presets frame its face as
- * they frame the bundled heads, and bad files get one line naming what is missing.
+ * fitted map moves its face, the meshopt twin renders identically, the same file with no map in it
+ * (solved at load) renders as with its embedded map, the camera presets frame its face as they frame
+ * the bundled heads, and bad files get one line naming what is missing.
  */
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { Logger, NodeIO } from '@gltf-transform/core';
 import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { defaultJob, type StimulusJob } from '../../src/cli/render-args.js';
 import { resolveHeadFile } from '../../src/cli/render-batch.js';
 import { openRenderSession, type RenderSession } from '../../src/cli/render.js';
+import { strippedFixture } from '../../bench/avatar.js';
 import { noFaceGlb } from './no-face-glb.js';
 import { meanDiff } from './pixels.js';
 
@@ -23,11 +24,13 @@ const vrm1 = 'public/avatars/mh-arkit.vrm';
 const vrm0 = 'public/avatars/mh-arkit-vrm0.vrm';
 const male = resolveHeadFile('male');
 const dir = mkdtempSync(join(tmpdir(), 'emoface-avatar-'));
-const io = new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR));
+/** The fixture with its embedded map stripped: the map is solved at load. */
+const nomap = join(dir, 'mh-arkit.nomap.glb');
 
 let session: RenderSession;
 beforeAll(async () => {
-  session = await openRenderSession([avatar, meshopt, draco, vrm1, vrm0, male]);
+  writeFileSync(nomap, await strippedFixture());
+  session = await openRenderSession([avatar, meshopt, draco, vrm1, vrm0, male, nomap]);
 }, 180_000);
 afterAll(async () => session?.close());
 
@@ -82,6 +85,31 @@ describe('an ARKit avatar in the render command', () => {
   });
 
   it(
+    'without a map in the file, solves it at load and renders as with the embedded map',
+    { timeout: 120_000 },
+    async () => {
+      for (const job of [
+        { expression: 'joy', intensity: 2.4 },
+        { expression: 'angry', intensity: 1.2 },
+        { expression: 'evil', intensity: 2.4 },
+      ]) {
+        const embedded = await shot(avatar, job);
+        const solved = await shot(nomap, job);
+        expect(meanDiff(embedded, solved), job.expression).toBeLessThan(0.05);
+        expect(meanDiff(embedded, solved, MOUTH), job.expression).toBeLessThan(0.2);
+      }
+      // And it is the expression, not the neutral face: joy moves the mouth of the solved file too.
+      expect(
+        meanDiff(
+          await shot(nomap, { expression: null }),
+          await shot(nomap, { expression: 'joy', intensity: 2.4 }),
+          MOUTH,
+        ),
+      ).toBeGreaterThan(3);
+    },
+  );
+
+  it(
     'frames the face as for the bundled heads: eyes at the same height, 3 m smaller than 1 m',
     { timeout: 120_000 },
     async () => {
@@ -120,14 +148,4 @@ describe('bad avatar files', () => {
       expect(lines[0]).toMatch(/neither an emoface rig .* nor ARKit blendshapes .* rig editor/);
     },
   );
-
-  it('ARKit shapes but no fitted map: names npm run retarget', { timeout: 150_000 }, async () => {
-    const doc = await io.readBinary(new Uint8Array(readFileSync(avatar)));
-    for (const n of doc.getRoot().listNodes()) n.setExtras({});
-    const file = join(dir, 'nomap.glb');
-    writeFileSync(file, await io.writeBinary(doc));
-    const r = run(file);
-    expect(r.status).not.toBe(0);
-    expect(r.stderr).toMatch(/ARKit blendshapes but no fitted map: run `npm run -s retarget/);
-  });
 });
