@@ -135,7 +135,12 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   document.title = protocol.title;
 
   const saved = loadSession(storage, protocol.id, settings.participantId);
-  const heads = loadHeads(protocol);
+  // A head that cannot be shown stops the study at once, in one line naming the head and what is
+  // missing (nothing half-renders); the flow waiting on the heads then never resumes.
+  const heads = loadHeads(protocol).catch((err: unknown) => {
+    protocolErrorScreen(root, [err instanceof Error ? err.message : String(err)]);
+    return new Promise<never>(() => undefined);
+  });
   let doc = saved ?? (await consent());
   if (!('age' in doc.participant)) doc = await participantForm(doc);
   if (!doc.session.completedAt) {
@@ -240,9 +245,13 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
 /** Loads every head of a protocol, by name, resolving URLs against the page. */
 async function loadHeads(protocol: Protocol): Promise<Map<string, HeadRig>> {
   const entries = await Promise.all(
-    Object.entries(protocol.heads).map(
-      async ([name, url]) => [name, await loadHead(new URL(url, document.baseURI).href)] as const,
-    ),
+    Object.entries(protocol.heads).map(async ([name, url]) => {
+      try {
+        return [name, await loadHead(new URL(url, document.baseURI).href)] as const;
+      } catch (err) {
+        throw new Error(`head "${name}" (${url}): ${err instanceof Error ? err.message : String(err)}`);
+      }
+    }),
   );
   return new Map(entries);
 }
