@@ -16,7 +16,7 @@ import { Logger, NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
 import { arkitMapJson, fitArkitFace } from '../rig/arkit-fit.js';
-import { readArkitFace } from '../rig/arkit-gltf.js';
+import { embedArkitMap, readArkitFace } from '../rig/arkit-gltf.js';
 import type { ExpressionFit } from '../rig/retarget.js';
 
 const USAGE = 'usage: npm run -s retarget -- <avatar.glb> [--out map.json] [--embed avatar-out.glb]';
@@ -92,9 +92,7 @@ async function main(argv: string[]): Promise<void> {
     console.log(`map written to ${values.out}`);
   }
   if (values.embed) {
-    const root = doc.getRoot().getDefaultScene()?.listChildren()[0] ?? doc.getRoot().listNodes()[0]!;
-    const extras = root.getExtras() as { emoface?: Record<string, unknown> };
-    root.setExtras({ ...extras, emoface: { ...extras.emoface, arkitMap: map } });
+    embedArkitMap(doc, map);
     writeFileSync(values.embed, await io.writeBinary(doc));
     console.log(`avatar with the map written to ${values.embed}`);
   }

@@ -71,3 +71,15 @@ export function readArkitFace(doc: Document): ArkitGltfFace {
   }
   return { positions, shapes, mesh: mesh.getName(), vertexCount: verts };
 }
+
+/**
+ * Stores a map in the document (`extras.emoface.arkitMap` of the scene's first node), where the
+ * viewer, the study, the render command and `<emoface-head>` find it (`npm run retarget --embed`, the
+ * rig editor's download).
+ */
+export function embedArkitMap(doc: Document, map: unknown): void {
+  const root = doc.getRoot().getDefaultScene()?.listChildren()[0] ?? doc.getRoot().listNodes()[0];
+  if (!root) throw new Error('the document has no node to hold the map');
+  const extras = root.getExtras() as { emoface?: Record<string, unknown> };
+  root.setExtras({ ...extras, emoface: { ...extras.emoface, arkitMap: map } });
+}
