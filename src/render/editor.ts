@@ -13,9 +13,11 @@ import {
   MeshStandardMaterial,
   PerspectiveCamera,
   Raycaster,
+  RepeatWrapping,
   SRGBColorSpace,
   Scene,
   SphereGeometry,
+  Texture,
   Vector2,
   Vector3,
   WebGLRenderer,
@@ -34,6 +36,13 @@ export interface EditorMeshInput {
   readonly color: readonly [number, number, number, number];
   /** Per-vertex linear RGB (glTF COLOR_0), multiplied with `color`; null = none. */
   readonly vertexColors?: Float32Array | null;
+}
+
+/** A mesh's own base colour texture: its uvs (TEXCOORD_0) and the encoded image (png, jpeg, webp). */
+export interface EditorTextureInput {
+  readonly uvs: Float32Array;
+  readonly bytes: Uint8Array;
+  readonly mimeType: string;
 }
 
 /** An anchor marker. */
@@ -63,6 +72,11 @@ export interface EditorView {
    * once the images are decoded); hidden while a heat map is shown.
    */
   setSkin(i: number, skin: EditorSkinInput): Promise<void>;
+  /**
+   * Shows mesh `i` with its own base colour texture (resolves once the image is decoded); hidden while
+   * a heat map is shown on it.
+   */
+  setTexture(i: number, texture: EditorTextureInput): Promise<void>;
   /** The wrinkles of a feature field (54 numbers, Table 1 frame `[z, x, y]`, m) on every skin set. */
   setWrinkles(field: ArrayLike<number>): void;
   /** Points the camera at `target` from +z at `distance` (m). */
@@ -117,6 +131,7 @@ export function createEditorView(
   let meshes: Mesh[] = [];
   let bases: Float32Array[] = [];
   let skins = new Map<Mesh, SkinShading>();
+  let textures = new Map<Mesh, Texture>();
   const heated = new Set<Mesh>();
   let wrinkleField: ArrayLike<number> = [];
   const raycaster = new Raycaster();
@@ -133,6 +148,8 @@ export function createEditorView(
       }
       group.clear();
       skins = new Map();
+      for (const t of textures.values()) t.dispose();
+      textures = new Map();
       heated.clear();
       // glTF base colour factors and COLOR_0 are linear already.
       bases = list.map((l) => {
@@ -189,6 +206,28 @@ export function createEditorView(
       if (weights) heated.add(m);
       else heated.delete(m);
       skins.get(m)?.setDetail(!weights);
+      const tex = textures.get(m);
+      if (tex) {
+        const mat = m.material as MeshStandardMaterial;
+        mat.map = weights ? null : tex;
+        mat.needsUpdate = true;
+      }
+    },
+    async setTexture(i, input) {
+      const m = meshes[i];
+      if (!m) return;
+      const bitmap = await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType }));
+      if (meshes[i] !== m) return; // meshes replaced meanwhile
+      const tex = new Texture(bitmap);
+      tex.flipY = false; // glTF's uv origin
+      tex.colorSpace = SRGBColorSpace;
+      tex.wrapS = tex.wrapT = RepeatWrapping;
+      tex.needsUpdate = true;
+      m.geometry.setAttribute('uv', new BufferAttribute(input.uvs, 2));
+      textures.set(m, tex);
+      const mat = m.material as MeshStandardMaterial;
+      if (!heated.has(m)) mat.map = tex;
+      mat.needsUpdate = true;
     },
     async setSkin(i, input) {
       const m = meshes[i];

@@ -8,6 +8,7 @@
 import type { Document } from '@gltf-transform/core';
 import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../engine/index.js';
 import { applyPoint, compose, IDENTITY, rotation, scaling, type Affine } from '../rig/affine.js';
+import { arkitAnchorPositions, arkitFaceOf, fitEditorArkit } from '../rig/arkit-edit.js';
 import { autoPlace, mirrorAnchor, snapToVertex } from '../rig/autoplace.js';
 import { bodyScale, headOfBody } from '../rig/body.js';
 import { checkScale } from '../rig/checks.js';
@@ -171,6 +172,10 @@ export interface EditorActions {
   setIntensity(id: string, intensity: number): void;
   /** Previews only `id` at {@link SHOW_INTENSITY}, or neutral for null. */
   showOnly(id: string | null): void;
+  /** ARKit avatar: places the 18 anchors where the fit located them (then correct any by clicking). */
+  useArkitAnchors(): void;
+  /** ARKit avatar: refits the map, taking the placed anchors that were moved as corrections. */
+  refitArkit(): void;
   setStatus(message: string, warn?: boolean): void;
   /** Shows an error (its message) as a warning in the status line. */
   fail(error: unknown): void;
@@ -201,6 +206,7 @@ export function createEditorStore(overrides: Partial<EditorState> = {}): EditorS
         guided: null,
         regions: { ...DEFAULT_REGIONS },
         pendingRig: null,
+        arkit: null,
       };
       let settled: EditorState;
       try {
@@ -209,7 +215,20 @@ export function createEditorStore(overrides: Partial<EditorState> = {}): EditorS
         set(opened); // the head shows even when its rig cannot be applied
         throw e;
       }
-      set(settled);
+      // An ARKit avatar: fit its map at once (tens of ms); an anchor its shapes cannot place is reported.
+      const face = arkitFaceOf(doc);
+      if (face) {
+        try {
+          const arkit = fitEditorArkit(face, name, settled.head!.transform);
+          settled = withStatus(
+            { ...settled, arkit },
+            `${name}: ARKit avatar, ${arkit.fit.retarget.map.shapes.length} shapes fitted (rank ${arkit.fit.retarget.rank}); see 7 · ARKit map.`,
+          );
+        } catch (e) {
+          settled = withStatus(settled, `${name}: ${e instanceof Error ? e.message : String(e)}`, true);
+        }
+      }
+      set({ ...settled, arkit: settled.arkit ?? null });
     },
 
     openRig(rig) {
@@ -334,6 +353,30 @@ export function createEditorStore(overrides: Partial<EditorState> = {}): EditorS
         ...get(),
         intensities: Object.fromEntries(EXPRESSION_IDS.map((e) => [e, e === id ? SHOW_INTENSITY : 0])),
       });
+    },
+
+    useArkitAnchors() {
+      const s = get();
+      if (!s.arkit) return;
+      const anchors = arkitAnchorPositions(s.arkit.fit, requireHead(s).transform);
+      const n = buildRigging({ ...s, anchors: { ...anchors }, guided: null }, new Set());
+      set(
+        withStatus(
+          n,
+          'anchors placed where the ARKit fit located them. Select one and click the head to correct it, then Refit.',
+        ),
+      );
+    },
+
+    refitArkit() {
+      const s = get();
+      if (!s.arkit) return;
+      const head = requireHead(s);
+      const arkit = fitEditorArkit(s.arkit.face, head.name, head.transform, s.anchors);
+      const which = arkit.corrected.length
+        ? ` with ${arkit.corrected.length} corrected anchor(s): ${arkit.corrected.join(', ')}`
+        : ' (no anchor corrected)';
+      set(withStatus({ ...s, arkit }, `ARKit map refitted${which}.`));
     },
 
     setStatus: (message, warn = false) => set(withStatus(get(), message, warn)),

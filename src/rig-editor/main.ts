@@ -12,6 +12,7 @@ import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { createEditorView } from '../render/editor.js';
 import { createEditorStore, type EditorStore } from './actions.js';
 import { mountAnchors } from './panels/anchors.js';
+import { mountArkit } from './panels/arkit.js';
 import { mountChecks } from './panels/checks.js';
 import { byId } from './panels/dom.js';
 import { mountExport } from './panels/export.js';
@@ -35,6 +36,7 @@ export function mountRigEditor(): EditorStore {
   mountRegions(store);
   mountPreview(store);
   mountExport(store, io);
+  mountArkit(store, io);
   mountView(store, view, canvas);
   mountHooks(store, view);
   openFromQuery(store, io, location.search);

@@ -3,7 +3,8 @@
  * per rigged primitive, its uvs, the skin images and `extras.emoface.skin`, or null. Pure (no DOM).
  */
 import type { EditorSkinInput } from '../render/editor-skin.js';
-import type { HeadSource } from '../rig/gltf.js';
+import type { EditorTextureInput } from '../render/editor.js';
+import type { HeadSource, SourcePrimitive } from '../rig/gltf.js';
 
 /** One input per rigged primitive of `source`: only the "Skin" primitive of a built head gets one. */
 export function skinInputs(source: HeadSource): (EditorSkinInput | null)[] {
@@ -41,4 +42,22 @@ export function tableField(disp: ArrayLike<number>, out = new Float64Array(54)):
     out[3 * f + 2] = -(disp[3 * f + 1] ?? 0);
   }
   return out;
+}
+
+/**
+ * The avatar's own base colour textures, one input per primitive (null where a primitive has none, or
+ * no TEXCOORD_0, or an image the browser cannot decode by itself: KTX2).
+ */
+export function baseTextures(primitives: readonly SourcePrimitive[]): (EditorTextureInput | null)[] {
+  return primitives.map((p) => {
+    const tex = p.primitive.getMaterial()?.getBaseColorTexture();
+    const uv = p.primitive.getAttribute('TEXCOORD_0');
+    const bytes = tex?.getImage();
+    const mimeType = tex?.getMimeType() ?? '';
+    if (!tex || !uv || !bytes || !/^image\/(png|jpeg|webp)$/.test(mimeType)) return null;
+    const uvs = new Float32Array(2 * uv.getCount());
+    const e = [0, 0];
+    for (let v = 0; v < uv.getCount(); v++) uvs.set(uv.getElement(v, e), 2 * v);
+    return { uvs, bytes, mimeType };
+  });
 }

@@ -11,6 +11,7 @@ import type { WeldedMesh } from '../rig/mesh.js';
 import { DEFAULT_REGIONS, guidedOrder, type RegionSettings } from '../rig/params.js';
 import type { HeadRigging } from '../rig/rigging.js';
 import type { AnchorPositions, Vec3 } from '../rig/weights.js';
+import type { EditorArkit } from '../rig/arkit-edit.js';
 
 /** The head being rigged. Replaced (not mutated) whenever it is re-read under a new correction. */
 export interface LoadedHead {
@@ -70,6 +71,8 @@ export interface EditorState {
   readonly heat: HeatMode;
   /** The status line; null before anything happened (the page's own text shows). */
   readonly status: Status | null;
+  /** For an ARKit avatar: its fitted map (src/rig/arkit-edit.ts), refitted after anchor corrections; else null. */
+  readonly arkit: EditorArkit | null;
 }
 
 /** The state of a fresh editor (page defaults: mirror on, heat map of the selected region). */
@@ -90,6 +93,7 @@ export function initialState(): EditorState {
     blink: 0,
     heat: 'selected',
     status: null,
+    arkit: null,
   };
 }
 

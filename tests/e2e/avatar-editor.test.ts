@@ -1,10 +1,23 @@
 /**
  * The rig editor takes the CC0 full-body ARKit avatar in real Chromium: the 1.67 m body is in metres,
- * the orientation check passes on its head, and auto-place puts the 18 anchors on its face.
+ * the orientation check passes on its head, and auto-place puts the 18 anchors on its face. With its
+ * map stripped, the editor fits it (residuals per expression), an anchor is corrected by a click and
+ * the map refitted, and the map JSON (valid by schemas/arkit-map.schema.json) and the .glb with the map
+ * embedded download (the map inside it is the one downloaded). Textures: the avatar's own.
  */
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import Ajv2020 from 'ajv/dist/2020.js';
 import type { Browser } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { strippedFixture } from '../../bench/avatar.js';
 import { collectErrors, launch, serveDist } from './browser.js';
+
+const DIR = '.cache/avatar-editor';
+type Hooks = {
+  anchors(): Record<string, number[]>;
+  project(f: string): [number, number] | null;
+  state(): { placed: number };
+};
 
 let server: { url: string; close: () => Promise<void> };
 let browser: Browser;
@@ -43,5 +56,73 @@ describe('rig editor with a full-body avatar', () => {
     for (const [f, p] of Object.entries(anchors)) expect(p[1]!, f).toBeGreaterThan(1.37);
     expect(errors).toEqual([]);
     await page.close();
+  });
+
+  it('fits an ARKit avatar with no map, corrects an anchor, refits and downloads the map and the glb', async () => {
+    mkdirSync(DIR, { recursive: true });
+    writeFileSync(`${DIR}/mh-arkit-nomap.glb`, await strippedFixture());
+    const page = await browser.newPage({ viewport: { width: 1200, height: 800 }, acceptDownloads: true });
+    const errors = collectErrors(page);
+    await page.goto(`${server.url}/rig.html`);
+    await page.setInputFiles('#file', `${DIR}/mh-arkit-nomap.glb`);
+    await page.waitForSelector('body[data-arkit="0"]', { timeout: 90_000 });
+    expect(await page.isVisible('#arkit-panel')).toBe(true);
+    expect(await page.textContent('#arkit-summary')).toMatch(
+      /^\d+ shapes, rank \d+.*anchors from its shapes\.$/,
+    );
+    // Ten expressions at 1.2 and 2.4: residual (mm) and saturated shapes per row.
+    const rows = await page.locator('#arkit-fits tbody tr').allTextContents();
+    expect(rows).toHaveLength(20);
+    const committed = JSON.parse(readFileSync('public/avatars/mh-arkit.map.json', 'utf8')) as {
+      fits: { id: string; gain: number; maxResidualMm: number }[];
+    };
+    const first = await page.locator('#arkit-fits tbody tr').first().locator('td').allTextContents();
+    expect(first[0]).toBe(committed.fits[0]!.id);
+    expect(Number(first[3])).toBeCloseTo(committed.fits[0]!.maxResidualMm, 1);
+
+    // Its anchors, then move the left lip corner ~8 px right on the surface, and refit.
+    await page.click('#arkit-anchors');
+    await page.waitForSelector('body[data-state=rigged]', { timeout: 90_000 });
+    const hooks = <T>(fn: (h: Hooks) => T) =>
+      page.evaluate(`(${fn.toString()})(window.emofaceRigEditor)`) as Promise<T>;
+    expect((await hooks((h) => h.state())).placed).toBe(18);
+    await page.click('button[data-feature=LipCornerLeft]');
+    const [x, y] = (await hooks((h) => h.project('LipCornerLeft')))!;
+    const box = (await page.locator('#view').boundingBox())!;
+    await page.mouse.click(box.x + x + 8, box.y + y);
+    await page.click('#arkit-refit');
+    await page.waitForSelector('body[data-arkit="2"]'); // the left corner and its mirror
+    expect(await page.textContent('#status')).toMatch(
+      /refitted with 2 corrected anchor\(s\): LipCornerLeft, LipCornerRight/,
+    );
+    expect(await page.textContent('#arkit-summary')).toMatch(/corrected: LipCornerLeft, LipCornerRight\.$/);
+    await page.screenshot({ path: `${DIR}/rig-editor-arkit.png` });
+
+    const jsonDl = page.waitForEvent('download');
+    await page.click('#arkit-map');
+    await (await jsonDl).saveAs(`${DIR}/map.json`);
+    const glbDl = page.waitForEvent('download');
+    await page.click('#arkit-glb');
+    await (await glbDl).saveAs(`${DIR}/mh-arkit-refit.glb`);
+    expect(errors).toEqual([]);
+    await page.close();
+
+    const map = JSON.parse(readFileSync(`${DIR}/map.json`, 'utf8')) as {
+      anchors: Record<string, { from: string }>;
+    };
+    const validate = new Ajv2020({ allErrors: true, strict: true }).compile(
+      JSON.parse(readFileSync('schemas/arkit-map.schema.json', 'utf8')) as object,
+    );
+    expect(validate(map), JSON.stringify(validate.errors)).toBe(true);
+    expect(map.anchors['LipCornerLeft']!.from).toBe('rig editor');
+    expect(map.anchors['Jaw']!.from).toBe('profile:jawOpen');
+    // The downloaded .glb carries that map.
+    const bytes = readFileSync(`${DIR}/mh-arkit-refit.glb`);
+    const jsonLen = bytes.readUInt32LE(12);
+    const gltf = JSON.parse(bytes.subarray(20, 20 + jsonLen).toString()) as {
+      nodes: { extras?: { emoface?: { arkitMap?: unknown } } }[];
+    };
+    const embedded = gltf.nodes.map((n) => n.extras?.emoface?.arkitMap).find((m) => m);
+    expect(embedded).toEqual(map);
   });
 });

@@ -65,3 +65,59 @@ describe('a full-body avatar in the rig library', () => {
     for (const f of FEATURES) expect(dist[f], f).toBeLessThan(/^(Jaw|Nostrils|Lip)/.test(f) ? 0.007 : 0.025);
   });
 });
+
+describe('the editor shows an avatar with its own textures', () => {
+  it('passes each textured primitive its uvs and base colour image (png, jpeg, webp; not KTX2)', async () => {
+    const { PNG } = await import('pngjs');
+    const { readHead } = await import('../../src/rig/gltf.js');
+    const { baseTextures } = await import('../../src/rig-editor/skin-input.js');
+    const doc = await new NodeIO()
+      .setLogger(new Logger(Logger.Verbosity.ERROR))
+      .readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.glb')));
+    // The fixture has plain colours: give the head a planar uv map and a checker texture, as exports have.
+    const png = new PNG({ width: 8, height: 8 });
+    for (let i = 0; i < 64; i++)
+      png.data.set((i + (i >> 3)) % 2 ? [200, 40, 40, 255] : [40, 40, 200, 255], 4 * i);
+    const image = PNG.sync.write(png);
+    const head = doc
+      .getRoot()
+      .listMeshes()
+      .find((m) => m.getName() === 'HeadMesh')!
+      .listPrimitives()[0]!;
+    const pos = head.getAttribute('POSITION')!;
+    const uv = new Float32Array(2 * pos.getCount());
+    for (let v = 0; v < pos.getCount(); v++) {
+      const [x, y] = pos.getElement(v, []) as number[];
+      uv.set([x! * 5, y! * 5], 2 * v);
+    }
+    head.setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setArray(uv));
+    const tex = doc.createTexture('skin').setImage(new Uint8Array(image)).setMimeType('image/png');
+    head.getMaterial()!.setBaseColorTexture(tex);
+    const ktx = doc.createTexture('ktx').setImage(new Uint8Array(64)).setMimeType('image/ktx2');
+    const teeth = doc
+      .getRoot()
+      .listMeshes()
+      .find((m) => m.getName() === 'Teeth')!
+      .listPrimitives()[0]!;
+    teeth.setAttribute(
+      'TEXCOORD_0',
+      doc
+        .createAccessor()
+        .setType('VEC2')
+        .setArray(new Float32Array(2 * teeth.getAttribute('POSITION')!.getCount())),
+    );
+    teeth.getMaterial()!.setBaseColorTexture(ktx);
+
+    const source = readHead(doc);
+    const all = [...source.primitives, ...source.eyes.left, ...source.eyes.right];
+    const textures = baseTextures(all);
+    expect(textures).toHaveLength(all.length);
+    const i = all.findIndex((p) => p.primitive === head);
+    expect(textures[i]).toMatchObject({ mimeType: 'image/png' });
+    expect(Array.from(textures[i]!.uvs)).toEqual(Array.from(uv));
+    expect(Buffer.from(textures[i]!.bytes).equals(image)).toBe(true);
+    // KTX2 needs a transcoder: left plain; untextured primitives get none.
+    expect(textures[all.findIndex((p) => p.primitive === teeth)]).toBeNull();
+    expect(textures.filter((t) => t !== null)).toHaveLength(1);
+  });
+});

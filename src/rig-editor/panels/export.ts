@@ -4,18 +4,7 @@ import type { EditorStore } from '../actions.js';
 import { baseName, rigJson, riggedDocument } from '../state.js';
 import { watch } from '../store.js';
 import { byId, guard } from './dom.js';
-
-/** Saves `data` as a download named `name`. */
-function download(name: string, data: BlobPart, type: string): void {
-  const url = URL.createObjectURL(new Blob([data], { type }));
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = name;
-  document.body.appendChild(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 10_000);
-}
+import { download } from './download.js';
 
 /** Wires the export buttons (enabled once there are weights); returns the unsubscribe function. */
 export function mountExport(store: EditorStore, io: WebIO): () => void {

@@ -8,7 +8,7 @@ import type { EditorMarker, EditorView } from '../../render/editor.js';
 import { bounds } from '../../rig/mesh.js';
 import type { EditorStore } from '../actions.js';
 import { expressionMix, heatWeights, posedPositions, type BlinkShape } from '../pose.js';
-import { skinInputs, tableField } from '../skin-input.js';
+import { baseTextures, skinInputs, tableField } from '../skin-input.js';
 import { currentFeature, type EditorState } from '../state.js';
 
 /** True when `next` differs from `last` in any entry (`Object.is`); remembers `next`. */
@@ -59,8 +59,13 @@ export function mountView(store: EditorStore, view: EditorView, canvas: HTMLCanv
         })),
       );
       frameHead(view, L.mesh.positions);
-      skinInputs(L.source).forEach((input, i) => {
+      const skins = skinInputs(L.source);
+      skins.forEach((input, i) => {
         if (input) void view.setSkin(i, input).then(() => view.render());
+      });
+      // The avatar's own textures where the heads build's skin does not apply.
+      baseTextures(all).forEach((input, i) => {
+        if (input && !skins[i]) void view.setTexture(i, input).then(() => view.render());
       });
       dirty = true;
     }
