@@ -70,15 +70,18 @@ describe('rig editor with a full-body avatar', () => {
     expect(await page.textContent('#arkit-summary')).toMatch(
       /^\d+ shapes, rank \d+.*anchors from its shapes\.$/,
     );
-    // Ten expressions at 1.2 and 2.4: residual (mm) and saturated shapes per row.
-    const rows = await page.locator('#arkit-fits tbody tr').allTextContents();
+    // Ten expressions at 1.2 and 2.4: residual (mm) per row, the saturated shapes below it.
+    const rows = await page.locator('#arkit-fits tbody tr.fit').allTextContents();
     expect(rows).toHaveLength(20);
     const committed = JSON.parse(readFileSync('public/avatars/mh-arkit.map.json', 'utf8')) as {
       fits: { id: string; gain: number; maxResidualMm: number }[];
     };
-    const first = await page.locator('#arkit-fits tbody tr').first().locator('td').allTextContents();
+    const first = await page.locator('#arkit-fits tbody tr.fit').first().locator('td').allTextContents();
     expect(first[0]).toBe(committed.fits[0]!.id);
     expect(Number(first[3])).toBeCloseTo(committed.fits[0]!.maxResidualMm, 1);
+    const saturated = await page.locator('#arkit-fits tbody tr.saturated').allTextContents();
+    expect(saturated.length).toBeGreaterThan(0);
+    expect(saturated[0]).toMatch(/^saturated: [a-zA-Z]+(, [a-zA-Z]+)*$/);
 
     // Its anchors, then move the left lip corner ~8 px right on the surface, and refit.
     await page.click('#arkit-anchors');
@@ -96,7 +99,8 @@ describe('rig editor with a full-body avatar', () => {
       /refitted with 2 corrected anchor\(s\): LipCornerLeft, LipCornerRight/,
     );
     expect(await page.textContent('#arkit-summary')).toMatch(/corrected: LipCornerLeft, LipCornerRight\.$/);
-    await page.screenshot({ path: `${DIR}/rig-editor-arkit.png` });
+    await page.locator('#arkit-panel').scrollIntoViewIfNeeded();
+    await page.screenshot({ path: `${DIR}/rig-editor-arkit.png` }); // docs/images/rig-editor-arkit.png
 
     const jsonDl = page.waitForEvent('download');
     await page.click('#arkit-map');

@@ -12,6 +12,18 @@ import { watch } from '../store.js';
 import { download } from './download.js';
 import { byId, guard } from './dom.js';
 
+/** A table row of text cells. */
+function row(className: string, cells: readonly string[]): HTMLTableRowElement {
+  const tr = document.createElement('tr');
+  tr.className = className;
+  for (const v of cells) {
+    const td = document.createElement('td');
+    td.textContent = v;
+    tr.append(td);
+  }
+  return tr;
+}
+
 /** Wires the panel; returns the unsubscribe function. */
 export function mountArkit(store: EditorStore, io: WebIO): () => void {
   const panel = byId('arkit-panel');
@@ -58,22 +70,20 @@ export function mountArkit(store: EditorStore, io: WebIO): () => void {
         (r.unreachable.length ? `; no shape moves ${r.unreachable.join(', ')}` : '') +
         (r.stillShapes.length ? `; moving no anchor: ${r.stillShapes.join(', ')}` : '') +
         `; anchors from its shapes${arkit.corrected.length ? `, corrected: ${arkit.corrected.join(', ')}` : ''}.`;
+      // One row per expression and gain; the shapes that saturate on a line of their own below it.
       body.replaceChildren(
-        ...r.fits.map((f) => {
-          const tr = document.createElement('tr');
-          for (const v of [
+        ...r.fits.flatMap((f) => {
+          const tr = row('fit', [
             f.id,
             f.gain.toFixed(1),
             f.targetMm.toFixed(1),
             f.maxResidualMm.toFixed(1),
             f.worstFeature,
-            f.saturated.join(' ') || '–',
-          ]) {
-            const td = document.createElement('td');
-            td.textContent = v;
-            tr.append(td);
-          }
-          return tr;
+          ]);
+          if (f.saturated.length === 0) return [tr];
+          const sat = row('saturated', [`saturated: ${f.saturated.join(', ')}`]);
+          sat.firstElementChild!.setAttribute('colspan', '5');
+          return [tr, sat];
         }),
       );
     },
