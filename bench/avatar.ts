@@ -33,10 +33,11 @@ async function firstFace(
   browser: Browser,
   url: string,
   reloads: number,
-): Promise<{ ms: number[]; from: string[] }> {
+): Promise<{ ms: number[]; from: string[]; mapMs: number[] }> {
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
   const ms: number[] = [];
   const from: string[] = [];
+  const mapMs: number[] = [];
   try {
     const page = await context.newPage();
     for (let i = 0; i <= reloads; i++) {
@@ -46,11 +47,14 @@ async function firstFace(
       });
       ms.push(await page.evaluate(() => performance.now()));
       from.push(await page.evaluate(() => document.body.dataset.arkitMap ?? 'file'));
+      // The viewer's status line: "ARKit map solved at load (41 ms)" (or from a cache).
+      const status = (await page.textContent('#status')) ?? '';
+      mapMs.push(Number(/\((\d+) ms\)/.exec(status)?.[1] ?? NaN));
     }
   } finally {
     await context.close();
   }
-  return { ms, from };
+  return { ms, from, mapMs };
 }
 
 export async function benchAvatar(o: BenchOptions): Promise<Figure[]> {
@@ -79,6 +83,8 @@ export async function benchAvatar(o: BenchOptions): Promise<Figure[]> {
     cold: number[] = [],
     warm: number[] = [];
   const origins = new Set<string>();
+  const inPageSolve: number[] = [],
+    inPageCache: number[] = [];
   try {
     await firstFace(browser, `${server.url}/?head=avatars/mh-arkit.glb`, 0); // warm-up, not counted
     for (let r = 0; r < reps; r++) {
@@ -86,6 +92,8 @@ export async function benchAvatar(o: BenchOptions): Promise<Figure[]> {
       const nomap = await firstFace(browser, `${server.url}/?head=avatars/mh-arkit.nomap.glb`, 1);
       cold.push(nomap.ms[0]!);
       warm.push(nomap.ms[1]!);
+      inPageSolve.push(nomap.mapMs[0]!);
+      inPageCache.push(nomap.mapMs[1]!);
       origins.add(nomap.from.join(' → '));
     }
   } finally {
@@ -114,6 +122,26 @@ export async function benchAvatar(o: BenchOptions): Promise<Figure[]> {
       better: 'lower',
       detail: spread(cpu, 1),
       digits: 1,
+    },
+    {
+      id: 'avatar.solveInPage',
+      section,
+      label: 'ARKit map solve at load in the viewer (Chromium): hash, read the face, solve, store',
+      value: median(inPageSolve),
+      unit: 'ms',
+      better: 'lower',
+      detail: spread(inPageSolve, 0),
+      digits: 0,
+    },
+    {
+      id: 'avatar.cacheInPage',
+      section,
+      label: 'the same on a reload: hash and Cache Storage look-up',
+      value: median(inPageCache),
+      unit: 'ms',
+      better: 'lower',
+      detail: spread(inPageCache, 0),
+      digits: 0,
     },
     {
       id: 'avatar.firstFace.embedded',
