@@ -146,10 +146,19 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
 
   const saved = loadSession(storage, protocol.id, settings.participantId);
   // Heads load while the participant reads: at once when no head samples the catalogue (or the
-  // session is resumed), else from consent on, when the session's samples are known.
-  let heads = saved || !catalogue ? loadHeads(conditionHeadUrls(protocol, saved?.session.headSamples)) : null;
+  // session is resumed), else from consent on, when the session's samples are known. A head that
+  // cannot be shown stops the study at once, in one line naming the head and what is missing (nothing
+  // half-renders); the flow waiting on the heads then never resumes.
+  const headFailed = (err: unknown): Promise<never> => {
+    protocolErrorScreen(root, [err instanceof Error ? err.message : String(err)]);
+    return new Promise<never>(() => undefined);
+  };
+  let heads =
+    saved || !catalogue
+      ? loadHeads(protocol, conditionHeadUrls(protocol, saved?.session.headSamples)).catch(headFailed)
+      : null;
   let doc = saved ?? (await consent());
-  heads ??= loadHeads(conditionHeadUrls(protocol, doc.session.headSamples));
+  heads ??= loadHeads(protocol, conditionHeadUrls(protocol, doc.session.headSamples)).catch(headFailed);
   if (!('age' in doc.participant)) doc = await participantForm(doc);
   if (!doc.session.completedAt) {
     await screenCheck(root, protocol, viewport);
@@ -281,11 +290,26 @@ export async function loadCatalogue(
   return catalogue;
 }
 
-/** Loads the head of every condition (each file once), by condition id, resolving URLs against the page. */
-async function loadHeads(urls: ReadonlyMap<number, string>): Promise<Map<number, HeadRig>> {
+/**
+ * Loads the head of every condition (each file once), by condition id, resolving URLs against the page.
+ * @throws Error `head "<protocol head>" (<url>): <what is missing>`.
+ */
+async function loadHeads(
+  protocol: Protocol,
+  urls: ReadonlyMap<number, string>,
+): Promise<Map<number, HeadRig>> {
+  const names = new Map(protocol.conditions.map((c) => [c.id, c.head] as const));
   const files = new Map<string, Promise<HeadRig>>();
-  for (const url of urls.values())
-    if (!files.has(url)) files.set(url, loadHead(new URL(url, document.baseURI).href));
+  for (const [id, url] of urls)
+    if (!files.has(url))
+      files.set(
+        url,
+        loadHead(new URL(url, document.baseURI).href).catch((err: unknown) => {
+          throw new Error(
+            `head "${names.get(id)}" (${url}): ${err instanceof Error ? err.message : String(err)}`,
+          );
+        }),
+      );
   const entries = await Promise.all([...urls].map(async ([id, url]) => [id, await files.get(url)!] as const));
   return new Map(entries);
 }
