@@ -8,8 +8,20 @@
  * REGIONS='{"BrowInner":{"radius":0.03}}' tries other region parameters: per feature without Left/Right,
  * merged over `BUNDLED_REGIONS` (src/rig/params.ts) for both sides.
  *
- * Usage: [GAIN=1.2,2.4] [WHERE=1] [REGIONS=json] tsx scripts/fold-probe.ts [male|female]
+ * ONLY=regex moves only the features whose names match (their basis targets × the expression's Table 1
+ * vectors, couplings included), so which regions fold together shows: e.g. ONLY='^(Cheek|Lid)' for the
+ * cheek raise against the lids, ONLY='^LipCorner' for the corners alone.
+ *
+ * PNG=dir writes `<dir>/<head>-<expression>-<gain>.png` (scripts/fold-picture.ts): the face from the
+ * front, neutral and deformed, the flipped triangles red (blue in the glabella zone), the anchors green.
+ * IDS=joy,disgusted limits the expressions.
+ *
+ * Usage: [GAIN=1.2,2.4] [WHERE=1] [REGIONS=json] [ONLY=regex] [PNG=dir] [IDS=a,b]
+ *        tsx scripts/fold-probe.ts [male|female]
  */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { BASIS_AXES } from '../src/render/names.js';
+import { foldPicture } from './fold-picture.js';
 import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../src/engine/index.js';
 import { BUNDLED_REGIONS, type RegionSettings } from '../src/rig/params.js';
 import { buildHeadBase } from './heads/base.js';
@@ -27,9 +39,9 @@ const regions = Object.fromEntries(
 ) as Record<FeatureName, RegionSettings>;
 const files = readSourceFiles(loadWheel('.cache/anny'));
 const expressions = ENGINE_EXPRESSIONS;
-const only = process.argv[2];
+const headName = process.argv[2];
 for (const spec of HEADS) {
-  if (only && spec.name !== only) continue;
+  if (headName && spec.name !== headName) continue;
   const head = buildHeadBase(files, spec.macroTargets);
   openEyes(head, spec.eyeOpening);
   const rig = buildRig(head, regions);
@@ -76,11 +88,41 @@ for (const spec of HEADS) {
   const gains = (process.env.GAIN ?? '1.2,2.4').split(',').map(Number);
   const worst = gains.map(() => ({ total: 0, outside: 0 }));
   const line: string[] = [];
-  for (const id of EXPRESSION_IDS) {
-    const D = expr.get(id)!.skin;
+  const only = process.env.ONLY ? new RegExp(process.env.ONLY) : null;
+  // The displacement of the matching features only: Σ their basis targets × the Table 1 vectors.
+  const partial = (id: string): Float32Array => {
+    const vec = expressions.vectors(id);
+    const D = new Float32Array(P.length);
+    for (const f of FEATURES) {
+      if (!only!.test(f)) continue;
+      const r = expressions.toRenderer(vec[f]!);
+      BASIS_AXES.forEach((axis, k) => {
+        if (r[k] === 0) return;
+        const b = basis.get(`${f}.${axis}`)!.skin;
+        for (let i = 0; i < D.length; i++) D[i]! += r[k]! * b[i]!;
+      });
+    }
+    return D;
+  };
+  const ids = process.env.IDS ? process.env.IDS.split(',') : EXPRESSION_IDS;
+  for (const id of ids) {
+    const D = only ? partial(id) : expr.get(id)!.skin;
     const cells = gains.map((gain, g) => {
       const folded = foldedTriangles({ positions: P, indices: tris, delta: D, gain });
       const c = countFolds(folded, zone);
+      if (process.env.PNG) {
+        mkdirSync(process.env.PNG, { recursive: true });
+        const png = foldPicture({
+          positions: P,
+          indices: tris,
+          delta: D,
+          gain,
+          folded,
+          zone,
+          anchors: rig.anchors.map((a) => a.position),
+        });
+        writeFileSync(`${process.env.PNG}/${spec.name}-${id}-${gain}.png`, png);
+      }
       worst[g]!.total = Math.max(worst[g]!.total, c.total);
       worst[g]!.outside = Math.max(worst[g]!.outside, c.outside);
       const where: Record<string, number> = {};
