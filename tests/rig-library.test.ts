@@ -16,7 +16,6 @@ import { combineTargets } from '../src/rig/targets.js';
 import {
   computeWeights,
   finishRegion,
-  LID_RAMP_RISE,
   geodesicWeights,
   type AnchorPositions,
   type Vec3,
@@ -106,10 +105,9 @@ describe('geodesicWeights (the one region formula)', () => {
     for (let v = 0; v < n; v++) if (P[3 * v]! <= 0) expect(w[v]).toBe(0);
   });
 
-  it('lidRamp ramps the weight evenly in height from the anchor to the lid margin, less where the lid moves', () => {
+  it('lidRamp ramps the weight linearly from the anchor to the skin the lid fade zeroes', () => {
     // A lid band at y ≥ 0.01 (lid weight 1), an anchor 24 mm below it: on the column through the anchor
-    // the weight is min(falloff, (1 − t) + LID_RAMP_RISE · t), t the height over the anchor ÷ 24 mm; 0 on
-    // the lid (t = 1, lid weight 1).
+    // the weight is min(falloff, d_lid / (d_anchor + d_lid)), linear towards the lid.
     const lid = (v: number) => (P[3 * v + 1]! >= 0.01 ? 1 : 0);
     const seed = nearestVertex(mesh, [0.03, -0.014, 0]);
     const region: RegionSettings = { radius: 0.045, peak: 1, falloff: 0, side: 'both', avoidLids: true };
@@ -122,8 +120,9 @@ describe('geodesicWeights (the one region formula)', () => {
       const y = P[3 * v + 1]!;
       expect(ramp[v]!).toBeLessThanOrEqual(plain[v]! + 1e-7);
       if (y > P[3 * seed + 1]! && y < 0.01) {
-        const t = (y - P[3 * seed + 1]!) / (0.01 - P[3 * seed + 1]!);
-        const want = Math.min(plain[v]!, 1 - t + LID_RAMP_RISE * t);
+        const da = y - P[3 * seed + 1]!,
+          dl = 0.01 - y;
+        const want = Math.min(plain[v]!, dl / (da + dl));
         expect(ramp[v]!, `y=${y}`).toBeCloseTo(want < WEIGHT_EPSILON ? 0 : want, 5);
         checked++;
       }
