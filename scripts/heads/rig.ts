@@ -243,22 +243,6 @@ export function buildRig(
       { from: 1, to: 2, coefficient: k.cheekBunch, field: cheek },
     ];
   };
-  // The lower lids' own weights (as the lid-bones regions below: canthus-faded), for the cheeks' lid ramp.
-  const lowerLidMove = (() => {
-    const out = new Float32Array(n);
-    for (const [src, f] of [
-      [lids.lower.left, 'LidLowerLeft'],
-      [lids.lower.right, 'LidLowerRight'],
-    ] as const) {
-      const c = x(anchorVertex[f]);
-      const peak = regions[f].peak;
-      for (let v = 0; v < n; v++)
-        out[v]! += cleanWeight(
-          peak * src[v]! * (1 - smoothstep(CANTHUS_FADE[0], CANTHUS_FADE[1], Math.abs(x(v) - c))),
-        );
-    }
-    return out;
-  })();
   const anchors = FEATURES.map((feature): Anchor => {
     const params = regions[feature];
     const a = anchorVertex[feature];
@@ -294,8 +278,6 @@ export function buildRig(
         params,
         sideOf(feature),
         (v) => lidScale * lidWeight(v),
-        0,
-        (v) => lowerLidMove[v]!,
       );
     }
     skinWeights = finishRegion(skinWeights, adj, a, params);

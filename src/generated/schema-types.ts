@@ -387,7 +387,7 @@ export interface RigRegionParams {
   midlineFade?: number;
   /** Centre the midline fade on the midline: 1/2 there, 0 from midlineFade/2 past it, so the region and its mirror partner sum to 1 across it (the inner brows). Absent = false: 0 at the midline. */
   midlineShare?: boolean;
-  /** Cap the weight above the anchor by a ramp that falls evenly in height from 1 at the anchor to 0 at the lower-lid margin, less where the lid itself moves: (1 - t) + 0.065 (t - l), t the height from the anchor over the margin's, l the lid weight; no lid fade under it, and re-applied after the smoothing (the cheeks). Absent = false. */
+  /** Ramp the weight linearly from the anchor to the lids: × d_lid / (d_anchor + d_lid) where smaller than the falloff, d_lid the surface distance to the skin the lid fade zeroes (the cheeks). Absent = false. */
   lidRamp?: boolean;
   /** Rounds of Laplacian smoothing of the weights with the anchor vertex pinned (src/rig/smooth.ts, step 0.5). Absent = none. */
   smoothRounds?: number;

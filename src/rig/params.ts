@@ -52,10 +52,9 @@ export interface RegionSettings {
    */
   readonly smoothRounds?: number;
   /**
-   * Cap the weight above the anchor by a ramp falling evenly in height from 1 at the anchor to 0 at the
-   * lower-lid margin, less where the lid itself moves (src/rig/weights.ts `heightRamp`; no lid fade under
-   * it, re-applied after the smoothing), so a region that moves far towards the lids (the cheeks in joy)
-   * squeezes the skin between them, the lid's skin included, evenly row by row. Absent = false.
+   * Ramp the weight linearly from the anchor to the lids (× d_lid / (d_anchor + d_lid) where smaller than
+   * the falloff; d_lid the surface distance to the skin the lid fade zeroes), so a region that moves far
+   * towards the lids (the cheeks in joy) compresses the skin between them evenly. Absent = false.
    */
   readonly lidRamp?: boolean;
   /** The share of the lid weight the lid fade uses, (0, 1] (the cheeks yield less to the lower lid). Absent = 1. */
@@ -130,9 +129,9 @@ const smoothed = (r: RegionSettings, smoothRounds: number, lidFadeScale?: number
 const innerBrow: RegionSettings = { ...bundled(0.03, 1, 'upper', 0.024), midlineShare: true };
 
 /**
- * The cheeks: 45 mm, peak 1, capped by a ramp falling evenly in height from the anchor to the lower-lid
- * margin (`lidRamp`), so joy's 26 mm raise squeezes the skin between the cheek anchor and the lid margin
- * evenly instead of folding it below the lid; smoothed 10 rounds (under the ramp's cap).
+ * The cheeks: 45 mm, peak 1, ramped linearly from the anchor to the lower lid (`lidRamp`), so joy's 26 mm
+ * raise squeezes the skin between the cheek anchor and the lid margin evenly instead of folding it below
+ * the lid; smoothed 10 rounds.
  */
 const cheek: RegionSettings = { ...bundled(0.045, 1, 'upper'), lidRamp: true };
 

@@ -45,64 +45,10 @@ export function finishRegion(
   anchor: number,
   region: RegionSettings,
 ): Float32Array {
-  const out = smoothWeights(exactAtAnchor(weights, anchor, region.peak), adj, [anchor], {
+  return smoothWeights(exactAtAnchor(weights, anchor, region.peak), adj, [anchor], {
     rounds: region.smoothRounds ?? 0,
     step: SMOOTH_STEP,
   });
-  // A lid ramp caps the smoothed weights again, so the smoothing does not lift the skin under the lid.
-  const cap = RAMP_CAPS.get(weights);
-  if (cap)
-    for (let v = 0; v < out.length; v++)
-      if (cap[v]! >= 0 && v !== anchor) out[v] = cleanWeight(Math.min(out[v]!, cap[v]!));
-  return out;
-}
-
-/** The lid ramp of each {@link geodesicWeights} result that has one, for {@link finishRegion}. */
-const RAMP_CAPS = new WeakMap<Float32Array, Float64Array>();
-
-/**
- * The share of a `lidRamp` region's anchor rise that its ramp leaves to the lower lid's own rise (see
- * {@link heightRamp}). Table 1's joy raises the lower lid 0.155 × as far as the cheek; 0.065 is what
- * folds least on the bundled heads (tests/rig.test.ts, docs/heads.md).
- */
-export const LID_RAMP_RISE = 0.065;
-
-/**
- * The `lidRamp` cap of a region, per vertex (−1 = none): above the anchor, falling evenly IN HEIGHT
- * from 1 at the anchor to 0 at the lower-lid margin (the lowest vertex, above the anchor and within the
- * radius, whose lid weight is ≥ 0.99 × the largest there), less where the lid itself moves:
- * (1 − t) + k·(t − l), t = (y − y_anchor) / (y_margin − y_anchor) clamped to [0, 1], l the lid weight ÷
- * that largest, k = {@link LID_RAMP_RISE}. So when the region rises towards the lid, the skin between
- * them (the lid's skin included, which rises with the lid) is squeezed evenly row by row instead of one
- * row turning over. Null when no lid is in reach.
- */
-function heightRamp(
-  positions: Float64Array,
-  d: Float64Array,
-  seed: number,
-  radius: number,
-  lid: (v: number) => number,
-): Float64Array | null {
-  const n = d.length;
-  const ya = positions[3 * seed + 1]!;
-  let top = 0;
-  for (let v = 0; v < n; v++) if (d[v]! < radius) top = Math.max(top, lid(v));
-  if (!(top > 0)) return null;
-  let ym = Infinity;
-  for (let v = 0; v < n; v++) {
-    const y = positions[3 * v + 1]!;
-    if (d[v]! < radius && y > ya && lid(v) >= 0.99 * top) ym = Math.min(ym, y);
-  }
-  if (!Number.isFinite(ym)) return null;
-  const out = new Float64Array(n).fill(-1);
-  for (let v = 0; v < n; v++) {
-    if (!(d[v]! < radius)) continue;
-    const y = positions[3 * v + 1]!;
-    if (y <= ya) continue;
-    const t = Math.min(1, (y - ya) / (ym - ya));
-    out[v] = Math.max(0, 1 - t + LID_RAMP_RISE * (t - Math.min(1, lid(v) / top)));
-  }
-  return out;
 }
 
 /**
@@ -113,8 +59,6 @@ function heightRamp(
  * @param lidWeight per vertex, the upper + lower lid weight to fade `avoidLids` regions over; null = no
  *   fading
  * @param midlineX x of the midline (m; default 0, the head frame's)
- * @param rampLid per vertex, the lower lid's own weight (what moves the lid), for `lidRamp` regions'
- *   {@link heightRamp}; default `lidWeight`
  */
 export function geodesicWeights(
   positions: Float64Array,
@@ -125,27 +69,32 @@ export function geodesicWeights(
   side: 1 | -1,
   lidWeight: ((v: number) => number) | null,
   midlineX = 0,
-  rampLid: ((v: number) => number) | null = lidWeight,
 ): Float32Array {
   const d = surfaceDistance(positions, adj, [seed], allowed, region.radius);
   const fade = region.avoidLids ? lidWeight : null;
   const mid = region.midlineFade;
-  const ramp =
-    region.lidRamp && fade && rampLid ? heightRamp(positions, d, seed, region.radius, rampLid) : null;
-  const out = Float32Array.from(d, (dist, v) => {
-    const w = falloffWeight(dist, region);
+  // lidRamp: the distance to the skin the lid fade zeroes, for a linear ramp from the anchor to it.
+  let toLids: Float64Array | null = null;
+  if (region.lidRamp && fade) {
+    const n = d.length;
+    const seeds: number[] = [];
+    for (let v = 0; v < n; v++) if (d[v]! < region.radius && lidFade(fade(v)) === 0) seeds.push(v);
+    if (seeds.length) toLids = surfaceDistance(positions, adj, seeds, allowed, 2 * region.radius);
+  }
+  return Float32Array.from(d, (dist, v) => {
+    let w = falloffWeight(dist, region);
     if (w === 0) return 0;
+    if (toLids) {
+      const m = toLids[v]!;
+      if (Number.isFinite(m)) w = Math.min(w, m / (m + dist));
+    }
+    const f = fade ? lidFade(fade(v)) : 1;
     const m =
       mid !== undefined
         ? midlineFactor(positions[3 * v]! - midlineX, side, mid, region.midlineShare === true)
         : 1;
-    // Under the ramp the lid's skin rises with the cheek (the ramp accounts for the lid): no lid fade.
-    if (ramp && ramp[v]! >= 0) return cleanWeight(Math.min(w, ramp[v]!) * m);
-    const f = fade ? lidFade(fade(v)) : 1;
     return cleanWeight(w * f * m);
   });
-  if (ramp) RAMP_CAPS.set(out, ramp);
-  return out;
 }
 
 /** The split lines: mouth line y(x), the eye line y of each eye, and the midline x (m). */
