@@ -8,7 +8,7 @@
  */
 import { Agent, get } from 'node:http';
 import { readFileSync } from 'node:fs';
-import { openDatabase } from '../src/server/db.js';
+import { SqliteBackend } from '../src/server/store-sqlite.js';
 import { ADMIN, participant, spawnServer, tempDir } from '../src/server/harness.js';
 import { ResultsStore } from '../src/server/store.js';
 import type { BenchOptions } from './lib/context.js';
@@ -58,8 +58,7 @@ export async function benchServerExport(o: BenchOptions): Promise<Figure[]> {
   const sessions = o.quick ? 1000 : 10_000;
   const tmp = tempDir('emoface-bench-export-');
   try {
-    const db = openDatabase(tmp.dir);
-    const store = new ResultsStore(db);
+    const store = new ResultsStore(new SqliteBackend(tmp.dir));
     const template = participant('bench-export');
     for (let start = 0; start < sessions; start += 500) {
       const batch = Array.from({ length: Math.min(500, sessions - start) }, (_, i) => {
@@ -76,7 +75,7 @@ export async function benchServerExport(o: BenchOptions): Promise<Figure[]> {
         ),
       );
     }
-    db.close();
+    await store.close();
     const child = await spawnServer(tmp.dir);
     try {
       const url = new URL(child.url);

@@ -176,7 +176,7 @@ const listSessions: Handler = async (ctx, req, res) => {
     throw new HttpError(400, 'validation', `after ${JSON.stringify(after)} is not a session id`, [
       { field: 'after', message: 'must be a session id from a previous page' },
     ]);
-  sendJson(res, 200, ctx.store.listSessions(limit, after));
+  sendJson(res, 200, await ctx.store.listSessions(limit, after));
 };
 
 const exportJson: Handler = async (ctx, req, res) => {
@@ -195,7 +195,7 @@ const exportCsv: Handler = async (ctx, req, res) => {
 
 const exportPsychDs: Handler = async (ctx, req, res) => {
   requireAdmin(ctx, req);
-  writePsychDsExport(res, ctx.store, ctx.now().toISOString());
+  await writePsychDsExport(res, ctx.store, ctx.now().toISOString());
 };
 
 const openapi: Handler = async (ctx, _req, res) => {

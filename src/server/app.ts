@@ -117,7 +117,9 @@ export function createApp(o: AppOptions): Server {
         sendError(res, err);
         return;
       }
-      if ((err as { code?: string }).code === 'SQLITE_FULL') {
+      const code = (err as { code?: string }).code;
+      // SQLite's SQLITE_FULL; PostgreSQL's disk_full (53100)
+      if (code === 'SQLITE_FULL' || code === '53100') {
         log(`${req.method} ${req.url}: the disk is full (${(err as Error).message})`);
         sendError(
           res,

@@ -1,10 +1,5 @@
 import { createHash, createHmac, randomBytes, timingSafeEqual } from 'node:crypto';
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
-
-/** File names inside the data directory. */
-export const SECRET_FILE = 'server-secret';
-export const ADMIN_TOKEN_FILE = 'admin-token';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 
 /**
  * Compares two secrets in time independent of where they differ (and of their lengths: both are
@@ -22,7 +17,7 @@ export function randomToken(): string {
 }
 
 /** Reads a secret file, or creates it (mode 0600) with a new random token. `created` tells which. */
-function readOrCreate(path: string): { value: string; created: boolean } {
+export function readOrCreateSecret(path: string): { value: string; created: boolean } {
   if (existsSync(path)) {
     const value = readFileSync(path, 'utf8').trim();
     if (value.length < 16) throw new Error(`${path} holds no usable secret (fewer than 16 characters)`);
@@ -36,25 +31,36 @@ function readOrCreate(path: string): { value: string; created: boolean } {
 /** The admin token and where it came from, for the start-up banner. */
 export interface AdminToken {
   readonly token: string;
-  /** 'env' (EMOFACE_ADMIN_TOKEN), 'file' (read from the data directory) or 'generated' (written now). */
+  /** 'env' (EMOFACE_ADMIN_TOKEN), 'file' (read from the store) or 'generated' (written now). */
   readonly source: 'env' | 'file' | 'generated';
-  /** Path of the token file when source is not 'env'. */
+  /** Where the token is kept when source is not 'env' (a file path, or the PostgreSQL table). */
   readonly path: string | undefined;
 }
 
-/** The admin token: EMOFACE_ADMIN_TOKEN when set, else `<dataDir>/admin-token`, generated on first start. */
-export function loadAdminToken(dataDir: string, fromEnv: string | undefined): AdminToken {
-  if (fromEnv) return { token: fromEnv, source: 'env', path: undefined };
-  mkdirSync(dataDir, { recursive: true, mode: 0o700 });
-  const path = join(dataDir, ADMIN_TOKEN_FILE);
-  const { value, created } = readOrCreate(path);
-  return { token: value, source: created ? 'generated' : 'file', path };
+/** Where the server keeps its secrets: the store's database (files beside SQLite, a table in PostgreSQL). */
+export interface SecretSource {
+  secret(
+    name: 'server-secret' | 'admin-token',
+  ):
+    | { value: string; created: boolean; where: string }
+    | Promise<{ value: string; created: boolean; where: string }>;
 }
 
 /**
- * Session write tokens: HMAC-SHA256 of the session id under a server secret kept in the data
- * directory. A token is bound to exactly one session and needs no storage; losing the secret file
- * invalidates every outstanding token (stored data is unaffected).
+ * The admin token: EMOFACE_ADMIN_TOKEN when set, else the store's `admin-token` (`<dataDir>/admin-token`
+ * on SQLite, a row of `emoface_meta` on PostgreSQL), generated on first start.
+ */
+export async function loadAdminToken(source: SecretSource, fromEnv: string | undefined): Promise<AdminToken> {
+  if (fromEnv) return { token: fromEnv, source: 'env', path: undefined };
+  const { value, created, where } = await source.secret('admin-token');
+  return { token: value, source: created ? 'generated' : 'file', path: where };
+}
+
+/**
+ * Session write tokens: HMAC-SHA256 of the session id under a server secret (EMOFACE_SECRET, or kept
+ * by the store). A token is bound to exactly one session and needs no storage, so any process that
+ * has the secret verifies it; losing the secret invalidates every outstanding token (stored data is
+ * unaffected).
  */
 export class SessionTokens {
   readonly #secret: Buffer;
@@ -63,10 +69,14 @@ export class SessionTokens {
     this.#secret = Buffer.from(secret, 'utf8');
   }
 
-  /** Loads `<dataDir>/server-secret`, creating it on first start. */
-  static load(dataDir: string): SessionTokens {
-    mkdirSync(dataDir, { recursive: true, mode: 0o700 });
-    return new SessionTokens(readOrCreate(join(dataDir, SECRET_FILE)).value);
+  /**
+   * The tokens under EMOFACE_SECRET when set (every process of a deployment the same), else under
+   * the store's `server-secret` (`<dataDir>/server-secret` on SQLite; on PostgreSQL a row of
+   * `emoface_meta`, created by the first process, so every process on the database verifies every
+   * token).
+   */
+  static async load(source: SecretSource, fromEnv?: string): Promise<SessionTokens> {
+    return new SessionTokens(fromEnv || (await source.secret('server-secret')).value);
   }
 
   /** The write token of a session. */

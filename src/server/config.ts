@@ -24,6 +24,17 @@ export interface ServerConfig {
   readonly trustProxy: boolean;
   /** Origins allowed to call the participant API cross-origin. Env EMOFACE_CORS_ORIGINS (comma-separated); default none (CORS off). */
   readonly corsOrigins: readonly string[];
+  /**
+   * PostgreSQL instead of SQLite: env EMOFACE_DATABASE_URL (postgres://user:password@host:port/db).
+   * Unset: the SQLite database in the data directory.
+   */
+  readonly databaseUrl: string | undefined;
+  /**
+   * Secret of the session write tokens: env EMOFACE_SECRET (at least 16 characters), the same for
+   * every process of a deployment. Unset: kept by the store (`server-secret` in the data directory,
+   * or a row of the PostgreSQL database that every process reads).
+   */
+  readonly sessionSecret: string | undefined;
   /** Skip the build-if-needed step. Env EMOFACE_NO_BUILD=1 (tests, or a deploy that ships dist/). */
   readonly noBuild: boolean;
 }
@@ -42,6 +53,14 @@ export function loadConfig(env: NodeJS.ProcessEnv = process.env, cwd: string = p
   const adminToken = env.EMOFACE_ADMIN_TOKEN;
   if (adminToken !== undefined && adminToken !== '' && adminToken.length < 16)
     throw new Error('EMOFACE_ADMIN_TOKEN must be at least 16 characters long');
+  const databaseUrl = env.EMOFACE_DATABASE_URL || undefined;
+  if (databaseUrl !== undefined && !/^postgres(ql)?:\/\//.test(databaseUrl))
+    throw new Error(
+      'EMOFACE_DATABASE_URL must be a PostgreSQL URL (postgres://user:password@host:port/database); unset it for SQLite in EMOFACE_DATA',
+    );
+  const sessionSecret = env.EMOFACE_SECRET || undefined;
+  if (sessionSecret !== undefined && sessionSecret.length < 16)
+    throw new Error('EMOFACE_SECRET must be at least 16 characters long');
   return {
     port: intVar(env, 'PORT', 8080, 0, 65535),
     host: env.HOST || '0.0.0.0',
@@ -57,6 +76,8 @@ export function loadConfig(env: NodeJS.ProcessEnv = process.env, cwd: string = p
       .split(',')
       .map((s) => s.trim())
       .filter((s) => s !== ''),
+    databaseUrl,
+    sessionSecret,
     noBuild: env.EMOFACE_NO_BUILD === '1',
   };
 }

@@ -5,7 +5,8 @@ import { join } from 'node:path';
 /** File name of the database inside the data directory. */
 export const DB_FILE = 'emoface.sqlite';
 
-const SCHEMA_VERSION = 2;
+/** The schema version of this server; the PostgreSQL store (store-pg.ts) numbers its migrations the same. */
+export const SCHEMA_VERSION = 2;
 
 const MIGRATION_1 = `
 CREATE TABLE sessions (

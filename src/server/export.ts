@@ -64,15 +64,15 @@ export function exportHeaders(contentType: string, exportedAt: string, ext: stri
  * session's document without trials, then its trials one at a time. Sessions come from one
  * snapshot ({@link ResultsStore.exportSessions}); memory holds one page of rows.
  */
-export function* jsonExportChunks(store: ResultsStore, exportedAt: string): Generator<string> {
+export async function* jsonExportChunks(store: ResultsStore, exportedAt: string): AsyncGenerator<string> {
   yield `{"schemaVersion":"emoface-results-export/1","exportedAt":${JSON.stringify(exportedAt)},"results":[`;
   let first = true;
-  for (const s of store.exportSessions()) {
+  for await (const s of store.exportSessions()) {
     const head = JSON.stringify(s.head);
     yield `${first ? '' : ','}${head.slice(0, -1)}${head.length > 2 ? ',' : ''}"trials":[`;
     first = false;
     let firstTrial = true;
-    for (const t of s.trials()) {
+    for await (const t of s.trials()) {
       yield (firstTrial ? '' : ',') + JSON.stringify(t);
       firstTrial = false;
     }
@@ -125,10 +125,10 @@ export function tidyRows(d: SessionHead, t: ResultsDocument['trials'][number]): 
  * The tidy CSV export as text chunks: a header row, then one row per trial × rated label (labels in
  * the session's on-screen order), sessions oldest first, one chunk per trial.
  */
-export function* csvExportChunks(store: ResultsStore): Generator<string> {
+export async function* csvExportChunks(store: ResultsStore): AsyncGenerator<string> {
   yield CSV_COLUMNS.join(',') + '\r\n';
-  for (const { sessionId, head, trials } of store.exportSessions()) {
-    for (const t of trials()) {
+  for await (const { sessionId, head, trials } of store.exportSessions()) {
+    for await (const t of trials()) {
       let chunk = '';
       for (const row of tidyRows(head, t)) chunk += [sessionId, ...row].map(csvCell).join(',') + '\r\n';
       yield chunk;

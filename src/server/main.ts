@@ -7,6 +7,7 @@ import { join } from 'node:path';
 import { buildReason, runBuild } from './build.js';
 import { loadConfig } from './config.js';
 import { startServer } from './server.js';
+import { redactUrl } from './store-pg.js';
 
 async function main(): Promise<void> {
   const root = process.cwd();
@@ -21,7 +22,8 @@ async function main(): Promise<void> {
   const running = await startServer(config);
   const { url, admin } = running;
   const study = ['study.html', join('study', 'index.html')].find((p) => existsSync(join(config.distDir, p)));
-  console.log(`emoface results server listening on ${url} (data: ${config.dataDir})`);
+  const data = config.databaseUrl ? `PostgreSQL ${redactUrl(config.databaseUrl)}` : config.dataDir;
+  console.log(`emoface results server listening on ${url} (data: ${data})`);
   console.log(`  viewer:  ${url}/`);
   console.log(
     study

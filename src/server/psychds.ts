@@ -81,12 +81,20 @@ export function psychDsFiles(docs: Iterable<ResultsDocument>, exportedAt: string
  * Sends the whole store as a Psych-DS dataset in a zip (folder `emoface-psychds-<date>/`).
  * @throws HttpError 409 when no session is stored yet.
  */
-export function writePsychDsExport(res: ServerResponse, store: ResultsStore, exportedAt: string): void {
+export async function writePsychDsExport(
+  res: ServerResponse,
+  store: ResultsStore,
+  exportedAt: string,
+): Promise<void> {
   // Psych-DS files are written whole (one CSV per protocol and head, zipped), so the documents are
   // gathered from one export snapshot; the streamed JSON/CSV exports stay the bounded-memory path.
   const docs: ResultsDocument[] = [];
   // Each session's trials are read while the snapshot is open, i.e. inside the loop.
-  for (const s of store.exportSessions()) docs.push({ ...s.head, trials: [...s.trials()] });
+  for await (const s of store.exportSessions()) {
+    const trials = [];
+    for await (const t of s.trials()) trials.push(t);
+    docs.push({ ...s.head, trials });
+  }
   if (docs.length === 0)
     throw new HttpError(
       409,

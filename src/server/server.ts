@@ -1,11 +1,11 @@
-import type Database from 'better-sqlite3';
 import type { AddressInfo } from 'node:net';
 import type { Server } from 'node:http';
 import { createApp } from './app.js';
 import { loadAdminToken, SessionTokens, type AdminToken } from './auth.js';
 import type { ServerConfig } from './config.js';
-import { openDatabase } from './db.js';
-import { ResultsStore } from './store.js';
+import { PgBackend } from './store-pg.js';
+import { SqliteBackend } from './store-sqlite.js';
+import { ResultsStore, type StoreBackend } from './store.js';
 
 /** A listening results server. */
 export interface RunningServer {
@@ -15,53 +15,70 @@ export interface RunningServer {
   readonly port: number;
   readonly admin: AdminToken;
   readonly store: ResultsStore;
-  /** The database connection (diagnostics and fault tests). */
-  readonly db: Database.Database;
+  /** 'sqlite' (the data directory) or 'postgres' (EMOFACE_DATABASE_URL). */
+  readonly storeKind: 'sqlite' | 'postgres';
   /** Stops accepting connections, waits for open requests, closes the database. */
   close(): Promise<void>;
 }
 
-/** Opens the database in `config.dataDir` and starts listening. Does not build the app (see build.ts). */
+/**
+ * The database of `config`: PostgreSQL when `databaseUrl` is set, else SQLite in `dataDir`. Opening
+ * checks the schema and migrates it (db.ts, store-pg.ts).
+ */
+export async function openBackend(config: ServerConfig): Promise<StoreBackend> {
+  if (config.databaseUrl !== undefined) return PgBackend.open(config.databaseUrl, config.maxDataMb > 0);
+  return new SqliteBackend(config.dataDir);
+}
+
+/** Opens the database of `config` and starts listening. Does not build the app (see build.ts). */
 export async function startServer(config: ServerConfig, log?: (m: string) => void): Promise<RunningServer> {
-  const db = openDatabase(config.dataDir);
-  const store = new ResultsStore(db, undefined, config.maxDataMb > 0 ? config.maxDataMb * 1048576 : Infinity);
-  const admin = loadAdminToken(config.dataDir, config.adminToken);
-  const tokens = SessionTokens.load(config.dataDir);
-  const server = createApp({
-    store,
-    tokens,
-    adminToken: admin.token,
-    distDir: config.distDir,
-    rateLimitPerMinute: config.rateLimitPerMinute,
-    trustProxy: config.trustProxy,
-    sessionsPerHour: config.sessionsPerHour,
-    maxConnectionsPerClient: config.maxConnectionsPerClient,
-    corsOrigins: config.corsOrigins,
-    ...(log ? { log } : {}),
-  });
-  await new Promise<void>((resolve, reject) => {
-    server.once('error', reject);
-    server.listen(config.port, config.host, () => {
-      server.off('error', reject);
-      resolve();
+  const backend = await openBackend(config);
+  try {
+    const store = new ResultsStore(
+      backend,
+      undefined,
+      config.maxDataMb > 0 ? config.maxDataMb * 1048576 : Infinity,
+    );
+    const admin = await loadAdminToken(backend, config.adminToken);
+    const tokens = await SessionTokens.load(backend, config.sessionSecret);
+    const server = createApp({
+      store,
+      tokens,
+      adminToken: admin.token,
+      distDir: config.distDir,
+      rateLimitPerMinute: config.rateLimitPerMinute,
+      trustProxy: config.trustProxy,
+      sessionsPerHour: config.sessionsPerHour,
+      maxConnectionsPerClient: config.maxConnectionsPerClient,
+      corsOrigins: config.corsOrigins,
+      ...(log ? { log } : {}),
     });
-  });
-  const port = (server.address() as AddressInfo).port;
-  const host = config.host === '0.0.0.0' || config.host === '::' ? 'localhost' : config.host;
-  return {
-    server,
-    url: `http://${host.includes(':') ? `[${host}]` : host}:${port}`,
-    port,
-    admin,
-    store,
-    db,
-    close: () =>
-      new Promise<void>((resolve) => {
-        server.close(() => {
-          db.close();
-          resolve();
-        });
-        server.closeIdleConnections();
-      }),
-  };
+    await new Promise<void>((resolve, reject) => {
+      server.once('error', reject);
+      server.listen(config.port, config.host, () => {
+        server.off('error', reject);
+        resolve();
+      });
+    });
+    const port = (server.address() as AddressInfo).port;
+    const host = config.host === '0.0.0.0' || config.host === '::' ? 'localhost' : config.host;
+    return {
+      server,
+      url: `http://${host.includes(':') ? `[${host}]` : host}:${port}`,
+      port,
+      admin,
+      store,
+      storeKind: backend instanceof PgBackend ? 'postgres' : 'sqlite',
+      close: () =>
+        new Promise<void>((resolve, reject) => {
+          server.close(() => {
+            store.close().then(resolve, reject);
+          });
+          server.closeIdleConnections();
+        }),
+    };
+  } catch (err) {
+    await backend.close().catch(() => undefined);
+    throw err;
+  }
 }

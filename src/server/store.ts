@@ -1,10 +1,8 @@
-import Database from 'better-sqlite3';
 import { createHash, randomUUID } from 'node:crypto';
 import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { canonicalJson } from '../study/canonical.js';
 import { checkSessionUpdate, checkTrial, plannedTrials, type SessionDoc } from './consistency.js';
 import { HttpError } from './http.js';
-import { GroupWriter } from './writer.js';
 
 /**
  * A session-create body: a results document (schemas/results.schema.json) without trials; its
@@ -28,7 +26,8 @@ export interface SessionSummary {
   readonly plannedTrials: number;
 }
 
-interface SessionRow {
+/** A row of the sessions table (the same columns in both stores). */
+export interface SessionRow {
   id: string;
   idem_key_hash: string | null;
   create_body: string;
@@ -40,90 +39,130 @@ interface SessionRow {
   completed_at: string | null;
 }
 
+/** A value, or a promise of it: the SQLite store answers synchronously, the PostgreSQL one not. */
+type Maybe<T> = T | Promise<T>;
+
+/**
+ * The statements a write runs inside its group transaction. Uniqueness (one session per
+ * idempotency key, one trial per session and index) is the database's: an insert that meets a
+ * stored key returns false instead of writing.
+ */
+export interface WriteTx {
+  /** A session; `lock` 'share' holds it against completion until commit, 'update' against any change. */
+  session(id: string, lock: 'share' | 'update'): Maybe<SessionRow | undefined>;
+  sessionByKey(keyHash: string): Maybe<SessionRow | undefined>;
+  /** Inserts a session; false when its idempotency key is already stored. */
+  insertSession(row: SessionRow): Maybe<boolean>;
+  trial(sessionId: string, index: number): Maybe<string | undefined>;
+  /** Inserts a trial; false when the session already has one at `index`. */
+  insertTrial(sessionId: string, index: number, body: string, receivedAt: string): Maybe<boolean>;
+  /** Sets completed_at unless already set. */
+  complete(sessionId: string, completedAt: string): Maybe<void>;
+  countTrials(sessionId: string): Maybe<number>;
+  updateDoc(sessionId: string, doc: string, participantId: string): Maybe<void>;
+  /** Bytes stored when this batch began (the quota's base; see {@link StoreBackend.storedBytes}). */
+  readonly usedBytes: number;
+  /** Bytes this batch adds so far (the store moves it; the backend books it at commit). */
+  reservedBytes: number;
+}
+
+/** One session of an export: its document without trials, and its trials (read lazily, in pages). */
+export interface ExportSession {
+  readonly sessionId: string;
+  readonly head: Omit<ResultsDocument, 'trials'>;
+  trials(): AsyncGenerator<TrialRecord>;
+}
+
+/**
+ * A database the results store runs on: SQLite (store-sqlite.ts, the default) or PostgreSQL
+ * (store-pg.ts, EMOFACE_DATABASE_URL). It owns the connections, the schema and its migrations, the
+ * group writer and the stored-bytes count; the store above it owns every rule.
+ */
+export interface StoreBackend {
+  /** Runs `fn` in the next group transaction; resolves after its commit (src/server/writer.ts). */
+  write<T>(fn: (tx: WriteTx) => Maybe<T>): Promise<T>;
+  /** Called when a write failed other than by a refusal (the commit failed): forget cached state. */
+  afterFailure(): void;
+  sessionById(id: string): Maybe<SessionRow | undefined>;
+  /** Up to `limit` sessions after session `after` (default the start) in (created_at, id) order, with trial counts. */
+  listPage(limit: number, after?: string): Maybe<(SessionRow & { n: number })[]>;
+  countSessions(): Maybe<number>;
+  /** Every session with its trials in index order, from one snapshot, in pages of `pageSize`. */
+  exportRows(pageSize: number): AsyncGenerator<{ row: SessionRow; trials: () => AsyncGenerator<string> }>;
+  /** Bytes of JSON stored (session documents and trials), as the data quota counts them. */
+  storedBytes(): Maybe<number>;
+  /** Largest group commit so far (diagnostics). */
+  readonly maxBatch: number;
+  /**
+   * A secret shared by every process on this database (`server-secret`, `admin-token`): read, or
+   * created on first use. `where` names where it is kept, for the start-up banner.
+   */
+  secret(name: 'server-secret' | 'admin-token'): Maybe<{ value: string; created: boolean; where: string }>;
+  /** Waits for queued writes, closes the connections. */
+  close(): Promise<void>;
+}
+
 /** Parsed session documents kept for the trial checks (about 6 KB each). */
 const DOC_CACHE = 256;
 
 const sha256 = (s: string) => createHash('sha256').update(s, 'utf8').digest('hex');
 
-/** The results database: sessions and their trials, written through a {@link GroupWriter}. */
+/**
+ * The results store: sessions and their trials, with every rule of the API (idempotent resends,
+ * 409s, the consistency checks, completion, the data quota), on either {@link StoreBackend}.
+ */
 export class ResultsStore {
-  readonly #db: Database.Database;
-  readonly #writer: GroupWriter;
+  readonly #b: StoreBackend;
   readonly #now: () => Date;
-  readonly #q;
+  /**
+   * Parsed documents for the trial checks. They read only what a session update cannot change
+   * (protocol, orders), so a document cached here stays right when another process updates it.
+   */
   readonly #docs = new Map<string, SessionDoc>();
   readonly #maxBytes: number;
-  #bytes = 0;
 
   /**
    * @param now server clock (default the system's)
    * @param maxBytes data quota in bytes: a write that would take the stored JSON past it is refused
    *   with 507 (default Infinity: none)
    */
-  constructor(db: Database.Database, now: () => Date = () => new Date(), maxBytes = Infinity) {
-    this.#db = db;
-    this.#maxBytes = maxBytes;
-    this.#writer = new GroupWriter(db);
+  constructor(backend: StoreBackend, now: () => Date = () => new Date(), maxBytes = Infinity) {
+    this.#b = backend;
     this.#now = now;
-    this.#q = {
-      sessionById: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE id = ?'),
-      sessionByKey: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE idem_key_hash = ?'),
-      insertSession: db.prepare(
-        `INSERT INTO sessions (id, idem_key_hash, create_body, doc, protocol_id, participant_id, planned_trials, created_at)
-         VALUES (@id, @idem_key_hash, @create_body, @doc, @protocol_id, @participant_id, @planned_trials, @created_at)`,
-      ),
-      trial: db.prepare<[string, number], { body: string }>(
-        'SELECT body FROM trials WHERE session_id = ? AND idx = ?',
-      ),
-      insertTrial: db.prepare('INSERT INTO trials (session_id, idx, body, received_at) VALUES (?, ?, ?, ?)'),
-      complete: db.prepare('UPDATE sessions SET completed_at = ? WHERE id = ? AND completed_at IS NULL'),
-      listFirst: db.prepare<[number], SessionRow & { n: number }>(
-        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s
-         ORDER BY s.created_at, s.id LIMIT ?`,
-      ),
-      listAfter: db.prepare<[string, number], SessionRow & { n: number }>(
-        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s
-         WHERE (s.created_at, s.id) > (SELECT created_at, id FROM sessions WHERE id = ?)
-         ORDER BY s.created_at, s.id LIMIT ?`,
-      ),
-      count: db.prepare<[], { n: number }>('SELECT count(*) AS n FROM sessions'),
-      updateDoc: db.prepare('UPDATE sessions SET doc = ?, participant_id = ? WHERE id = ?'),
-    };
-    this.#recount();
+    this.#maxBytes = maxBytes;
+  }
+
+  /** The database underneath. */
+  get backend(): StoreBackend {
+    return this.#b;
   }
 
   /** Bytes of JSON stored (session documents and trials), as the data quota counts them. */
-  get storedBytes(): number {
-    return this.#bytes;
+  async storedBytes(): Promise<number> {
+    return this.#b.storedBytes();
   }
 
-  /** Counts the stored bytes afresh (at start, and after a write whose commit failed). */
-  #recount(): void {
-    const used = this.#db
-      .prepare(
-        `SELECT (SELECT coalesce(sum(length(CAST(create_body AS BLOB)) + length(CAST(doc AS BLOB))), 0) FROM sessions)
-              + (SELECT coalesce(sum(length(CAST(body AS BLOB))), 0) FROM trials) AS n`,
-      )
-      .get() as { n: number };
-    this.#bytes = used.n;
+  /** Largest group commit so far (diagnostics for the load test). */
+  get maxBatch(): number {
+    return this.#b.maxBatch;
   }
 
-  /** Runs a write through the group writer; a failure other than a refusal recounts the quota. */
-  #write<T>(fn: () => T): Promise<T> {
-    return this.#writer
-      .run(() => {
-        const at = this.#bytes;
+  /** Runs a write in a group transaction; a refused write takes its quota reservation back. */
+  #write<T>(fn: (tx: WriteTx) => Promise<T>): Promise<T> {
+    return this.#b
+      .write(async (tx) => {
+        const at = tx.reservedBytes;
         try {
-          return fn();
+          return await fn(tx);
         } catch (err) {
-          this.#bytes = at; // this write's savepoint rolls back: so does its reservation
+          tx.reservedBytes = at; // this write's savepoint rolls back: so does its reservation
           throw err;
         }
       })
       .catch((err: unknown) => {
         if (!(err instanceof HttpError)) {
-          // e.g. the commit failed (disk full): nothing of the batch is stored; recount, forget cached documents
-          this.#recount();
+          // e.g. the commit failed (disk full): nothing of the batch is stored
+          this.#b.afterFailure();
           this.#docs.clear();
         }
         throw err;
@@ -131,19 +170,14 @@ export class ResultsStore {
   }
 
   /** Throws 507 when `bytes` more would pass the data quota; otherwise counts them. */
-  #reserve(bytes: number): void {
-    if (this.#bytes + bytes > this.#maxBytes)
+  #reserve(tx: WriteTx, bytes: number): void {
+    if (tx.usedBytes + tx.reservedBytes + bytes > this.#maxBytes)
       throw new HttpError(
         507,
         'quota_exceeded',
         `the server's data quota (${Math.round(this.#maxBytes / 1048576)} MiB, EMOFACE_MAX_DATA_MB) is reached; nothing of this request was stored, and data already acknowledged is kept`,
       );
-    this.#bytes += bytes;
-  }
-
-  /** Largest group commit so far (diagnostics for the load test). */
-  get maxBatch(): number {
-    return this.#writer.maxBatch;
+    tx.reservedBytes += bytes;
   }
 
   /**
@@ -156,23 +190,25 @@ export class ResultsStore {
   ): Promise<{ sessionId: string; created: boolean }> {
     const canonical = canonicalJson(body);
     const keyHash = idempotencyKey === undefined ? null : sha256(idempotencyKey);
-    return this.#write(() => {
+    const replay = (prior: SessionRow) => {
+      if (prior.create_body !== canonical)
+        throw new HttpError(409, 'conflict', 'this Idempotency-Key was used with a different body', [
+          { field: 'Idempotency-Key', message: 'was already used with a different body' },
+        ]);
+      return { sessionId: prior.id, created: false };
+    };
+    return this.#write(async (tx) => {
       if (keyHash !== null) {
-        const prior = this.#q.sessionByKey.get(keyHash);
-        if (prior) {
-          if (prior.create_body !== canonical)
-            throw new HttpError(409, 'conflict', 'this Idempotency-Key was used with a different body', [
-              { field: 'Idempotency-Key', message: 'was already used with a different body' },
-            ]);
-          return { sessionId: prior.id, created: false };
-        }
+        const prior = await tx.sessionByKey(keyHash);
+        if (prior) return replay(prior);
       }
       const doc: Record<string, unknown> = { ...body };
       delete doc.trials;
       const docText = JSON.stringify(doc);
-      this.#reserve(Buffer.byteLength(canonical) + Buffer.byteLength(docText));
+      const bytes = Buffer.byteLength(canonical) + Buffer.byteLength(docText);
+      this.#reserve(tx, bytes);
       const id = randomUUID();
-      this.#q.insertSession.run({
+      const inserted = await tx.insertSession({
         id,
         idem_key_hash: keyHash,
         create_body: canonical,
@@ -181,7 +217,13 @@ export class ResultsStore {
         participant_id: body.participant.id,
         planned_trials: plannedTrials(body),
         created_at: this.#now().toISOString(),
+        completed_at: null,
       });
+      if (!inserted) {
+        // another process stored this key meanwhile: the database's unique key decided
+        tx.reservedBytes -= bytes;
+        return replay((await tx.sessionByKey(keyHash!))!);
+      }
       return { sessionId: id, created: true };
     });
   }
@@ -197,8 +239,8 @@ export class ResultsStore {
     return doc;
   }
 
-  #session(sessionId: string): SessionRow {
-    const row = this.#q.sessionById.get(sessionId);
+  async #session(tx: WriteTx, sessionId: string, lock: 'share' | 'update'): Promise<SessionRow> {
+    const row = await tx.session(sessionId, lock);
     if (!row) throw new HttpError(404, 'not_found', `no session ${sessionId}`);
     return row;
   }
@@ -212,9 +254,9 @@ export class ResultsStore {
     const doc: Record<string, unknown> = { ...body };
     delete doc.trials;
     const text = JSON.stringify(doc);
-    return this.#write(() => {
-      const row = this.#session(sessionId);
-      const stored = this.#doc(row);
+    return this.#write(async (tx) => {
+      const row = await this.#session(tx, sessionId, 'update');
+      const stored = JSON.parse(row.doc) as SessionDoc; // fresh: another process may have updated it
       checkSessionUpdate(stored, body);
       if (canonicalJson(stored) === canonicalJson(doc)) return { updated: false };
       if (row.completed_at !== null)
@@ -223,8 +265,8 @@ export class ResultsStore {
           'session_completed',
           `session ${sessionId} is completed; its document is final`,
         );
-      this.#reserve(Math.max(0, Buffer.byteLength(text) - Buffer.byteLength(row.doc)));
-      this.#q.updateDoc.run(text, body.participant.id, sessionId);
+      this.#reserve(tx, Math.max(0, Buffer.byteLength(text) - Buffer.byteLength(row.doc)));
+      await tx.updateDoc(sessionId, text, body.participant.id);
       this.#docs.set(sessionId, doc as SessionDoc);
       return { updated: true };
     });
@@ -236,25 +278,31 @@ export class ResultsStore {
    */
   putTrial(sessionId: string, index: number, trial: TrialBody): Promise<{ created: boolean }> {
     const text = JSON.stringify(trial);
-    return this.#write(() => {
-      const session = this.#session(sessionId);
+    const same = (stored: string) => {
+      if (stored === text || canonicalJson(JSON.parse(stored)) === canonicalJson(trial))
+        return { created: false };
+      throw new HttpError(409, 'conflict', `trial ${index} is already stored with a different body`, [
+        { field: '/index', message: 'is already stored with a different body' },
+      ]);
+    };
+    return this.#write(async (tx) => {
+      const session = await this.#session(tx, sessionId, 'share');
       checkTrial(this.#doc(session), trial);
-      const stored = this.#q.trial.get(sessionId, index);
-      if (stored) {
-        if (stored.body === text || canonicalJson(JSON.parse(stored.body)) === canonicalJson(trial))
-          return { created: false };
-        throw new HttpError(409, 'conflict', `trial ${index} is already stored with a different body`, [
-          { field: '/index', message: 'is already stored with a different body' },
-        ]);
-      }
+      const stored = await tx.trial(sessionId, index);
+      if (stored !== undefined) return same(stored);
       if (session.completed_at !== null)
         throw new HttpError(
           409,
           'session_completed',
           `session ${sessionId} is completed; it takes no new trials`,
         );
-      this.#reserve(Buffer.byteLength(text));
-      this.#q.insertTrial.run(sessionId, index, text, this.#now().toISOString());
+      const bytes = Buffer.byteLength(text);
+      this.#reserve(tx, bytes);
+      if (!(await tx.insertTrial(sessionId, index, text, this.#now().toISOString()))) {
+        // another process stored this index meanwhile: the database's unique key decided
+        tx.reservedBytes -= bytes;
+        return same((await tx.trial(sessionId, index))!);
+      }
       return { created: true };
     });
   }
@@ -264,14 +312,11 @@ export class ResultsStore {
     sessionId: string,
     completedAt: string | undefined,
   ): Promise<{ completedAt: string; trials: number }> {
-    return this.#write(() => {
-      this.#session(sessionId);
-      this.#q.complete.run(completedAt ?? this.#now().toISOString(), sessionId);
-      const row = this.#session(sessionId);
-      const n = this.#db.prepare('SELECT count(*) AS n FROM trials WHERE session_id = ?').get(sessionId) as {
-        n: number;
-      };
-      return { completedAt: row.completed_at!, trials: n.n };
+    return this.#write(async (tx) => {
+      await this.#session(tx, sessionId, 'update');
+      await tx.complete(sessionId, completedAt ?? this.#now().toISOString());
+      const row = await this.#session(tx, sessionId, 'update');
+      return { completedAt: row.completed_at!, trials: await tx.countTrials(sessionId) };
     });
   }
 
@@ -281,19 +326,15 @@ export class ResultsStore {
    * following page, or null on the last page.
    * @throws HttpError 400 when `after` is not a stored session.
    */
-  listSessions(
+  async listSessions(
     limit: number,
     after?: string,
-  ): { sessions: SessionSummary[]; next: string | null; total: number } {
-    let rows: (SessionRow & { n: number })[];
-    if (after === undefined) rows = this.#q.listFirst.all(limit + 1);
-    else {
-      if (!this.#q.sessionById.get(after))
-        throw new HttpError(400, 'validation', `after: no session ${after} to continue from`, [
-          { field: 'after', message: 'must be a session id from a previous page' },
-        ]);
-      rows = this.#q.listAfter.all(after, limit + 1);
-    }
+  ): Promise<{ sessions: SessionSummary[]; next: string | null; total: number }> {
+    if (after !== undefined && !(await this.#b.sessionById(after)))
+      throw new HttpError(400, 'validation', `after: no session ${after} to continue from`, [
+        { field: 'after', message: 'must be a session id from a previous page' },
+      ]);
+    const rows = await this.#b.listPage(limit + 1, after);
     const more = rows.length > limit;
     const page = rows.slice(0, limit);
     return {
@@ -308,7 +349,7 @@ export class ResultsStore {
         plannedTrials: r.planned_trials,
       })),
       next: more ? page[page.length - 1]!.id : null,
-      total: this.#q.count.get()!.n,
+      total: await this.#b.countSessions(),
     };
   }
 
@@ -316,56 +357,25 @@ export class ResultsStore {
    * Every session for an export, oldest first, read from one snapshot (a read transaction on a
    * connection of its own, so writes go on meanwhile and do not show up half-way): each session's
    * document without trials, and its trials in index order, both in pages, so memory stays bounded
-   * whatever the study's size. Closing the generator (return, or a for-of left early) ends the snapshot.
+   * whatever the study's size. Closing the generator (return, or a for-await left early) ends the snapshot.
    * @param pageSize sessions per query and trials per query (default 100).
    */
-  *exportSessions(pageSize = 100): Generator<ExportSession> {
-    const file = this.#db.name;
-    const reader = new Database(file, { readonly: true, fileMustExist: true });
-    try {
-      reader.pragma('busy_timeout = 5000');
-      reader.exec('BEGIN');
-      const first = reader.prepare<[number], SessionRow>(
-        'SELECT * FROM sessions ORDER BY created_at, id LIMIT ?',
-      );
-      const after = reader.prepare<[string, string, number], SessionRow>(
-        'SELECT * FROM sessions WHERE (created_at, id) > (?, ?) ORDER BY created_at, id LIMIT ?',
-      );
-      const trials = reader.prepare<[string, number, number], { idx: number; body: string }>(
-        'SELECT idx, body FROM trials WHERE session_id = ? AND idx > ? ORDER BY idx LIMIT ?',
-      );
-      let page = first.all(pageSize);
-      while (page.length > 0) {
-        for (const r of page) {
-          const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
-          const head = { ...created, session: { ...created.session, completedAt: r.completed_at } };
-          yield {
-            sessionId: r.id,
-            head,
-            *trials() {
-              let last = -1;
-              for (;;) {
-                const rows = trials.all(r.id, last, pageSize);
-                if (rows.length === 0) return;
-                for (const t of rows) yield JSON.parse(t.body) as TrialRecord;
-                last = rows[rows.length - 1]!.idx;
-              }
-            },
-          };
-        }
-        const tail = page[page.length - 1]!;
-        page = after.all(tail.created_at, tail.id, pageSize);
-      }
-    } finally {
-      if (reader.inTransaction) reader.exec('COMMIT');
-      reader.close();
+  async *exportSessions(pageSize = 100): AsyncGenerator<ExportSession> {
+    for await (const { row: r, trials } of this.#b.exportRows(pageSize)) {
+      const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
+      const head = { ...created, session: { ...created.session, completedAt: r.completed_at } };
+      yield {
+        sessionId: r.id,
+        head,
+        async *trials() {
+          for await (const t of trials()) yield JSON.parse(t) as TrialRecord;
+        },
+      };
     }
   }
-}
 
-/** One session of an export: its document without trials, and its trials (read lazily, in pages). */
-export interface ExportSession {
-  readonly sessionId: string;
-  readonly head: Omit<ResultsDocument, 'trials'>;
-  trials(): Generator<TrialRecord>;
+  /** Waits for queued writes and closes the database. */
+  close(): Promise<void> {
+    return this.#b.close();
+  }
 }

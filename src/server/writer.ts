@@ -1,64 +1,113 @@
-import type Database from 'better-sqlite3';
+/**
+ * How a {@link GroupWriter} drives one database's transactions. `Tx` is what a job gets to write
+ * with (a connection, or a per-batch handle around one). Methods may be synchronous (better-sqlite3)
+ * or asynchronous (pg).
+ */
+export interface TxDriver<Tx> {
+  /** Opens a transaction (BEGIN and any per-batch set-up) and returns its handle. */
+  begin(): Tx | Promise<Tx>;
+  /** Runs one statement without results (SAVEPOINT, RELEASE, ROLLBACK TO, COMMIT) in `tx`. */
+  exec(tx: Tx, sql: string): unknown;
+  /**
+   * Whether `tx` is still open after a job failed: false when the failure rolled back the whole
+   * transaction (SQLITE_FULL, SQLITE_IOERR), so nothing of the batch can be committed.
+   */
+  alive(tx: Tx): boolean;
+  /** Just before COMMIT (per-batch bookkeeping, e.g. the quota counter). */
+  beforeCommit?(tx: Tx): unknown;
+  /** Ends `tx` after a failure (ROLLBACK where still open, give back a pooled connection); never throws. */
+  abort(tx: Tx, err: unknown): void | Promise<void>;
+  /** After COMMIT returned (give back a pooled connection). */
+  done?(tx: Tx): void;
+}
 
-interface Job {
-  readonly run: () => unknown;
+interface Job<Tx> {
+  readonly run: (tx: Tx) => unknown;
   readonly resolve: (value: unknown) => void;
   readonly reject: (err: unknown) => void;
 }
 
 /**
- * Group commit: write operations queued during one turn of the event loop run in a single
- * transaction (each inside its own savepoint, so one failing operation rolls back only itself), and
- * their promises settle only after that transaction has committed — with synchronous=FULL, after
- * the data is on disk. Under load this turns hundreds of fsyncs into one without weakening the
- * guarantee that an acknowledged write is durable.
+ * Group commit: write operations queued while the previous batch commits (or during one turn of the
+ * event loop) run in a single transaction, each inside its own savepoint so one failing operation
+ * rolls back only itself, and their promises settle only after that transaction has committed — on
+ * SQLite with synchronous=FULL, on PostgreSQL with synchronous_commit on: after the data is on disk.
+ * Under load this turns hundreds of fsyncs into one without weakening the guarantee that an
+ * acknowledged write is durable. One batch is in flight at a time per writer.
  */
-export class GroupWriter {
-  readonly #db: Database.Database;
-  #queue: Job[] = [];
+export class GroupWriter<Tx> {
+  readonly #driver: TxDriver<Tx>;
+  #queue: Job<Tx>[] = [];
   #scheduled = false;
+  #running = false;
   /** Largest batch committed so far (diagnostics). */
   maxBatch = 0;
 
-  constructor(db: Database.Database) {
-    this.#db = db;
+  constructor(driver: TxDriver<Tx>) {
+    this.#driver = driver;
   }
 
   /** Queues `fn` to run inside the next group transaction; resolves with its result after commit. */
-  run<T>(fn: () => T): Promise<T> {
+  run<T>(fn: (tx: Tx) => T | Promise<T>): Promise<T> {
     return new Promise<T>((resolve, reject) => {
       this.#queue.push({ run: fn, resolve: resolve as (v: unknown) => void, reject });
-      if (!this.#scheduled) {
-        this.#scheduled = true;
-        setImmediate(() => this.#flush());
-      }
+      this.#schedule();
     });
   }
 
-  #flush(): void {
-    this.#scheduled = false;
+  /** Resolves once every queued write has settled (for a clean close). */
+  async idle(): Promise<void> {
+    while (this.#running || this.#scheduled || this.#queue.length > 0)
+      await new Promise((r) => setTimeout(r, 5));
+  }
+
+  #schedule(): void {
+    if (this.#scheduled || this.#running || this.#queue.length === 0) return;
+    this.#scheduled = true;
+    setImmediate(() => {
+      this.#scheduled = false;
+      this.#running = true;
+      void this.#flush().finally(() => {
+        this.#running = false;
+        this.#schedule();
+      });
+    });
+  }
+
+  async #flush(): Promise<void> {
     const jobs = this.#queue;
     this.#queue = [];
     if (jobs.length > this.maxBatch) this.maxBatch = jobs.length;
+    const d = this.#driver;
     const outcomes: { ok: boolean; value: unknown }[] = [];
+    let tx: Tx | undefined;
     try {
-      this.#db.transaction(() => {
-        for (const job of jobs) {
-          try {
-            outcomes.push({ ok: true, value: this.#db.transaction(job.run)() });
-          } catch (err) {
-            // SQLITE_FULL, SQLITE_IOERR and the like roll back the whole transaction, not just the
-            // savepoint: then nothing of this batch is stored, and every job fails with this error.
-            if (!this.#db.inTransaction) throw err;
-            outcomes.push({ ok: false, value: err });
-          }
+      tx = await d.begin();
+      for (const job of jobs) {
+        await d.exec(tx, 'SAVEPOINT job');
+        try {
+          const value = await job.run(tx);
+          await d.exec(tx, 'RELEASE job');
+          outcomes.push({ ok: true, value });
+        } catch (err) {
+          // SQLITE_FULL, SQLITE_IOERR and the like roll back the whole transaction, not just the
+          // savepoint: then nothing of this batch is stored, and every job fails with this error.
+          if (!d.alive(tx)) throw err;
+          await d.exec(tx, 'ROLLBACK TO job');
+          await d.exec(tx, 'RELEASE job');
+          outcomes.push({ ok: false, value: err });
         }
-      })();
+      }
+      await d.beforeCommit?.(tx);
+      await d.exec(tx, 'COMMIT');
     } catch (err) {
-      // The commit itself failed (disk full, I/O error): nothing of this batch is acknowledged.
+      // The commit itself failed (disk full, I/O error, the connection lost): nothing of this
+      // batch is acknowledged.
+      if (tx !== undefined) await d.abort(tx, err);
       for (const job of jobs) job.reject(err);
       return;
     }
+    d.done?.(tx);
     jobs.forEach((job, i) => {
       const o = outcomes[i]!;
       if (o.ok) job.resolve(o.value);

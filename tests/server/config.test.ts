@@ -22,6 +22,8 @@ describe('loadConfig', () => {
       maxConnectionsPerClient: 64,
       trustProxy: false,
       corsOrigins: [],
+      databaseUrl: undefined,
+      sessionSecret: undefined,
       noBuild: false,
     });
   });
@@ -37,6 +39,8 @@ describe('loadConfig', () => {
         EMOFACE_TRUST_PROXY: '1',
         EMOFACE_CORS_ORIGINS: 'https://a.example, https://b.example',
         EMOFACE_NO_BUILD: '1',
+        EMOFACE_DATABASE_URL: 'postgres://emoface:pw@db.example:5432/emoface',
+        EMOFACE_SECRET: 's'.repeat(32),
       },
       '/srv/app',
     );
@@ -48,6 +52,8 @@ describe('loadConfig', () => {
       rateLimitPerMinute: 0,
       trustProxy: true,
       corsOrigins: ['https://a.example', 'https://b.example'],
+      databaseUrl: 'postgres://emoface:pw@db.example:5432/emoface',
+      sessionSecret: 's'.repeat(32),
       noBuild: true,
     });
   });
@@ -56,6 +62,10 @@ describe('loadConfig', () => {
     expect(() => loadConfig({ PORT: 'http' })).toThrow('PORT="http" is not an integer in [0, 65535]');
     expect(() => loadConfig({ EMOFACE_RATE_LIMIT: '-1' })).toThrow(/EMOFACE_RATE_LIMIT/);
     expect(() => loadConfig({ EMOFACE_ADMIN_TOKEN: 'short' })).toThrow(/at least 16 characters/);
+    expect(() => loadConfig({ EMOFACE_DATABASE_URL: 'mysql://x/y' })).toThrow(
+      /EMOFACE_DATABASE_URL must be a PostgreSQL URL \(postgres:\/\//,
+    );
+    expect(() => loadConfig({ EMOFACE_SECRET: 'short' })).toThrow(/EMOFACE_SECRET must be at least 16/);
   });
 });
 

@@ -8,7 +8,7 @@ import {
   tempDir,
   type ChildServer,
 } from '../../src/server/harness.js';
-import { exportAll } from './helpers.js';
+import { exportAll, storeEnv } from './helpers.js';
 import type { TrialRecord } from '../../src/study/session.js';
 
 const CLIENTS = 24;
@@ -24,7 +24,7 @@ afterAll(() => {
 
 describe('kill -9 of the server', () => {
   it('loses no acknowledged trial and stores nothing that was not sent; it restarts on the same data', async () => {
-    const first = await spawnServer(tmp.dir);
+    const first = await spawnServer(tmp.dir, await storeEnv(tmp.dir));
     children.push(first);
     const sessions = await Promise.all(
       Array.from({ length: CLIENTS }, async (_, c) => {
@@ -78,7 +78,7 @@ describe('kill -9 of the server', () => {
     const inFlight = [...sent.keys()].filter((k) => !acked.has(k));
     console.log(`kill -9 after ${acked.size} acknowledged trials; ${inFlight.length} were in flight`);
 
-    const second = await spawnServer(tmp.dir);
+    const second = await spawnServer(tmp.dir, await storeEnv(tmp.dir));
     children.push(second);
     const exp = await exportAll(second.url);
     const stored = new Map<string, unknown>();

@@ -38,7 +38,14 @@ describe('GroupWriter', () => {
   it('commits a batch in one transaction; a failing write rolls back only itself', async () => {
     const db = openDatabase(fresh());
     db.exec('CREATE TABLE t (k INTEGER PRIMARY KEY, v TEXT NOT NULL) STRICT');
-    const w = new GroupWriter(db);
+    const w = new GroupWriter({
+      begin: () => db.exec('BEGIN'),
+      exec: (_tx, sql) => db.exec(sql),
+      alive: () => db.inTransaction,
+      abort: () => {
+        if (db.inTransaction) db.exec('ROLLBACK');
+      },
+    });
     const insert = db.prepare('INSERT INTO t (k, v) VALUES (?, ?)');
     const results = await Promise.allSettled([
       w.run(() => insert.run(1, 'a').changes),

@@ -10,7 +10,11 @@ import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
 import { DB_FILE, openDatabase } from '../../src/server/db.js';
 import { ADMIN, call, createSession, participant, spawnServer, tempDir } from '../../src/server/harness.js';
+import type { SqliteBackend } from '../../src/server/store-sqlite.js';
 import { exportAll, startTest } from './helpers.js';
+
+/** The SQLite connection of a test server (this file is SQLite's: vitest.config.ts). */
+const sqlite = (s: { store: { backend: unknown } }) => (s.store.backend as SqliteBackend).db;
 
 const cleanups: (() => unknown)[] = [];
 afterEach(async () => {
@@ -27,8 +31,8 @@ describe('disk full during writes', { timeout: 60_000 }, () => {
   it('answers 507 disk_full, loses no acknowledged trial, and writes again once there is space', async () => {
     const server = await startTest({}, fresh());
     cleanups.push(() => server.close());
-    const pages = server.db.pragma('page_count', { simple: true }) as number;
-    server.db.pragma(`max_page_count = ${pages + 40}`); // a disk with ~160 KiB left
+    const pages = sqlite(server).pragma('page_count', { simple: true }) as number;
+    sqlite(server).pragma(`max_page_count = ${pages + 40}`); // a disk with ~160 KiB left
     const acked: string[] = [];
     let full: { status: number; json: Record<string, unknown> } | null = null;
     const parts: { sessionId: string; token: string; trials: ReturnType<typeof participant>['trials'] }[] =
@@ -67,7 +71,7 @@ describe('disk full during writes', { timeout: 60_000 }, () => {
     expect(storedKeys).toEqual(acked);
     expect((await call(server.url, 'GET', '/api/health')).status).toBe(200);
     // space again: the refused trial goes through on retry
-    server.db.pragma('max_page_count = 1073741823');
+    sqlite(server).pragma('max_page_count = 1073741823');
     const last = parts[parts.length - 1]!;
     const next = last.trials.find((t) => !acked.includes(`${last.sessionId}/${t.index}`))!;
     const retry = await call(server.url, 'PUT', `/api/sessions/${last.sessionId}/trials/${next.index}`, {
@@ -180,7 +184,7 @@ describe('a bad database file at start', { timeout: 60_000 }, () => {
     db.close();
     const again = await startTest({}, dir);
     cleanups.push(() => again.close());
-    expect(again.db.pragma('user_version', { simple: true })).toBe(2);
+    expect(sqlite(again).pragma('user_version', { simple: true })).toBe(2);
     expect((await exportAll(again.url)).results[0]!.trials).toEqual([p.trials[0]]);
   });
 });

@@ -3,6 +3,8 @@
  * (child server, participants, clients, temp directories) is src/server/harness.ts, shared with the bench.
  */
 import { join } from 'node:path';
+import pg from 'pg';
+import { inject } from 'vitest';
 import Ajv2020 from 'ajv/dist/2020.js';
 import addFormats from 'ajv-formats';
 import type { ServerConfig } from '../../src/server/config.js';
@@ -27,12 +29,54 @@ export function testConfig(dataDir: string, over: Partial<ServerConfig> = {}): S
     maxConnectionsPerClient: 0,
     trustProxy: false,
     corsOrigins: [],
+    databaseUrl: undefined,
+    sessionSecret: undefined,
     noBuild: true,
     ...over,
   };
 }
 
-/** Starts an in-process server on a temp data directory (or `dataDir`). */
+/**
+ * The store these tests run on: 'postgres' in vitest's `postgres` project (vitest.config.ts), on the
+ * throwaway cluster of tests/server/pg-setup.ts; 'sqlite' otherwise.
+ */
+export const STORE: 'sqlite' | 'postgres' =
+  process.env.EMOFACE_TEST_STORE === 'postgres' ? 'postgres' : 'sqlite';
+
+const databases = new Map<string, string>();
+let created = 0;
+
+/** A new empty database on the test cluster; its URL. */
+export async function freshDatabase(): Promise<string> {
+  const admin = inject('pgUrl');
+  if (!admin) throw new Error('no PostgreSQL cluster for this run (tests/server/pg-setup.ts)');
+  const name = `t_${process.pid}_${Date.now().toString(36)}_${++created}`;
+  const c = new pg.Client({ connectionString: admin });
+  await c.connect();
+  try {
+    await c.query(`CREATE DATABASE "${name}"`);
+  } finally {
+    await c.end();
+  }
+  return admin.replace(/\/[^/]*$/, `/${name}`);
+}
+
+/**
+ * The environment that puts a server on this run's store for `dataDir`: nothing for SQLite (the data
+ * directory is the store); for PostgreSQL, EMOFACE_DATABASE_URL of a database of its own, the same
+ * one each time for the same `dataDir` (a restarted server finds its data).
+ */
+export async function storeEnv(dataDir: string): Promise<Record<string, string>> {
+  if (STORE === 'sqlite') return {};
+  let url = databases.get(dataDir);
+  if (url === undefined) {
+    url = await freshDatabase();
+    databases.set(dataDir, url);
+  }
+  return { EMOFACE_DATABASE_URL: url };
+}
+
+/** Starts an in-process server on a temp data directory (or `dataDir`), on this run's {@link STORE}. */
 export async function startTest(
   over: Partial<ServerConfig> = {},
   dataDir?: string,
@@ -40,7 +84,10 @@ export async function startTest(
   const tmp = dataDir ? undefined : tempDir();
   const dir = dataDir ?? tmp!.dir;
   const logs: string[] = [];
-  const s = await startServer(testConfig(dir, over), (m) => logs.push(m));
+  const env = await storeEnv(dir);
+  const s = await startServer(testConfig(dir, { databaseUrl: env.EMOFACE_DATABASE_URL, ...over }), (m) =>
+    logs.push(m),
+  );
   return Object.assign(s, {
     dataDir: dir,
     logs,

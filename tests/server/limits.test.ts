@@ -82,7 +82,7 @@ describe('data quota (EMOFACE_MAX_DATA_MB)', { timeout: 60_000 }, () => {
     }
     expect(refused.length).toBe(1);
     expect(n).toBeGreaterThan(100);
-    expect(server.store.storedBytes).toBeLessThanOrEqual(1024 * 1024);
+    expect(await server.store.storedBytes()).toBeLessThanOrEqual(1024 * 1024);
     const exp = await exportAll(server.url);
     const stored = exp.results.flatMap((d) => d.trials.map((t) => t.index));
     expect(stored.length).toBe(acked.length);

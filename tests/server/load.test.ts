@@ -10,7 +10,7 @@ import {
   tempDir,
   type ChildServer,
 } from '../../src/server/harness.js';
-import { exportAll } from './helpers.js';
+import { exportAll, storeEnv } from './helpers.js';
 
 /** 200 simulated participants, each writing its 61 trials one after another, all at once, on loopback. */
 const PARTICIPANTS = 200;
@@ -24,7 +24,7 @@ afterAll(() => {
 
 describe('load on loopback', () => {
   it(`${PARTICIPANTS} concurrent participants: every trial stored, latency reported`, async () => {
-    child = await spawnServer(tmp.dir);
+    child = await spawnServer(tmp.dir, await storeEnv(tmp.dir));
     const base = child.url;
     const url = new URL(base);
     const agent = new Agent({ keepAlive: true, maxSockets: PARTICIPANTS + 10 });

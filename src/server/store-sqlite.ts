@@ -1,0 +1,179 @@
+import Database from 'better-sqlite3';
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { readOrCreateSecret } from './auth.js';
+import { openDatabase } from './db.js';
+import type { SessionRow, StoreBackend, WriteTx } from './store.js';
+import { GroupWriter } from './writer.js';
+
+/** A batch on the one SQLite connection: the prepared statements and the batch's quota bookkeeping. */
+interface SqliteTx extends WriteTx {
+  usedBytes: number;
+}
+
+/**
+ * The default store: one SQLite file in the data directory (db.ts: WAL, synchronous=FULL, the
+ * schema and its migrations), one connection written through a {@link GroupWriter}, the secrets
+ * as files beside it. The stored bytes are counted in memory: one process owns the file.
+ */
+export class SqliteBackend implements StoreBackend {
+  readonly db: Database.Database;
+  readonly #dataDir: string;
+  readonly #writer: GroupWriter<SqliteTx>;
+  readonly #q;
+  #bytes = 0;
+
+  /** Opens (creating or migrating) `<dataDir>/emoface.sqlite`; see {@link openDatabase}. */
+  constructor(dataDir: string) {
+    this.#dataDir = dataDir;
+    const db = openDatabase(dataDir);
+    this.db = db;
+    const q = {
+      sessionById: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE id = ?'),
+      sessionByKey: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE idem_key_hash = ?'),
+      insertSession: db.prepare(
+        `INSERT INTO sessions (id, idem_key_hash, create_body, doc, protocol_id, participant_id, planned_trials, created_at)
+         VALUES (@id, @idem_key_hash, @create_body, @doc, @protocol_id, @participant_id, @planned_trials, @created_at)
+         ON CONFLICT DO NOTHING`,
+      ),
+      trial: db.prepare<[string, number], { body: string }>(
+        'SELECT body FROM trials WHERE session_id = ? AND idx = ?',
+      ),
+      insertTrial: db.prepare(
+        'INSERT INTO trials (session_id, idx, body, received_at) VALUES (?, ?, ?, ?) ON CONFLICT DO NOTHING',
+      ),
+      complete: db.prepare('UPDATE sessions SET completed_at = ? WHERE id = ? AND completed_at IS NULL'),
+      countTrials: db.prepare<[string], { n: number }>(
+        'SELECT count(*) AS n FROM trials WHERE session_id = ?',
+      ),
+      listFirst: db.prepare<[number], SessionRow & { n: number }>(
+        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s
+         ORDER BY s.created_at, s.id LIMIT ?`,
+      ),
+      listAfter: db.prepare<[string, number], SessionRow & { n: number }>(
+        `SELECT s.*, (SELECT count(*) FROM trials t WHERE t.session_id = s.id) AS n FROM sessions s
+         WHERE (s.created_at, s.id) > (SELECT created_at, id FROM sessions WHERE id = ?)
+         ORDER BY s.created_at, s.id LIMIT ?`,
+      ),
+      count: db.prepare<[], { n: number }>('SELECT count(*) AS n FROM sessions'),
+      updateDoc: db.prepare('UPDATE sessions SET doc = ?, participant_id = ? WHERE id = ?'),
+    };
+    this.#q = q;
+    const tx: Omit<SqliteTx, 'usedBytes' | 'reservedBytes'> = {
+      session: (id) => q.sessionById.get(id),
+      sessionByKey: (h) => q.sessionByKey.get(h),
+      insertSession: (row) => q.insertSession.run(row).changes === 1,
+      trial: (id, i) => q.trial.get(id, i)?.body,
+      insertTrial: (id, i, body, at) => q.insertTrial.run(id, i, body, at).changes === 1,
+      complete: (id, at) => void q.complete.run(at, id),
+      countTrials: (id) => q.countTrials.get(id)!.n,
+      updateDoc: (id, doc, participant) => void q.updateDoc.run(doc, participant, id),
+    };
+    this.#writer = new GroupWriter<SqliteTx>({
+      begin: () => {
+        db.exec('BEGIN');
+        return { ...tx, usedBytes: this.#bytes, reservedBytes: 0 };
+      },
+      exec: (_t, sql) => db.exec(sql),
+      alive: () => db.inTransaction,
+      beforeCommit: () => undefined,
+      abort: () => {
+        if (db.inTransaction) db.exec('ROLLBACK');
+      },
+      done: (t) => (this.#bytes += t.reservedBytes),
+    });
+    this.#recount();
+  }
+
+  /** Counts the stored bytes afresh (at start, and after a write whose commit failed). */
+  #recount(): void {
+    const used = this.db
+      .prepare(
+        `SELECT (SELECT coalesce(sum(length(CAST(create_body AS BLOB)) + length(CAST(doc AS BLOB))), 0) FROM sessions)
+              + (SELECT coalesce(sum(length(CAST(body AS BLOB))), 0) FROM trials) AS n`,
+      )
+      .get() as { n: number };
+    this.#bytes = used.n;
+  }
+
+  write<T>(fn: (tx: WriteTx) => T | Promise<T>): Promise<T> {
+    return this.#writer.run(fn);
+  }
+
+  afterFailure(): void {
+    this.#recount();
+  }
+
+  get maxBatch(): number {
+    return this.#writer.maxBatch;
+  }
+
+  storedBytes(): number {
+    return this.#bytes;
+  }
+
+  sessionById(id: string): SessionRow | undefined {
+    return this.#q.sessionById.get(id);
+  }
+
+  listPage(limit: number, after?: string): (SessionRow & { n: number })[] {
+    return after === undefined ? this.#q.listFirst.all(limit) : this.#q.listAfter.all(after, limit);
+  }
+
+  countSessions(): number {
+    return this.#q.count.get()!.n;
+  }
+
+  /** Reads from a read-only connection of its own inside one read transaction (a WAL snapshot). */
+  async *exportRows(
+    pageSize: number,
+  ): AsyncGenerator<{ row: SessionRow; trials: () => AsyncGenerator<string> }> {
+    const reader = new Database(this.db.name, { readonly: true, fileMustExist: true });
+    try {
+      reader.pragma('busy_timeout = 5000');
+      reader.exec('BEGIN');
+      const first = reader.prepare<[number], SessionRow>(
+        'SELECT * FROM sessions ORDER BY created_at, id LIMIT ?',
+      );
+      const after = reader.prepare<[string, string, number], SessionRow>(
+        'SELECT * FROM sessions WHERE (created_at, id) > (?, ?) ORDER BY created_at, id LIMIT ?',
+      );
+      const trials = reader.prepare<[string, number, number], { idx: number; body: string }>(
+        'SELECT idx, body FROM trials WHERE session_id = ? AND idx > ? ORDER BY idx LIMIT ?',
+      );
+      let page = first.all(pageSize);
+      while (page.length > 0) {
+        for (const row of page) {
+          yield {
+            row,
+            async *trials() {
+              let last = -1;
+              for (;;) {
+                const rows = trials.all(row.id, last, pageSize);
+                if (rows.length === 0) return;
+                for (const t of rows) yield t.body;
+                last = rows[rows.length - 1]!.idx;
+              }
+            },
+          };
+        }
+        const tail = page[page.length - 1]!;
+        page = after.all(tail.created_at, tail.id, pageSize);
+      }
+    } finally {
+      if (reader.inTransaction) reader.exec('COMMIT');
+      reader.close();
+    }
+  }
+
+  secret(name: 'server-secret' | 'admin-token'): { value: string; created: boolean; where: string } {
+    mkdirSync(this.#dataDir, { recursive: true, mode: 0o700 });
+    const path = join(this.#dataDir, name);
+    return { ...readOrCreateSecret(path), where: path };
+  }
+
+  async close(): Promise<void> {
+    await this.#writer.idle();
+    this.db.close();
+  }
+}
