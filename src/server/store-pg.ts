@@ -302,9 +302,12 @@ export class PgBackend implements StoreBackend {
     return { value: row.rows[0]!.value, created: false, where };
   }
 
-  async close(): Promise<void> {
-    await this.#writer.idle();
-    await this.pool.end();
+  #closed: Promise<void> | undefined;
+
+  /** Waits for queued writes and ends the pool (once, however often it is called). */
+  close(): Promise<void> {
+    this.#closed ??= this.#writer.idle().then(() => this.pool.end());
+    return this.#closed;
   }
 }
 

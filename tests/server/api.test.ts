@@ -3,7 +3,7 @@ import { afterEach, describe, expect, it } from 'vitest';
 import { ROUTES } from '../../src/server/api.js';
 import { CSV_COLUMNS } from '../../src/server/export.js';
 import { ADMIN, call, createSession, participant } from '../../src/server/harness.js';
-import { exportAll, exportValidator, startTest } from './helpers.js';
+import { exportAll, exportValidator, startTest, STORE } from './helpers.js';
 
 let server: Awaited<ReturnType<typeof startTest>> | undefined;
 afterEach(async () => {
@@ -11,7 +11,7 @@ afterEach(async () => {
   server = undefined;
 });
 
-describe('results API on a real SQLite file', { timeout: 30_000 }, () => {
+describe(`results API on a real ${STORE} database`, { timeout: 30_000 }, () => {
   it('runs a whole session: create, every trial, complete; the export is the simulated document', async () => {
     server = await startTest();
     const p = participant('api-p1');
@@ -164,7 +164,8 @@ describe('results API on a real SQLite file', { timeout: 30_000 }, () => {
     await call(first.url, 'PUT', `/api/sessions/${sessionId}/trials/0`, { token, body: p.trials[0] });
     expect(first.admin.source).toBe('generated');
     const adminToken = first.admin.token;
-    expect(readFileSync(first.admin.path!, 'utf8').trim()).toBe(adminToken);
+    if (STORE === 'sqlite') expect(readFileSync(first.admin.path!, 'utf8').trim()).toBe(adminToken);
+    else expect(first.admin.path).toMatch(/^table emoface_meta of postgres:/);
     await first.close();
     server = await startTest({ adminToken: undefined }, first.dataDir);
     expect(server.admin).toMatchObject({ source: 'file', token: adminToken });

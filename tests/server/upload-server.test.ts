@@ -1,10 +1,9 @@
 import { afterAll, describe, expect, it } from 'vitest';
 import { createRng } from '../../src/engine/index.js';
-import { startServer } from '../../src/server/server.js';
 import { memoryStorage } from '../../src/study/storage.js';
 import { createUploader } from '../../src/study/upload.js';
 import { participant } from '../../src/server/harness.js';
-import { exportAll, startTest, testConfig } from './helpers.js';
+import { exportAll, startTest } from './helpers.js';
 
 const cleanups: (() => Promise<void>)[] = [];
 afterAll(async () => {
@@ -59,7 +58,7 @@ describe('the study uploader against the real server', () => {
     up.dispose();
     up = createUploader(options);
     expect(up.pending()).toBe(15);
-    const again = await startServer(testConfig(dataDir, { port }), () => undefined);
+    const again = await startTest({ port }, dataDir);
     cleanups.push(() => again.close());
     for (const t of p.trials.slice(45)) up.enqueueTrial(t.index, t);
     await up.complete(p.doc.session.completedAt!);
