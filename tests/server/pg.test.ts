@@ -1,0 +1,191 @@
+/**
+ * The PostgreSQL store's own behaviour (vitest.config.ts runs this in the `postgres` project only):
+ * its schema and migrations, the databases it refuses, and the rules that hold across processes
+ * because the database enforces them (two stores on one database stand for two processes).
+ */
+import pg from 'pg';
+import { afterEach, describe, expect, it } from 'vitest';
+import { SCHEMA_VERSION } from '../../src/server/db.js';
+import { participant } from '../../src/server/harness.js';
+import { PgBackend } from '../../src/server/store-pg.js';
+import { ResultsStore } from '../../src/server/store.js';
+import { freshDatabase } from './helpers.js';
+
+const cleanups: (() => Promise<unknown>)[] = [];
+afterEach(async () => {
+  for (const c of cleanups.splice(0).reverse()) await c();
+});
+
+async function sql(url: string, text: string, values: unknown[] = []) {
+  const c = new pg.Client({ connectionString: url });
+  await c.connect();
+  try {
+    return (await c.query(text, values)).rows as Record<string, unknown>[];
+  } finally {
+    await c.end();
+  }
+}
+
+async function open(url: string, quota = false): Promise<PgBackend> {
+  const b = await PgBackend.open(url, quota);
+  cleanups.push(() => b.close());
+  return b;
+}
+
+describe('PostgreSQL schema and migrations', () => {
+  it('creates the current schema once, even when two processes start together', async () => {
+    const url = await freshDatabase();
+    await Promise.all([open(url), open(url), open(url)]);
+    const meta = await sql(url, 'SELECT key, value FROM emoface_meta ORDER BY key');
+    expect(meta).toEqual([
+      { key: 'application', value: 'emoface' },
+      { key: 'schema_version', value: String(SCHEMA_VERSION) },
+    ]);
+    const tables = (
+      await sql(url, "SELECT tablename FROM pg_tables WHERE schemaname = 'public' ORDER BY 1")
+    ).map((r) => r.tablename);
+    expect(tables).toEqual(['emoface_meta', 'emoface_usage', 'sessions', 'trials']);
+    const b = await open(url);
+    const r = await b.pool.query('SHOW synchronous_commit');
+    expect(r.rows[0].synchronous_commit).toBe('on');
+  });
+
+  it('migrates a version-1 database to the current version, keeping its data', async () => {
+    const url = await freshDatabase();
+    const b = await PgBackend.open(url);
+    const store = new ResultsStore(b);
+    const p = participant('pg-v1');
+    const { sessionId } = await store.createSession(p.body);
+    await store.putTrial(sessionId, 0, p.trials[0]!);
+    await store.close();
+    await sql(
+      url,
+      "DROP INDEX sessions_by_time; UPDATE emoface_meta SET value = '1' WHERE key = 'schema_version'",
+    );
+    const again = new ResultsStore(await open(url));
+    expect(await sql(url, "SELECT value FROM emoface_meta WHERE key = 'schema_version'")).toEqual([
+      { value: String(SCHEMA_VERSION) },
+    ]);
+    expect(
+      await sql(url, "SELECT indexname FROM pg_indexes WHERE indexname = 'sessions_by_time'"),
+    ).toHaveLength(1);
+    const trials = [];
+    for await (const s of again.exportSessions()) for await (const t of s.trials()) trials.push(t);
+    expect(trials).toEqual([p.trials[0]]);
+  });
+
+  it('refuses, unchanged, a database of other tables, of another application, or of a newer schema', async () => {
+    const other = await freshDatabase();
+    await sql(
+      other,
+      'CREATE TABLE invoices (id integer PRIMARY KEY, total real); INSERT INTO invoices VALUES (1, 9.5)',
+    );
+    await expect(PgBackend.open(other)).rejects.toThrow(
+      /holds tables \(invoices\) but no emoface schema version/,
+    );
+    expect(await sql(other, "SELECT tablename FROM pg_tables WHERE schemaname = 'public'")).toEqual([
+      { tablename: 'invoices' },
+    ]);
+
+    const foreign = await freshDatabase();
+    await sql(
+      foreign,
+      "CREATE TABLE emoface_meta (key text PRIMARY KEY, value text NOT NULL); INSERT INTO emoface_meta VALUES ('application', 'billing')",
+    );
+    await expect(PgBackend.open(foreign)).rejects.toThrow(
+      /belongs to another application \(emoface_meta.application is "billing"\)/,
+    );
+
+    const newer = await freshDatabase();
+    await (await PgBackend.open(newer)).close();
+    await sql(newer, "UPDATE emoface_meta SET value = '7' WHERE key = 'schema_version'");
+    await expect(PgBackend.open(newer)).rejects.toThrow(
+      new RegExp(`has schema version 7; this server knows up to ${SCHEMA_VERSION}`),
+    );
+  });
+
+  it('names the database, without its password, when it cannot connect', async () => {
+    await expect(PgBackend.open('postgres://emoface:hunter2@127.0.0.1:1/nowhere')).rejects.toThrow(
+      /could not connect to PostgreSQL at postgres:\/\/emoface:\*\*\*@127\.0\.0\.1:1\/nowhere \(EMOFACE_DATABASE_URL\)/,
+    );
+  });
+});
+
+describe('rules that hold across processes', { timeout: 60_000 }, () => {
+  it('the same trial through two stores at once is stored once; a different body is a 409', async () => {
+    const url = await freshDatabase();
+    const [s1, s2] = [new ResultsStore(await open(url)), new ResultsStore(await open(url))];
+    const p = participant('pg-race');
+    const { sessionId } = await s1.createSession(p.body);
+    for (const t of p.trials.slice(0, 20)) {
+      const both = await Promise.all([
+        s1.putTrial(sessionId, t.index, t),
+        s2.putTrial(sessionId, t.index, t),
+      ]);
+      expect(both.map((r) => r.created).sort()).toEqual([false, true]);
+    }
+    const t = p.trials[20]!;
+    const racing = await Promise.allSettled([
+      s1.putTrial(sessionId, t.index, t),
+      s2.putTrial(sessionId, t.index, { ...t, naturalness: t.naturalness === 1 ? 2 : 1 }),
+    ]);
+    expect(racing.filter((r) => r.status === 'fulfilled')).toHaveLength(1);
+    const lost = racing.find((r) => r.status === 'rejected') as PromiseRejectedResult;
+    expect(lost.reason).toMatchObject({ status: 409, code: 'conflict' });
+    expect(await sql(url, 'SELECT count(*)::integer AS n FROM trials')).toEqual([{ n: 21 }]);
+  });
+
+  it('one Idempotency-Key through two stores at once creates one session', async () => {
+    const url = await freshDatabase();
+    const [s1, s2] = [new ResultsStore(await open(url)), new ResultsStore(await open(url))];
+    const p = participant('pg-key');
+    const [a, b] = await Promise.all([
+      s1.createSession(p.body, 'same-key-0123456789'),
+      s2.createSession(p.body, 'same-key-0123456789'),
+    ]);
+    expect(a.sessionId).toBe(b.sessionId);
+    expect([a.created, b.created].sort()).toEqual([false, true]);
+    expect(await sql(url, 'SELECT count(*)::integer AS n FROM sessions')).toEqual([{ n: 1 }]);
+  });
+
+  it('a completion in one process closes the session to new trials in the other', async () => {
+    const url = await freshDatabase();
+    const [s1, s2] = [new ResultsStore(await open(url)), new ResultsStore(await open(url))];
+    const p = participant('pg-complete');
+    const { sessionId } = await s1.createSession(p.body);
+    await s2.putTrial(sessionId, 0, p.trials[0]!); // s2 caches the session
+    await s1.completeSession(sessionId, undefined);
+    await expect(s2.putTrial(sessionId, 1, p.trials[1]!)).rejects.toMatchObject({
+      status: 409,
+      code: 'session_completed',
+    });
+  });
+
+  it('the data quota counts what every process stored (one usage row in the database)', async () => {
+    const url = await freshDatabase();
+    const quota = 64 * 1024;
+    const stores = [
+      new ResultsStore(await open(url, true), undefined, quota),
+      new ResultsStore(await open(url, true), undefined, quota),
+    ];
+    let refused = 0;
+    for (let i = 0; i < 20; i++) {
+      const p = participant(`pg-quota-${i}`);
+      try {
+        const { sessionId } = await stores[i % 2]!.createSession(p.body);
+        await Promise.all(p.trials.slice(0, 4).map((t, k) => stores[k % 2]!.putTrial(sessionId, t.index, t)));
+      } catch (err) {
+        expect(err).toMatchObject({ status: 507, code: 'quota_exceeded' });
+        refused++;
+      }
+    }
+    expect(refused).toBeGreaterThan(0);
+    const [row] = await sql(
+      url,
+      `SELECT (SELECT coalesce(sum(octet_length(create_body) + octet_length(doc)), 0) FROM sessions)
+            + (SELECT coalesce(sum(octet_length(body)), 0) FROM trials) AS n`,
+    );
+    expect(await stores[0]!.storedBytes()).toBe(Number(row!.n));
+    expect(Number(row!.n)).toBeLessThanOrEqual(quota);
+  });
+});
