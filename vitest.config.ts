@@ -1,4 +1,8 @@
 import { defineConfig } from 'vitest/config';
+import { pgBinDir } from './src/server/pg-cluster.js';
+
+/** Without PostgreSQL the `postgres` project's tests are all SKIPPED (a name pattern nothing matches), never passed. */
+const HAVE_PG = pgBinDir() !== undefined;
 
 /** Server test files that do not depend on the store (SQLite-only ones are in SQLITE_ONLY). */
 const SQLITE_ONLY = ['tests/server/db.test.ts', 'tests/server/faults.test.ts'];
@@ -38,7 +42,7 @@ export default defineConfig({
           ],
           env: { EMOFACE_TEST_STORE: 'postgres' },
           globalSetup: ['tests/server/pg-setup.ts'],
-          setupFiles: ['tests/server/pg-skip.ts'],
+          ...(HAVE_PG ? {} : { testNamePattern: '^(?!)' }),
         },
       },
     ],

@@ -1,28 +1,32 @@
 #!/usr/bin/env bash
 # Runs every test suite emoface has: lint, types, unit tests (vitest), browser tests (Playwright via
 # playwright-core and Debian's chromium), and the Python analysis tests when analysis/ exists.
-# Prints one closing line "tests: N passed, N failed" over all suites.
+# Prints one closing line "tests: N passed, N failed, N skipped" over all suites (skipped: e.g. the
+# server tests on PostgreSQL where it is not installed; never counted as passed).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p .cache
 fail=0
 passed=0
 failed=0
+skipped=0
 
 count() { # $1 = vitest JSON report
   [ -f "$1" ] || return 0
-  local p f
+  local p f s
   p=$(node -e "const r=require('./$1');console.log(r.numPassedTests??0)" 2>/dev/null || echo 0)
   f=$(node -e "const r=require('./$1');console.log((r.numFailedTests??0))" 2>/dev/null || echo 0)
-  passed=$((passed + p)); failed=$((failed + f))
+  s=$(node -e "const r=require('./$1');console.log((r.numPendingTests??0)+(r.numTodoTests??0))" 2>/dev/null || echo 0)
+  passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + s))
 }
 
 step() { echo; echo "== $*"; }
 
 # A fresh clone's first run must be green and skip nothing: everything the suites need from outside
 # is fetched here, before any suite starts (the unit tests include browser checks, tests/lib/pack.test.ts).
-step "prerequisites (chromium, the MakeHuman CC0 wheel, the analysis venv)"
+step "prerequisites (chromium, PostgreSQL, the MakeHuman CC0 wheel, the analysis venv)"
 bash scripts/ensure-chromium.sh || exit 1
+bash scripts/ensure-postgres.sh
 wheel=.cache/anny/anny-0.6.2-py3-none-any.whl
 if [ ! -f "$wheel" ]; then
   mkdir -p .cache/anny
@@ -69,5 +73,5 @@ fi
 
 echo
 if [ "$fail" -ne 0 ] && [ "$failed" -eq 0 ]; then failed=1; fi
-echo "tests: $passed passed, $failed failed"
+echo "tests: $passed passed, $failed failed, $skipped skipped"
 exit "$fail"

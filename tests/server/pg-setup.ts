@@ -2,7 +2,7 @@
  * vitest globalSetup of the `postgres` project: one throwaway PostgreSQL cluster for the whole run
  * (src/server/pg-cluster.ts), shared by every test file (each server gets a database of its own,
  * helpers.ts storeEnv), stopped and removed afterwards. Without PostgreSQL installed it says so, and
- * pg-skip.ts marks every test of the project skipped: never passed.
+ * vitest.config.ts marks every test of the project skipped: never passed.
  */
 import type { TestProject } from 'vitest/node';
 import { pgBinDir, startPgCluster, type PgCluster } from '../../src/server/pg-cluster.js';
