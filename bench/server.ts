@@ -1,97 +1,357 @@
 /**
- * §6 Server: trial-write (PUT) latency p50/p99 and throughput with 200 concurrent simulated participants
- * on loopback, against the real server as `npm start` runs it (a child process), each participant
- * writing its trials one after another — the scenario of tests/server/load.test.ts (both drive it with
- * src/server/harness.ts), timed here instead of asserted.
+ * §6 Server, on each store (SQLite in a temp data directory; PostgreSQL on a throwaway cluster,
+ * src/server/pg-cluster.ts, when installed), against the real server as `npm start` runs it (a child
+ * process), driven by src/server/harness.ts like tests/server/load.test.ts:
+ *
+ * - open loop: 1,000 participants, each sending its next trial every 5–10 s (uniform, seeded), the
+ *   arrivals fixed in advance whatever the answers (no coordinated omission: latency counts from the
+ *   scheduled send time), for `OPEN_LOOP_S` seconds — p50/p99 trial PUT latency (goal p99 ≤ 20 ms);
+ * - saturation: 200 participants each writing its 61 trials back to back (a stress figure, far
+ *   beyond any real study: its latencies are queueing), PUT/s, and that as a ratio to the raw commit
+ *   rate of the same database measured in the same run (goal ≥ 50 %): single-row durable INSERT
+ *   transactions of a trial's size, autocommit, as fast as the database takes them (SQLite: its one
+ *   writer; PostgreSQL: as many connections as a server process's pool).
+ *
+ * The machine is shared by 8 engineers (two cores, load 5–15): the load average at start and end, and
+ * the latency of /api/health meanwhile (the machine's floor), go in the figures' details.
  */
+import Database from 'better-sqlite3';
 import { Agent } from 'node:http';
+import { loadavg } from 'node:os';
+import { join } from 'node:path';
+import pg from 'pg';
+import { createRng } from '../src/engine/index.js';
 import { cpuMs, createSession, participant, send, spawnServer, tempDir } from '../src/server/harness.js';
+import { pgBinDir, startPgCluster, type PgCluster } from '../src/server/pg-cluster.js';
+import { PG_POOL_SIZE } from '../src/server/store-pg.js';
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
 import { percentile } from './lib/stats.js';
 import { benchServerExport } from './server-export.js';
 
+/** Participants of the open-loop run, and the interval between a participant's trials (s). */
+const OPEN_LOOP = { participants: 1000, minS: 5, maxS: 10 };
+/** Concurrent participants of the saturation (stress) run. */
+const STRESS = 200;
+
+type Store = 'sqlite' | 'postgres';
+
+const load = () => loadavg()[0]!.toFixed(1);
+
 export async function benchServer(o: BenchOptions): Promise<Figure[]> {
-  return [...(await benchServerPuts()), ...(await benchServerExport(o))];
+  const figures: Figure[] = [];
+  figures.push(...(await benchStore('sqlite', o)));
+  if (pgBinDir()) {
+    const cluster = await startPgCluster();
+    try {
+      figures.push(...(await benchStore('postgres', o, cluster)));
+    } finally {
+      cluster.stop();
+    }
+  } else
+    console.error(
+      'bench server: PostgreSQL is not installed (apt-get install postgresql): its figures are not measured',
+    );
+  return [...figures, ...(await benchServerExport(o))];
 }
 
-async function benchServerPuts(): Promise<Figure[]> {
-  const participants = 200; // also in --quick: the figures stay comparable with the committed ones
-  const tmp = tempDir('emoface-bench-server-');
-  const child = await spawnServer(tmp.dir);
+/** A fresh store for one server: its data directory and environment. */
+async function freshStore(
+  store: Store,
+  cluster?: PgCluster,
+): Promise<{ dir: string; env: Record<string, string>; cleanup: () => void }> {
+  const tmp = tempDir(`emoface-bench-${store}-`);
+  const env = store === 'postgres' ? { EMOFACE_DATABASE_URL: await cluster!.createDatabase() } : {};
+  return { dir: tmp.dir, env, cleanup: tmp.cleanup };
+}
+
+/**
+ * Durable single-row commits per second of the store's database, `seconds` long: trial-sized rows
+ * (`bytes`), each INSERT its own transaction. SQLite with the server's settings (WAL,
+ * synchronous=FULL); PostgreSQL over `connections` concurrent connections with synchronous_commit on.
+ */
+async function rawCommitRate(
+  store: Store,
+  seconds: number,
+  bytes: number,
+  connections: number,
+  cluster?: PgCluster,
+): Promise<number> {
+  const body = 'x'.repeat(bytes);
+  if (store === 'sqlite') {
+    const tmp = tempDir('emoface-bench-raw-');
+    const db = new Database(join(tmp.dir, 'raw.sqlite'));
+    try {
+      db.pragma('journal_mode = WAL');
+      db.pragma('synchronous = FULL');
+      db.exec('CREATE TABLE t (k INTEGER PRIMARY KEY, body TEXT NOT NULL) STRICT');
+      const ins = db.prepare('INSERT INTO t (body) VALUES (?)');
+      let n = 0;
+      const end = performance.now() + seconds * 1000;
+      const t0 = performance.now();
+      while (performance.now() < end) {
+        ins.run(body);
+        n++;
+      }
+      return n / ((performance.now() - t0) / 1000);
+    } finally {
+      db.close();
+      tmp.cleanup();
+    }
+  }
+  const url = await cluster!.createDatabase();
+  const clients = await Promise.all(
+    Array.from({ length: connections }, async () => {
+      const c = new pg.Client({ connectionString: url });
+      await c.connect();
+      return c;
+    }),
+  );
   try {
-    const url = new URL(child.url);
-    const agent = new Agent({ keepAlive: true, maxSockets: participants + 10 });
-    const people = Array.from({ length: participants }, (_, i) => participant(`bench-${i}`));
-    // Warm-up: one participant's session, not measured.
-    const warm = participant('bench-warmup');
-    const w = await createSession(child.url, warm.body);
-    for (const t of warm.trials.slice(0, 10))
-      await send(agent, url, 'PUT', `/api/sessions/${w.sessionId}/trials/${t.index}`, w.token, t);
-    const sessions = await Promise.all(people.map((p) => createSession(child.url, p.body)));
-    const latencies: number[] = [];
-    let failures = 0;
-    const cpu0 = cpuMs(child.proc.pid);
+    await clients[0]!.query('CREATE TABLE t (k bigserial PRIMARY KEY, body text NOT NULL)');
+    let n = 0;
     const t0 = performance.now();
+    const end = t0 + seconds * 1000;
     await Promise.all(
-      people.map(async (p, i) => {
-        const { sessionId, token } = sessions[i]!;
-        for (const t of p.trials) {
-          const start = performance.now();
-          const status = await send(
-            agent,
-            url,
-            'PUT',
-            `/api/sessions/${sessionId}/trials/${t.index}`,
-            token,
-            t,
-          );
-          latencies.push(performance.now() - start);
-          if (status !== 201) failures++;
+      clients.map(async (c) => {
+        while (performance.now() < end) {
+          await c.query({ name: 'ins', text: 'INSERT INTO t (body) VALUES ($1)', values: [body] });
+          n++;
         }
       }),
     );
-    const seconds = (performance.now() - t0) / 1000;
-    const cpu = (cpuMs(child.proc.pid) - cpu0) / latencies.length;
-    agent.destroy();
-    if (failures) throw new Error(`${failures} of ${latencies.length} trial PUTs failed`);
-    const n = latencies.length;
-    const what = `${participants} concurrent participants × ${people[0]!.trials.length} trials = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine`;
-    return [
-      {
-        id: 'server.putP50',
-        section: '6 server',
-        label: `trial PUT latency p50, ${participants} concurrent`,
-        value: percentile(latencies, 50),
-        unit: 'ms',
-        better: 'lower',
-        detail: what,
-        digits: 1,
-      },
-      {
-        id: 'server.putP99',
-        section: '6 server',
-        label: `trial PUT latency p99, ${participants} concurrent`,
-        value: percentile(latencies, 99),
-        unit: 'ms',
-        better: 'lower',
-        detail: `max ${percentile(latencies, 100).toFixed(1)} ms`,
-        digits: 1,
-      },
-      {
-        id: 'server.throughput',
-        section: '6 server',
-        label: 'trial PUT throughput',
-        value: n / seconds,
-        unit: 'PUT/s',
-        better: 'higher',
-        detail: `server CPU ${cpu.toFixed(2)} ms per PUT (/proc, 10 ms ticks)`,
-        digits: 0,
-      },
-    ];
+    return n / ((performance.now() - t0) / 1000);
   } finally {
-    child.proc.kill('SIGKILL');
-    await child.exited;
-    tmp.cleanup();
+    await Promise.all(clients.map((c) => c.end()));
   }
+}
+
+async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): Promise<Figure[]> {
+  const section = '6 server';
+  const name = store === 'sqlite' ? 'SQLite' : 'PostgreSQL';
+  const id = (k: string) => (store === 'sqlite' ? `server.${k}` : `server.pg.${k}`);
+  const sample = participant('bench-sample');
+  const trialBytes = Buffer.byteLength(JSON.stringify(sample.trials[10]));
+  const out: Figure[] = [];
+
+  // (a) open loop
+  {
+    const s = await freshStore(store, cluster);
+    const child = await spawnServer(s.dir, s.env);
+    const load0 = load();
+    try {
+      const url = new URL(child.url);
+      const agent = new Agent({ keepAlive: true, maxSockets: OPEN_LOOP.participants });
+      const people = Array.from({ length: OPEN_LOOP.participants }, (_, i) => participant(`open-${i}`));
+      const sessions: { sessionId: string; token: string }[] = [];
+      for (let i = 0; i < people.length; i += 50)
+        sessions.push(
+          ...(await Promise.all(people.slice(i, i + 50).map((p) => createSession(child.url, p.body)))),
+        );
+      const seconds = o.quick ? 20 : 60;
+      const rng = createRng(2010);
+      const gap = () => (OPEN_LOOP.minS + (OPEN_LOOP.maxS - OPEN_LOOP.minS) * rng()) * 1000;
+      // The whole schedule, fixed in advance: participant p's k-th trial at time t (ms from start).
+      const arrivals: { t: number; p: number; k: number }[] = [];
+      people.forEach((p, i) => {
+        for (let t = rng() * gap(), k = 0; t < seconds * 1000 && k < p.trials.length; t += gap(), k++)
+          arrivals.push({ t, p: i, k });
+      });
+      arrivals.sort((a, b) => a.t - b.t);
+      const latencies: number[] = []; // from the request's start to its answer
+      const fromDue: number[] = []; // from the scheduled time to the answer
+      const lags: number[] = []; // how late the client started each request (its own CPU share)
+      let failures = 0;
+      const pending: Promise<void>[] = [];
+      // The machine's floor: /api/health (no database) every 100 ms meanwhile, on its own connection.
+      const health: number[] = [];
+      const probeAgent = new Agent({ keepAlive: true, maxSockets: 1 });
+      let probing = true;
+      const probe = (async () => {
+        while (probing) {
+          const h0 = performance.now();
+          await send(probeAgent, url, 'GET', '/api/health', '');
+          health.push(performance.now() - h0);
+          await new Promise((r) => setTimeout(r, 100));
+        }
+      })();
+      const cpu0 = cpuMs(child.proc.pid);
+      const t0 = performance.now();
+      let next = 0;
+      while (next < arrivals.length) {
+        const now = performance.now() - t0;
+        while (next < arrivals.length && arrivals[next]!.t <= now) {
+          const a = arrivals[next++]!;
+          const trial = people[a.p]!.trials[a.k]!;
+          const { sessionId, token } = sessions[a.p]!;
+          const due = t0 + a.t;
+          const sent = performance.now();
+          lags.push(sent - due);
+          pending.push(
+            send(agent, url, 'PUT', `/api/sessions/${sessionId}/trials/${trial.index}`, token, trial).then(
+              (status) => {
+                const end = performance.now();
+                latencies.push(end - sent);
+                fromDue.push(end - due);
+                if (status !== 201) failures++;
+              },
+            ),
+          );
+        }
+        const wait = next < arrivals.length ? arrivals[next]!.t - (performance.now() - t0) : 0;
+        if (wait > 0) await new Promise((r) => setTimeout(r, Math.min(wait, 50)));
+      }
+      await Promise.all(pending);
+      probing = false;
+      await probe;
+      probeAgent.destroy();
+      const cpu = (cpuMs(child.proc.pid) - cpu0) / latencies.length;
+      agent.destroy();
+      if (failures) throw new Error(`${store}: ${failures} of ${latencies.length} open-loop PUTs failed`);
+      const rate = latencies.length / seconds;
+      const ms = (xs: number[], p: number) => percentile(xs, p).toFixed(1);
+      const what =
+        `${name}: ${OPEN_LOOP.participants} participants each sending a trial every ${OPEN_LOOP.minS}–${OPEN_LOOP.maxS} s ` +
+        `(open loop: a seeded schedule fixed in advance, requests not waiting for answers), ${latencies.length} PUTs in ${seconds} s (${rate.toFixed(0)}/s); ` +
+        `latency from the request's start; from the scheduled time p50 ${ms(fromDue, 50)} / p99 ${ms(fromDue, 99)} ms (the client started requests late by p50 ${ms(lags, 50)} / p99 ${ms(lags, 99)} ms); ` +
+        `the machine's floor, /api/health every 100 ms meanwhile: p50 ${ms(health, 50)} / p99 ${ms(health, 99)} ms; server CPU ${cpu.toFixed(2)} ms per PUT; ` +
+        `machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;
+      out.push(
+        {
+          id: id('openLoopP50'),
+          section,
+          label: `${name}: trial PUT latency p50, 1,000 participants at one trial per 5–10 s`,
+          value: percentile(latencies, 50),
+          unit: 'ms',
+          better: 'lower',
+          detail: what,
+          digits: 1,
+        },
+        {
+          id: id('openLoopP99'),
+          section,
+          label: `${name}: trial PUT latency p99, 1,000 participants at one trial per 5–10 s`,
+          value: percentile(latencies, 99),
+          unit: 'ms',
+          goal: { op: '<=', value: 20 },
+          detail: `max ${percentile(latencies, 100).toFixed(1)} ms; ${what}`,
+          digits: 1,
+        },
+      );
+    } finally {
+      child.proc.kill('SIGKILL');
+      await child.exited;
+      s.cleanup();
+    }
+  }
+
+  // (b) raw commit rate, then saturation (the stress run)
+  const rawS = o.quick ? 2 : 5;
+  const raw = await rawCommitRate(store, rawS, trialBytes, store === 'postgres' ? PG_POOL_SIZE : 1, cluster);
+  const rawOne = store === 'postgres' ? await rawCommitRate(store, rawS, trialBytes, 1, cluster) : raw;
+  {
+    const s = await freshStore(store, cluster);
+    const child = await spawnServer(s.dir, s.env);
+    const load0 = load();
+    try {
+      const url = new URL(child.url);
+      const agent = new Agent({ keepAlive: true, maxSockets: STRESS + 10 });
+      const people = Array.from({ length: STRESS }, (_, i) => participant(`bench-${i}`));
+      const warm = participant('bench-warmup');
+      const w = await createSession(child.url, warm.body);
+      for (const t of warm.trials.slice(0, 10))
+        await send(agent, url, 'PUT', `/api/sessions/${w.sessionId}/trials/${t.index}`, w.token, t);
+      const sessions = await Promise.all(people.map((p) => createSession(child.url, p.body)));
+      const latencies: number[] = [];
+      let failures = 0;
+      const cpu0 = cpuMs(child.proc.pid);
+      const t0 = performance.now();
+      await Promise.all(
+        people.map(async (p, i) => {
+          const { sessionId, token } = sessions[i]!;
+          for (const t of p.trials) {
+            const start = performance.now();
+            const status = await send(
+              agent,
+              url,
+              'PUT',
+              `/api/sessions/${sessionId}/trials/${t.index}`,
+              token,
+              t,
+            );
+            latencies.push(performance.now() - start);
+            if (status !== 201) failures++;
+          }
+        }),
+      );
+      const seconds = (performance.now() - t0) / 1000;
+      const cpu = (cpuMs(child.proc.pid) - cpu0) / latencies.length;
+      agent.destroy();
+      if (failures) throw new Error(`${store}: ${failures} of ${latencies.length} trial PUTs failed`);
+      const n = latencies.length;
+      const throughput = n / seconds;
+      const what = `${name}, STRESS (not a study's load): ${STRESS} concurrent participants × ${people[0]!.trials.length} trials back to back = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine; machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;
+      const rawWhat =
+        store === 'postgres'
+          ? `raw: ${raw.toFixed(0)} single-row durable INSERT commits/s over ${PG_POOL_SIZE} connections (${rawOne.toFixed(0)}/s over one), ${trialBytes} B rows, ${rawS} s, same cluster, same run`
+          : `raw: ${raw.toFixed(0)} single-row durable INSERT commits/s (WAL, synchronous=FULL, one connection), ${trialBytes} B rows, ${rawS} s, same file system, same run`;
+      out.push(
+        {
+          id: id('putP50'),
+          section,
+          label: `${name}: STRESS trial PUT latency p50, ${STRESS} back to back`,
+          value: percentile(latencies, 50),
+          unit: 'ms',
+          better: 'lower',
+          detail: what,
+          digits: 1,
+        },
+        {
+          id: id('putP99'),
+          section,
+          label: `${name}: STRESS trial PUT latency p99, ${STRESS} back to back`,
+          value: percentile(latencies, 99),
+          unit: 'ms',
+          better: 'lower',
+          detail: `max ${percentile(latencies, 100).toFixed(1)} ms`,
+          digits: 1,
+        },
+        {
+          id: id('throughput'),
+          section,
+          label: `${name}: saturation throughput (trial PUTs, ${STRESS} back to back)`,
+          value: throughput,
+          unit: 'PUT/s',
+          better: 'higher',
+          detail: `server CPU ${cpu.toFixed(2)} ms per PUT (/proc, 10 ms ticks); ${what}`,
+          digits: 0,
+        },
+        {
+          id: id('rawCommits'),
+          section,
+          label: `${name}: raw commit rate of the same database`,
+          value: raw,
+          unit: 'commit/s',
+          better: 'higher',
+          detail: rawWhat,
+          digits: 0,
+        },
+        {
+          id: id('throughputRatio'),
+          section,
+          label: `${name}: saturation throughput ÷ raw commit rate`,
+          value: (100 * throughput) / raw,
+          unit: '%',
+          goal: { op: '>=', value: 50 },
+          detail: `${throughput.toFixed(0)} PUT/s ÷ ${raw.toFixed(0)} commit/s: group commit puts many trials in one transaction, so this can pass 100 %; ${rawWhat}`,
+          digits: 0,
+        },
+      );
+    } finally {
+      child.proc.kill('SIGKILL');
+      await child.exited;
+      s.cleanup();
+    }
+  }
+  return out;
 }

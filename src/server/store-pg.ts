@@ -348,15 +348,35 @@ function tx(client: pg.PoolClient, usedBytes: number): PgTx {
     trial: async (id, i) =>
       (await q(client, 'trial', 'SELECT body FROM trials WHERE session_id = $1 AND idx = $2', [id, i]))
         .rows[0]?.body as string | undefined,
-    insertTrial: async (id, i, body, at) =>
-      (
-        await q(
-          client,
-          'insert_trial',
-          'INSERT INTO trials (session_id, idx, body, received_at) VALUES ($1, $2, $3, $4) ON CONFLICT DO NOTHING',
-          [id, i, body, at],
-        )
-      ).rowCount === 1,
+    storeTrial: async (id, i, body, at, mayInsert) => {
+      // One round trip: the session row locked FOR SHARE (a completion waits for this commit), the
+      // stored trial from the statement's snapshot, and the insert only when all allow it.
+      const r = await q(
+        client,
+        'store_trial',
+        `WITH s AS (SELECT completed_at FROM sessions WHERE id = $1 FOR SHARE),
+              old AS (SELECT body FROM trials WHERE session_id = $1 AND idx = $2),
+              ins AS (INSERT INTO trials (session_id, idx, body, received_at)
+                      SELECT $1, $2, $3, $4 FROM s
+                      WHERE s.completed_at IS NULL AND NOT EXISTS (SELECT 1 FROM old) AND $5::boolean
+                      ON CONFLICT DO NOTHING RETURNING 1)
+         SELECT EXISTS (SELECT 1 FROM s) AS found, (SELECT completed_at FROM s) AS completed_at,
+                (SELECT body FROM old) AS stored, EXISTS (SELECT 1 FROM ins) AS inserted`,
+        [id, i, body, at, mayInsert],
+      );
+      const row = r.rows[0] as {
+        found: boolean;
+        completed_at: string | null;
+        stored: string | null;
+        inserted: boolean;
+      };
+      return {
+        found: row.found,
+        completedAt: row.completed_at,
+        stored: row.stored ?? undefined,
+        inserted: row.inserted,
+      };
+    },
     complete: async (id, at) =>
       void (await q(
         client,

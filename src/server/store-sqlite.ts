@@ -64,7 +64,18 @@ export class SqliteBackend implements StoreBackend {
       sessionByKey: (h) => q.sessionByKey.get(h),
       insertSession: (row) => q.insertSession.run(row).changes === 1,
       trial: (id, i) => q.trial.get(id, i)?.body,
-      insertTrial: (id, i, body, at) => q.insertTrial.run(id, i, body, at).changes === 1,
+      storeTrial: (id, i, body, at, mayInsert) => {
+        const session = q.sessionById.get(id);
+        const stored = q.trial.get(id, i)?.body;
+        const completedAt = session?.completed_at ?? null;
+        const inserted =
+          session !== undefined &&
+          completedAt === null &&
+          stored === undefined &&
+          mayInsert &&
+          q.insertTrial.run(id, i, body, at).changes === 1;
+        return { found: session !== undefined, completedAt, stored, inserted };
+      },
       complete: (id, at) => void q.complete.run(at, id),
       countTrials: (id) => q.countTrials.get(id)!.n,
       updateDoc: (id, doc, participant) => void q.updateDoc.run(doc, participant, id),

@@ -54,8 +54,20 @@ export interface WriteTx {
   /** Inserts a session; false when its idempotency key is already stored. */
   insertSession(row: SessionRow): Maybe<boolean>;
   trial(sessionId: string, index: number): Maybe<string | undefined>;
-  /** Inserts a trial; false when the session already has one at `index`. */
-  insertTrial(sessionId: string, index: number, body: string, receivedAt: string): Maybe<boolean>;
+  /**
+   * In one step (one statement on PostgreSQL, holding the session row against a concurrent
+   * completion): reads the session's completion and the trial stored at `index`, and inserts `body`
+   * there when the session exists, is not completed, has no trial at `index`, and `mayInsert`.
+   * `inserted` false with nothing `stored` and `mayInsert`: another transaction stored that index
+   * meanwhile (the unique key decided).
+   */
+  storeTrial(
+    sessionId: string,
+    index: number,
+    body: string,
+    receivedAt: string,
+    mayInsert: boolean,
+  ): Maybe<StoreTrialResult>;
   /** Sets completed_at unless already set. */
   complete(sessionId: string, completedAt: string): Maybe<void>;
   countTrials(sessionId: string): Maybe<number>;
@@ -64,6 +76,15 @@ export interface WriteTx {
   readonly usedBytes: number;
   /** Bytes this batch adds so far (the store moves it; the backend books it at commit). */
   reservedBytes: number;
+}
+
+/** What {@link WriteTx.storeTrial} found and did. */
+export interface StoreTrialResult {
+  readonly found: boolean;
+  readonly completedAt: string | null;
+  /** The body stored at the index before this statement, if any. */
+  readonly stored: string | undefined;
+  readonly inserted: boolean;
 }
 
 /** One session of an export: its document without trials, and its trials (read lazily, in pages). */
@@ -169,9 +190,14 @@ export class ResultsStore {
       });
   }
 
+  /** Whether `bytes` more fit in the data quota. */
+  #fits(tx: WriteTx, bytes: number): boolean {
+    return tx.usedBytes + tx.reservedBytes + bytes <= this.#maxBytes;
+  }
+
   /** Throws 507 when `bytes` more would pass the data quota; otherwise counts them. */
   #reserve(tx: WriteTx, bytes: number): void {
-    if (tx.usedBytes + tx.reservedBytes + bytes > this.#maxBytes)
+    if (!this.#fits(tx, bytes))
       throw new HttpError(
         507,
         'quota_exceeded',
@@ -286,19 +312,22 @@ export class ResultsStore {
       ]);
     };
     return this.#write(async (tx) => {
-      const session = await this.#session(tx, sessionId, 'share');
-      checkTrial(this.#doc(session), trial);
-      const stored = await tx.trial(sessionId, index);
-      if (stored !== undefined) return same(stored);
-      if (session.completed_at !== null)
+      // A cached document means the session exists (sessions are never deleted); else read it (404).
+      const doc = this.#docs.get(sessionId) ?? this.#doc(await this.#session(tx, sessionId, 'share'));
+      checkTrial(doc, trial);
+      const bytes = Buffer.byteLength(text);
+      const fits = this.#fits(tx, bytes);
+      const r = await tx.storeTrial(sessionId, index, text, this.#now().toISOString(), fits);
+      if (!r.found) throw new HttpError(404, 'not_found', `no session ${sessionId}`);
+      if (r.stored !== undefined) return same(r.stored);
+      if (r.completedAt !== null)
         throw new HttpError(
           409,
           'session_completed',
           `session ${sessionId} is completed; it takes no new trials`,
         );
-      const bytes = Buffer.byteLength(text);
-      this.#reserve(tx, bytes);
-      if (!(await tx.insertTrial(sessionId, index, text, this.#now().toISOString()))) {
+      this.#reserve(tx, bytes); // 507 when it does not fit
+      if (!r.inserted) {
         // another process stored this index meanwhile: the database's unique key decided
         tx.reservedBytes -= bytes;
         return same((await tx.trial(sessionId, index))!);
