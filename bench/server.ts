@@ -141,6 +141,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
     const load0 = load();
     try {
       const url = new URL(child.url);
+      // One kept-alive connection per participant, as a browser keeps one between trials.
       const agent = new Agent({ keepAlive: true, maxSockets: OPEN_LOOP.participants });
       const people = Array.from({ length: OPEN_LOOP.participants }, (_, i) => participant(`open-${i}`));
       const sessions: { sessionId: string; token: string }[] = [];
@@ -162,6 +163,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
       const fromDue: number[] = []; // from the scheduled time to the answer
       const lags: number[] = []; // how late the client started each request (its own CPU share)
       let failures = 0;
+      let resent = 0;
       const pending: Promise<void>[] = [];
       // The machine's floor: /api/health (no database) every 100 ms meanwhile, on its own connection.
       const health: number[] = [];
@@ -170,8 +172,8 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
       const probe = (async () => {
         while (probing) {
           const h0 = performance.now();
-          await send(probeAgent, url, 'GET', '/api/health', '');
-          health.push(performance.now() - h0);
+          if ((await send(probeAgent, url, 'GET', '/api/health', '').catch(() => 0)) === 200)
+            health.push(performance.now() - h0);
           await new Promise((r) => setTimeout(r, 100));
         }
       })();
@@ -187,15 +189,21 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
           const due = t0 + a.t;
           const sent = performance.now();
           lags.push(sent - due);
+          const put = () =>
+            send(agent, url, 'PUT', `/api/sessions/${sessionId}/trials/${trial.index}`, token, trial);
           pending.push(
-            send(agent, url, 'PUT', `/api/sessions/${sessionId}/trials/${trial.index}`, token, trial).then(
-              (status) => {
-                const end = performance.now();
-                latencies.push(end - sent);
-                fromDue.push(end - due);
-                if (status !== 201) failures++;
-              },
-            ),
+            // a kept-alive connection the server closed meanwhile: resend once, as a browser does
+            put()
+              .catch(() => (resent++, put()))
+              .then(
+                (status) => {
+                  const end = performance.now();
+                  latencies.push(end - sent);
+                  fromDue.push(end - due);
+                  if (status !== 201) failures++;
+                },
+                () => void failures++,
+              ),
           );
         }
         const wait = next < arrivals.length ? arrivals[next]!.t - (performance.now() - t0) : 0;
@@ -212,7 +220,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
       const ms = (xs: number[], p: number) => percentile(xs, p).toFixed(1);
       const what =
         `${name}: ${OPEN_LOOP.participants} participants each sending a trial every ${OPEN_LOOP.minS}–${OPEN_LOOP.maxS} s ` +
-        `(open loop: a seeded schedule fixed in advance, requests not waiting for answers), ${latencies.length} PUTs in ${seconds} s (${rate.toFixed(0)}/s); ` +
+        `(open loop: a seeded schedule fixed in advance, requests not waiting for answers), ${latencies.length} PUTs in ${seconds} s (${rate.toFixed(0)}/s; ${resent} resent once after a closed connection); ` +
         `latency from the request's start; from the scheduled time p50 ${ms(fromDue, 50)} / p99 ${ms(fromDue, 99)} ms (the client started requests late by p50 ${ms(lags, 50)} / p99 ${ms(lags, 99)} ms); ` +
         `the machine's floor, /api/health every 100 ms meanwhile: p50 ${ms(health, 50)} / p99 ${ms(health, 99)} ms; server CPU ${cpu.toFixed(2)} ms per PUT; ` +
         `machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;

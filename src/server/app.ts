@@ -155,6 +155,10 @@ export function createApp(o: AppOptions): Server {
     });
   }
   server.requestTimeout = 30_000;
+  // A participant sends a trial every few seconds: keep its connection open between trials (Node's
+  // default of 5 s would close it before nearly every trial, and a new connection costs more than the
+  // trial's write). Idle connections count towards EMOFACE_MAX_CONNECTIONS.
+  server.keepAliveTimeout = 75_000;
   server.headersTimeout = 15_000;
   return server;
 }

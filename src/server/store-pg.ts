@@ -241,7 +241,6 @@ export class PgBackend implements StoreBackend {
     pageSize: number,
   ): AsyncGenerator<{ row: SessionRow; trials: () => AsyncGenerator<string> }> {
     const client = await this.pool.connect();
-    let ok = false;
     try {
       await client.query('BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY');
       let page = (
@@ -275,14 +274,12 @@ export class PgBackend implements StoreBackend {
           )
         ).rows;
       }
-      ok = true;
     } finally {
       // The snapshot ends however the export ends (finished, or the client went away).
       await client.query('COMMIT').then(
         () => client.release(),
         () => client.release(true),
       );
-      void ok;
     }
   }
 
