@@ -60,6 +60,8 @@ const RETRYABLE = new Set(['40P01', '40001']);
 
 interface PgTx extends WriteTx {
   readonly client: pg.PoolClient;
+  /** A job without a savepoint met a database error: the transaction can only roll back. */
+  aborted: boolean;
 }
 
 const q = (client: pg.PoolClient, name: string, text: string, values: unknown[]) =>
@@ -103,7 +105,12 @@ export class PgBackend implements StoreBackend {
       },
       exec: (t, sql) => t.client.query(sql),
       alive: () => true,
+      // A database error (it carries a SQLSTATE) aborts the transaction; a refusal thrown in
+      // JavaScript (HttpError) leaves it as it was.
+      poisoned: (t) => t.aborted,
       beforeCommit: async (t) => {
+        // (PostgreSQL would answer COMMIT of an aborted transaction with a silent ROLLBACK.)
+        if (t.aborted) throw new Error('the batch transaction was aborted by a database error');
         if (t.reservedBytes !== 0)
           await q(t.client, 'usage_add', 'UPDATE emoface_usage SET bytes = bytes + $1 WHERE id = 1', [
             t.reservedBytes,
@@ -181,11 +188,12 @@ export class PgBackend implements StoreBackend {
     return new PgBackend(pool, where, quota);
   }
 
-  write<T>(fn: (tx: WriteTx) => T | Promise<T>): Promise<T> {
+  write<T>(fn: (tx: WriteTx) => T | Promise<T>, savepoint = true): Promise<T> {
     return this.#writer.run(async (t) => {
       try {
         return await fn(t);
       } catch (err) {
+        if (!savepoint && err instanceof pg.DatabaseError) t.aborted = true;
         if (RETRYABLE.has((err as { code?: string }).code ?? ''))
           throw new HttpError(
             503,
@@ -196,7 +204,7 @@ export class PgBackend implements StoreBackend {
           );
         throw err;
       }
-    });
+    }, savepoint);
   }
 
   afterFailure(): void {
@@ -316,6 +324,7 @@ function tx(client: pg.PoolClient, usedBytes: number): PgTx {
     client,
     usedBytes,
     reservedBytes: 0,
+    aborted: false,
     session: (id, lock) =>
       one(
         `session_${lock}`,

@@ -87,6 +87,7 @@ export class SqliteBackend implements StoreBackend {
       },
       exec: (_t, sql) => db.exec(sql),
       alive: () => db.inTransaction,
+      poisoned: () => !db.inTransaction,
       beforeCommit: () => undefined,
       abort: () => {
         if (db.inTransaction) db.exec('ROLLBACK');
@@ -107,8 +108,8 @@ export class SqliteBackend implements StoreBackend {
     this.#bytes = used.n;
   }
 
-  write<T>(fn: (tx: WriteTx) => T | Promise<T>): Promise<T> {
-    return this.#writer.run(fn);
+  write<T>(fn: (tx: WriteTx) => T | Promise<T>, savepoint = true): Promise<T> {
+    return this.#writer.run(fn, savepoint);
   }
 
   afterFailure(): void {

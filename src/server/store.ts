@@ -100,8 +100,11 @@ export interface ExportSession {
  * group writer and the stored-bytes count; the store above it owns every rule.
  */
 export interface StoreBackend {
-  /** Runs `fn` in the next group transaction; resolves after its commit (src/server/writer.ts). */
-  write<T>(fn: (tx: WriteTx) => Maybe<T>): Promise<T>;
+  /**
+   * Runs `fn` in the next group transaction; resolves after its commit (src/server/writer.ts).
+   * `savepoint` false: `fn` changes nothing when it throws (see GroupWriter.run).
+   */
+  write<T>(fn: (tx: WriteTx) => Maybe<T>, savepoint?: boolean): Promise<T>;
   /** Called when a write failed other than by a refusal (the commit failed): forget cached state. */
   afterFailure(): void;
   sessionById(id: string): Maybe<SessionRow | undefined>;
@@ -169,7 +172,7 @@ export class ResultsStore {
   }
 
   /** Runs a write in a group transaction; a refused write takes its quota reservation back. */
-  #write<T>(fn: (tx: WriteTx) => Promise<T>): Promise<T> {
+  #write<T>(fn: (tx: WriteTx) => Promise<T>, savepoint = true): Promise<T> {
     return this.#b
       .write(async (tx) => {
         const at = tx.reservedBytes;
@@ -179,7 +182,7 @@ export class ResultsStore {
           tx.reservedBytes = at; // this write's savepoint rolls back: so does its reservation
           throw err;
         }
-      })
+      }, savepoint)
       .catch((err: unknown) => {
         if (!(err instanceof HttpError)) {
           // e.g. the commit failed (disk full): nothing of the batch is stored
@@ -333,7 +336,9 @@ export class ResultsStore {
         return same((await tx.trial(sessionId, index))!);
       }
       return { created: true };
-    });
+      // No savepoint: the one write (storeTrial's insert) happens only when every check passed, and
+      // nothing after it throws, so a refused trial has changed nothing.
+    }, false);
   }
 
   /** Marks a session completed at `completedAt` (ISO). Idempotent: a completed session keeps its first time. */

@@ -13,6 +13,11 @@ export interface TxDriver<Tx> {
    * transaction (SQLITE_FULL, SQLITE_IOERR), so nothing of the batch can be committed.
    */
   alive(tx: Tx): boolean;
+  /**
+   * Whether `err`, thrown by a job that ran without a savepoint, left `tx` unable to commit (a
+   * database error aborts a PostgreSQL transaction): then the whole batch fails, nothing acknowledged.
+   */
+  poisoned(tx: Tx, err: unknown): boolean;
   /** Just before COMMIT (per-batch bookkeeping, e.g. the quota counter). */
   beforeCommit?(tx: Tx): unknown;
   /** Ends `tx` after a failure (ROLLBACK where still open, give back a pooled connection); never throws. */
@@ -23,6 +28,7 @@ export interface TxDriver<Tx> {
 
 interface Job<Tx> {
   readonly run: (tx: Tx) => unknown;
+  readonly savepoint: boolean;
   readonly resolve: (value: unknown) => void;
   readonly reject: (err: unknown) => void;
 }
@@ -47,10 +53,15 @@ export class GroupWriter<Tx> {
     this.#driver = driver;
   }
 
-  /** Queues `fn` to run inside the next group transaction; resolves with its result after commit. */
-  run<T>(fn: (tx: Tx) => T | Promise<T>): Promise<T> {
+  /**
+   * Queues `fn` to run inside the next group transaction; resolves with its result after commit.
+   * @param savepoint run it in a savepoint of its own (default). `false` saves two round trips on a
+   *   client-server database, for a job that changes nothing when it throws (one statement that
+   *   writes only when all its checks pass); a database error in it then fails the whole batch.
+   */
+  run<T>(fn: (tx: Tx) => T | Promise<T>, savepoint = true): Promise<T> {
     return new Promise<T>((resolve, reject) => {
-      this.#queue.push({ run: fn, resolve: resolve as (v: unknown) => void, reject });
+      this.#queue.push({ run: fn, savepoint, resolve: resolve as (v: unknown) => void, reject });
       this.#schedule();
     });
   }
@@ -84,17 +95,19 @@ export class GroupWriter<Tx> {
     try {
       tx = await d.begin();
       for (const job of jobs) {
-        await d.exec(tx, 'SAVEPOINT job');
+        if (job.savepoint) await d.exec(tx, 'SAVEPOINT job');
         try {
           const value = await job.run(tx);
-          await d.exec(tx, 'RELEASE job');
+          if (job.savepoint) await d.exec(tx, 'RELEASE job');
           outcomes.push({ ok: true, value });
         } catch (err) {
           // SQLITE_FULL, SQLITE_IOERR and the like roll back the whole transaction, not just the
           // savepoint: then nothing of this batch is stored, and every job fails with this error.
           if (!d.alive(tx)) throw err;
-          await d.exec(tx, 'ROLLBACK TO job');
-          await d.exec(tx, 'RELEASE job');
+          if (job.savepoint) {
+            await d.exec(tx, 'ROLLBACK TO job');
+            await d.exec(tx, 'RELEASE job');
+          } else if (d.poisoned(tx, err)) throw err;
           outcomes.push({ ok: false, value: err });
         }
       }

@@ -42,6 +42,7 @@ describe('GroupWriter', () => {
       begin: () => db.exec('BEGIN'),
       exec: (_tx, sql) => db.exec(sql),
       alive: () => db.inTransaction,
+      poisoned: () => !db.inTransaction,
       abort: () => {
         if (db.inTransaction) db.exec('ROLLBACK');
       },
