@@ -71,7 +71,10 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
       storeKind: backend instanceof PgBackend ? 'postgres' : 'sqlite',
       close: () =>
         new Promise<void>((resolve, reject) => {
+          // Kept-alive connections (75 s, app.ts) close as soon as their request is answered.
+          const idle = setInterval(() => server.closeIdleConnections(), 50);
           server.close(() => {
+            clearInterval(idle);
             store.close().then(resolve, reject);
           });
           server.closeIdleConnections();
