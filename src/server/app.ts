@@ -117,7 +117,9 @@ export function createApp(o: AppOptions): Server {
         sendError(res, err);
         return;
       }
-      if ((err as { code?: string }).code === 'SQLITE_FULL') {
+      const code = (err as { code?: string }).code;
+      // SQLite's SQLITE_FULL; PostgreSQL's disk_full (53100)
+      if (code === 'SQLITE_FULL' || code === '53100') {
         log(`${req.method} ${req.url}: the disk is full (${(err as Error).message})`);
         sendError(
           res,
@@ -153,6 +155,10 @@ export function createApp(o: AppOptions): Server {
     });
   }
   server.requestTimeout = 30_000;
+  // A participant sends a trial every few seconds: keep its connection open between trials (Node's
+  // default of 5 s would close it before nearly every trial, and a new connection costs more than the
+  // trial's write). Idle connections count towards EMOFACE_MAX_CONNECTIONS.
+  server.keepAliveTimeout = 75_000;
   server.headersTimeout = 15_000;
   return server;
 }
