@@ -7,8 +7,9 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { AVATAR_FILE, buildArkitAvatar } from './heads/arkit-avatar.js';
+import { AVATAR_FILE, buildArkitAvatar, readFaceUnits } from './heads/arkit-avatar.js';
 import { HEADS, buildHead } from './heads/head.js';
+import { buildSculpted } from './heads/sculpted.js';
 import { ENGINE_EXPRESSIONS } from './heads/targets.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 
@@ -24,11 +25,16 @@ async function main(): Promise<void> {
   const files = readSourceFiles(loadWheel(values.cache));
   mkdirSync(outDir, { recursive: true });
   const expressions = ENGINE_EXPRESSIONS;
+  const units = readFaceUnits(values.cache);
   for (const spec of HEADS) {
-    const { glb, rig } = await buildHead(files, spec, expressions);
+    const { glb, rig, parts } = await buildHead(files, spec, expressions);
     writeFileSync(join(outDir, `${spec.name}.glb`), glb);
     writeFileSync(join(outDir, `${spec.name}.rig.json`), JSON.stringify(rig, null, 2) + '\n');
     console.log(`${spec.name}: ${(glb.length / 1024).toFixed(0)} KiB`);
+    // The sculpted companion (deformation: sculpted), fetched only when asked for.
+    const sculpted = await buildSculpted(parts, units, spec.name);
+    writeFileSync(join(outDir, `${spec.name}.sculpted.glb`), sculpted.glb);
+    console.log(`${spec.name}.sculpted.glb: ${(sculpted.glb.length / 1024).toFixed(0)} KiB`);
   }
   // The CC0 full-body ARKit avatar (docs/avatars.md), in its own folder.
   mkdirSync(values.avatars, { recursive: true });

@@ -16,6 +16,7 @@ import { facePrimitives, splitSkin } from './primitives.js';
 import { buildRig, openEyes } from './rig.js';
 import { skinTextures } from './skin-maps.js';
 import { headPivots, rigJson } from './rig-json.js';
+import type { SculptParts } from './sculpted.js';
 import type { SourceFiles } from './source.js';
 import {
   basisTargets,
@@ -96,12 +97,20 @@ function eyeMesh(head: HeadBase, spec: HeadSpec) {
   });
 }
 
+/** What {@link buildHead} returns: the files, and the parts the sculpted companion is built on. */
+export interface BuiltHead {
+  readonly glb: Uint8Array;
+  readonly rig: object;
+  /** The neutral head, its rig and hairs and the Face's skin split (scripts/heads/sculpted.ts). */
+  readonly parts: SculptParts;
+}
+
 /** Builds the glb bytes and the rig JSON object of one head. */
 export async function buildHead(
   files: SourceFiles,
   spec: HeadSpec,
   expressions: ExpressionSource,
-): Promise<{ glb: Uint8Array; rig: object }> {
+): Promise<BuiltHead> {
   const head = buildHeadBase(files, spec.macroTargets);
   openEyes(head, spec.eyeOpening);
   const rig = buildRig(head);
@@ -166,5 +175,5 @@ export async function buildHead(
     blink: blink.info,
     targetNames,
   });
-  return { glb, rig: rigObject };
+  return { glb, rig: rigObject, parts: { head, rig, hair, outer, cavity } };
 }

@@ -4,6 +4,7 @@
  */
 import { parseArgs } from 'node:util';
 import { PAPER_TIMING, defaultExpressions } from '../engine/index.js';
+import { DEFORMATIONS, isDeformation, type Deformation } from '../render/sculpted-format.js';
 import { DEFAULT_LIGHT, LIGHT_PRESETS, isLightPreset, type LightPresetName } from '../render/light-preset.js';
 import { midHold } from '../study/stimulus.js';
 
@@ -42,6 +43,8 @@ export interface StimulusJob {
   background: number;
   /** Light preset (default 'studio'; 'flat' is the original look). */
   light: LightPresetName;
+  /** How the head realises the field: its falloff regions (default) or its sculpted face units. */
+  deformation: Deformation;
 }
 
 /** Parsed command line. */
@@ -60,7 +63,8 @@ export interface RenderArgs {
 
 export const USAGE = `usage: npm run -s render -- [--head male|female|file.glb] [--expression <id>|neutral] [--intensity 2.4]
   [--mood <id>] [--mood-intensity 1] [--distance 1] [--view frontal|lateral | --yaw <deg>] [--time <s>]
-  [--size 512] [--seed 1] [--no-idle] [--background <colour>] [--light studio|flat] --out <file.png>
+  [--size 512] [--seed 1] [--no-idle] [--background <colour>] [--light studio|flat]
+  [--deformation regions|sculpted] --out <file.png>
   sequences: --fps <n> (--duration <s> | --frames <n>) [--webm]   batches: --batch spec.json --out <dir> [--sheet]`;
 
 const NAMED_COLOURS: Readonly<Record<string, number>> = {
@@ -119,6 +123,7 @@ export function defaultJob(): StimulusJob {
     idle: true,
     background: 0x808080,
     light: DEFAULT_LIGHT,
+    deformation: 'regions',
   };
 }
 
@@ -188,6 +193,13 @@ export function applyOption(job: StimulusJob, name: string, value: string | unde
         );
       job.light = value;
       return true;
+    case 'deformation':
+      if (!isDeformation(value))
+        throw new UsageError(
+          `--deformation must be ${DEFORMATIONS.join(' or ')}, got ${JSON.stringify(value ?? '')}`,
+        );
+      job.deformation = value;
+      return true;
     default:
       return false;
   }
@@ -208,6 +220,7 @@ const FLAGS_WITH_VALUE = [
   'seed',
   'background',
   'light',
+  'deformation',
   'out',
   'fps',
   'duration',

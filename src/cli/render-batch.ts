@@ -36,6 +36,24 @@ export function resolveHeadFile(head: string, base = process.cwd()): string {
   return file;
 }
 
+/** The sculpted companion file beside a head file (`male.glb` → `male.sculpted.glb`). */
+export function sculptedFile(headFile: string): string {
+  return headFile.replace(/(\.glb)?$/i, '.sculpted.glb');
+}
+
+/**
+ * Checks that a job with `deformation: sculpted` has its head's companion file.
+ * @throws UsageError naming the head and the missing file
+ */
+export function checkDeformation(job: NamedJob): void {
+  if (job.job.deformation !== 'sculpted') return;
+  const file = sculptedFile(job.headFile);
+  if (!existsSync(file))
+    throw new UsageError(
+      `deformation sculpted: head ${JSON.stringify(job.job.head)} has no sculpted companion ${file}; the bundled heads get theirs from npm run heads, other heads use deformation regions`,
+    );
+}
+
 const CAMEL_TO_FLAG: Record<string, string> = { moodIntensity: 'mood-intensity' };
 
 /** Applies a batch spec's options object (camelCase) onto a job. */
@@ -54,7 +72,8 @@ function applyObject(job: StimulusJob, options: RenderOptions | RenderStimulus, 
 
 /**
  * Reads and expands a batch spec into named jobs. A protocol's stimuli are lit with the protocol's
- * `light` unless the command line (`given` has `light`) or the spec's `defaults` name one.
+ * `light`, and deformed by its `deformation`, unless the command line (`given`) or the spec's
+ * `defaults` name one.
  * @throws UsageError naming the bad field.
  */
 export function expandBatch(
@@ -91,9 +110,13 @@ export function expandBatch(
     for (const c of protocol.conditions) {
       for (const expression of protocol.expressions) {
         const keepLight = given.has('light') || spec.defaults?.light !== undefined;
+        const keepDeformation = given.has('deformation') || spec.defaults?.deformation !== undefined;
         const job = {
           ...defaults,
           light: keepLight ? defaults.light : (protocol.light ?? defaults.light),
+          deformation: keepDeformation
+            ? defaults.deformation
+            : (protocol.deformation ?? defaults.deformation),
           expression,
           intensity: protocol.gains[c.gain]!,
           distance: c.distance,
@@ -116,6 +139,7 @@ export function expandBatch(
   }
   const seen = new Set<string>();
   for (const j of jobs) {
+    checkDeformation(j);
     if (seen.has(j.name)) throw new UsageError(`--batch: the stimulus name "${j.name}" is used twice`);
     seen.add(j.name);
   }

@@ -28,10 +28,11 @@ const mood = createField();
 const DEG = Math.PI / 180;
 
 async function render(job: PageJob): Promise<string> {
-  let p = heads.get(job.headUrl);
+  const key = `${job.deformation} ${job.headUrl}`;
+  let p = heads.get(key);
   if (!p) {
-    p = loadHead(job.headUrl);
-    heads.set(job.headUrl, p);
+    p = loadHead(job.headUrl, { deformation: job.deformation });
+    heads.set(key, p);
   }
   const head = await p;
   if (canvas.width !== job.size) {

@@ -4,12 +4,19 @@
  * See docs/rendering.md. Bad input: a one-line message on stderr, exit 2, nothing written.
  */
 import { createHash } from 'node:crypto';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { sculptedUrl } from '../render/sculpted-format.js';
 import { basename, dirname, join, resolve } from 'node:path';
 import { EMOFACE_VERSION } from '../study/session.js';
 import { dataUrlBytes, openDistPage } from './page-session.js';
 import { UsageError, parseRenderArgs, type RenderArgs, type StimulusJob } from './render-args.js';
-import { expandBatch, resolveHeadFile, type NamedJob } from './render-batch.js';
+import {
+  checkDeformation,
+  expandBatch,
+  resolveHeadFile,
+  sculptedFile,
+  type NamedJob,
+} from './render-batch.js';
 import type { PageJob } from './render-page.js';
 
 const log = (msg: string) => process.stderr.write(`${msg}\n`);
@@ -39,6 +46,9 @@ export async function openRenderSession(headFiles: readonly string[]): Promise<R
     const path = `/__heads/${sha256(f).slice(0, 16)}.glb`;
     urls.set(f, path);
     extra.set(path, f);
+    // The sculpted companion beside it, where the page's loadHead looks for it (deformation: sculpted).
+    const companion = sculptedFile(f);
+    if (existsSync(companion)) extra.set(sculptedUrl(path), companion);
   }
   const session = await openDistPage('render.html', {
     extra,
@@ -134,6 +144,7 @@ export async function main(argv: readonly string[]): Promise<number> {
     jobs = args.batch
       ? expandBatch(args.batch, args.job, args.given)
       : [{ name: basename(args.out!, '.png'), job: args.job, headFile: resolveHeadFile(args.job.head) }];
+    jobs.forEach(checkDeformation);
   } catch (err) {
     if (err instanceof UsageError) {
       log(`emoface render: ${err.message}`);

@@ -3,8 +3,8 @@
 /* eslint-disable */
 
 export const validateRenderBatch = validate20;
-const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/render-batch.schema.json","title":"emoface render batch spec (npm run render -- --batch spec.json)","description":"Stimuli to render with one browser and one page: a protocol's conditions × expressions, explicit stimuli, or both. Option names are the command line's, in camelCase.","type":"object","additionalProperties":false,"anyOf":[{"required":["protocol"]},{"required":["stimuli"]}],"properties":{"$schema":{"type":"string"},"defaults":{"$ref":"#/$defs/options","type":"object","unevaluatedProperties":false},"protocol":{"type":"string","minLength":1,"description":"A bundled protocol name (broekens2010) or a path to a protocol JSON: renders every condition × expression, named c<condition>-<expression>."},"stimuli":{"type":"array","minItems":1,"items":{"allOf":[{"$ref":"#/$defs/options"}],"type":"object","required":["name"],"properties":{"name":{"type":"string","pattern":"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$","description":"File name without .png; unique."}},"unevaluatedProperties":false}}},"$defs":{"options":{"type":"object","properties":{"head":{"type":"string","minLength":1,"description":"male, female or a path to a rigged .glb (relative to the spec file)."},"expression":{"type":"string","minLength":1,"description":"An expression id or neutral."},"intensity":{"type":"number","minimum":0,"maximum":10},"mood":{"type":["string","null"]},"moodIntensity":{"type":"number","minimum":0,"maximum":10},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20},"view":{"enum":["frontal","lateral"]},"yaw":{"type":"number","minimum":-360,"maximum":360},"time":{"type":"number","minimum":0,"maximum":3600},"size":{"type":"integer","minimum":16,"maximum":4096},"seed":{"type":"integer","minimum":0,"maximum":4294967295},"idle":{"type":"boolean"},"background":{"type":"string"},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset: studio (portrait light with soft shadows) or flat (the original look)."}}}}};
-const schema32 = {"type":"object","properties":{"head":{"type":"string","minLength":1,"description":"male, female or a path to a rigged .glb (relative to the spec file)."},"expression":{"type":"string","minLength":1,"description":"An expression id or neutral."},"intensity":{"type":"number","minimum":0,"maximum":10},"mood":{"type":["string","null"]},"moodIntensity":{"type":"number","minimum":0,"maximum":10},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20},"view":{"enum":["frontal","lateral"]},"yaw":{"type":"number","minimum":-360,"maximum":360},"time":{"type":"number","minimum":0,"maximum":3600},"size":{"type":"integer","minimum":16,"maximum":4096},"seed":{"type":"integer","minimum":0,"maximum":4294967295},"idle":{"type":"boolean"},"background":{"type":"string"},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset: studio (portrait light with soft shadows) or flat (the original look)."}}};
+const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/render-batch.schema.json","title":"emoface render batch spec (npm run render -- --batch spec.json)","description":"Stimuli to render with one browser and one page: a protocol's conditions × expressions, explicit stimuli, or both. Option names are the command line's, in camelCase.","type":"object","additionalProperties":false,"anyOf":[{"required":["protocol"]},{"required":["stimuli"]}],"properties":{"$schema":{"type":"string"},"defaults":{"$ref":"#/$defs/options","type":"object","unevaluatedProperties":false},"protocol":{"type":"string","minLength":1,"description":"A bundled protocol name (broekens2010) or a path to a protocol JSON: renders every condition × expression, named c<condition>-<expression>."},"stimuli":{"type":"array","minItems":1,"items":{"allOf":[{"$ref":"#/$defs/options"}],"type":"object","required":["name"],"properties":{"name":{"type":"string","pattern":"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$","description":"File name without .png; unique."}},"unevaluatedProperties":false}}},"$defs":{"options":{"type":"object","properties":{"head":{"type":"string","minLength":1,"description":"male, female or a path to a rigged .glb (relative to the spec file)."},"expression":{"type":"string","minLength":1,"description":"An expression id or neutral."},"intensity":{"type":"number","minimum":0,"maximum":10},"mood":{"type":["string","null"]},"moodIntensity":{"type":"number","minimum":0,"maximum":10},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20},"view":{"enum":["frontal","lateral"]},"yaw":{"type":"number","minimum":-360,"maximum":360},"time":{"type":"number","minimum":0,"maximum":3600},"size":{"type":"integer","minimum":16,"maximum":4096},"seed":{"type":"integer","minimum":0,"maximum":4294967295},"idle":{"type":"boolean"},"background":{"type":"string"},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset: studio (portrait light with soft shadows) or flat (the original look)."},"deformation":{"enum":["regions","sculpted"],"default":"regions","description":"How the head realises the feature field: regions (its falloff regions around the anchors) or sculpted (MakeHuman's sculpted ARKit face units, from the head's <name>.sculpted.glb companion; docs/avatars.md)."}}}}};
+const schema32 = {"type":"object","properties":{"head":{"type":"string","minLength":1,"description":"male, female or a path to a rigged .glb (relative to the spec file)."},"expression":{"type":"string","minLength":1,"description":"An expression id or neutral."},"intensity":{"type":"number","minimum":0,"maximum":10},"mood":{"type":["string","null"]},"moodIntensity":{"type":"number","minimum":0,"maximum":10},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20},"view":{"enum":["frontal","lateral"]},"yaw":{"type":"number","minimum":-360,"maximum":360},"time":{"type":"number","minimum":0,"maximum":3600},"size":{"type":"integer","minimum":16,"maximum":4096},"seed":{"type":"integer","minimum":0,"maximum":4294967295},"idle":{"type":"boolean"},"background":{"type":"string"},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset: studio (portrait light with soft shadows) or flat (the original look)."},"deformation":{"enum":["regions","sculpted"],"default":"regions","description":"How the head realises the feature field: regions (its falloff regions around the anchors) or sculpted (MakeHuman's sculpted ARKit face units, from the head's <name>.sculpted.glb companion; docs/avatars.md)."}}};
 const func1 = (s) => { let n = 0; for (const _ of s) n++; return n; };
 const pattern4 = new RegExp("^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$", "u");
 
@@ -458,9 +458,10 @@ vErrors.push(err34);
 errors++;
 }
 }
-}
-else {
-const err35 = {instancePath:instancePath+"/defaults",schemaPath:"#/$defs/options/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data1.deformation !== undefined){
+let data16 = data1.deformation;
+if(!((data16 === "regions") || (data16 === "sculpted"))){
+const err35 = {instancePath:instancePath+"/defaults/deformation",schemaPath:"#/$defs/options/properties/deformation/enum",keyword:"enum",params:{allowedValues: schema32.properties.deformation.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err35];
 }
@@ -469,10 +470,10 @@ vErrors.push(err35);
 }
 errors++;
 }
-if(data1 && typeof data1 == "object" && !Array.isArray(data1)){
-for(const key1 in data1){
-if((((((((((((((key1 !== "head") && (key1 !== "expression")) && (key1 !== "intensity")) && (key1 !== "mood")) && (key1 !== "moodIntensity")) && (key1 !== "distance")) && (key1 !== "view")) && (key1 !== "yaw")) && (key1 !== "time")) && (key1 !== "size")) && (key1 !== "seed")) && (key1 !== "idle")) && (key1 !== "background")) && (key1 !== "light")){
-const err36 = {instancePath:instancePath+"/defaults",schemaPath:"#/properties/defaults/unevaluatedProperties",keyword:"unevaluatedProperties",params:{unevaluatedProperty: key1},message:"must NOT have unevaluated properties"};
+}
+}
+else {
+const err36 = {instancePath:instancePath+"/defaults",schemaPath:"#/$defs/options/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err36];
 }
@@ -481,10 +482,10 @@ vErrors.push(err36);
 }
 errors++;
 }
-}
-}
-else {
-const err37 = {instancePath:instancePath+"/defaults",schemaPath:"#/properties/defaults/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data1 && typeof data1 == "object" && !Array.isArray(data1)){
+for(const key1 in data1){
+if(((((((((((((((key1 !== "head") && (key1 !== "expression")) && (key1 !== "intensity")) && (key1 !== "mood")) && (key1 !== "moodIntensity")) && (key1 !== "distance")) && (key1 !== "view")) && (key1 !== "yaw")) && (key1 !== "time")) && (key1 !== "size")) && (key1 !== "seed")) && (key1 !== "idle")) && (key1 !== "background")) && (key1 !== "light")) && (key1 !== "deformation")){
+const err37 = {instancePath:instancePath+"/defaults",schemaPath:"#/properties/defaults/unevaluatedProperties",keyword:"unevaluatedProperties",params:{unevaluatedProperty: key1},message:"must NOT have unevaluated properties"};
 if(vErrors === null){
 vErrors = [err37];
 }
@@ -494,11 +495,9 @@ vErrors.push(err37);
 errors++;
 }
 }
-if(data.protocol !== undefined){
-let data16 = data.protocol;
-if(typeof data16 === "string"){
-if(func1(data16) < 1){
-const err38 = {instancePath:instancePath+"/protocol",schemaPath:"#/properties/protocol/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+else {
+const err38 = {instancePath:instancePath+"/defaults",schemaPath:"#/properties/defaults/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err38];
 }
@@ -508,8 +507,11 @@ vErrors.push(err38);
 errors++;
 }
 }
-else {
-const err39 = {instancePath:instancePath+"/protocol",schemaPath:"#/properties/protocol/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data.protocol !== undefined){
+let data17 = data.protocol;
+if(typeof data17 === "string"){
+if(func1(data17) < 1){
+const err39 = {instancePath:instancePath+"/protocol",schemaPath:"#/properties/protocol/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err39];
 }
@@ -519,11 +521,8 @@ vErrors.push(err39);
 errors++;
 }
 }
-if(data.stimuli !== undefined){
-let data17 = data.stimuli;
-if(Array.isArray(data17)){
-if(data17.length < 1){
-const err40 = {instancePath:instancePath+"/stimuli",schemaPath:"#/properties/stimuli/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+else {
+const err40 = {instancePath:instancePath+"/protocol",schemaPath:"#/properties/protocol/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err40];
 }
@@ -532,15 +531,12 @@ vErrors.push(err40);
 }
 errors++;
 }
-const len0 = data17.length;
-for(let i0=0; i0<len0; i0++){
-let data18 = data17[i0];
-if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
-if(data18.head !== undefined){
-let data19 = data18.head;
-if(typeof data19 === "string"){
-if(func1(data19) < 1){
-const err41 = {instancePath:instancePath+"/stimuli/" + i0+"/head",schemaPath:"#/$defs/options/properties/head/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data.stimuli !== undefined){
+let data18 = data.stimuli;
+if(Array.isArray(data18)){
+if(data18.length < 1){
+const err41 = {instancePath:instancePath+"/stimuli",schemaPath:"#/properties/stimuli/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err41];
 }
@@ -549,9 +545,15 @@ vErrors.push(err41);
 }
 errors++;
 }
-}
-else {
-const err42 = {instancePath:instancePath+"/stimuli/" + i0+"/head",schemaPath:"#/$defs/options/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+const len0 = data18.length;
+for(let i0=0; i0<len0; i0++){
+let data19 = data18[i0];
+if(data19 && typeof data19 == "object" && !Array.isArray(data19)){
+if(data19.head !== undefined){
+let data20 = data19.head;
+if(typeof data20 === "string"){
+if(func1(data20) < 1){
+const err42 = {instancePath:instancePath+"/stimuli/" + i0+"/head",schemaPath:"#/$defs/options/properties/head/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err42];
 }
@@ -561,11 +563,8 @@ vErrors.push(err42);
 errors++;
 }
 }
-if(data18.expression !== undefined){
-let data20 = data18.expression;
-if(typeof data20 === "string"){
-if(func1(data20) < 1){
-const err43 = {instancePath:instancePath+"/stimuli/" + i0+"/expression",schemaPath:"#/$defs/options/properties/expression/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+else {
+const err43 = {instancePath:instancePath+"/stimuli/" + i0+"/head",schemaPath:"#/$defs/options/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err43];
 }
@@ -575,8 +574,11 @@ vErrors.push(err43);
 errors++;
 }
 }
-else {
-const err44 = {instancePath:instancePath+"/stimuli/" + i0+"/expression",schemaPath:"#/$defs/options/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data19.expression !== undefined){
+let data21 = data19.expression;
+if(typeof data21 === "string"){
+if(func1(data21) < 1){
+const err44 = {instancePath:instancePath+"/stimuli/" + i0+"/expression",schemaPath:"#/$defs/options/properties/expression/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err44];
 }
@@ -586,11 +588,8 @@ vErrors.push(err44);
 errors++;
 }
 }
-if(data18.intensity !== undefined){
-let data21 = data18.intensity;
-if((typeof data21 == "number") && (isFinite(data21))){
-if(data21 > 10 || isNaN(data21)){
-const err45 = {instancePath:instancePath+"/stimuli/" + i0+"/intensity",schemaPath:"#/$defs/options/properties/intensity/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+else {
+const err45 = {instancePath:instancePath+"/stimuli/" + i0+"/expression",schemaPath:"#/$defs/options/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err45];
 }
@@ -599,8 +598,12 @@ vErrors.push(err45);
 }
 errors++;
 }
-if(data21 < 0 || isNaN(data21)){
-const err46 = {instancePath:instancePath+"/stimuli/" + i0+"/intensity",schemaPath:"#/$defs/options/properties/intensity/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data19.intensity !== undefined){
+let data22 = data19.intensity;
+if((typeof data22 == "number") && (isFinite(data22))){
+if(data22 > 10 || isNaN(data22)){
+const err46 = {instancePath:instancePath+"/stimuli/" + i0+"/intensity",schemaPath:"#/$defs/options/properties/intensity/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err46];
 }
@@ -609,9 +612,8 @@ vErrors.push(err46);
 }
 errors++;
 }
-}
-else {
-const err47 = {instancePath:instancePath+"/stimuli/" + i0+"/intensity",schemaPath:"#/$defs/options/properties/intensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data22 < 0 || isNaN(data22)){
+const err47 = {instancePath:instancePath+"/stimuli/" + i0+"/intensity",schemaPath:"#/$defs/options/properties/intensity/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err47];
 }
@@ -621,10 +623,8 @@ vErrors.push(err47);
 errors++;
 }
 }
-if(data18.mood !== undefined){
-let data22 = data18.mood;
-if((typeof data22 !== "string") && (data22 !== null)){
-const err48 = {instancePath:instancePath+"/stimuli/" + i0+"/mood",schemaPath:"#/$defs/options/properties/mood/type",keyword:"type",params:{type: schema32.properties.mood.type},message:"must be string,null"};
+else {
+const err48 = {instancePath:instancePath+"/stimuli/" + i0+"/intensity",schemaPath:"#/$defs/options/properties/intensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err48];
 }
@@ -634,11 +634,10 @@ vErrors.push(err48);
 errors++;
 }
 }
-if(data18.moodIntensity !== undefined){
-let data23 = data18.moodIntensity;
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 > 10 || isNaN(data23)){
-const err49 = {instancePath:instancePath+"/stimuli/" + i0+"/moodIntensity",schemaPath:"#/$defs/options/properties/moodIntensity/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
+if(data19.mood !== undefined){
+let data23 = data19.mood;
+if((typeof data23 !== "string") && (data23 !== null)){
+const err49 = {instancePath:instancePath+"/stimuli/" + i0+"/mood",schemaPath:"#/$defs/options/properties/mood/type",keyword:"type",params:{type: schema32.properties.mood.type},message:"must be string,null"};
 if(vErrors === null){
 vErrors = [err49];
 }
@@ -647,8 +646,12 @@ vErrors.push(err49);
 }
 errors++;
 }
-if(data23 < 0 || isNaN(data23)){
-const err50 = {instancePath:instancePath+"/stimuli/" + i0+"/moodIntensity",schemaPath:"#/$defs/options/properties/moodIntensity/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data19.moodIntensity !== undefined){
+let data24 = data19.moodIntensity;
+if((typeof data24 == "number") && (isFinite(data24))){
+if(data24 > 10 || isNaN(data24)){
+const err50 = {instancePath:instancePath+"/stimuli/" + i0+"/moodIntensity",schemaPath:"#/$defs/options/properties/moodIntensity/maximum",keyword:"maximum",params:{comparison: "<=", limit: 10},message:"must be <= 10"};
 if(vErrors === null){
 vErrors = [err50];
 }
@@ -657,9 +660,8 @@ vErrors.push(err50);
 }
 errors++;
 }
-}
-else {
-const err51 = {instancePath:instancePath+"/stimuli/" + i0+"/moodIntensity",schemaPath:"#/$defs/options/properties/moodIntensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data24 < 0 || isNaN(data24)){
+const err51 = {instancePath:instancePath+"/stimuli/" + i0+"/moodIntensity",schemaPath:"#/$defs/options/properties/moodIntensity/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err51];
 }
@@ -669,11 +671,8 @@ vErrors.push(err51);
 errors++;
 }
 }
-if(data18.distance !== undefined){
-let data24 = data18.distance;
-if((typeof data24 == "number") && (isFinite(data24))){
-if(data24 > 20 || isNaN(data24)){
-const err52 = {instancePath:instancePath+"/stimuli/" + i0+"/distance",schemaPath:"#/$defs/options/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
+else {
+const err52 = {instancePath:instancePath+"/stimuli/" + i0+"/moodIntensity",schemaPath:"#/$defs/options/properties/moodIntensity/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err52];
 }
@@ -682,8 +681,12 @@ vErrors.push(err52);
 }
 errors++;
 }
-if(data24 <= 0 || isNaN(data24)){
-const err53 = {instancePath:instancePath+"/stimuli/" + i0+"/distance",schemaPath:"#/$defs/options/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+if(data19.distance !== undefined){
+let data25 = data19.distance;
+if((typeof data25 == "number") && (isFinite(data25))){
+if(data25 > 20 || isNaN(data25)){
+const err53 = {instancePath:instancePath+"/stimuli/" + i0+"/distance",schemaPath:"#/$defs/options/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err53];
 }
@@ -692,9 +695,8 @@ vErrors.push(err53);
 }
 errors++;
 }
-}
-else {
-const err54 = {instancePath:instancePath+"/stimuli/" + i0+"/distance",schemaPath:"#/$defs/options/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data25 <= 0 || isNaN(data25)){
+const err54 = {instancePath:instancePath+"/stimuli/" + i0+"/distance",schemaPath:"#/$defs/options/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err54];
 }
@@ -704,10 +706,8 @@ vErrors.push(err54);
 errors++;
 }
 }
-if(data18.view !== undefined){
-let data25 = data18.view;
-if(!((data25 === "frontal") || (data25 === "lateral"))){
-const err55 = {instancePath:instancePath+"/stimuli/" + i0+"/view",schemaPath:"#/$defs/options/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
+else {
+const err55 = {instancePath:instancePath+"/stimuli/" + i0+"/distance",schemaPath:"#/$defs/options/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err55];
 }
@@ -717,11 +717,10 @@ vErrors.push(err55);
 errors++;
 }
 }
-if(data18.yaw !== undefined){
-let data26 = data18.yaw;
-if((typeof data26 == "number") && (isFinite(data26))){
-if(data26 > 360 || isNaN(data26)){
-const err56 = {instancePath:instancePath+"/stimuli/" + i0+"/yaw",schemaPath:"#/$defs/options/properties/yaw/maximum",keyword:"maximum",params:{comparison: "<=", limit: 360},message:"must be <= 360"};
+if(data19.view !== undefined){
+let data26 = data19.view;
+if(!((data26 === "frontal") || (data26 === "lateral"))){
+const err56 = {instancePath:instancePath+"/stimuli/" + i0+"/view",schemaPath:"#/$defs/options/properties/view/enum",keyword:"enum",params:{allowedValues: schema32.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err56];
 }
@@ -730,8 +729,12 @@ vErrors.push(err56);
 }
 errors++;
 }
-if(data26 < -360 || isNaN(data26)){
-const err57 = {instancePath:instancePath+"/stimuli/" + i0+"/yaw",schemaPath:"#/$defs/options/properties/yaw/minimum",keyword:"minimum",params:{comparison: ">=", limit: -360},message:"must be >= -360"};
+}
+if(data19.yaw !== undefined){
+let data27 = data19.yaw;
+if((typeof data27 == "number") && (isFinite(data27))){
+if(data27 > 360 || isNaN(data27)){
+const err57 = {instancePath:instancePath+"/stimuli/" + i0+"/yaw",schemaPath:"#/$defs/options/properties/yaw/maximum",keyword:"maximum",params:{comparison: "<=", limit: 360},message:"must be <= 360"};
 if(vErrors === null){
 vErrors = [err57];
 }
@@ -740,9 +743,8 @@ vErrors.push(err57);
 }
 errors++;
 }
-}
-else {
-const err58 = {instancePath:instancePath+"/stimuli/" + i0+"/yaw",schemaPath:"#/$defs/options/properties/yaw/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data27 < -360 || isNaN(data27)){
+const err58 = {instancePath:instancePath+"/stimuli/" + i0+"/yaw",schemaPath:"#/$defs/options/properties/yaw/minimum",keyword:"minimum",params:{comparison: ">=", limit: -360},message:"must be >= -360"};
 if(vErrors === null){
 vErrors = [err58];
 }
@@ -752,11 +754,8 @@ vErrors.push(err58);
 errors++;
 }
 }
-if(data18.time !== undefined){
-let data27 = data18.time;
-if((typeof data27 == "number") && (isFinite(data27))){
-if(data27 > 3600 || isNaN(data27)){
-const err59 = {instancePath:instancePath+"/stimuli/" + i0+"/time",schemaPath:"#/$defs/options/properties/time/maximum",keyword:"maximum",params:{comparison: "<=", limit: 3600},message:"must be <= 3600"};
+else {
+const err59 = {instancePath:instancePath+"/stimuli/" + i0+"/yaw",schemaPath:"#/$defs/options/properties/yaw/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err59];
 }
@@ -765,8 +764,12 @@ vErrors.push(err59);
 }
 errors++;
 }
-if(data27 < 0 || isNaN(data27)){
-const err60 = {instancePath:instancePath+"/stimuli/" + i0+"/time",schemaPath:"#/$defs/options/properties/time/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+}
+if(data19.time !== undefined){
+let data28 = data19.time;
+if((typeof data28 == "number") && (isFinite(data28))){
+if(data28 > 3600 || isNaN(data28)){
+const err60 = {instancePath:instancePath+"/stimuli/" + i0+"/time",schemaPath:"#/$defs/options/properties/time/maximum",keyword:"maximum",params:{comparison: "<=", limit: 3600},message:"must be <= 3600"};
 if(vErrors === null){
 vErrors = [err60];
 }
@@ -775,9 +778,8 @@ vErrors.push(err60);
 }
 errors++;
 }
-}
-else {
-const err61 = {instancePath:instancePath+"/stimuli/" + i0+"/time",schemaPath:"#/$defs/options/properties/time/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data28 < 0 || isNaN(data28)){
+const err61 = {instancePath:instancePath+"/stimuli/" + i0+"/time",schemaPath:"#/$defs/options/properties/time/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err61];
 }
@@ -787,10 +789,8 @@ vErrors.push(err61);
 errors++;
 }
 }
-if(data18.size !== undefined){
-let data28 = data18.size;
-if(!(((typeof data28 == "number") && (!(data28 % 1) && !isNaN(data28))) && (isFinite(data28)))){
-const err62 = {instancePath:instancePath+"/stimuli/" + i0+"/size",schemaPath:"#/$defs/options/properties/size/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+else {
+const err62 = {instancePath:instancePath+"/stimuli/" + i0+"/time",schemaPath:"#/$defs/options/properties/time/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -799,9 +799,11 @@ vErrors.push(err62);
 }
 errors++;
 }
-if((typeof data28 == "number") && (isFinite(data28))){
-if(data28 > 4096 || isNaN(data28)){
-const err63 = {instancePath:instancePath+"/stimuli/" + i0+"/size",schemaPath:"#/$defs/options/properties/size/maximum",keyword:"maximum",params:{comparison: "<=", limit: 4096},message:"must be <= 4096"};
+}
+if(data19.size !== undefined){
+let data29 = data19.size;
+if(!(((typeof data29 == "number") && (!(data29 % 1) && !isNaN(data29))) && (isFinite(data29)))){
+const err63 = {instancePath:instancePath+"/stimuli/" + i0+"/size",schemaPath:"#/$defs/options/properties/size/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -810,8 +812,9 @@ vErrors.push(err63);
 }
 errors++;
 }
-if(data28 < 16 || isNaN(data28)){
-const err64 = {instancePath:instancePath+"/stimuli/" + i0+"/size",schemaPath:"#/$defs/options/properties/size/minimum",keyword:"minimum",params:{comparison: ">=", limit: 16},message:"must be >= 16"};
+if((typeof data29 == "number") && (isFinite(data29))){
+if(data29 > 4096 || isNaN(data29)){
+const err64 = {instancePath:instancePath+"/stimuli/" + i0+"/size",schemaPath:"#/$defs/options/properties/size/maximum",keyword:"maximum",params:{comparison: "<=", limit: 4096},message:"must be <= 4096"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -820,12 +823,8 @@ vErrors.push(err64);
 }
 errors++;
 }
-}
-}
-if(data18.seed !== undefined){
-let data29 = data18.seed;
-if(!(((typeof data29 == "number") && (!(data29 % 1) && !isNaN(data29))) && (isFinite(data29)))){
-const err65 = {instancePath:instancePath+"/stimuli/" + i0+"/seed",schemaPath:"#/$defs/options/properties/seed/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if(data29 < 16 || isNaN(data29)){
+const err65 = {instancePath:instancePath+"/stimuli/" + i0+"/size",schemaPath:"#/$defs/options/properties/size/minimum",keyword:"minimum",params:{comparison: ">=", limit: 16},message:"must be >= 16"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -834,9 +833,12 @@ vErrors.push(err65);
 }
 errors++;
 }
-if((typeof data29 == "number") && (isFinite(data29))){
-if(data29 > 4294967295 || isNaN(data29)){
-const err66 = {instancePath:instancePath+"/stimuli/" + i0+"/seed",schemaPath:"#/$defs/options/properties/seed/maximum",keyword:"maximum",params:{comparison: "<=", limit: 4294967295},message:"must be <= 4294967295"};
+}
+}
+if(data19.seed !== undefined){
+let data30 = data19.seed;
+if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
+const err66 = {instancePath:instancePath+"/stimuli/" + i0+"/seed",schemaPath:"#/$defs/options/properties/seed/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -845,8 +847,9 @@ vErrors.push(err66);
 }
 errors++;
 }
-if(data29 < 0 || isNaN(data29)){
-const err67 = {instancePath:instancePath+"/stimuli/" + i0+"/seed",schemaPath:"#/$defs/options/properties/seed/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
+if((typeof data30 == "number") && (isFinite(data30))){
+if(data30 > 4294967295 || isNaN(data30)){
+const err67 = {instancePath:instancePath+"/stimuli/" + i0+"/seed",schemaPath:"#/$defs/options/properties/seed/maximum",keyword:"maximum",params:{comparison: "<=", limit: 4294967295},message:"must be <= 4294967295"};
 if(vErrors === null){
 vErrors = [err67];
 }
@@ -855,11 +858,8 @@ vErrors.push(err67);
 }
 errors++;
 }
-}
-}
-if(data18.idle !== undefined){
-if(typeof data18.idle !== "boolean"){
-const err68 = {instancePath:instancePath+"/stimuli/" + i0+"/idle",schemaPath:"#/$defs/options/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
+if(data30 < 0 || isNaN(data30)){
+const err68 = {instancePath:instancePath+"/stimuli/" + i0+"/seed",schemaPath:"#/$defs/options/properties/seed/minimum",keyword:"minimum",params:{comparison: ">=", limit: 0},message:"must be >= 0"};
 if(vErrors === null){
 vErrors = [err68];
 }
@@ -869,9 +869,10 @@ vErrors.push(err68);
 errors++;
 }
 }
-if(data18.background !== undefined){
-if(typeof data18.background !== "string"){
-const err69 = {instancePath:instancePath+"/stimuli/" + i0+"/background",schemaPath:"#/$defs/options/properties/background/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data19.idle !== undefined){
+if(typeof data19.idle !== "boolean"){
+const err69 = {instancePath:instancePath+"/stimuli/" + i0+"/idle",schemaPath:"#/$defs/options/properties/idle/type",keyword:"type",params:{type: "boolean"},message:"must be boolean"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -881,10 +882,9 @@ vErrors.push(err69);
 errors++;
 }
 }
-if(data18.light !== undefined){
-let data32 = data18.light;
-if(!((data32 === "studio") || (data32 === "flat"))){
-const err70 = {instancePath:instancePath+"/stimuli/" + i0+"/light",schemaPath:"#/$defs/options/properties/light/enum",keyword:"enum",params:{allowedValues: schema32.properties.light.enum},message:"must be equal to one of the allowed values"};
+if(data19.background !== undefined){
+if(typeof data19.background !== "string"){
+const err70 = {instancePath:instancePath+"/stimuli/" + i0+"/background",schemaPath:"#/$defs/options/properties/background/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -894,9 +894,10 @@ vErrors.push(err70);
 errors++;
 }
 }
-}
-else {
-const err71 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/$defs/options/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data19.light !== undefined){
+let data33 = data19.light;
+if(!((data33 === "studio") || (data33 === "flat"))){
+const err71 = {instancePath:instancePath+"/stimuli/" + i0+"/light",schemaPath:"#/$defs/options/properties/light/enum",keyword:"enum",params:{allowedValues: schema32.properties.light.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -905,9 +906,11 @@ vErrors.push(err71);
 }
 errors++;
 }
-if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
-if(data18.name === undefined){
-const err72 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/properties/stimuli/items/required",keyword:"required",params:{missingProperty: "name"},message:"must have required property '"+"name"+"'"};
+}
+if(data19.deformation !== undefined){
+let data34 = data19.deformation;
+if(!((data34 === "regions") || (data34 === "sculpted"))){
+const err72 = {instancePath:instancePath+"/stimuli/" + i0+"/deformation",schemaPath:"#/$defs/options/properties/deformation/enum",keyword:"enum",params:{allowedValues: schema32.properties.deformation.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -916,11 +919,10 @@ vErrors.push(err72);
 }
 errors++;
 }
-if(data18.name !== undefined){
-let data33 = data18.name;
-if(typeof data33 === "string"){
-if(!pattern4.test(data33)){
-const err73 = {instancePath:instancePath+"/stimuli/" + i0+"/name",schemaPath:"#/properties/stimuli/items/properties/name/pattern",keyword:"pattern",params:{pattern: "^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"},message:"must match pattern \""+"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"+"\""};
+}
+}
+else {
+const err73 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/$defs/options/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -929,9 +931,9 @@ vErrors.push(err73);
 }
 errors++;
 }
-}
-else {
-const err74 = {instancePath:instancePath+"/stimuli/" + i0+"/name",schemaPath:"#/properties/stimuli/items/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data19 && typeof data19 == "object" && !Array.isArray(data19)){
+if(data19.name === undefined){
+const err74 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/properties/stimuli/items/required",keyword:"required",params:{missingProperty: "name"},message:"must have required property '"+"name"+"'"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -940,10 +942,11 @@ vErrors.push(err74);
 }
 errors++;
 }
-}
-for(const key2 in data18){
-if(((((((((((((((key2 !== "name") && (key2 !== "head")) && (key2 !== "expression")) && (key2 !== "intensity")) && (key2 !== "mood")) && (key2 !== "moodIntensity")) && (key2 !== "distance")) && (key2 !== "view")) && (key2 !== "yaw")) && (key2 !== "time")) && (key2 !== "size")) && (key2 !== "seed")) && (key2 !== "idle")) && (key2 !== "background")) && (key2 !== "light")){
-const err75 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/properties/stimuli/items/unevaluatedProperties",keyword:"unevaluatedProperties",params:{unevaluatedProperty: key2},message:"must NOT have unevaluated properties"};
+if(data19.name !== undefined){
+let data35 = data19.name;
+if(typeof data35 === "string"){
+if(!pattern4.test(data35)){
+const err75 = {instancePath:instancePath+"/stimuli/" + i0+"/name",schemaPath:"#/properties/stimuli/items/properties/name/pattern",keyword:"pattern",params:{pattern: "^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"},message:"must match pattern \""+"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"+"\""};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -953,9 +956,8 @@ vErrors.push(err75);
 errors++;
 }
 }
-}
 else {
-const err76 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/properties/stimuli/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err76 = {instancePath:instancePath+"/stimuli/" + i0+"/name",schemaPath:"#/properties/stimuli/items/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err76];
 }
@@ -965,9 +967,9 @@ vErrors.push(err76);
 errors++;
 }
 }
-}
-else {
-const err77 = {instancePath:instancePath+"/stimuli",schemaPath:"#/properties/stimuli/type",keyword:"type",params:{type: "array"},message:"must be array"};
+for(const key2 in data19){
+if((((((((((((((((key2 !== "name") && (key2 !== "head")) && (key2 !== "expression")) && (key2 !== "intensity")) && (key2 !== "mood")) && (key2 !== "moodIntensity")) && (key2 !== "distance")) && (key2 !== "view")) && (key2 !== "yaw")) && (key2 !== "time")) && (key2 !== "size")) && (key2 !== "seed")) && (key2 !== "idle")) && (key2 !== "background")) && (key2 !== "light")) && (key2 !== "deformation")){
+const err77 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/properties/stimuli/items/unevaluatedProperties",keyword:"unevaluatedProperties",params:{unevaluatedProperty: key2},message:"must NOT have unevaluated properties"};
 if(vErrors === null){
 vErrors = [err77];
 }
@@ -979,12 +981,36 @@ errors++;
 }
 }
 else {
-const err78 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err78 = {instancePath:instancePath+"/stimuli/" + i0,schemaPath:"#/properties/stimuli/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err78];
 }
 else {
 vErrors.push(err78);
+}
+errors++;
+}
+}
+}
+else {
+const err79 = {instancePath:instancePath+"/stimuli",schemaPath:"#/properties/stimuli/type",keyword:"type",params:{type: "array"},message:"must be array"};
+if(vErrors === null){
+vErrors = [err79];
+}
+else {
+vErrors.push(err79);
+}
+errors++;
+}
+}
+}
+else {
+const err80 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err80];
+}
+else {
+vErrors.push(err80);
 }
 errors++;
 }

@@ -106,6 +106,8 @@ export interface Protocol {
   readonly idle: boolean;
   /** Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison). */
   readonly light?: "studio" | "flat";
+  /** How the heads realise the feature field: regions (their falloff regions around the anchors, the default) or sculpted (MakeHuman's sculpted ARKit face units, from each head's <name>.sculpted.glb companion, fetched only then; docs/avatars.md). ARKit avatars always deform through their own shapes. */
+  readonly deformation?: "regions" | "sculpted";
   /** Expression ids shown in every condition. */
   readonly expressions: readonly string[];
   readonly conditions: readonly ProtocolCondition[];
@@ -228,6 +230,8 @@ export interface RenderOptions {
   background?: string;
   /** Light preset: studio (portrait light with soft shadows) or flat (the original look). */
   light?: "studio" | "flat";
+  /** How the head realises the feature field: regions (its falloff regions around the anchors) or sculpted (MakeHuman's sculpted ARKit face units, from the head's <name>.sculpted.glb companion; docs/avatars.md). */
+  deformation?: "regions" | "sculpted";
 }
 
 export type RenderStimulus = RenderOptions & {

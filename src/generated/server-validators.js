@@ -7,7 +7,7 @@ export const validateSessionCreate = validate20;
 const schema31 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/session-create.schema.json","title":"emoface session-create body: a results document without trials","description":"A results document (schemas/results.schema.json) before its first trial.","type":"object","additionalProperties":false,"required":["schemaVersion","emofaceVersion","protocol","participant","session"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-results/1"},"emofaceVersion":{"type":"string","minLength":1,"maxLength":32},"protocol":{"description":"The full protocol the session ran (valid under protocol.schema.json), so a result is self-describing.","$ref":"protocol.schema.json"},"participant":{"type":"object","additionalProperties":false,"required":["id"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"age":{"type":["integer","null"],"minimum":0,"maximum":130},"gender":{"type":["string","null"],"maxLength":100},"culture":{"type":["string","null"],"maxLength":200,"description":"Cultural background, as the participant wrote it."},"urlParams":{"type":"object","description":"URL parameters at the start, e.g. PROLIFIC_PID, STUDY_ID, SESSION_ID.","maxProperties":50,"additionalProperties":{"type":"string","maxLength":500}}}},"session":{"type":"object","additionalProperties":false,"required":["id","seed","labelOrder","trialOrder","startedAt","completedAt"],"properties":{"id":{"type":"string","minLength":1,"maxLength":128},"seed":{"type":"integer","minimum":0,"maximum":4294967295,"description":"32-bit seed of both orders, derived from the participant id unless given."},"pilot":{"type":"boolean","description":"Pilot/preview sessions are not sent to the server."},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"minItems":1,"description":"Label ids in on-screen order, the same for all this participant's trials.","maxItems":100},"trialOrder":{"type":"array","description":"The planned order of the real (non-practice) trials.","items":{"type":"object","additionalProperties":false,"required":["conditionId","expression"],"properties":{"conditionId":{"type":"integer","minimum":1},"expression":{"type":"string","maxLength":64}}},"maxItems":10000},"blockOrder":{"type":"array","items":{"type":"integer","minimum":1},"description":"Condition ids in block order, for blocked-latin-square.","maxItems":100},"startedAt":{"type":"string","format":"date-time","maxLength":64},"completedAt":{"type":["string","null"],"format":"date-time","maxLength":64},"userAgent":{"type":"string","maxLength":1000},"viewport":{"type":"object","additionalProperties":false,"required":["width","height"],"properties":{"width":{"type":"number","minimum":0},"height":{"type":"number","minimum":0}}},"devicePixelRatio":{"type":"number","exclusiveMinimum":0},"webglRenderer":{"type":"string","maxLength":500}}},"trials":{"type":"array","maxItems":0,"description":"Absent or empty: trials are PUT one by one."}},"$defs":{"trial":{"type":"object","additionalProperties":false,"required":["index","practice","conditionId","condition","expression","ratings","naturalness","nrShows","shows","responseTimeMs"],"properties":{"index":{"type":"integer","minimum":0,"description":"0-based position in the session, practice trials included.","maximum":10099},"practice":{"type":"boolean"},"conditionId":{"type":"integer","minimum":1},"condition":{"type":"object","additionalProperties":false,"required":["head","distance","view","intensity"],"properties":{"head":{"type":"string","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"description":"metres","maximum":20},"view":{"enum":["frontal","lateral"]},"intensity":{"type":"number","exclusiveMinimum":0,"description":"The gain the expression was shown with.","maximum":10}}},"expression":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"ratings":{"type":"object","description":"Label id → scale point (1 … points).","minProperties":1,"maxProperties":100,"additionalProperties":{"type":"integer","minimum":1,"maximum":11},"propertyNames":{"maxLength":64}},"naturalness":{"type":"integer","minimum":1,"maximum":11},"nrShows":{"type":"integer","minimum":1,"description":"First show + replays.","maximum":1000},"shows":{"type":"array","minItems":1,"maxItems":1000,"items":{"$ref":"#/$defs/show"}},"responseTimeMs":{"type":"number","minimum":0,"description":"From the first show's start to the moment the trial was submitted.","maximum":86400000},"labelOrder":{"type":"array","items":{"type":"string","maxLength":64},"description":"The label order shown in this trial (equals session.labelOrder).","maxItems":100},"savedAt":{"type":"string","format":"date-time","maxLength":64}}},"show":{"type":"object","additionalProperties":false,"required":["startedAt"],"properties":{"startedAt":{"type":"string","format":"date-time","maxLength":64},"startMs":{"type":"number","description":"performance.now() / rAF timestamp of the first frame, ms."},"trigger":{"enum":["auto","replay"]},"onsetMs":{"type":["number","null"],"minimum":0,"description":"Measured from rAF timestamps."},"holdMs":{"type":["number","null"],"minimum":0},"decayMs":{"type":["number","null"],"minimum":0},"totalMs":{"type":["number","null"],"minimum":0},"frames":{"type":"integer","minimum":0,"description":"Frames drawn during the show."},"droppedFrames":{"type":"integer","minimum":0},"refreshHz":{"type":["number","null"],"minimum":0,"description":"Estimated display refresh rate."},"timingOk":{"type":"boolean","description":"false when a phase was off by more than one frame."},"interrupted":{"type":"boolean","description":"true when a replay cut this show short."}}}}};
 const func1 = (s) => { let n = 0; for (const _ of s) n++; return n; };
 const func3 = Object.prototype.hasOwnProperty;
-const schema32 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"string","minLength":1,"maxLength":2000},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false}}};
+const schema32 = {"$schema":"https://json-schema.org/draft/2020-12/schema","$id":"https://emoface.dev/schemas/protocol.schema.json","title":"emoface study protocol","description":"A perception study as data: conditions, expressions, labels, scales, order and texts. The default is the paper's (src/study/protocols/broekens2010.json).","type":"object","additionalProperties":false,"required":["schemaVersion","id","version","title","heads","gains","timing","idle","expressions","conditions","labels","scale","naturalness","order","practice","screen","texts"],"properties":{"$schema":{"type":"string"},"schemaVersion":{"const":"emoface-protocol/1"},"id":{"type":"string","pattern":"^[a-z0-9][a-z0-9_-]{0,63}$","description":"Stable protocol id, recorded in every result."},"version":{"type":"string","minLength":1,"maxLength":32,"description":"Protocol version, e.g. \"1.0.0\"; change it whenever the protocol changes."},"title":{"type":"string","minLength":1,"maxLength":200},"heads":{"type":"object","description":"Head name → URL of a rigged .glb, relative to the app or absolute.","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"string","minLength":1,"maxLength":2000},"maxProperties":50},"gains":{"type":"object","description":"Named intensity gains (the paper: high 2.4, low 1.2).","minProperties":1,"propertyNames":{"pattern":"^[a-z0-9][a-z0-9_-]*$","maxLength":64},"additionalProperties":{"type":"number","exclusiveMinimum":0,"maximum":10},"maxProperties":50},"timing":{"type":"object","additionalProperties":false,"required":["onset","hold","decay"],"description":"Onset, hold and decay in seconds (the paper: 0.4 / 0.3 / 0.3).","properties":{"onset":{"type":"number","minimum":0,"maximum":10},"hold":{"type":"number","minimum":0,"maximum":10},"decay":{"type":"number","minimum":0,"maximum":10}}},"idle":{"type":"boolean","description":"Idle blinks, gaze and head motion during trials."},"light":{"enum":["studio","flat"],"default":"studio","description":"Light preset of the stimuli: studio (portrait light with soft shadows, the default) or flat (the original look, for comparison)."},"deformation":{"enum":["regions","sculpted"],"default":"regions","description":"How the heads realise the feature field: regions (their falloff regions around the anchors, the default) or sculpted (MakeHuman's sculpted ARKit face units, from each head's <name>.sculpted.glb companion, fetched only then; docs/avatars.md). ARKit avatars always deform through their own shapes."},"expressions":{"type":"array","description":"Expression ids shown in every condition.","minItems":1,"uniqueItems":true,"items":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"maxItems":100},"conditions":{"type":"array","minItems":1,"items":{"$ref":"#/$defs/condition"},"maxItems":100},"labels":{"type":"array","description":"Rating labels: id (recorded) and the text shown.","minItems":1,"items":{"type":"object","additionalProperties":false,"required":["id","text"],"properties":{"id":{"type":"string","pattern":"^[a-z][a-z0-9_-]*$","maxLength":64},"text":{"type":"string","minLength":1,"maxLength":100}}},"maxItems":100},"scale":{"$ref":"#/$defs/scale"},"naturalness":{"$ref":"#/$defs/scale","type":"object","required":["question"],"properties":{"question":{"type":"string","minLength":1,"maxLength":1000}}},"order":{"type":"object","additionalProperties":false,"required":["trials","labels"],"properties":{"trials":{"enum":["random","blocked-latin-square","fixed"],"description":"random: fully random per participant; blocked-latin-square: blocks by condition, block order from a balanced Latin square row, trials random within blocks; fixed: conditions × expressions in the protocol's order."},"labels":{"enum":["random","fixed"],"description":"random: one order per participant, kept for all their trials."}}},"practice":{"type":"array","description":"Practice trials shown before the real ones, flagged practice: true in the data.","items":{"type":"object","additionalProperties":false,"required":["expression","conditionId"],"properties":{"expression":{"type":"string","maxLength":64},"conditionId":{"type":"integer","minimum":1}}},"maxItems":100},"screen":{"type":"object","additionalProperties":false,"required":["minWidth","minHeight"],"properties":{"minWidth":{"type":"integer","minimum":1,"description":"CSS px (the paper: 1024)."},"minHeight":{"type":"integer","minimum":1,"description":"CSS px (the paper: 768)."}}},"completion":{"type":"object","additionalProperties":false,"properties":{"code":{"type":"string","description":"Completion code shown at the end (e.g. Prolific's).","maxLength":200},"redirectUrl":{"type":"string","description":"Where to go after the data is confirmed saved; {code} is replaced.","maxLength":2000}}},"texts":{"type":"object","description":"Every text the participant sees. Markdown-free plain text; \\n\\n separates paragraphs.","additionalProperties":{"type":"string","maxLength":20000},"required":["welcome","consent","consentCheckbox","continue","participantForm","screenTooSmall","instructions","practice","trialHelp","missing","thanks"],"properties":{"welcome":{"type":"string","minLength":1,"maxLength":20000},"consent":{"type":"string","minLength":1,"maxLength":20000},"consentCheckbox":{"type":"string","minLength":1,"maxLength":20000},"continue":{"type":"string","minLength":1,"maxLength":20000},"participantForm":{"type":"string","minLength":1,"maxLength":20000},"screenTooSmall":{"type":"string","minLength":1,"maxLength":20000},"instructions":{"type":"string","minLength":1,"maxLength":20000},"practice":{"type":"string","minLength":1,"maxLength":20000},"trialHelp":{"type":"string","minLength":1,"maxLength":20000},"missing":{"type":"string","minLength":1,"maxLength":20000},"thanks":{"type":"string","minLength":1,"maxLength":20000}},"maxProperties":100}},"$defs":{"condition":{"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}},"scale":{"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false}}};
 const schema33 = {"type":"object","additionalProperties":false,"required":["id","gain","head","distance","view"],"properties":{"id":{"type":"integer","minimum":1},"name":{"type":"string","maxLength":200},"gain":{"type":"string","description":"A key of gains.","maxLength":64},"head":{"type":"string","description":"A key of heads.","maxLength":64},"distance":{"type":"number","exclusiveMinimum":0,"maximum":20,"description":"Camera distance, metres."},"view":{"enum":["frontal","lateral"]}}};
 const schema34 = {"type":"object","required":["points","anchors"],"properties":{"points":{"type":"integer","minimum":2,"maximum":11},"anchors":{"type":"object","description":"Texts for some scale points, e.g. {\"1\": \"not at all\", \"5\": \"very strongly\"}.","propertyNames":{"pattern":"^[1-9][0-9]?$"},"additionalProperties":{"type":"string","maxLength":200},"maxProperties":11},"question":{"type":"string","maxLength":1000}},"additionalProperties":false};
 const pattern4 = new RegExp("^[a-z0-9][a-z0-9_-]{0,63}$", "u");
@@ -727,11 +727,10 @@ vErrors.push(err61);
 errors++;
 }
 }
-if(data.expressions !== undefined){
-let data15 = data.expressions;
-if(Array.isArray(data15)){
-if(data15.length > 100){
-const err62 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+if(data.deformation !== undefined){
+let data15 = data.deformation;
+if(!((data15 === "regions") || (data15 === "sculpted"))){
+const err62 = {instancePath:instancePath+"/deformation",schemaPath:"#/properties/deformation/enum",keyword:"enum",params:{allowedValues: schema32.properties.deformation.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err62];
 }
@@ -740,8 +739,12 @@ vErrors.push(err62);
 }
 errors++;
 }
-if(data15.length < 1){
-const err63 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+if(data.expressions !== undefined){
+let data16 = data.expressions;
+if(Array.isArray(data16)){
+if(data16.length > 100){
+const err63 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err63];
 }
@@ -750,12 +753,8 @@ vErrors.push(err63);
 }
 errors++;
 }
-const len0 = data15.length;
-for(let i0=0; i0<len0; i0++){
-let data16 = data15[i0];
-if(typeof data16 === "string"){
-if(func1(data16) > 64){
-const err64 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+if(data16.length < 1){
+const err64 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err64];
 }
@@ -764,8 +763,12 @@ vErrors.push(err64);
 }
 errors++;
 }
-if(!pattern7.test(data16)){
-const err65 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+const len0 = data16.length;
+for(let i0=0; i0<len0; i0++){
+let data17 = data16[i0];
+if(typeof data17 === "string"){
+if(func1(data17) > 64){
+const err65 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err65];
 }
@@ -774,9 +777,8 @@ vErrors.push(err65);
 }
 errors++;
 }
-}
-else {
-const err66 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(!pattern7.test(data17)){
+const err66 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err66];
 }
@@ -786,23 +788,34 @@ vErrors.push(err66);
 errors++;
 }
 }
-let i1 = data15.length;
-let j0;
-if(i1 > 1){
-const indices0 = {};
-for(;i1--;){
-let item0 = data15[i1];
-if(typeof item0 !== "string"){
-continue;
-}
-if(typeof indices0[item0] == "number"){
-j0 = indices0[item0];
-const err67 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+else {
+const err67 = {instancePath:instancePath+"/expressions/" + i0,schemaPath:"#/properties/expressions/items/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err67];
 }
 else {
 vErrors.push(err67);
+}
+errors++;
+}
+}
+let i1 = data16.length;
+let j0;
+if(i1 > 1){
+const indices0 = {};
+for(;i1--;){
+let item0 = data16[i1];
+if(typeof item0 !== "string"){
+continue;
+}
+if(typeof indices0[item0] == "number"){
+j0 = indices0[item0];
+const err68 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/uniqueItems",keyword:"uniqueItems",params:{i: i1, j: j0},message:"must NOT have duplicate items (items ## "+j0+" and "+i1+" are identical)"};
+if(vErrors === null){
+vErrors = [err68];
+}
+else {
+vErrors.push(err68);
 }
 errors++;
 break;
@@ -812,21 +825,7 @@ indices0[item0] = i1;
 }
 }
 else {
-const err68 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
-if(vErrors === null){
-vErrors = [err68];
-}
-else {
-vErrors.push(err68);
-}
-errors++;
-}
-}
-if(data.conditions !== undefined){
-let data17 = data.conditions;
-if(Array.isArray(data17)){
-if(data17.length > 100){
-const err69 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+const err69 = {instancePath:instancePath+"/expressions",schemaPath:"#/properties/expressions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err69];
 }
@@ -835,8 +834,12 @@ vErrors.push(err69);
 }
 errors++;
 }
-if(data17.length < 1){
-const err70 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+if(data.conditions !== undefined){
+let data18 = data.conditions;
+if(Array.isArray(data18)){
+if(data18.length > 100){
+const err70 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err70];
 }
@@ -845,12 +848,8 @@ vErrors.push(err70);
 }
 errors++;
 }
-const len1 = data17.length;
-for(let i2=0; i2<len1; i2++){
-let data18 = data17[i2];
-if(data18 && typeof data18 == "object" && !Array.isArray(data18)){
-if(data18.id === undefined){
-const err71 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(data18.length < 1){
+const err71 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err71];
 }
@@ -859,8 +858,12 @@ vErrors.push(err71);
 }
 errors++;
 }
-if(data18.gain === undefined){
-const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
+const len1 = data18.length;
+for(let i2=0; i2<len1; i2++){
+let data19 = data18[i2];
+if(data19 && typeof data19 == "object" && !Array.isArray(data19)){
+if(data19.id === undefined){
+const err72 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err72];
 }
@@ -869,8 +872,8 @@ vErrors.push(err72);
 }
 errors++;
 }
-if(data18.head === undefined){
-const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
+if(data19.gain === undefined){
+const err73 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "gain"},message:"must have required property '"+"gain"+"'"};
 if(vErrors === null){
 vErrors = [err73];
 }
@@ -879,8 +882,8 @@ vErrors.push(err73);
 }
 errors++;
 }
-if(data18.distance === undefined){
-const err74 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
+if(data19.head === undefined){
+const err74 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "head"},message:"must have required property '"+"head"+"'"};
 if(vErrors === null){
 vErrors = [err74];
 }
@@ -889,8 +892,8 @@ vErrors.push(err74);
 }
 errors++;
 }
-if(data18.view === undefined){
-const err75 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
+if(data19.distance === undefined){
+const err75 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "distance"},message:"must have required property '"+"distance"+"'"};
 if(vErrors === null){
 vErrors = [err75];
 }
@@ -899,9 +902,8 @@ vErrors.push(err75);
 }
 errors++;
 }
-for(const key6 in data18){
-if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
-const err76 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
+if(data19.view === undefined){
+const err76 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/required",keyword:"required",params:{missingProperty: "view"},message:"must have required property '"+"view"+"'"};
 if(vErrors === null){
 vErrors = [err76];
 }
@@ -910,11 +912,9 @@ vErrors.push(err76);
 }
 errors++;
 }
-}
-if(data18.id !== undefined){
-let data19 = data18.id;
-if(!(((typeof data19 == "number") && (!(data19 % 1) && !isNaN(data19))) && (isFinite(data19)))){
-const err77 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key6 in data19){
+if(!((((((key6 === "id") || (key6 === "name")) || (key6 === "gain")) || (key6 === "head")) || (key6 === "distance")) || (key6 === "view"))){
+const err77 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key6},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err77];
 }
@@ -923,9 +923,11 @@ vErrors.push(err77);
 }
 errors++;
 }
-if((typeof data19 == "number") && (isFinite(data19))){
-if(data19 < 1 || isNaN(data19)){
-const err78 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data19.id !== undefined){
+let data20 = data19.id;
+if(!(((typeof data20 == "number") && (!(data20 % 1) && !isNaN(data20))) && (isFinite(data20)))){
+const err78 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err78];
 }
@@ -934,13 +936,9 @@ vErrors.push(err78);
 }
 errors++;
 }
-}
-}
-if(data18.name !== undefined){
-let data20 = data18.name;
-if(typeof data20 === "string"){
-if(func1(data20) > 200){
-const err79 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if((typeof data20 == "number") && (isFinite(data20))){
+if(data20 < 1 || isNaN(data20)){
+const err79 = {instancePath:instancePath+"/conditions/" + i2+"/id",schemaPath:"#/$defs/condition/properties/id/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err79];
 }
@@ -950,8 +948,12 @@ vErrors.push(err79);
 errors++;
 }
 }
-else {
-const err80 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
+}
+if(data19.name !== undefined){
+let data21 = data19.name;
+if(typeof data21 === "string"){
+if(func1(data21) > 200){
+const err80 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err80];
 }
@@ -961,11 +963,8 @@ vErrors.push(err80);
 errors++;
 }
 }
-if(data18.gain !== undefined){
-let data21 = data18.gain;
-if(typeof data21 === "string"){
-if(func1(data21) > 64){
-const err81 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+else {
+const err81 = {instancePath:instancePath+"/conditions/" + i2+"/name",schemaPath:"#/$defs/condition/properties/name/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err81];
 }
@@ -975,8 +974,11 @@ vErrors.push(err81);
 errors++;
 }
 }
-else {
-const err82 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data19.gain !== undefined){
+let data22 = data19.gain;
+if(typeof data22 === "string"){
+if(func1(data22) > 64){
+const err82 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err82];
 }
@@ -986,11 +988,8 @@ vErrors.push(err82);
 errors++;
 }
 }
-if(data18.head !== undefined){
-let data22 = data18.head;
-if(typeof data22 === "string"){
-if(func1(data22) > 64){
-const err83 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+else {
+const err83 = {instancePath:instancePath+"/conditions/" + i2+"/gain",schemaPath:"#/$defs/condition/properties/gain/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err83];
 }
@@ -1000,8 +999,11 @@ vErrors.push(err83);
 errors++;
 }
 }
-else {
-const err84 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data19.head !== undefined){
+let data23 = data19.head;
+if(typeof data23 === "string"){
+if(func1(data23) > 64){
+const err84 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err84];
 }
@@ -1011,11 +1013,8 @@ vErrors.push(err84);
 errors++;
 }
 }
-if(data18.distance !== undefined){
-let data23 = data18.distance;
-if((typeof data23 == "number") && (isFinite(data23))){
-if(data23 > 20 || isNaN(data23)){
-const err85 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
+else {
+const err85 = {instancePath:instancePath+"/conditions/" + i2+"/head",schemaPath:"#/$defs/condition/properties/head/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err85];
 }
@@ -1024,8 +1023,12 @@ vErrors.push(err85);
 }
 errors++;
 }
-if(data23 <= 0 || isNaN(data23)){
-const err86 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
+}
+if(data19.distance !== undefined){
+let data24 = data19.distance;
+if((typeof data24 == "number") && (isFinite(data24))){
+if(data24 > 20 || isNaN(data24)){
+const err86 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/maximum",keyword:"maximum",params:{comparison: "<=", limit: 20},message:"must be <= 20"};
 if(vErrors === null){
 vErrors = [err86];
 }
@@ -1034,9 +1037,8 @@ vErrors.push(err86);
 }
 errors++;
 }
-}
-else {
-const err87 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
+if(data24 <= 0 || isNaN(data24)){
+const err87 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/exclusiveMinimum",keyword:"exclusiveMinimum",params:{comparison: ">", limit: 0},message:"must be > 0"};
 if(vErrors === null){
 vErrors = [err87];
 }
@@ -1046,10 +1048,8 @@ vErrors.push(err87);
 errors++;
 }
 }
-if(data18.view !== undefined){
-let data24 = data18.view;
-if(!((data24 === "frontal") || (data24 === "lateral"))){
-const err88 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema33.properties.view.enum},message:"must be equal to one of the allowed values"};
+else {
+const err88 = {instancePath:instancePath+"/conditions/" + i2+"/distance",schemaPath:"#/$defs/condition/properties/distance/type",keyword:"type",params:{type: "number"},message:"must be number"};
 if(vErrors === null){
 vErrors = [err88];
 }
@@ -1059,9 +1059,10 @@ vErrors.push(err88);
 errors++;
 }
 }
-}
-else {
-const err89 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data19.view !== undefined){
+let data25 = data19.view;
+if(!((data25 === "frontal") || (data25 === "lateral"))){
+const err89 = {instancePath:instancePath+"/conditions/" + i2+"/view",schemaPath:"#/$defs/condition/properties/view/enum",keyword:"enum",params:{allowedValues: schema33.properties.view.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err89];
 }
@@ -1073,7 +1074,7 @@ errors++;
 }
 }
 else {
-const err90 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err90 = {instancePath:instancePath+"/conditions/" + i2,schemaPath:"#/$defs/condition/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err90];
 }
@@ -1083,11 +1084,9 @@ vErrors.push(err90);
 errors++;
 }
 }
-if(data.labels !== undefined){
-let data25 = data.labels;
-if(Array.isArray(data25)){
-if(data25.length > 100){
-const err91 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+}
+else {
+const err91 = {instancePath:instancePath+"/conditions",schemaPath:"#/properties/conditions/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err91];
 }
@@ -1096,8 +1095,12 @@ vErrors.push(err91);
 }
 errors++;
 }
-if(data25.length < 1){
-const err92 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
+}
+if(data.labels !== undefined){
+let data26 = data.labels;
+if(Array.isArray(data26)){
+if(data26.length > 100){
+const err92 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err92];
 }
@@ -1106,12 +1109,8 @@ vErrors.push(err92);
 }
 errors++;
 }
-const len2 = data25.length;
-for(let i3=0; i3<len2; i3++){
-let data26 = data25[i3];
-if(data26 && typeof data26 == "object" && !Array.isArray(data26)){
-if(data26.id === undefined){
-const err93 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
+if(data26.length < 1){
+const err93 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/minItems",keyword:"minItems",params:{limit: 1},message:"must NOT have fewer than 1 items"};
 if(vErrors === null){
 vErrors = [err93];
 }
@@ -1120,8 +1119,12 @@ vErrors.push(err93);
 }
 errors++;
 }
-if(data26.text === undefined){
-const err94 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
+const len2 = data26.length;
+for(let i3=0; i3<len2; i3++){
+let data27 = data26[i3];
+if(data27 && typeof data27 == "object" && !Array.isArray(data27)){
+if(data27.id === undefined){
+const err94 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "id"},message:"must have required property '"+"id"+"'"};
 if(vErrors === null){
 vErrors = [err94];
 }
@@ -1130,9 +1133,8 @@ vErrors.push(err94);
 }
 errors++;
 }
-for(const key7 in data26){
-if(!((key7 === "id") || (key7 === "text"))){
-const err95 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
+if(data27.text === undefined){
+const err95 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/required",keyword:"required",params:{missingProperty: "text"},message:"must have required property '"+"text"+"'"};
 if(vErrors === null){
 vErrors = [err95];
 }
@@ -1141,12 +1143,9 @@ vErrors.push(err95);
 }
 errors++;
 }
-}
-if(data26.id !== undefined){
-let data27 = data26.id;
-if(typeof data27 === "string"){
-if(func1(data27) > 64){
-const err96 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+for(const key7 in data27){
+if(!((key7 === "id") || (key7 === "text"))){
+const err96 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key7},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err96];
 }
@@ -1155,8 +1154,12 @@ vErrors.push(err96);
 }
 errors++;
 }
-if(!pattern7.test(data27)){
-const err97 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
+}
+if(data27.id !== undefined){
+let data28 = data27.id;
+if(typeof data28 === "string"){
+if(func1(data28) > 64){
+const err97 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err97];
 }
@@ -1165,9 +1168,8 @@ vErrors.push(err97);
 }
 errors++;
 }
-}
-else {
-const err98 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(!pattern7.test(data28)){
+const err98 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/pattern",keyword:"pattern",params:{pattern: "^[a-z][a-z0-9_-]*$"},message:"must match pattern \""+"^[a-z][a-z0-9_-]*$"+"\""};
 if(vErrors === null){
 vErrors = [err98];
 }
@@ -1177,11 +1179,8 @@ vErrors.push(err98);
 errors++;
 }
 }
-if(data26.text !== undefined){
-let data28 = data26.text;
-if(typeof data28 === "string"){
-if(func1(data28) > 100){
-const err99 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
+else {
+const err99 = {instancePath:instancePath+"/labels/" + i3+"/id",schemaPath:"#/properties/labels/items/properties/id/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err99];
 }
@@ -1190,8 +1189,12 @@ vErrors.push(err99);
 }
 errors++;
 }
-if(func1(data28) < 1){
-const err100 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data27.text !== undefined){
+let data29 = data27.text;
+if(typeof data29 === "string"){
+if(func1(data29) > 100){
+const err100 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/maxLength",keyword:"maxLength",params:{limit: 100},message:"must NOT have more than 100 characters"};
 if(vErrors === null){
 vErrors = [err100];
 }
@@ -1200,9 +1203,8 @@ vErrors.push(err100);
 }
 errors++;
 }
-}
-else {
-const err101 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data29) < 1){
+const err101 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err101];
 }
@@ -1212,9 +1214,8 @@ vErrors.push(err101);
 errors++;
 }
 }
-}
 else {
-const err102 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err102 = {instancePath:instancePath+"/labels/" + i3+"/text",schemaPath:"#/properties/labels/items/properties/text/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err102];
 }
@@ -1226,7 +1227,7 @@ errors++;
 }
 }
 else {
-const err103 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err103 = {instancePath:instancePath+"/labels/" + i3,schemaPath:"#/properties/labels/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err103];
 }
@@ -1236,11 +1237,9 @@ vErrors.push(err103);
 errors++;
 }
 }
-if(data.scale !== undefined){
-let data29 = data.scale;
-if(data29 && typeof data29 == "object" && !Array.isArray(data29)){
-if(data29.points === undefined){
-const err104 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+}
+else {
+const err104 = {instancePath:instancePath+"/labels",schemaPath:"#/properties/labels/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err104];
 }
@@ -1249,8 +1248,12 @@ vErrors.push(err104);
 }
 errors++;
 }
-if(data29.anchors === undefined){
-const err105 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+}
+if(data.scale !== undefined){
+let data30 = data.scale;
+if(data30 && typeof data30 == "object" && !Array.isArray(data30)){
+if(data30.points === undefined){
+const err105 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err105];
 }
@@ -1259,9 +1262,8 @@ vErrors.push(err105);
 }
 errors++;
 }
-for(const key8 in data29){
-if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
-const err106 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
+if(data30.anchors === undefined){
+const err106 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err106];
 }
@@ -1270,11 +1272,9 @@ vErrors.push(err106);
 }
 errors++;
 }
-}
-if(data29.points !== undefined){
-let data30 = data29.points;
-if(!(((typeof data30 == "number") && (!(data30 % 1) && !isNaN(data30))) && (isFinite(data30)))){
-const err107 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key8 in data30){
+if(!(((key8 === "points") || (key8 === "anchors")) || (key8 === "question"))){
+const err107 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key8},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err107];
 }
@@ -1283,9 +1283,11 @@ vErrors.push(err107);
 }
 errors++;
 }
-if((typeof data30 == "number") && (isFinite(data30))){
-if(data30 > 11 || isNaN(data30)){
-const err108 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+}
+if(data30.points !== undefined){
+let data31 = data30.points;
+if(!(((typeof data31 == "number") && (!(data31 % 1) && !isNaN(data31))) && (isFinite(data31)))){
+const err108 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err108];
 }
@@ -1294,8 +1296,9 @@ vErrors.push(err108);
 }
 errors++;
 }
-if(data30 < 2 || isNaN(data30)){
-const err109 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+if((typeof data31 == "number") && (isFinite(data31))){
+if(data31 > 11 || isNaN(data31)){
+const err109 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err109];
 }
@@ -1304,13 +1307,8 @@ vErrors.push(err109);
 }
 errors++;
 }
-}
-}
-if(data29.anchors !== undefined){
-let data31 = data29.anchors;
-if(data31 && typeof data31 == "object" && !Array.isArray(data31)){
-if(Object.keys(data31).length > 11){
-const err110 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
+if(data31 < 2 || isNaN(data31)){
+const err110 = {instancePath:instancePath+"/scale/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err110];
 }
@@ -1319,11 +1317,13 @@ vErrors.push(err110);
 }
 errors++;
 }
-for(const key9 in data31){
-const _errs73 = errors;
-if(typeof key9 === "string"){
-if(!pattern9.test(key9)){
-const err111 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
+}
+}
+if(data30.anchors !== undefined){
+let data32 = data30.anchors;
+if(data32 && typeof data32 == "object" && !Array.isArray(data32)){
+if(Object.keys(data32).length > 11){
+const err111 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err111];
 }
@@ -1332,10 +1332,11 @@ vErrors.push(err111);
 }
 errors++;
 }
-}
-var valid18 = _errs73 === errors;
-if(!valid18){
-const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
+for(const key9 in data32){
+const _errs74 = errors;
+if(typeof key9 === "string"){
+if(!pattern9.test(key9)){
+const err112 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key9};
 if(vErrors === null){
 vErrors = [err112];
 }
@@ -1345,11 +1346,9 @@ vErrors.push(err112);
 errors++;
 }
 }
-for(const key10 in data31){
-let data32 = data31[key10];
-if(typeof data32 === "string"){
-if(func1(data32) > 200){
-const err113 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+var valid18 = _errs74 === errors;
+if(!valid18){
+const err113 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key9},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err113];
 }
@@ -1359,8 +1358,11 @@ vErrors.push(err113);
 errors++;
 }
 }
-else {
-const err114 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key10 in data32){
+let data33 = data32[key10];
+if(typeof data33 === "string"){
+if(func1(data33) > 200){
+const err114 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err114];
 }
@@ -1370,9 +1372,8 @@ vErrors.push(err114);
 errors++;
 }
 }
-}
 else {
-const err115 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err115 = {instancePath:instancePath+"/scale/anchors/" + key10.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err115];
 }
@@ -1382,11 +1383,9 @@ vErrors.push(err115);
 errors++;
 }
 }
-if(data29.question !== undefined){
-let data33 = data29.question;
-if(typeof data33 === "string"){
-if(func1(data33) > 1000){
-const err116 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+}
+else {
+const err116 = {instancePath:instancePath+"/scale/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err116];
 }
@@ -1396,8 +1395,11 @@ vErrors.push(err116);
 errors++;
 }
 }
-else {
-const err117 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data30.question !== undefined){
+let data34 = data30.question;
+if(typeof data34 === "string"){
+if(func1(data34) > 1000){
+const err117 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err117];
 }
@@ -1407,9 +1409,8 @@ vErrors.push(err117);
 errors++;
 }
 }
-}
 else {
-const err118 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err118 = {instancePath:instancePath+"/scale/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err118];
 }
@@ -1419,11 +1420,9 @@ vErrors.push(err118);
 errors++;
 }
 }
-if(data.naturalness !== undefined){
-let data34 = data.naturalness;
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.points === undefined){
-const err119 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
+}
+else {
+const err119 = {instancePath:instancePath+"/scale",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err119];
 }
@@ -1432,8 +1431,12 @@ vErrors.push(err119);
 }
 errors++;
 }
-if(data34.anchors === undefined){
-const err120 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
+}
+if(data.naturalness !== undefined){
+let data35 = data.naturalness;
+if(data35 && typeof data35 == "object" && !Array.isArray(data35)){
+if(data35.points === undefined){
+const err120 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "points"},message:"must have required property '"+"points"+"'"};
 if(vErrors === null){
 vErrors = [err120];
 }
@@ -1442,9 +1445,8 @@ vErrors.push(err120);
 }
 errors++;
 }
-for(const key11 in data34){
-if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
-const err121 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
+if(data35.anchors === undefined){
+const err121 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/required",keyword:"required",params:{missingProperty: "anchors"},message:"must have required property '"+"anchors"+"'"};
 if(vErrors === null){
 vErrors = [err121];
 }
@@ -1453,11 +1455,9 @@ vErrors.push(err121);
 }
 errors++;
 }
-}
-if(data34.points !== undefined){
-let data35 = data34.points;
-if(!(((typeof data35 == "number") && (!(data35 % 1) && !isNaN(data35))) && (isFinite(data35)))){
-const err122 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key11 in data35){
+if(!(((key11 === "points") || (key11 === "anchors")) || (key11 === "question"))){
+const err122 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key11},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err122];
 }
@@ -1466,9 +1466,11 @@ vErrors.push(err122);
 }
 errors++;
 }
-if((typeof data35 == "number") && (isFinite(data35))){
-if(data35 > 11 || isNaN(data35)){
-const err123 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
+}
+if(data35.points !== undefined){
+let data36 = data35.points;
+if(!(((typeof data36 == "number") && (!(data36 % 1) && !isNaN(data36))) && (isFinite(data36)))){
+const err123 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err123];
 }
@@ -1477,8 +1479,9 @@ vErrors.push(err123);
 }
 errors++;
 }
-if(data35 < 2 || isNaN(data35)){
-const err124 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
+if((typeof data36 == "number") && (isFinite(data36))){
+if(data36 > 11 || isNaN(data36)){
+const err124 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/maximum",keyword:"maximum",params:{comparison: "<=", limit: 11},message:"must be <= 11"};
 if(vErrors === null){
 vErrors = [err124];
 }
@@ -1487,13 +1490,8 @@ vErrors.push(err124);
 }
 errors++;
 }
-}
-}
-if(data34.anchors !== undefined){
-let data36 = data34.anchors;
-if(data36 && typeof data36 == "object" && !Array.isArray(data36)){
-if(Object.keys(data36).length > 11){
-const err125 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
+if(data36 < 2 || isNaN(data36)){
+const err125 = {instancePath:instancePath+"/naturalness/points",schemaPath:"#/$defs/scale/properties/points/minimum",keyword:"minimum",params:{comparison: ">=", limit: 2},message:"must be >= 2"};
 if(vErrors === null){
 vErrors = [err125];
 }
@@ -1502,11 +1500,13 @@ vErrors.push(err125);
 }
 errors++;
 }
-for(const key12 in data36){
-const _errs87 = errors;
-if(typeof key12 === "string"){
-if(!pattern9.test(key12)){
-const err126 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
+}
+}
+if(data35.anchors !== undefined){
+let data37 = data35.anchors;
+if(data37 && typeof data37 == "object" && !Array.isArray(data37)){
+if(Object.keys(data37).length > 11){
+const err126 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/maxProperties",keyword:"maxProperties",params:{limit: 11},message:"must NOT have more than 11 properties"};
 if(vErrors === null){
 vErrors = [err126];
 }
@@ -1515,10 +1515,11 @@ vErrors.push(err126);
 }
 errors++;
 }
-}
-var valid22 = _errs87 === errors;
-if(!valid22){
-const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
+for(const key12 in data37){
+const _errs88 = errors;
+if(typeof key12 === "string"){
+if(!pattern9.test(key12)){
+const err127 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames/pattern",keyword:"pattern",params:{pattern: "^[1-9][0-9]?$"},message:"must match pattern \""+"^[1-9][0-9]?$"+"\"",propertyName:key12};
 if(vErrors === null){
 vErrors = [err127];
 }
@@ -1528,11 +1529,9 @@ vErrors.push(err127);
 errors++;
 }
 }
-for(const key13 in data36){
-let data37 = data36[key13];
-if(typeof data37 === "string"){
-if(func1(data37) > 200){
-const err128 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+var valid22 = _errs88 === errors;
+if(!valid22){
+const err128 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/propertyNames",keyword:"propertyNames",params:{propertyName: key12},message:"property name must be valid"};
 if(vErrors === null){
 vErrors = [err128];
 }
@@ -1542,8 +1541,11 @@ vErrors.push(err128);
 errors++;
 }
 }
-else {
-const err129 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key13 in data37){
+let data38 = data37[key13];
+if(typeof data38 === "string"){
+if(func1(data38) > 200){
+const err129 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err129];
 }
@@ -1553,9 +1555,8 @@ vErrors.push(err129);
 errors++;
 }
 }
-}
 else {
-const err130 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err130 = {instancePath:instancePath+"/naturalness/anchors/" + key13.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/$defs/scale/properties/anchors/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err130];
 }
@@ -1565,11 +1566,9 @@ vErrors.push(err130);
 errors++;
 }
 }
-if(data34.question !== undefined){
-let data38 = data34.question;
-if(typeof data38 === "string"){
-if(func1(data38) > 1000){
-const err131 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+}
+else {
+const err131 = {instancePath:instancePath+"/naturalness/anchors",schemaPath:"#/$defs/scale/properties/anchors/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err131];
 }
@@ -1579,8 +1578,11 @@ vErrors.push(err131);
 errors++;
 }
 }
-else {
-const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data35.question !== undefined){
+let data39 = data35.question;
+if(typeof data39 === "string"){
+if(func1(data39) > 1000){
+const err132 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err132];
 }
@@ -1590,9 +1592,8 @@ vErrors.push(err132);
 errors++;
 }
 }
-}
 else {
-const err133 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err133 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/$defs/scale/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err133];
 }
@@ -1601,9 +1602,10 @@ vErrors.push(err133);
 }
 errors++;
 }
-if(data34 && typeof data34 == "object" && !Array.isArray(data34)){
-if(data34.question === undefined){
-const err134 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
+}
+}
+else {
+const err134 = {instancePath:instancePath+"/naturalness",schemaPath:"#/$defs/scale/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err134];
 }
@@ -1612,11 +1614,9 @@ vErrors.push(err134);
 }
 errors++;
 }
-if(data34.question !== undefined){
-let data39 = data34.question;
-if(typeof data39 === "string"){
-if(func1(data39) > 1000){
-const err135 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
+if(data35 && typeof data35 == "object" && !Array.isArray(data35)){
+if(data35.question === undefined){
+const err135 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/required",keyword:"required",params:{missingProperty: "question"},message:"must have required property '"+"question"+"'"};
 if(vErrors === null){
 vErrors = [err135];
 }
@@ -1625,8 +1625,11 @@ vErrors.push(err135);
 }
 errors++;
 }
-if(func1(data39) < 1){
-const err136 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+if(data35.question !== undefined){
+let data40 = data35.question;
+if(typeof data40 === "string"){
+if(func1(data40) > 1000){
+const err136 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/maxLength",keyword:"maxLength",params:{limit: 1000},message:"must NOT have more than 1000 characters"};
 if(vErrors === null){
 vErrors = [err136];
 }
@@ -1635,9 +1638,8 @@ vErrors.push(err136);
 }
 errors++;
 }
-}
-else {
-const err137 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data40) < 1){
+const err137 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err137];
 }
@@ -1647,9 +1649,8 @@ vErrors.push(err137);
 errors++;
 }
 }
-}
 else {
-const err138 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err138 = {instancePath:instancePath+"/naturalness/question",schemaPath:"#/properties/naturalness/properties/question/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err138];
 }
@@ -1659,11 +1660,9 @@ vErrors.push(err138);
 errors++;
 }
 }
-if(data.order !== undefined){
-let data40 = data.order;
-if(data40 && typeof data40 == "object" && !Array.isArray(data40)){
-if(data40.trials === undefined){
-const err139 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
+}
+else {
+const err139 = {instancePath:instancePath+"/naturalness",schemaPath:"#/properties/naturalness/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err139];
 }
@@ -1672,8 +1671,12 @@ vErrors.push(err139);
 }
 errors++;
 }
-if(data40.labels === undefined){
-const err140 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
+}
+if(data.order !== undefined){
+let data41 = data.order;
+if(data41 && typeof data41 == "object" && !Array.isArray(data41)){
+if(data41.trials === undefined){
+const err140 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "trials"},message:"must have required property '"+"trials"+"'"};
 if(vErrors === null){
 vErrors = [err140];
 }
@@ -1682,9 +1685,8 @@ vErrors.push(err140);
 }
 errors++;
 }
-for(const key14 in data40){
-if(!((key14 === "trials") || (key14 === "labels"))){
-const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
+if(data41.labels === undefined){
+const err141 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/required",keyword:"required",params:{missingProperty: "labels"},message:"must have required property '"+"labels"+"'"};
 if(vErrors === null){
 vErrors = [err141];
 }
@@ -1693,11 +1695,9 @@ vErrors.push(err141);
 }
 errors++;
 }
-}
-if(data40.trials !== undefined){
-let data41 = data40.trials;
-if(!(((data41 === "random") || (data41 === "blocked-latin-square")) || (data41 === "fixed"))){
-const err142 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
+for(const key14 in data41){
+if(!((key14 === "trials") || (key14 === "labels"))){
+const err142 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key14},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err142];
 }
@@ -1707,10 +1707,10 @@ vErrors.push(err142);
 errors++;
 }
 }
-if(data40.labels !== undefined){
-let data42 = data40.labels;
-if(!((data42 === "random") || (data42 === "fixed"))){
-const err143 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
+if(data41.trials !== undefined){
+let data42 = data41.trials;
+if(!(((data42 === "random") || (data42 === "blocked-latin-square")) || (data42 === "fixed"))){
+const err143 = {instancePath:instancePath+"/order/trials",schemaPath:"#/properties/order/properties/trials/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.trials.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err143];
 }
@@ -1720,9 +1720,10 @@ vErrors.push(err143);
 errors++;
 }
 }
-}
-else {
-const err144 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(data41.labels !== undefined){
+let data43 = data41.labels;
+if(!((data43 === "random") || (data43 === "fixed"))){
+const err144 = {instancePath:instancePath+"/order/labels",schemaPath:"#/properties/order/properties/labels/enum",keyword:"enum",params:{allowedValues: schema32.properties.order.properties.labels.enum},message:"must be equal to one of the allowed values"};
 if(vErrors === null){
 vErrors = [err144];
 }
@@ -1732,11 +1733,9 @@ vErrors.push(err144);
 errors++;
 }
 }
-if(data.practice !== undefined){
-let data43 = data.practice;
-if(Array.isArray(data43)){
-if(data43.length > 100){
-const err145 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
+}
+else {
+const err145 = {instancePath:instancePath+"/order",schemaPath:"#/properties/order/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err145];
 }
@@ -1745,12 +1744,12 @@ vErrors.push(err145);
 }
 errors++;
 }
-const len3 = data43.length;
-for(let i4=0; i4<len3; i4++){
-let data44 = data43[i4];
-if(data44 && typeof data44 == "object" && !Array.isArray(data44)){
-if(data44.expression === undefined){
-const err146 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
+}
+if(data.practice !== undefined){
+let data44 = data.practice;
+if(Array.isArray(data44)){
+if(data44.length > 100){
+const err146 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/maxItems",keyword:"maxItems",params:{limit: 100},message:"must NOT have more than 100 items"};
 if(vErrors === null){
 vErrors = [err146];
 }
@@ -1759,8 +1758,12 @@ vErrors.push(err146);
 }
 errors++;
 }
-if(data44.conditionId === undefined){
-const err147 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
+const len3 = data44.length;
+for(let i4=0; i4<len3; i4++){
+let data45 = data44[i4];
+if(data45 && typeof data45 == "object" && !Array.isArray(data45)){
+if(data45.expression === undefined){
+const err147 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "expression"},message:"must have required property '"+"expression"+"'"};
 if(vErrors === null){
 vErrors = [err147];
 }
@@ -1769,9 +1772,8 @@ vErrors.push(err147);
 }
 errors++;
 }
-for(const key15 in data44){
-if(!((key15 === "expression") || (key15 === "conditionId"))){
-const err148 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
+if(data45.conditionId === undefined){
+const err148 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/required",keyword:"required",params:{missingProperty: "conditionId"},message:"must have required property '"+"conditionId"+"'"};
 if(vErrors === null){
 vErrors = [err148];
 }
@@ -1780,12 +1782,9 @@ vErrors.push(err148);
 }
 errors++;
 }
-}
-if(data44.expression !== undefined){
-let data45 = data44.expression;
-if(typeof data45 === "string"){
-if(func1(data45) > 64){
-const err149 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
+for(const key15 in data45){
+if(!((key15 === "expression") || (key15 === "conditionId"))){
+const err149 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key15},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err149];
 }
@@ -1795,8 +1794,11 @@ vErrors.push(err149);
 errors++;
 }
 }
-else {
-const err150 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data45.expression !== undefined){
+let data46 = data45.expression;
+if(typeof data46 === "string"){
+if(func1(data46) > 64){
+const err150 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/maxLength",keyword:"maxLength",params:{limit: 64},message:"must NOT have more than 64 characters"};
 if(vErrors === null){
 vErrors = [err150];
 }
@@ -1806,10 +1808,8 @@ vErrors.push(err150);
 errors++;
 }
 }
-if(data44.conditionId !== undefined){
-let data46 = data44.conditionId;
-if(!(((typeof data46 == "number") && (!(data46 % 1) && !isNaN(data46))) && (isFinite(data46)))){
-const err151 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+else {
+const err151 = {instancePath:instancePath+"/practice/" + i4+"/expression",schemaPath:"#/properties/practice/items/properties/expression/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err151];
 }
@@ -1818,9 +1818,11 @@ vErrors.push(err151);
 }
 errors++;
 }
-if((typeof data46 == "number") && (isFinite(data46))){
-if(data46 < 1 || isNaN(data46)){
-const err152 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data45.conditionId !== undefined){
+let data47 = data45.conditionId;
+if(!(((typeof data47 == "number") && (!(data47 % 1) && !isNaN(data47))) && (isFinite(data47)))){
+const err152 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err152];
 }
@@ -1829,11 +1831,9 @@ vErrors.push(err152);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err153 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data47 == "number") && (isFinite(data47))){
+if(data47 < 1 || isNaN(data47)){
+const err153 = {instancePath:instancePath+"/practice/" + i4+"/conditionId",schemaPath:"#/properties/practice/items/properties/conditionId/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err153];
 }
@@ -1844,8 +1844,9 @@ errors++;
 }
 }
 }
+}
 else {
-const err154 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
+const err154 = {instancePath:instancePath+"/practice/" + i4,schemaPath:"#/properties/practice/items/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err154];
 }
@@ -1855,11 +1856,9 @@ vErrors.push(err154);
 errors++;
 }
 }
-if(data.screen !== undefined){
-let data47 = data.screen;
-if(data47 && typeof data47 == "object" && !Array.isArray(data47)){
-if(data47.minWidth === undefined){
-const err155 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
+}
+else {
+const err155 = {instancePath:instancePath+"/practice",schemaPath:"#/properties/practice/type",keyword:"type",params:{type: "array"},message:"must be array"};
 if(vErrors === null){
 vErrors = [err155];
 }
@@ -1868,8 +1867,12 @@ vErrors.push(err155);
 }
 errors++;
 }
-if(data47.minHeight === undefined){
-const err156 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
+}
+if(data.screen !== undefined){
+let data48 = data.screen;
+if(data48 && typeof data48 == "object" && !Array.isArray(data48)){
+if(data48.minWidth === undefined){
+const err156 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minWidth"},message:"must have required property '"+"minWidth"+"'"};
 if(vErrors === null){
 vErrors = [err156];
 }
@@ -1878,9 +1881,8 @@ vErrors.push(err156);
 }
 errors++;
 }
-for(const key16 in data47){
-if(!((key16 === "minWidth") || (key16 === "minHeight"))){
-const err157 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
+if(data48.minHeight === undefined){
+const err157 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/required",keyword:"required",params:{missingProperty: "minHeight"},message:"must have required property '"+"minHeight"+"'"};
 if(vErrors === null){
 vErrors = [err157];
 }
@@ -1889,11 +1891,9 @@ vErrors.push(err157);
 }
 errors++;
 }
-}
-if(data47.minWidth !== undefined){
-let data48 = data47.minWidth;
-if(!(((typeof data48 == "number") && (!(data48 % 1) && !isNaN(data48))) && (isFinite(data48)))){
-const err158 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+for(const key16 in data48){
+if(!((key16 === "minWidth") || (key16 === "minHeight"))){
+const err158 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key16},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err158];
 }
@@ -1902,9 +1902,11 @@ vErrors.push(err158);
 }
 errors++;
 }
-if((typeof data48 == "number") && (isFinite(data48))){
-if(data48 < 1 || isNaN(data48)){
-const err159 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+if(data48.minWidth !== undefined){
+let data49 = data48.minWidth;
+if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
+const err159 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err159];
 }
@@ -1913,12 +1915,9 @@ vErrors.push(err159);
 }
 errors++;
 }
-}
-}
-if(data47.minHeight !== undefined){
-let data49 = data47.minHeight;
-if(!(((typeof data49 == "number") && (!(data49 % 1) && !isNaN(data49))) && (isFinite(data49)))){
-const err160 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
+if((typeof data49 == "number") && (isFinite(data49))){
+if(data49 < 1 || isNaN(data49)){
+const err160 = {instancePath:instancePath+"/screen/minWidth",schemaPath:"#/properties/screen/properties/minWidth/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err160];
 }
@@ -1927,9 +1926,12 @@ vErrors.push(err160);
 }
 errors++;
 }
-if((typeof data49 == "number") && (isFinite(data49))){
-if(data49 < 1 || isNaN(data49)){
-const err161 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
+}
+}
+if(data48.minHeight !== undefined){
+let data50 = data48.minHeight;
+if(!(((typeof data50 == "number") && (!(data50 % 1) && !isNaN(data50))) && (isFinite(data50)))){
+const err161 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/type",keyword:"type",params:{type: "integer"},message:"must be integer"};
 if(vErrors === null){
 vErrors = [err161];
 }
@@ -1938,11 +1940,9 @@ vErrors.push(err161);
 }
 errors++;
 }
-}
-}
-}
-else {
-const err162 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if((typeof data50 == "number") && (isFinite(data50))){
+if(data50 < 1 || isNaN(data50)){
+const err162 = {instancePath:instancePath+"/screen/minHeight",schemaPath:"#/properties/screen/properties/minHeight/minimum",keyword:"minimum",params:{comparison: ">=", limit: 1},message:"must be >= 1"};
 if(vErrors === null){
 vErrors = [err162];
 }
@@ -1952,12 +1952,10 @@ vErrors.push(err162);
 errors++;
 }
 }
-if(data.completion !== undefined){
-let data50 = data.completion;
-if(data50 && typeof data50 == "object" && !Array.isArray(data50)){
-for(const key17 in data50){
-if(!((key17 === "code") || (key17 === "redirectUrl"))){
-const err163 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
+}
+}
+else {
+const err163 = {instancePath:instancePath+"/screen",schemaPath:"#/properties/screen/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err163];
 }
@@ -1967,11 +1965,12 @@ vErrors.push(err163);
 errors++;
 }
 }
-if(data50.code !== undefined){
-let data51 = data50.code;
-if(typeof data51 === "string"){
-if(func1(data51) > 200){
-const err164 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
+if(data.completion !== undefined){
+let data51 = data.completion;
+if(data51 && typeof data51 == "object" && !Array.isArray(data51)){
+for(const key17 in data51){
+if(!((key17 === "code") || (key17 === "redirectUrl"))){
+const err164 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/additionalProperties",keyword:"additionalProperties",params:{additionalProperty: key17},message:"must NOT have additional properties"};
 if(vErrors === null){
 vErrors = [err164];
 }
@@ -1981,8 +1980,11 @@ vErrors.push(err164);
 errors++;
 }
 }
-else {
-const err165 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data51.code !== undefined){
+let data52 = data51.code;
+if(typeof data52 === "string"){
+if(func1(data52) > 200){
+const err165 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/maxLength",keyword:"maxLength",params:{limit: 200},message:"must NOT have more than 200 characters"};
 if(vErrors === null){
 vErrors = [err165];
 }
@@ -1992,11 +1994,8 @@ vErrors.push(err165);
 errors++;
 }
 }
-if(data50.redirectUrl !== undefined){
-let data52 = data50.redirectUrl;
-if(typeof data52 === "string"){
-if(func1(data52) > 2000){
-const err166 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
+else {
+const err166 = {instancePath:instancePath+"/completion/code",schemaPath:"#/properties/completion/properties/code/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err166];
 }
@@ -2006,8 +2005,11 @@ vErrors.push(err166);
 errors++;
 }
 }
-else {
-const err167 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(data51.redirectUrl !== undefined){
+let data53 = data51.redirectUrl;
+if(typeof data53 === "string"){
+if(func1(data53) > 2000){
+const err167 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/maxLength",keyword:"maxLength",params:{limit: 2000},message:"must NOT have more than 2000 characters"};
 if(vErrors === null){
 vErrors = [err167];
 }
@@ -2017,9 +2019,8 @@ vErrors.push(err167);
 errors++;
 }
 }
-}
 else {
-const err168 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err168 = {instancePath:instancePath+"/completion/redirectUrl",schemaPath:"#/properties/completion/properties/redirectUrl/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err168];
 }
@@ -2029,11 +2030,9 @@ vErrors.push(err168);
 errors++;
 }
 }
-if(data.texts !== undefined){
-let data53 = data.texts;
-if(data53 && typeof data53 == "object" && !Array.isArray(data53)){
-if(Object.keys(data53).length > 100){
-const err169 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
+}
+else {
+const err169 = {instancePath:instancePath+"/completion",schemaPath:"#/properties/completion/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err169];
 }
@@ -2042,8 +2041,12 @@ vErrors.push(err169);
 }
 errors++;
 }
-if(data53.welcome === undefined){
-const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
+}
+if(data.texts !== undefined){
+let data54 = data.texts;
+if(data54 && typeof data54 == "object" && !Array.isArray(data54)){
+if(Object.keys(data54).length > 100){
+const err170 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/maxProperties",keyword:"maxProperties",params:{limit: 100},message:"must NOT have more than 100 properties"};
 if(vErrors === null){
 vErrors = [err170];
 }
@@ -2052,8 +2055,8 @@ vErrors.push(err170);
 }
 errors++;
 }
-if(data53.consent === undefined){
-const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
+if(data54.welcome === undefined){
+const err171 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "welcome"},message:"must have required property '"+"welcome"+"'"};
 if(vErrors === null){
 vErrors = [err171];
 }
@@ -2062,8 +2065,8 @@ vErrors.push(err171);
 }
 errors++;
 }
-if(data53.consentCheckbox === undefined){
-const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
+if(data54.consent === undefined){
+const err172 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consent"},message:"must have required property '"+"consent"+"'"};
 if(vErrors === null){
 vErrors = [err172];
 }
@@ -2072,8 +2075,8 @@ vErrors.push(err172);
 }
 errors++;
 }
-if(data53.continue === undefined){
-const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
+if(data54.consentCheckbox === undefined){
+const err173 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "consentCheckbox"},message:"must have required property '"+"consentCheckbox"+"'"};
 if(vErrors === null){
 vErrors = [err173];
 }
@@ -2082,8 +2085,8 @@ vErrors.push(err173);
 }
 errors++;
 }
-if(data53.participantForm === undefined){
-const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
+if(data54.continue === undefined){
+const err174 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "continue"},message:"must have required property '"+"continue"+"'"};
 if(vErrors === null){
 vErrors = [err174];
 }
@@ -2092,8 +2095,8 @@ vErrors.push(err174);
 }
 errors++;
 }
-if(data53.screenTooSmall === undefined){
-const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
+if(data54.participantForm === undefined){
+const err175 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "participantForm"},message:"must have required property '"+"participantForm"+"'"};
 if(vErrors === null){
 vErrors = [err175];
 }
@@ -2102,8 +2105,8 @@ vErrors.push(err175);
 }
 errors++;
 }
-if(data53.instructions === undefined){
-const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
+if(data54.screenTooSmall === undefined){
+const err176 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "screenTooSmall"},message:"must have required property '"+"screenTooSmall"+"'"};
 if(vErrors === null){
 vErrors = [err176];
 }
@@ -2112,8 +2115,8 @@ vErrors.push(err176);
 }
 errors++;
 }
-if(data53.practice === undefined){
-const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
+if(data54.instructions === undefined){
+const err177 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "instructions"},message:"must have required property '"+"instructions"+"'"};
 if(vErrors === null){
 vErrors = [err177];
 }
@@ -2122,8 +2125,8 @@ vErrors.push(err177);
 }
 errors++;
 }
-if(data53.trialHelp === undefined){
-const err178 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
+if(data54.practice === undefined){
+const err178 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "practice"},message:"must have required property '"+"practice"+"'"};
 if(vErrors === null){
 vErrors = [err178];
 }
@@ -2132,8 +2135,8 @@ vErrors.push(err178);
 }
 errors++;
 }
-if(data53.missing === undefined){
-const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
+if(data54.trialHelp === undefined){
+const err179 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "trialHelp"},message:"must have required property '"+"trialHelp"+"'"};
 if(vErrors === null){
 vErrors = [err179];
 }
@@ -2142,8 +2145,8 @@ vErrors.push(err179);
 }
 errors++;
 }
-if(data53.thanks === undefined){
-const err180 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
+if(data54.missing === undefined){
+const err180 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "missing"},message:"must have required property '"+"missing"+"'"};
 if(vErrors === null){
 vErrors = [err180];
 }
@@ -2152,12 +2155,8 @@ vErrors.push(err180);
 }
 errors++;
 }
-for(const key18 in data53){
-if(!(func3.call(schema32.properties.texts.properties, key18))){
-let data54 = data53[key18];
-if(typeof data54 === "string"){
-if(func1(data54) > 20000){
-const err181 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+if(data54.thanks === undefined){
+const err181 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/required",keyword:"required",params:{missingProperty: "thanks"},message:"must have required property '"+"thanks"+"'"};
 if(vErrors === null){
 vErrors = [err181];
 }
@@ -2166,9 +2165,12 @@ vErrors.push(err181);
 }
 errors++;
 }
-}
-else {
-const err182 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
+for(const key18 in data54){
+if(!(func3.call(schema32.properties.texts.properties, key18))){
+let data55 = data54[key18];
+if(typeof data55 === "string"){
+if(func1(data55) > 20000){
+const err182 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err182];
 }
@@ -2178,12 +2180,8 @@ vErrors.push(err182);
 errors++;
 }
 }
-}
-if(data53.welcome !== undefined){
-let data55 = data53.welcome;
-if(typeof data55 === "string"){
-if(func1(data55) > 20000){
-const err183 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err183 = {instancePath:instancePath+"/texts/" + key18.replace(/~/g, "~0").replace(/\//g, "~1"),schemaPath:"#/properties/texts/additionalProperties/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err183];
 }
@@ -2192,8 +2190,13 @@ vErrors.push(err183);
 }
 errors++;
 }
-if(func1(data55) < 1){
-const err184 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+}
+if(data54.welcome !== undefined){
+let data56 = data54.welcome;
+if(typeof data56 === "string"){
+if(func1(data56) > 20000){
+const err184 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err184];
 }
@@ -2202,9 +2205,8 @@ vErrors.push(err184);
 }
 errors++;
 }
-}
-else {
-const err185 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data56) < 1){
+const err185 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err185];
 }
@@ -2214,11 +2216,8 @@ vErrors.push(err185);
 errors++;
 }
 }
-if(data53.consent !== undefined){
-let data56 = data53.consent;
-if(typeof data56 === "string"){
-if(func1(data56) > 20000){
-const err186 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err186 = {instancePath:instancePath+"/texts/welcome",schemaPath:"#/properties/texts/properties/welcome/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err186];
 }
@@ -2227,8 +2226,12 @@ vErrors.push(err186);
 }
 errors++;
 }
-if(func1(data56) < 1){
-const err187 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.consent !== undefined){
+let data57 = data54.consent;
+if(typeof data57 === "string"){
+if(func1(data57) > 20000){
+const err187 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err187];
 }
@@ -2237,9 +2240,8 @@ vErrors.push(err187);
 }
 errors++;
 }
-}
-else {
-const err188 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data57) < 1){
+const err188 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err188];
 }
@@ -2249,11 +2251,8 @@ vErrors.push(err188);
 errors++;
 }
 }
-if(data53.consentCheckbox !== undefined){
-let data57 = data53.consentCheckbox;
-if(typeof data57 === "string"){
-if(func1(data57) > 20000){
-const err189 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err189 = {instancePath:instancePath+"/texts/consent",schemaPath:"#/properties/texts/properties/consent/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err189];
 }
@@ -2262,8 +2261,12 @@ vErrors.push(err189);
 }
 errors++;
 }
-if(func1(data57) < 1){
-const err190 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.consentCheckbox !== undefined){
+let data58 = data54.consentCheckbox;
+if(typeof data58 === "string"){
+if(func1(data58) > 20000){
+const err190 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err190];
 }
@@ -2272,9 +2275,8 @@ vErrors.push(err190);
 }
 errors++;
 }
-}
-else {
-const err191 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data58) < 1){
+const err191 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err191];
 }
@@ -2284,11 +2286,8 @@ vErrors.push(err191);
 errors++;
 }
 }
-if(data53.continue !== undefined){
-let data58 = data53.continue;
-if(typeof data58 === "string"){
-if(func1(data58) > 20000){
-const err192 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err192 = {instancePath:instancePath+"/texts/consentCheckbox",schemaPath:"#/properties/texts/properties/consentCheckbox/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err192];
 }
@@ -2297,8 +2296,12 @@ vErrors.push(err192);
 }
 errors++;
 }
-if(func1(data58) < 1){
-const err193 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.continue !== undefined){
+let data59 = data54.continue;
+if(typeof data59 === "string"){
+if(func1(data59) > 20000){
+const err193 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err193];
 }
@@ -2307,9 +2310,8 @@ vErrors.push(err193);
 }
 errors++;
 }
-}
-else {
-const err194 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data59) < 1){
+const err194 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err194];
 }
@@ -2319,11 +2321,8 @@ vErrors.push(err194);
 errors++;
 }
 }
-if(data53.participantForm !== undefined){
-let data59 = data53.participantForm;
-if(typeof data59 === "string"){
-if(func1(data59) > 20000){
-const err195 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err195 = {instancePath:instancePath+"/texts/continue",schemaPath:"#/properties/texts/properties/continue/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err195];
 }
@@ -2332,8 +2331,12 @@ vErrors.push(err195);
 }
 errors++;
 }
-if(func1(data59) < 1){
-const err196 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.participantForm !== undefined){
+let data60 = data54.participantForm;
+if(typeof data60 === "string"){
+if(func1(data60) > 20000){
+const err196 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err196];
 }
@@ -2342,9 +2345,8 @@ vErrors.push(err196);
 }
 errors++;
 }
-}
-else {
-const err197 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data60) < 1){
+const err197 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err197];
 }
@@ -2354,11 +2356,8 @@ vErrors.push(err197);
 errors++;
 }
 }
-if(data53.screenTooSmall !== undefined){
-let data60 = data53.screenTooSmall;
-if(typeof data60 === "string"){
-if(func1(data60) > 20000){
-const err198 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err198 = {instancePath:instancePath+"/texts/participantForm",schemaPath:"#/properties/texts/properties/participantForm/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err198];
 }
@@ -2367,8 +2366,12 @@ vErrors.push(err198);
 }
 errors++;
 }
-if(func1(data60) < 1){
-const err199 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.screenTooSmall !== undefined){
+let data61 = data54.screenTooSmall;
+if(typeof data61 === "string"){
+if(func1(data61) > 20000){
+const err199 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err199];
 }
@@ -2377,9 +2380,8 @@ vErrors.push(err199);
 }
 errors++;
 }
-}
-else {
-const err200 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data61) < 1){
+const err200 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err200];
 }
@@ -2389,11 +2391,8 @@ vErrors.push(err200);
 errors++;
 }
 }
-if(data53.instructions !== undefined){
-let data61 = data53.instructions;
-if(typeof data61 === "string"){
-if(func1(data61) > 20000){
-const err201 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err201 = {instancePath:instancePath+"/texts/screenTooSmall",schemaPath:"#/properties/texts/properties/screenTooSmall/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err201];
 }
@@ -2402,8 +2401,12 @@ vErrors.push(err201);
 }
 errors++;
 }
-if(func1(data61) < 1){
-const err202 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.instructions !== undefined){
+let data62 = data54.instructions;
+if(typeof data62 === "string"){
+if(func1(data62) > 20000){
+const err202 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err202];
 }
@@ -2412,9 +2415,8 @@ vErrors.push(err202);
 }
 errors++;
 }
-}
-else {
-const err203 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data62) < 1){
+const err203 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err203];
 }
@@ -2424,11 +2426,8 @@ vErrors.push(err203);
 errors++;
 }
 }
-if(data53.practice !== undefined){
-let data62 = data53.practice;
-if(typeof data62 === "string"){
-if(func1(data62) > 20000){
-const err204 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err204 = {instancePath:instancePath+"/texts/instructions",schemaPath:"#/properties/texts/properties/instructions/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err204];
 }
@@ -2437,8 +2436,12 @@ vErrors.push(err204);
 }
 errors++;
 }
-if(func1(data62) < 1){
-const err205 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.practice !== undefined){
+let data63 = data54.practice;
+if(typeof data63 === "string"){
+if(func1(data63) > 20000){
+const err205 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err205];
 }
@@ -2447,9 +2450,8 @@ vErrors.push(err205);
 }
 errors++;
 }
-}
-else {
-const err206 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data63) < 1){
+const err206 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err206];
 }
@@ -2459,11 +2461,8 @@ vErrors.push(err206);
 errors++;
 }
 }
-if(data53.trialHelp !== undefined){
-let data63 = data53.trialHelp;
-if(typeof data63 === "string"){
-if(func1(data63) > 20000){
-const err207 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err207 = {instancePath:instancePath+"/texts/practice",schemaPath:"#/properties/texts/properties/practice/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err207];
 }
@@ -2472,8 +2471,12 @@ vErrors.push(err207);
 }
 errors++;
 }
-if(func1(data63) < 1){
-const err208 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.trialHelp !== undefined){
+let data64 = data54.trialHelp;
+if(typeof data64 === "string"){
+if(func1(data64) > 20000){
+const err208 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err208];
 }
@@ -2482,9 +2485,8 @@ vErrors.push(err208);
 }
 errors++;
 }
-}
-else {
-const err209 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data64) < 1){
+const err209 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err209];
 }
@@ -2494,11 +2496,8 @@ vErrors.push(err209);
 errors++;
 }
 }
-if(data53.missing !== undefined){
-let data64 = data53.missing;
-if(typeof data64 === "string"){
-if(func1(data64) > 20000){
-const err210 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err210 = {instancePath:instancePath+"/texts/trialHelp",schemaPath:"#/properties/texts/properties/trialHelp/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err210];
 }
@@ -2507,8 +2506,12 @@ vErrors.push(err210);
 }
 errors++;
 }
-if(func1(data64) < 1){
-const err211 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.missing !== undefined){
+let data65 = data54.missing;
+if(typeof data65 === "string"){
+if(func1(data65) > 20000){
+const err211 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err211];
 }
@@ -2517,9 +2520,8 @@ vErrors.push(err211);
 }
 errors++;
 }
-}
-else {
-const err212 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data65) < 1){
+const err212 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err212];
 }
@@ -2529,11 +2531,8 @@ vErrors.push(err212);
 errors++;
 }
 }
-if(data53.thanks !== undefined){
-let data65 = data53.thanks;
-if(typeof data65 === "string"){
-if(func1(data65) > 20000){
-const err213 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
+else {
+const err213 = {instancePath:instancePath+"/texts/missing",schemaPath:"#/properties/texts/properties/missing/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err213];
 }
@@ -2542,8 +2541,12 @@ vErrors.push(err213);
 }
 errors++;
 }
-if(func1(data65) < 1){
-const err214 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
+}
+if(data54.thanks !== undefined){
+let data66 = data54.thanks;
+if(typeof data66 === "string"){
+if(func1(data66) > 20000){
+const err214 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/maxLength",keyword:"maxLength",params:{limit: 20000},message:"must NOT have more than 20000 characters"};
 if(vErrors === null){
 vErrors = [err214];
 }
@@ -2552,9 +2555,8 @@ vErrors.push(err214);
 }
 errors++;
 }
-}
-else {
-const err215 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
+if(func1(data66) < 1){
+const err215 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/minLength",keyword:"minLength",params:{limit: 1},message:"must NOT have fewer than 1 characters"};
 if(vErrors === null){
 vErrors = [err215];
 }
@@ -2564,9 +2566,8 @@ vErrors.push(err215);
 errors++;
 }
 }
-}
 else {
-const err216 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err216 = {instancePath:instancePath+"/texts/thanks",schemaPath:"#/properties/texts/properties/thanks/type",keyword:"type",params:{type: "string"},message:"must be string"};
 if(vErrors === null){
 vErrors = [err216];
 }
@@ -2578,12 +2579,24 @@ errors++;
 }
 }
 else {
-const err217 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+const err217 = {instancePath:instancePath+"/texts",schemaPath:"#/properties/texts/type",keyword:"type",params:{type: "object"},message:"must be object"};
 if(vErrors === null){
 vErrors = [err217];
 }
 else {
 vErrors.push(err217);
+}
+errors++;
+}
+}
+}
+else {
+const err218 = {instancePath,schemaPath:"#/type",keyword:"type",params:{type: "object"},message:"must be object"};
+if(vErrors === null){
+vErrors = [err218];
+}
+else {
+vErrors.push(err218);
 }
 errors++;
 }

@@ -6,6 +6,13 @@ import { blend, type FeatureField } from '../engine/index.js';
 import { applyArkitMap } from './arkit.js';
 import { poseArkitHead, turnBone, type ArkitBinding } from './arkit-head.js';
 import type { HeadRig } from './head.js';
+import type { SculptedBinding } from './sculpted.js';
+
+/** Sculpted deformation: the map's weights written into the sculpted shapes' influences. */
+function writeSculpted(s: SculptedBinding, inf: number[], field: FeatureField | ArrayLike<number>): void {
+  applyArkitMap(s.map, field, s.weights);
+  for (let k = 0; k < s.weights.length; k++) inf[s.index[k]!] = s.weights[k]!;
+}
 
 /** ARKit avatars: the map's weights written into every mesh that has the shape. */
 function writeArkit(a: ArkitBinding, field: FeatureField | ArrayLike<number>): void {
@@ -31,6 +38,11 @@ export function applyFeatureDisplacements(head: HeadRig, field: FeatureField | A
     return;
   }
   const inf = head.influences;
+  if (head.sculpted) {
+    writeSculpted(head.sculpted, inf, field);
+    head.skin?.update(field);
+    return;
+  }
   const idx = head.basisIndex;
   for (let f = 0; f < 18; f++) {
     const z = field[3 * f] ?? 0,
@@ -56,6 +68,11 @@ export function applyExpressionWeights(head: HeadRig, weights: Readonly<Record<s
     return;
   }
   for (const [, i] of head.expressionIndex) head.influences[i] = 0;
+  if (head.sculpted) {
+    // The sculpted path has no baked expressions: the same weights through the blender and the map.
+    writeSculpted(head.sculpted, head.influences, blend(weights));
+    return;
+  }
   for (const id in weights) {
     const i = head.expressionIndex.get(id);
     if (i === undefined)

@@ -6,6 +6,8 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { VRMLoaderPlugin, VRMUtils, type VRM } from '@pixiv/three-vrm';
 import { withDecoders } from './decoders.js';
 import { bindArkitHead, sceneArkitShapes, type ArkitBinding, type AvatarBones } from './arkit-head.js';
+import { attachSculpted, type SculptedBinding } from './sculpted.js';
+import { isDeformation, sculptedUrl, type Deformation } from './sculpted-format.js';
 import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
 
@@ -43,12 +45,26 @@ export interface HeadRig {
   readonly skin?: SkinShading;
   /** Present for ARKit avatars (arkit-head.ts): the fitted map and the bones it turns; the basis indices are then unused. */
   readonly arkit?: ArkitBinding;
+  /**
+   * Present when the head was loaded with `deformation: 'sculpted'` (sculpted.ts): the feature field
+   * drives the sculpted face units through this map; the basis targets are then unused.
+   */
+  readonly sculpted?: SculptedBinding;
 }
 
 /** Options of {@link loadHead}. */
 export interface LoadHeadOptions {
   /** For an ARKit avatar: its fitted map (the JSON `npm run retarget` writes). Default: the one in the file. */
   readonly arkitMap?: unknown;
+  /**
+   * How a rigged head realises the feature field: `regions` (its falloff regions, the default) or
+   * `sculpted` (MakeHuman's sculpted ARKit face units, from the head's companion file
+   * `<name>.sculpted.glb`, fetched only then; see docs/avatars.md). An ARKit avatar always deforms
+   * through its own shapes and ignores this.
+   */
+  readonly deformation?: Deformation;
+  /** With `deformation: 'sculpted'`: the companion's URL or bytes. Default: the head's URL with `.sculpted.glb`. */
+  readonly sculpted?: string | ArrayBuffer;
 }
 
 /** Thrown when a head file is malformed or lacks a required target. */
@@ -79,6 +95,11 @@ export async function loadHead(
   source: string | ArrayBuffer,
   options: LoadHeadOptions = {},
 ): Promise<HeadRig> {
+  const deformation = options.deformation ?? 'regions';
+  if (!isDeformation(deformation))
+    throw new HeadFormatError(
+      `deformation must be "regions" or "sculpted", got ${JSON.stringify(deformation)}`,
+    );
   const loader = withDecoders(new GLTFLoader());
   // VRM 0.x and 1.0 (three-vrm): the humanoid names the head, neck and eye bones.
   loader.register((parser) => new VRMLoaderPlugin(parser));
@@ -112,7 +133,15 @@ export async function loadHead(
       'head file has neither an emoface rig (a "Face" mesh with the Table 1 targets) nor ARKit blendshapes (jawOpen, mouthSmileLeft, …): rig it in the rig editor (rig.html)',
     );
   }
-  const rig = bindHead(gltf.scene);
+  let rig = bindHead(gltf.scene);
+  if (deformation === 'sculpted') {
+    const companion = options.sculpted ?? (typeof source === 'string' ? sculptedUrl(source) : undefined);
+    if (companion === undefined)
+      throw new HeadFormatError(
+        'deformation "sculpted" for a head given as bytes needs options.sculpted (the companion .sculpted.glb URL or bytes)',
+      );
+    rig = await attachSculpted(rig, companion);
+  }
   const extras = (rig.root.getObjectByName(NODE_NAMES.head)?.userData as { emoface?: { skin?: unknown } })
     .emoface;
   const skin = await loadSkinShading(gltf.parser, rig.faceMeshes, extras?.skin);

@@ -30,6 +30,14 @@ export {
 } from './arkit.js';
 export { bindArkitHead, type ArkitBinding, type AvatarBones } from './arkit-head.js';
 export { setDracoDecoderPath } from './decoders.js';
+export { attachSculpted, type SculptedBinding } from './sculpted.js';
+export {
+  DEFORMATIONS,
+  SCULPTED_FORMAT,
+  isDeformation,
+  sculptedUrl,
+  type Deformation,
+} from './sculpted-format.js';
 export {
   applyExpressionWeights,
   applyFeatureDisplacements,

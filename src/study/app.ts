@@ -237,11 +237,16 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   }
 }
 
-/** Loads every head of a protocol, by name, resolving URLs against the page. */
+/**
+ * Loads every head of a protocol, by name, resolving URLs against the page, with the protocol's
+ * `deformation` (sculpted: each head's companion file too).
+ */
 async function loadHeads(protocol: Protocol): Promise<Map<string, HeadRig>> {
+  const deformation = protocol.deformation ?? 'regions';
   const entries = await Promise.all(
     Object.entries(protocol.heads).map(
-      async ([name, url]) => [name, await loadHead(new URL(url, document.baseURI).href)] as const,
+      async ([name, url]) =>
+        [name, await loadHead(new URL(url, document.baseURI).href, { deformation })] as const,
     ),
   );
   return new Map(entries);
