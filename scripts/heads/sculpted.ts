@@ -96,11 +96,21 @@ export async function buildSculpted(
     ]),
   ) as Record<FeatureName, LocatedAnchor>;
   const fit = fitArkitFace({ positions: head.skin.positions, shapes: skinDeltas }, { anchors });
-  const map = arkitMapJson(fit, {
+  const fitted = arkitMapJson(fit, {
     file: `${name}.sculpted.glb`,
     mesh: SCULPTED_MESH,
-    vertices: head.skin.positions.length / 3,
+    vertices: outer.verts.length,
   });
+  // Anchor vertices as numbered in the skin primitive (as the rig JSON numbers them).
+  const map: ArkitMapFile = {
+    ...fitted,
+    anchors: Object.fromEntries(
+      Object.entries(fitted.anchors as Record<string, { vertex: number }>).map(([f, a]) => [
+        f,
+        { ...a, vertex: outer.local.get(a.vertex)! },
+      ]),
+    ) as ArkitMapFile['anchors'],
+  };
   const shapes = fit.retarget.map.shapes;
 
   // Per primitive (the Face's order: skin, hair, mouth, cavity): neutral positions, deltas and normal deltas.

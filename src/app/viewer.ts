@@ -1,7 +1,8 @@
 /**
  * The viewer (index.html): pick a head, drive it with expression sliders, PAD sliders and timed events,
  * watch the emotion model's intensities and mood, toggle idle motion, switch camera presets, show the
- * anchors, switch the light preset (studio / flat), take a screenshot.
+ * anchors, switch the light preset (studio / flat) and the deformation (regions / sculpted), take a
+ * screenshot.
  */
 import {
   BASIC_EXPRESSIONS,
@@ -18,8 +19,10 @@ import {
   applyIdle,
   createAnchorOverlay,
   createFaceRenderer,
+  isDeformation,
   loadHead,
   parseLightPreset,
+  type Deformation,
   type AnchorOverlay,
   type HeadRig,
 } from '../render/index.js';
@@ -53,17 +56,21 @@ export async function startViewer(): Promise<void> {
   let idleOn = true;
   let overlayOn = false;
   let gain = 2.4;
+  const params = new URLSearchParams(location.search);
+  const asked = params.get('deformation');
+  let deformation: Deformation = isDeformation(asked) ? asked : 'regions';
 
   const status = el('#status');
   /** The bundled heads by name; anything else is a URL of a head or avatar file (.glb, .vrm). */
   const BUNDLED: Readonly<Record<string, string>> = { avatar: 'avatars/mh-arkit.glb' };
   const load = (name: string, bytes?: ArrayBuffer) => {
-    let p = bytes ? undefined : cache.get(name);
+    const key = `${deformation} ${name}`;
+    let p = bytes ? undefined : cache.get(key);
     if (!p) {
       const url = BUNDLED[name] ?? (name === 'male' || name === 'female' ? `heads/${name}.glb` : name);
       const rigJson = url === `heads/${name}.glb` ? `heads/${name}.rig.json` : null;
       p = Promise.all([
-        loadHead(bytes ?? url),
+        loadHead(bytes ?? url, { deformation }),
         // Avatars carry no rig JSON; their anchors are in the fitted map (`npm run retarget`).
         rigJson
           ? fetch(rigJson).then((r) => {
@@ -75,8 +82,8 @@ export async function startViewer(): Promise<void> {
         head,
         anchors: head.arkit ? head.arkit.anchors : rig.anchors.map((a) => a.position),
       }));
-      if (!bytes) cache.set(name, p);
-      p.catch(() => cache.delete(name));
+      if (!bytes) cache.set(key, p);
+      p.catch(() => cache.delete(key));
     }
     return p;
   };
@@ -100,6 +107,7 @@ export async function startViewer(): Promise<void> {
     face.setHead(head);
     status.textContent = '';
     document.body.dataset.head = name;
+    document.body.dataset.deformation = head.sculpted ? 'sculpted' : 'regions';
   };
 
   // Controls.
@@ -117,6 +125,13 @@ export async function startViewer(): Promise<void> {
     document.body.dataset.light = light;
   });
   document.body.dataset.light = face.light;
+  const deformationSelect = el<HTMLSelectElement>('#deformation');
+  deformationSelect.value = deformation;
+  deformationSelect.addEventListener('change', () => {
+    deformation = isDeformation(deformationSelect.value) ? deformationSelect.value : 'regions';
+    // The same head again, through the other deformation (sculpted fetches its companion file once).
+    if (document.body.dataset.head) void setHead(document.body.dataset.head);
+  });
   const sliderBox = el('#sliders');
   for (const id of IDS) {
     const row = document.createElement('label');
@@ -200,7 +215,8 @@ export async function startViewer(): Promise<void> {
   resize();
 
   // ?head=<url> opens a head or avatar file (glb or vrm, compressed or not) instead of the male head.
-  await setHead(new URLSearchParams(location.search).get('head') ?? 'male');
+  // ?deformation=sculpted starts with the sculpted face units.
+  await setHead(params.get('head') ?? 'male');
 
   // The loop: the caller (this page) owns time.
   let last: number | null = null;

@@ -4,6 +4,7 @@
  */
 import { EmofaceError, resolveTiming, type Intensities, type Timing } from '../engine/index.js';
 import { DEFAULT_LIGHT, LIGHT_PRESETS, isLightPreset, type LightPresetName } from '../render/light-preset.js';
+import { DEFORMATIONS, isDeformation, type Deformation } from '../render/sculpted-format.js';
 
 /** The built-in heads, shipped in the package under `emoface/heads/<name>.glb`. */
 export const BUILTIN_HEADS = Object.freeze(['male', 'female'] as const);
@@ -22,6 +23,7 @@ export const OBSERVED_ATTRIBUTES = Object.freeze([
   'distance',
   'background',
   'light',
+  'deformation',
   'seed',
 ] as const);
 
@@ -123,6 +125,17 @@ export function parseLight(value: string | null): LightPresetName {
     'light',
     value,
     `<emoface-head> attribute light="${value}" must be ${LIGHT_PRESETS.join(' or ')}`,
+  );
+}
+
+/** A deformation attribute: `regions` (absent or empty) or `sculpted`. */
+export function parseDeformation(value: string | null): Deformation {
+  if (value === null || value === '') return 'regions';
+  if (isDeformation(value)) return value;
+  throw new EmofaceError(
+    'deformation',
+    value,
+    `<emoface-head> attribute deformation="${value}" must be ${DEFORMATIONS.join(' or ')}`,
   );
 }
 

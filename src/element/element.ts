@@ -7,13 +7,14 @@
  * shared stage that draws every head with one WebGL renderer (stage.ts).
  */
 import type { EmotionModel, Intensities, PAD } from '../engine/index.js';
-import { DEFAULT_LIGHT, type LightPresetName, type ViewSpec } from '../render/index.js';
+import { DEFAULT_LIGHT, type Deformation, type LightPresetName, type ViewSpec } from '../render/index.js';
 import {
   OBSERVED_ATTRIBUTES,
   faceLabel,
   formatMood,
   headUrl,
   parseDistance,
+  parseDeformation,
   parseLight,
   parseMood,
   parseNumber,
@@ -51,6 +52,7 @@ const FRONTAL: ViewSpec = { distance: 1, view: 'frontal' };
  * | `distance` | camera distance, metres | 1 |
  * | `background` | CSS colour | `#808080` |
  * | `light` | light preset, `studio` or `flat` (docs/rendering.md) | `studio` |
+ * | `deformation` | `regions` (falloff regions) or `sculpted` (sculpted face units; fetches `<head>.sculpted.glb`; docs/avatars.md) | `regions` |
  * | `seed` | seed of the idle motion | 1, 2, 3… in creation order |
  */
 export class EmofaceHeadElement extends Base {
@@ -78,6 +80,7 @@ export class EmofaceHeadElement extends Base {
       element: this,
       shadow: createShadow(this),
       headUrl: () => headUrl(this.head, this.headsBase ?? EmofaceHeadElement.headsBase, document.baseURI),
+      deformation: () => this.deformation,
       camera: () => this.#safe(() => ({ distance: this.distance, view: this.view }), FRONTAL),
       background: () => this.background,
       light: () => this.#safe(() => this.light, DEFAULT_LIGHT),
@@ -185,6 +188,18 @@ export class EmofaceHeadElement extends Base {
   }
   set light(value: LightPresetName) {
     this.setAttribute('light', parseLight(value));
+  }
+
+  /**
+   * How the head realises the feature field: `regions` (its falloff regions, the default) or `sculpted`
+   * (MakeHuman's sculpted ARKit face units, from the head's `.sculpted.glb` companion, fetched only
+   * then). See docs/avatars.md.
+   */
+  get deformation(): Deformation {
+    return parseDeformation(this.getAttribute('deformation'));
+  }
+  set deformation(value: Deformation) {
+    this.setAttribute('deformation', parseDeformation(value));
   }
 
   /** Seed of the idle motion (same seed, same blinks and glances). */
@@ -305,6 +320,7 @@ export class EmofaceHeadElement extends Base {
       switch (name) {
         case 'head':
         case 'heads-base':
+        case 'deformation':
           if (this.#life.connected || this.#life.url) this.#life.load();
           this.#updateLabel();
           break;

@@ -4,7 +4,7 @@
  * `ready` promise, the status line, the `load` and `error` events), and failing visibly. It is the
  * element's {@link StageView}: the stage reads it every frame.
  */
-import type { HeadRig, LightPresetName, ViewSpec } from '../render/index.js';
+import type { Deformation, HeadRig, LightPresetName, ViewSpec } from '../render/index.js';
 import { asError } from './events.js';
 import type { HeadShadow } from './shadow.js';
 import { loadSharedHead, stage, type StageView } from './stage.js';
@@ -27,6 +27,8 @@ export interface LifecycleHost {
   readonly shadow: HeadShadow;
   /** The URL of the head the attributes ask for. @throws for invalid attributes */
   headUrl(): string;
+  /** How the head realises the field (`deformation` attribute). @throws for an invalid value */
+  deformation(): Deformation;
   /** The camera now; called every frame, so it must not throw. */
   camera(): ViewSpec;
   /** The background CSS colour now. */
@@ -46,6 +48,8 @@ export class Lifecycle implements StageView {
   readonly #host: LifecycleHost;
   #head: HeadRig | null = null;
   #url = '';
+  /** `<deformation> <url>` of the head shown or loading. */
+  #key = '';
   #ready!: Promise<void>;
   #settle: { resolve: () => void; reject: (e: Error) => void } | null = null;
   #visible = true;
@@ -148,26 +152,30 @@ export class Lifecycle implements StageView {
   }
 
   /**
-   * Loads the head the attributes ask for, unless it is the one shown or loading. A new `ready` promise
+   * Loads the head the attributes ask for (`head`, `heads-base`, `deformation`), unless it is the one
+   * shown or loading. A new `ready` promise
    * starts once a head was shown; `load` fires when the head shows, `error` (through {@link fail}) when
    * it cannot. A load overtaken by a newer one is ignored.
    */
   load(): void {
-    let url: string;
+    let url: string, deformation: Deformation;
     try {
       url = this.#host.headUrl();
+      deformation = this.#host.deformation();
     } catch (e) {
       this.fail(asError(e));
       return;
     }
-    if (url === this.#url) return;
+    const key = `${deformation} ${url}`;
+    if (key === this.#key) return;
     this.#url = url;
+    this.#key = key;
     if (this.#head || !this.#settle) this.#newReady();
     const status = this.#host.shadow.status;
     status.textContent = 'Loading head…';
-    loadSharedHead(url).then(
+    loadSharedHead(url, deformation).then(
       (head) => {
-        if (url !== this.#url) return;
+        if (key !== this.#key) return;
         this.#head = head;
         status.textContent = '';
         if (this.#connected) stage().draw();
@@ -176,7 +184,7 @@ export class Lifecycle implements StageView {
         this.#host.element.dispatchEvent(new CustomEvent('load', { detail: { url } }));
       },
       (e: unknown) => {
-        if (url !== this.#url) return;
+        if (key !== this.#key) return;
         this.fail(asError(e));
       },
     );

@@ -10,6 +10,7 @@ import {
   createFaceRenderer,
   loadHead,
   type FaceRenderer,
+  type Deformation,
   type HeadRig,
   type LightPresetName,
   type ViewSpec,
@@ -39,15 +40,17 @@ export interface StageView {
 const heads = new Map<string, Promise<HeadRig>>();
 
 /**
- * Loads the head at `url` once per page; later calls get the same rig. A failed load is forgotten, so a
- * later call retries.
+ * Loads the head at `url` once per page and deformation; later calls get the same rig. A failed load
+ * is forgotten, so a later call retries.
+ * @param deformation `regions` (default) or `sculpted` (fetches the head's `.sculpted.glb` companion too)
  */
-export function loadSharedHead(url: string): Promise<HeadRig> {
-  let p = heads.get(url);
+export function loadSharedHead(url: string, deformation: Deformation = 'regions'): Promise<HeadRig> {
+  const key = `${deformation} ${url}`;
+  let p = heads.get(key);
   if (!p) {
-    p = loadHead(url);
-    heads.set(url, p);
-    p.catch(() => heads.delete(url));
+    p = loadHead(url, { deformation });
+    heads.set(key, p);
+    p.catch(() => heads.delete(key));
   }
   return p;
 }

@@ -8,7 +8,13 @@
  */
 import { ParameterType, type JsPsych, type JsPsychPlugin, type TrialType } from 'jspsych';
 import { defaultExpressions } from '../engine/index.js';
-import { loadHead, type HeadRig, type LightPresetName } from '../render/index.js';
+import {
+  isDeformation,
+  loadHead,
+  type Deformation,
+  type HeadRig,
+  type LightPresetName,
+} from '../render/index.js';
 import { createStimulusPlayer, type StimulusPlayer } from '../study/player.js';
 import { DEFAULT_PROTOCOL } from '../study/protocol.js';
 import { createRatingPanel } from '../study/ratings.js';
@@ -40,6 +46,12 @@ const info = {
     view: { type: ParameterType.SELECT, options: ['frontal', 'lateral'], default: 'frontal' },
     /** Light preset: `studio` or `flat`. */
     light: { type: ParameterType.SELECT, options: ['studio', 'flat'], default: P.light ?? 'studio' },
+    /** `regions` (the head's falloff regions) or `sculpted` (its sculpted face units; docs/avatars.md). */
+    deformation: {
+      type: ParameterType.SELECT,
+      options: ['regions', 'sculpted'],
+      default: P.deformation ?? 'regions',
+    },
     /** Idle blinks, gaze and head motion. */
     idle: { type: ParameterType.BOOL, default: P.idle },
     /** Seed of the idle motion. */
@@ -124,6 +136,7 @@ interface Spec {
   readonly distance: number;
   readonly view: 'frontal' | 'lateral';
   readonly light: LightPresetName;
+  readonly deformation: Deformation;
   readonly labels: { id: string; text: string }[];
   readonly scale: { points: number; anchors: Record<string, string> };
   readonly naturalness: { points: number; anchors: Record<string, string>; question: string };
@@ -179,6 +192,9 @@ export function checkParameters(t: EmofaceTrialParameters): Spec {
     throw new EmofaceTrialError('view', t.view, 'allowed: frontal, lateral');
   if (t.light !== 'studio' && t.light !== 'flat')
     throw new EmofaceTrialError('light', t.light, 'allowed: studio, flat');
+  const deformation = t.deformation ?? 'regions';
+  if (!isDeformation(deformation))
+    throw new EmofaceTrialError('deformation', deformation, 'allowed: regions, sculpted');
   const labels = t.labels as { id: string; text: string }[];
   if (!Array.isArray(labels) || labels.some((l) => typeof l?.id !== 'string' || l.id === 'naturalness'))
     throw new EmofaceTrialError(
@@ -225,6 +241,7 @@ export function checkParameters(t: EmofaceTrialParameters): Spec {
     distance: t.distance,
     view: t.view,
     light: t.light,
+    deformation,
     labels: order.map((id) => ({ id, text: byId.get(id)! })),
     scale: { points: scale.points, anchors: scale.anchors ?? {} },
     naturalness: { points: nat.points, anchors: nat.anchors ?? {}, question: nat.question ?? '' },
@@ -251,14 +268,15 @@ interface Stage {
 const stages = new WeakMap<JsPsych, Stage>();
 const heads = new Map<string, Promise<HeadRig>>();
 
-/** Loads a head once per page (by absolute URL). */
-function headOnce(url: string): Promise<HeadRig> {
+/** Loads a head once per page (by absolute URL and deformation). */
+function headOnce(url: string, deformation: Deformation): Promise<HeadRig> {
   const abs = new URL(url, document.baseURI).href;
-  let p = heads.get(abs);
+  const key = `${deformation} ${abs}`;
+  let p = heads.get(key);
   if (!p) {
-    p = loadHead(abs);
-    p.catch(() => heads.delete(abs));
-    heads.set(abs, p);
+    p = loadHead(abs, { deformation });
+    p.catch(() => heads.delete(key));
+    heads.set(key, p);
   }
   return p;
 }
@@ -350,7 +368,7 @@ export class EmofaceTrialPlugin implements JsPsychPlugin<Info> {
   ): Promise<EmofaceTrialData> {
     const spec = checkParameters(trial);
     display.innerHTML = '<p class="emoface-loading">Loading…</p>';
-    const head = await headOnce(spec.headUrl);
+    const head = await headOnce(spec.headUrl, spec.deformation);
     const view = trialView(spec.texts, null);
     view.element.classList.add('emoface-jspsych');
     const stage = stageFor(this.jsPsych, view, { idle: spec.idle, seed: spec.seed, light: spec.light });

@@ -107,6 +107,7 @@ export function protocolTimeline(o: ProtocolTimelineOptions): ProtocolTimeline {
       distance: c.distance,
       view: c.view,
       light: protocol.light ?? 'studio',
+      deformation: protocol.deformation ?? 'regions',
       idle: protocol.idle,
       seed: doc.session.seed,
       labels: protocol.labels,

@@ -4,6 +4,7 @@ import {
   OBSERVED_ATTRIBUTES,
   formatMood,
   headUrl,
+  parseDeformation,
   parseDistance,
   parseLight,
   parseMood,
@@ -38,6 +39,15 @@ describe('<emoface-head> attribute parsing', () => {
     expect(parseLight('flat')).toBe('flat');
     expect(() => parseLight('spot')).toThrow(EmofaceError);
     expect(() => parseLight('spot')).toThrow(/light="spot" must be studio or flat/);
+  });
+
+  it('reads the deformation: regions by default, sculpted, anything else named in the error', () => {
+    expect(OBSERVED_ATTRIBUTES).toContain('deformation');
+    expect(parseDeformation(null)).toBe('regions');
+    expect(parseDeformation('')).toBe('regions');
+    expect(parseDeformation('sculpted')).toBe('sculpted');
+    expect(() => parseDeformation('blend')).toThrow(EmofaceError);
+    expect(() => parseDeformation('blend')).toThrow(/deformation="blend" must be regions or sculpted/);
   });
 
   it('reads timings', () => {
