@@ -14,7 +14,7 @@ const cli = (args: string[], env: NodeJS.ProcessEnv = {}) =>
   });
 
 describe('render arguments', () => {
-  it('defaults: male, neutral, gain 2.4, 1 m frontal, mid-hold (0.55 s), 512 px, seed 1, idle on, grey, studio light', () => {
+  it('defaults: male, neutral, gain 2.4, 1 m frontal, mid-hold (0.55 s), 512 px, seed 1, idle on, grey, studio light, regions', () => {
     const a = parseRenderArgs(['--out', 'x.png']);
     expect(a.job).toEqual({
       head: 'male',
@@ -31,7 +31,16 @@ describe('render arguments', () => {
       idle: true,
       background: 0x808080,
       light: 'studio',
+      deformation: 'regions',
     });
+  });
+
+  it('--deformation: regions or sculpted, anything else named', () => {
+    expect(parseRenderArgs(['--deformation', 'sculpted', '--out', 'x.png']).job.deformation).toBe('sculpted');
+    expect(parseRenderArgs(['--deformation=regions', '--out', 'x.png']).job.deformation).toBe('regions');
+    expect(() => parseRenderArgs(['--deformation', 'clay', '--out', 'x.png'])).toThrow(
+      '--deformation must be regions or sculpted, got "clay"',
+    );
   });
 
   it('parses every option, aliases and = forms', () => {

@@ -9,6 +9,7 @@
 import { execFileSync } from 'node:child_process';
 import {
   copyFileSync,
+  existsSync,
   mkdirSync,
   mkdtempSync,
   readFileSync,
@@ -84,6 +85,8 @@ describe('npm pack → npm install → use', () => {
     ])
       expect(() => readFileSync(join(pkg, f)), f).not.toThrow();
     expect(readFileSync(join(pkg, 'public/heads/male.glb')).subarray(0, 4).toString()).toBe('glTF');
+    // The sculpted companions (deformation: sculpted) stay out of the package: host them yourself.
+    expect(existsSync(join(pkg, 'public/heads/male.sculpted.glb'))).toBe(false);
     const manifest = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8')) as Record<string, unknown>;
     expect(manifest.dependencies).toBeUndefined(); // nothing but the peer three
   });
