@@ -14,10 +14,11 @@ import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import type { Heads, HeadsHead } from '../src/generated/schema-types.js';
 import { validateHeads } from '../src/generated/validators.js';
-import { AVATAR_FILE, buildArkitAvatar } from './heads/arkit-avatar.js';
+import { AVATAR_FILE, buildArkitAvatar, readFaceUnits } from './heads/arkit-avatar.js';
 import { CATALOGUE_FILE, catalogue, catalogueEntry, catalogueText } from './heads/catalogue.js';
 import { buildHead } from './heads/head.js';
 import { HEAD_SET, SET_TARGET_FILES } from './heads/set.js';
+import { buildSculpted } from './heads/sculpted.js';
 import { ENGINE_EXPRESSIONS } from './heads/targets.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 
@@ -46,6 +47,7 @@ async function main(): Promise<void> {
   const previous = previousCatalogue(outDir);
   const old = new Map((previous?.heads ?? []).map((h) => [h.id, h]));
   const entries: HeadsHead[] = [];
+  const units = readFaceUnits(values.cache);
   for (const spec of HEAD_SET) {
     const id = spec.identity!.id;
     if (values.bundled && !spec.bundled) {
@@ -54,12 +56,17 @@ async function main(): Promise<void> {
       continue;
     }
     const t0 = performance.now();
-    const { glb, rig } = await buildHead(files, spec, expressions);
+    const { glb, rig, parts } = await buildHead(files, spec, expressions);
     writeFileSync(join(outDir, `${spec.name}.glb`), glb);
     writeFileSync(join(outDir, `${spec.name}.rig.json`), JSON.stringify(rig, null, 2) + '\n');
     entries.push(catalogueEntry(spec, glb, old.get(id)));
     const s = ((performance.now() - t0) / 1000).toFixed(1);
     console.log(`${id} → ${spec.name}.glb: ${(glb.length / 1024).toFixed(0)} KiB, ${s} s`);
+    if (!spec.bundled) continue;
+    // The bundled two's sculpted companions (deformation: sculpted), fetched only when asked for.
+    const sculpted = await buildSculpted(parts, units, spec.name);
+    writeFileSync(join(outDir, `${spec.name}.sculpted.glb`), sculpted.glb);
+    console.log(`${spec.name}.sculpted.glb: ${(sculpted.glb.length / 1024).toFixed(0)} KiB`);
   }
   const doc = catalogue(entries);
   if (!validateHeads(doc))

@@ -17,6 +17,7 @@ import { buildRig, openEyes } from './rig.js';
 import { skinTextures, type SkinAge } from './skin-maps.js';
 import { fitEyeOpening, lidMargins, type LidMargins } from './aperture.js';
 import { headPivots, rigJson } from './rig-json.js';
+import type { SculptParts } from './sculpted.js';
 import type { SourceFiles } from './source.js';
 import {
   basisTargets,
@@ -117,11 +118,13 @@ function eyeMesh(head: HeadBase, spec: HeadSpec) {
   });
 }
 
-/** A built head: the glb bytes, the rig JSON object and the lid opening it used. */
+/** A built head: the glb bytes, the rig JSON object, the lid opening it used, and the parts the sculpted companion is built on. */
 export interface BuiltHead {
   readonly glb: Uint8Array;
   readonly rig: object;
   readonly eyeOpening: LidOpening;
+  /** The neutral head, its rig and hairs and the Face's skin split (scripts/heads/sculpted.ts). */
+  readonly parts: SculptParts;
 }
 
 /**
@@ -213,5 +216,5 @@ export async function buildHead(
     blink: blink.info,
     targetNames,
   });
-  return { glb, rig: rigObject, eyeOpening };
+  return { glb, rig: rigObject, eyeOpening, parts: { head, rig, hair, outer, cavity } };
 }

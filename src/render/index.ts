@@ -42,6 +42,14 @@ export {
   type SolvedArkitMap,
 } from './arkit-solve.js';
 export { setDracoDecoderPath } from './decoders.js';
+export { attachSculpted, type SculptedBinding } from './sculpted.js';
+export {
+  DEFORMATIONS,
+  SCULPTED_FORMAT,
+  isDeformation,
+  sculptedUrl,
+  type Deformation,
+} from './sculpted-format.js';
 export {
   applyExpressionWeights,
   applyFeatureDisplacements,

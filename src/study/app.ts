@@ -291,20 +291,22 @@ export async function loadCatalogue(
 }
 
 /**
- * Loads the head of every condition (each file once), by condition id, resolving URLs against the page.
+ * Loads the head of every condition (each file once), by condition id, resolving URLs against the page,
+ * with the protocol's `deformation` (sculpted: each head's companion file too).
  * @throws Error `head "<protocol head>" (<url>): <what is missing>`.
  */
 async function loadHeads(
   protocol: Protocol,
   urls: ReadonlyMap<number, string>,
 ): Promise<Map<number, HeadRig>> {
+  const deformation = protocol.deformation ?? 'regions';
   const names = new Map(protocol.conditions.map((c) => [c.id, c.head] as const));
   const files = new Map<string, Promise<HeadRig>>();
   for (const [id, url] of urls)
     if (!files.has(url))
       files.set(
         url,
-        loadHead(new URL(url, document.baseURI).href).catch((err: unknown) => {
+        loadHead(new URL(url, document.baseURI).href, { deformation }).catch((err: unknown) => {
           throw new Error(
             `head "${names.get(id)}" (${url}): ${err instanceof Error ? err.message : String(err)}`,
           );

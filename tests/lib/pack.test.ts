@@ -91,6 +91,8 @@ describe('npm pack → npm install → use', () => {
     };
     for (const h of heads.heads)
       expect(existsSync(join(pkg, 'public/heads', h.file)), h.file).toBe(h.bundled);
+    // The sculpted companions (deformation: sculpted) stay out of the package: host them yourself.
+    expect(existsSync(join(pkg, 'public/heads/male.sculpted.glb'))).toBe(false);
     const manifest = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8')) as Record<string, unknown>;
     expect(manifest.dependencies).toBeUndefined(); // nothing but the peer three
   });
