@@ -38,7 +38,7 @@ async function main(): Promise<void> {
   }
 }
 
-/** The avatar's files by name: the glb, its meshopt and Draco twins, as VRM 1.0 and 0.x, and the fitted map. */
+/** The avatar's files by name: the glb, its meshopt (WebP), meshopt + KTX2 and Draco twins, as VRM 1.0 and 0.x, and the fitted map. */
 async function buildArkitAvatarFiles(
   files: Parameters<typeof buildArkitAvatar>[0],
   cache: string,
@@ -49,6 +49,7 @@ async function buildArkitAvatarFiles(
     [AVATAR_FILE]: a.glb,
     [`${base}.meshopt.glb`]: a.meshopt,
     [`${base}.draco.glb`]: a.draco,
+    [`${base}.ktx2.glb`]: a.ktx2,
     [`${base}.vrm`]: a.vrm1,
     [`${base}-vrm0.vrm`]: a.vrm0,
     [`${base}.map.json`]: JSON.stringify(a.map, null, 2) + '\n',

@@ -5,7 +5,8 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { Logger, NodeIO, type Accessor } from '@gltf-transform/core';
-import { EXTMeshoptCompression } from '@gltf-transform/extensions';
+import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+import jpeg from 'jpeg-js';
 import { MeshoptDecoder } from 'meshoptimizer';
 import Ajv2020 from 'ajv/dist/2020.js';
 import { describe, expect, it } from 'vitest';
@@ -13,6 +14,7 @@ import { FEATURES } from '../src/engine/index.js';
 import { ARKIT_SHAPES, parseArkitMap } from '../src/render/arkit.js';
 import { AVATAR_FILE, buildArkitAvatar } from '../scripts/heads/arkit-avatar.js';
 import { WHEEL, loadWheel, readSourceFiles } from '../scripts/heads/source.js';
+import { decodeWebp } from '../scripts/heads/texture-codecs.js';
 
 const cached = existsSync(`.cache/anny/${WHEEL.name}`);
 
@@ -20,13 +22,14 @@ describe.skipIf(!cached)('the ARKit avatar fixture', () => {
   const built = (async () => buildArkitAvatar(readSourceFiles(loadWheel('.cache/anny')), '.cache/anny'))();
 
   it(
-    'rebuilds byte-identical glb, meshopt and Draco glbs, VRM 1.0 and 0.x files and map',
+    'rebuilds byte-identical glb, meshopt (WebP), meshopt + KTX2 and Draco glbs, VRM 1.0 and 0.x files and map',
     { timeout: 120_000 },
     async () => {
       const a = await built;
       expect(Buffer.from(a.glb).equals(readFileSync(`public/avatars/${AVATAR_FILE}`))).toBe(true);
       expect(Buffer.from(a.meshopt).equals(readFileSync('public/avatars/mh-arkit.meshopt.glb'))).toBe(true);
       expect(Buffer.from(a.draco).equals(readFileSync('public/avatars/mh-arkit.draco.glb'))).toBe(true);
+      expect(Buffer.from(a.ktx2).equals(readFileSync('public/avatars/mh-arkit.ktx2.glb'))).toBe(true);
       expect(Buffer.from(a.vrm1).equals(readFileSync('public/avatars/mh-arkit.vrm'))).toBe(true);
       expect(Buffer.from(a.vrm0).equals(readFileSync('public/avatars/mh-arkit-vrm0.vrm'))).toBe(true);
       expect(JSON.stringify(a.map, null, 2) + '\n').toBe(
@@ -53,26 +56,92 @@ describe.skipIf(!cached)('the ARKit avatar fixture', () => {
     expect(lo[1]).toBeCloseTo(0, 6);
     expect(hi[1]! > 1.5 && hi[1]! < 1.9).toBe(true);
     // The faceunit mouthSmileLeft moves 1,698 hm08 vertices by up to 18.7 mm; 58 of them are on helper
-    // geometry the avatar does not carry (lashes), so 1,640 on the head mesh.
-    const smile =
-      meshes['HeadMesh']!.listPrimitives()[0]!.listTargets()[ARKIT_SHAPES.indexOf('mouthSmileLeft')]!;
+    // geometry the avatar does not carry (lashes), so 1,640 places on the head mesh (1,697 vertices:
+    // where a uv seam splits a vertex, each copy moves alike).
+    const headPrim = meshes['HeadMesh']!.listPrimitives()[0]!;
+    const smile = headPrim.listTargets()[ARKIT_SHAPES.indexOf('mouthSmileLeft')]!;
     const d = smile.getAttribute('POSITION')!.getArray()!;
-    let moved = 0,
-      max = 0;
+    const pos = headPrim.getAttribute('POSITION')!.getArray()!;
+    const places = new Set<string>();
+    let max = 0;
     for (let i = 0; i < d.length; i += 3) {
       const m = Math.hypot(d[i]!, d[i + 1]!, d[i + 2]!);
-      if (m > 0) moved++;
+      if (m > 0) places.add(`${pos[i]},${pos[i + 1]},${pos[i + 2]}`);
       max = Math.max(max, m);
     }
-    expect(moved).toBe(1640);
+    expect(places.size).toBe(1640);
     expect(max * 1000).toBeCloseTo(18.7, 1);
+  });
+
+  it('carries a skin colour map on the hm08 uvs, split at the seams: JPEG, WebP and KTX2 twins', async () => {
+    await MeshoptDecoder.ready;
+    const io = new NodeIO()
+      .setLogger(new Logger(Logger.Verbosity.ERROR))
+      .registerExtensions(ALL_EXTENSIONS)
+      .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
+    const read = async (f: string) => io.readBinary(new Uint8Array(readFileSync(`public/avatars/${f}`)));
+    const skinMap = (doc: Awaited<ReturnType<typeof read>>) => {
+      const skin = doc
+        .getRoot()
+        .listMaterials()
+        .find((m) => m.getName() === 'Skin')!;
+      return skin.getBaseColorTexture()!;
+    };
+    const plain = await read(AVATAR_FILE);
+    const webp = await read('mh-arkit.meshopt.glb');
+    const ktx2 = await read('mh-arkit.ktx2.glb');
+    expect(skinMap(plain).getMimeType()).toBe('image/jpeg');
+    expect(skinMap(webp).getMimeType()).toBe('image/webp');
+    expect(skinMap(ktx2).getMimeType()).toBe('image/ktx2');
+    expect(
+      webp
+        .getRoot()
+        .listExtensionsRequired()
+        .map((e) => e.extensionName),
+    ).toContain('EXT_texture_webp');
+    expect(
+      ktx2
+        .getRoot()
+        .listExtensionsRequired()
+        .map((e) => e.extensionName),
+    ).toContain('KHR_texture_basisu');
+    // «KTX 20» magic, Basis Universal ETC1S (supercompressionScheme 1: BasisLZ).
+    const k = skinMap(ktx2).getImage()!;
+    expect(Buffer.from(k.subarray(1, 7)).toString('latin1')).toBe('KTX 20');
+    expect(new DataView(k.buffer, k.byteOffset).getUint32(44, true)).toBe(1);
+    // The WebP decodes to the JPEG's pixels within a few levels (both lossy, from the same image).
+    const a = jpeg.decode(skinMap(plain).getImage()!, { useTArray: true });
+    const b = await decodeWebp(skinMap(webp).getImage()!);
+    expect([b.width, b.height]).toEqual([a.width, a.height]);
+    let sum = 0;
+    for (let i = 0; i < a.data.length; i++) if (i % 4 !== 3) sum += Math.abs(a.data[i]! - b.data[i]!);
+    expect(sum / ((a.data.length * 3) / 4)).toBeLessThan(1.5);
+    // Seams are split as exporters do: no triangle spans the atlas (an unsplit seam would stretch one
+    // triangle from one uv island to another), and the split copies sit exactly on their originals.
+    for (const name of ['HeadMesh', 'BodyMesh']) {
+      const p = plain
+        .getRoot()
+        .listMeshes()
+        .find((m) => m.getName() === name)!
+        .listPrimitives()[0]!;
+      const uv = p.getAttribute('TEXCOORD_0')!.getArray()!;
+      const ix = p.getIndices()!.getArray()!;
+      let widest = 0;
+      for (let t = 0; t < ix.length; t += 3)
+        for (let c = 0; c < 2; c++) {
+          const w = [ix[t]!, ix[t + 1]!, ix[t + 2]!].map((v) => uv[2 * v + c]!);
+          widest = Math.max(widest, Math.max(...w) - Math.min(...w));
+        }
+      expect(widest, name).toBeLessThan(0.1); // measured 0.062; welded at the seams: 0.82
+      for (const x of uv) expect(x >= 0 && x <= 1).toBe(true);
+    }
   });
 
   it('decodes the meshopt file to exactly the same vertices and targets', async () => {
     await MeshoptDecoder.ready;
     const io = new NodeIO()
       .setLogger(new Logger(Logger.Verbosity.ERROR))
-      .registerExtensions([EXTMeshoptCompression])
+      .registerExtensions(ALL_EXTENSIONS)
       .registerDependencies({ 'meshopt.decoder': MeshoptDecoder });
     const plain = await io.readBinary(new Uint8Array(readFileSync(`public/avatars/${AVATAR_FILE}`)));
     const packed = await io.readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.meshopt.glb')));

@@ -11,7 +11,7 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Document, Logger, NodeIO, type Material, type Node as GltfNode } from '@gltf-transform/core';
-import { EXTMeshoptCompression } from '@gltf-transform/extensions';
+import { EXTMeshoptCompression, EXTTextureWebP, KHRTextureBasisu } from '@gltf-transform/extensions';
 import { unzipSync } from 'fflate';
 import { MeshoptEncoder } from 'meshoptimizer';
 import { ARKIT_SHAPES } from '../../src/render/arkit.js';
@@ -19,8 +19,10 @@ import { vertexNormals } from '../../src/rig/geometry.js';
 import { arkitMapJson, fitArkitFace } from '../../src/rig/arkit-fit.js';
 import { dracoGlb, vrm0, vrm1 } from './avatar-variants.js';
 import { buildEye, srgbToLinear } from './eyes.js';
-import { compactFaces, parseObj, parseTarget, type ObjMesh } from './obj.js';
+import { avatarSkinImage, encodeJpegRgba } from './avatar-skin.js';
+import { compactFaces, compactFacesUv, parseObj, parseTarget, type ObjMesh } from './obj.js';
 import { WHEEL, sourceText, type SourceFiles } from './source.js';
+import { encodeKtx2, encodeWebp } from './texture-codecs.js';
 
 /** Folder of the faceunits inside the wheel. */
 export const FACEUNITS_DIR = 'anny/data/faceunits01/targets/faceunits/';
@@ -69,6 +71,8 @@ interface Part {
   readonly indices: Uint32Array;
   readonly material: string;
   readonly morphs: boolean;
+  /** TEXCOORD_0 (two per vertex), for the textured skin parts. */
+  readonly uvs?: Float32Array;
 }
 
 function groupIds(groups: Record<string, [number, number][]>, name: string): number[] {
@@ -85,7 +89,12 @@ function part(
   material: string,
   morphs: boolean,
   keep: (f: number, verts: readonly number[]) => boolean,
+  textured = false,
 ): Part {
+  if (textured) {
+    const { source, indices: tris, uvs } = compactFacesUv(obj, keep);
+    return { name, source: Int32Array.from(source), indices: Uint32Array.from(tris), material, morphs, uvs };
+  }
   const { source, indices: tris } = compactFaces(obj, keep);
   return { name, source: Int32Array.from(source), indices: Uint32Array.from(tris), material, morphs };
 }
@@ -94,9 +103,13 @@ function part(
 export interface ArkitAvatar {
   /** The uncompressed glb. */
   readonly glb: Uint8Array;
-  /** The same document with EXT_meshopt_compression. */
+  /** The same document with EXT_meshopt_compression and its skin map as WebP (EXT_texture_webp). */
   readonly meshopt: Uint8Array;
-  /** The same document with KHR_draco_mesh_compression. */
+  /** EXT_meshopt_compression with the skin map as KTX2 / Basis Universal (KHR_texture_basisu). */
+  readonly ktx2: Uint8Array;
+  /** The skin map's bytes: JPEG (glb, Draco, VRM), WebP and KTX2. */
+  readonly textures: { readonly jpeg: Uint8Array; readonly webp: Uint8Array; readonly ktx2: Uint8Array };
+  /** The same document with KHR_draco_mesh_compression (JPEG skin map). */
   readonly draco: Uint8Array;
   /** The glb as VRM 1.0 and as VRM 0.x (avatar-variants.ts). */
   readonly vrm1: Uint8Array;
@@ -152,6 +165,7 @@ export async function buildArkitAvatar(files: SourceFiles, cacheDir: string): Pr
     'Skin',
     true,
     (f, vs) => inGroup('body')(f) && vs.every((v) => P[3 * v + 1]! > splitY),
+    true,
   );
   const body = part(
     obj,
@@ -159,6 +173,7 @@ export async function buildArkitAvatar(files: SourceFiles, cacheDir: string): Pr
     'Skin',
     false,
     (f, vs) => inGroup('body')(f) && !vs.every((v) => P[3 * v + 1]! > splitY),
+    true,
   );
   const teeth = part(obj, 'Teeth', 'Teeth', true, (f) =>
     ['helper-upper-teeth', 'helper-lower-teeth', 'helper-tongue'].includes(obj.faceGroups[f]!),
@@ -226,7 +241,15 @@ export async function buildArkitAvatar(files: SourceFiles, cacheDir: string): Pr
     mats.set(name, m);
     return m;
   };
-  material('Skin', [0.84, 0.68, 0.6], 0.55);
+  // The skin colour map (avatar-skin.ts) on the hm08 uv layout; the factor stays white.
+  const skinImage = avatarSkinImage(files.get('textures/mpfb_lips.jpg')!);
+  const textures = {
+    jpeg: encodeJpegRgba(skinImage, 90),
+    webp: await encodeWebp(skinImage, { quality: 90 }),
+    ktx2: await encodeKtx2(skinImage),
+  };
+  const skinMap = doc.createTexture('SkinColor').setImage(textures.jpeg).setMimeType('image/jpeg');
+  material('Skin', [1, 1, 1], 0.55).setBaseColorTexture(skinMap);
   material('Teeth', [0.86, 0.84, 0.78], 0.3);
   const eyeMat = doc
     .createMaterial('Eye')
@@ -284,18 +307,23 @@ export async function buildArkitAvatar(files: SourceFiles, cacheDir: string): Pr
       .setAttribute('WEIGHTS_0', doc.createAccessor().setType('VEC4').setArray(ws).setBuffer(buffer))
       .setIndices(doc.createAccessor().setType('SCALAR').setArray(p.indices).setBuffer(buffer))
       .setMaterial(mats.get(p.material)!);
+    if (p.uvs)
+      prim.setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setArray(p.uvs).setBuffer(buffer));
     const mesh = doc.createMesh(p.name).addPrimitive(prim);
     if (p.morphs) {
-      const index = new Map<number, number>();
-      p.source.forEach((v, k) => index.set(v, k));
+      // hm08 vertex → its part vertices (more than one where a uv seam split it).
+      const index = new Map<number, number[]>();
+      p.source.forEach((v, k) => {
+        const l = index.get(v);
+        if (l) l.push(k);
+        else index.set(v, [k]);
+      });
       for (const name of ARKIT_SHAPES) {
         const t = units.get(name)!;
         const d = new Float32Array(3 * n);
-        for (let i = 0; i < t.indices.length; i++) {
-          const k = index.get(t.indices[i]!);
-          if (k === undefined) continue;
-          for (let c = 0; c < 3; c++) d[3 * k + c] = t.offsets[3 * i + c]! * DM_TO_M;
-        }
+        for (let i = 0; i < t.indices.length; i++)
+          for (const k of index.get(t.indices[i]!) ?? [])
+            for (let c = 0; c < 3; c++) d[3 * k + c] = t.offsets[3 * i + c]! * DM_TO_M;
         prim.addTarget(
           doc
             .createPrimitiveTarget(name)
@@ -372,9 +400,19 @@ export async function buildArkitAvatar(files: SourceFiles, cacheDir: string): Pr
     .setRequired(true)
     .setEncoderOptions({ method: EXTMeshoptCompression.EncoderMethod.FILTER });
   const draco = await dracoGlb(doc);
-  const meshopt = await io()
-    .registerExtensions([EXTMeshoptCompression])
-    .registerDependencies({ 'meshopt.encoder': MeshoptEncoder })
-    .writeBinary(doc);
-  return { glb, meshopt, draco, vrm1: vrm1(glb), vrm0: vrm0(glb), face, map };
+  const meshoptIo = () =>
+    io()
+      .registerExtensions([EXTMeshoptCompression])
+      .registerDependencies({ 'meshopt.encoder': MeshoptEncoder });
+  // The same document with the skin map as WebP, then as KTX2 (each extension required: no fallback).
+  const webpExt = doc.createExtension(EXTTextureWebP).setRequired(true);
+  skinMap.setImage(textures.webp).setMimeType('image/webp');
+  const meshopt = await meshoptIo().registerExtensions([EXTTextureWebP]).writeBinary(doc);
+  webpExt.dispose();
+  const basisExt = doc.createExtension(KHRTextureBasisu).setRequired(true);
+  skinMap.setImage(textures.ktx2).setMimeType('image/ktx2');
+  const ktx2 = await meshoptIo().registerExtensions([KHRTextureBasisu]).writeBinary(doc);
+  basisExt.dispose();
+  skinMap.setImage(textures.jpeg).setMimeType('image/jpeg');
+  return { glb, meshopt, ktx2, draco, textures, vrm1: vrm1(glb), vrm0: vrm0(glb), face, map };
 }

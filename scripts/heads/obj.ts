@@ -98,3 +98,51 @@ export function applyTarget(positions: Float64Array, target: Target, weight: num
     for (let d = 0; d < 3; d++) positions[3 * v + d]! += weight * target.offsets[3 * k + d]!;
   }
 }
+
+/**
+ * {@link compactFaces} with texture coordinates, as exporters write them: a vertex whose faces give it
+ * different `vt`s (a uv seam) is split. The first `compactFaces(obj, keep).source.length` vertices are
+ * exactly those of {@link compactFaces} (same order, each with the uv of its first use); the seam copies
+ * follow them, so `source` names an OBJ vertex more than once.
+ * @returns `uvs`: two per vertex, glTF convention (v down: 1 − OBJ v)
+ */
+export function compactFacesUv(
+  obj: ObjMesh,
+  keep: (face: number, verts: readonly number[]) => boolean,
+): { source: number[]; indices: number[]; uvs: Float32Array; welded: number } {
+  const base = compactFaces(obj, keep);
+  const local = new Map<number, number>();
+  base.source.forEach((v, k) => local.set(v, k));
+  const source = [...base.source];
+  const uvOf: number[] = new Array<number>(source.length).fill(-1);
+  const copies = new Map<string, number>();
+  const indices: number[] = [];
+  const sameUv = (a: number, b: number) =>
+    a === b || (obj.uvs[2 * a] === obj.uvs[2 * b] && obj.uvs[2 * a + 1] === obj.uvs[2 * b + 1]);
+  obj.faces.forEach((f, i) => {
+    if (!keep(i, f)) return;
+    const corners = f.map((v, c) => {
+      const k = local.get(v)!;
+      const vt = obj.faceUvs[i]![c]!;
+      if (vt < 0) throw new Error(`OBJ face ${i} has no texture coordinate at corner ${c}`);
+      if (uvOf[k] === -1) uvOf[k] = vt;
+      if (sameUv(uvOf[k]!, vt)) return k;
+      const key = `${v}/${vt}`;
+      let copy = copies.get(key);
+      if (copy === undefined) {
+        copy = source.length;
+        copies.set(key, copy);
+        source.push(v);
+        uvOf.push(vt);
+      }
+      return copy;
+    });
+    for (let t = 1; t + 1 < corners.length; t++) indices.push(corners[0]!, corners[t]!, corners[t + 1]!);
+  });
+  const uvs = new Float32Array(2 * source.length);
+  uvOf.forEach((vt, k) => {
+    uvs[2 * k] = obj.uvs[2 * vt]!;
+    uvs[2 * k + 1] = 1 - obj.uvs[2 * vt + 1]!;
+  });
+  return { source, indices, uvs, welded: base.source.length };
+}

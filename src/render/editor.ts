@@ -26,6 +26,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { createLightRig } from './light.js';
 import { editorSkin, type EditorSkinInput } from './editor-skin.js';
 import type { SkinShading } from './skin.js';
+import { detectTextureSupport } from './decoders.js';
 
 /** One mesh to show: positions (m, xyz), triangles (null = non-indexed), RGBA base colour. */
 export interface EditorMeshInput {
@@ -99,6 +100,7 @@ export function createEditorView(
     antialias: true,
     preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
   });
+  detectTextureSupport(renderer); // KTX2 textures transcode to this GPU's formats
   renderer.outputColorSpace = SRGBColorSpace;
   renderer.setPixelRatio(typeof window !== 'undefined' ? window.devicePixelRatio : 1);
   const scene = new Scene();

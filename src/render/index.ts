@@ -29,7 +29,7 @@ export {
   type ArkitMap,
 } from './arkit.js';
 export { bindArkitHead, type ArkitBinding, type AvatarBones } from './arkit-head.js';
-export { setDracoDecoderPath } from './decoders.js';
+export { detectTextureSupport, setDracoDecoderPath, setKtx2TranscoderPath } from './decoders.js';
 export {
   applyExpressionWeights,
   applyFeatureDisplacements,

@@ -9,6 +9,7 @@ import { createLightRig } from './light.js';
 import { setSkinDetail } from './skin.js';
 import type { LightPresetName } from './light-preset.js';
 import { FIELD_OF_VIEW_DEG, VIEW_TARGET, placeCamera, type ViewSpec } from './view.js';
+import { detectTextureSupport } from './decoders.js';
 
 /** Options of {@link createFaceRenderer}. */
 export interface FaceRendererOptions {
@@ -65,6 +66,7 @@ export function createFaceRenderer(
     antialias: options.antialias ?? true,
     preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
   });
+  detectTextureSupport(renderer); // KTX2 textures transcode to this GPU's formats
   renderer.outputColorSpace = SRGBColorSpace;
   renderer.setPixelRatio(options.pixelRatio ?? (typeof window !== 'undefined' ? window.devicePixelRatio : 1));
 

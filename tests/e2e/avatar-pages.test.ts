@@ -103,3 +103,52 @@ describe('the ARKit avatar in <emoface-head>', () => {
     await page.close();
   });
 });
+
+describe('a KTX2-textured avatar, decoded by the app’s own transcoder', () => {
+  it(
+    'loads in the viewer with no request leaving the app’s origin; under a CSP without unsafe-eval, one line',
+    { timeout: 240_000 },
+    async () => {
+      // Service workers blocked so that every fetch, the transcoder's included, is seen here.
+      const context = await browser.newContext({
+        viewport: { width: 1100, height: 800 },
+        serviceWorkers: 'block',
+      });
+      const requests: string[] = [];
+      context.on('request', (r) => requests.push(r.url()));
+      const page = await context.newPage();
+      const errors = collectErrors(page);
+      await page.goto(`${server.url}/?head=avatars/mh-arkit.ktx2.glb`);
+      await page.waitForSelector('body[data-ready=true]', { timeout: 60_000 });
+      expect(await page.evaluate(() => document.body.dataset.head)).toBe('avatars/mh-arkit.ktx2.glb');
+      expect(await page.evaluate(() => document.body.dataset.error)).toBeUndefined();
+      // The Basis Universal transcoder came from the app's own assets.
+      expect(requests.filter((u) => /\/assets\/basis_transcoder-[\w-]+\.wasm$/.test(u)).length).toBe(1);
+      const foreign = requests.filter(
+        (u) => !u.startsWith(`${server.url}/`) && !u.startsWith('blob:') && !u.startsWith('data:'),
+      );
+      expect(foreign).toEqual([]);
+      expect(errors).toEqual([]);
+
+      // The examples send the app server's strict policy (script-src 'self' 'wasm-unsafe-eval'): three's
+      // transcoder cannot run there, and the element says so in one line instead of never loading.
+      await page.goto(`${server.url}/examples/heads.html`);
+      await page.waitForSelector('body[data-ready=true]', { timeout: 60_000 });
+      const failed = page.evaluate(
+        () =>
+          new Promise<string>((resolve) => {
+            const c = document.querySelector('#c')!;
+            c.addEventListener('load', () => resolve('loaded'), { once: true });
+            c.addEventListener('error', (e) => resolve(String((e as CustomEvent).detail.error)), {
+              once: true,
+            });
+            c.setAttribute('head', '../avatars/mh-arkit.ktx2.glb');
+          }),
+      );
+      const message = await failed;
+      expect(message.split('\n').length).toBe(1);
+      expect(message).toMatch(/Content-Security-Policy forbids 'unsafe-eval'.*WebP or PNG/);
+      await context.close();
+    },
+  );
+});

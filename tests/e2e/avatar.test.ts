@@ -19,6 +19,7 @@ import { meanDiff } from './pixels.js';
 const avatar = 'public/avatars/mh-arkit.glb';
 const meshopt = 'public/avatars/mh-arkit.meshopt.glb';
 const draco = 'public/avatars/mh-arkit.draco.glb';
+const ktx2 = 'public/avatars/mh-arkit.ktx2.glb';
 const vrm1 = 'public/avatars/mh-arkit.vrm';
 const vrm0 = 'public/avatars/mh-arkit-vrm0.vrm';
 const male = resolveHeadFile('male');
@@ -27,7 +28,7 @@ const io = new NodeIO().setLogger(new Logger(Logger.Verbosity.ERROR));
 
 let session: RenderSession;
 beforeAll(async () => {
-  session = await openRenderSession([avatar, meshopt, draco, vrm1, vrm0, male]);
+  session = await openRenderSession([avatar, meshopt, ktx2, draco, vrm1, vrm0, male]);
 }, 180_000);
 afterAll(async () => session?.close());
 
@@ -72,8 +73,12 @@ describe('an ARKit avatar in the render command', () => {
   it('renders the meshopt, Draco, VRM 1.0 and VRM 0.x twins identically', { timeout: 120_000 }, async () => {
     const job = { expression: 'surprised', intensity: 1.2, seed: 3 };
     const a = await shot(avatar, job);
+    // Draco and VRM carry the same JPEG skin map (measured 0.01); the meshopt twin's is WebP (0.25).
     for (const f of [meshopt, draco, vrm1, vrm0])
       expect(meanDiff(a, await shot(f, job)), f).toBeLessThan(0.5);
+    // The KTX2 twin's skin map is Basis Universal ETC1S, transcoded in the page (measured 0.42); a
+    // missing map would render the skin white (the material's factor).
+    expect(meanDiff(a, await shot(ktx2, job)), ktx2).toBeLessThan(0.8);
     // With idle on (blink, gaze, head motion through the Neck/Head bones) VRM 0.x turned to face +z
     // moves as the glb does.
     const idle = { ...job, idle: true, time: 2.3 };
