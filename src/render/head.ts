@@ -1,10 +1,10 @@
 /**
  * Loading a head glb into a {@link HeadRig}: morph target names are resolved once, here.
  */
-import { Group, Mesh, Object3D, Vector3 } from 'three';
+import { FileLoader, Group, LoaderUtils, Mesh, Object3D, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { VRMLoaderPlugin, VRMUtils, type VRM } from '@pixiv/three-vrm';
-import { withDecoders } from './decoders.js';
+import type { VRM } from '@pixiv/three-vrm';
+import { withDecoders, withKtx2 } from './decoders.js';
 import { bindArkitHead, sceneArkitShapes, type ArkitBinding, type AvatarBones } from './arkit-head.js';
 import { loadSkinShading, type SkinShading } from './skin.js';
 import { BASIS_TARGETS, BLINK_TARGETS, EXPRESSION_TARGETS, NODE_NAMES, REQUIRED_TARGETS } from './names.js';
@@ -71,6 +71,26 @@ function vec(value: unknown, what: string): Vector3 {
 }
 
 /**
+ * The `extensionsUsed` of a glTF file (binary `.glb`/`.vrm`, or `.gltf` JSON), read from its JSON
+ * without parsing the rest. Bytes that are neither glb nor JSON: none (the loader reports them).
+ */
+export function gltfExtensionsUsed(bytes: ArrayBuffer): string[] {
+  const view = new DataView(bytes);
+  let text: string;
+  if (bytes.byteLength >= 20 && view.getUint32(0, true) === 0x46546c67 /* "glTF" */) {
+    const length = view.getUint32(12, true);
+    if (view.getUint32(16, true) !== 0x4e4f534a /* "JSON" */ || 20 + length > bytes.byteLength) return [];
+    text = new TextDecoder().decode(new Uint8Array(bytes, 20, length));
+  } else text = new TextDecoder().decode(bytes);
+  try {
+    const used = (JSON.parse(text) as { extensionsUsed?: unknown }).extensionsUsed;
+    return Array.isArray(used) ? used.filter((e): e is string => typeof e === 'string') : [];
+  } catch {
+    return [];
+  }
+}
+
+/**
  * Loads and binds a head.
  * @param source URL of a `.glb`, or its bytes
  * @throws {HeadFormatError} naming the missing node or target, or when the file cannot be parsed
@@ -80,11 +100,26 @@ export async function loadHead(
   options: LoadHeadOptions = {},
 ): Promise<HeadRig> {
   const loader = withDecoders(new GLTFLoader());
-  // VRM 0.x and 1.0 (three-vrm): the humanoid names the head, neck and eye bones.
-  loader.register((parser) => new VRMLoaderPlugin(parser));
   let gltf;
+  let vrmUtils: typeof import('@pixiv/three-vrm').VRMUtils | null = null;
   try {
-    gltf = typeof source === 'string' ? await loader.loadAsync(source) : await loader.parseAsync(source, '');
+    // The file is fetched once; the KTX2 transcoder and three-vrm (42 kB) load only for files that use them.
+    const bytes =
+      typeof source === 'string'
+        ? ((await new FileLoader().setResponseType('arraybuffer').loadAsync(source)) as ArrayBuffer)
+        : source;
+    const used = gltfExtensionsUsed(bytes);
+    if (used.includes('KHR_texture_basisu')) await withKtx2(loader);
+    if (used.includes('VRMC_vrm') || used.includes('VRM')) {
+      // VRM 0.x and 1.0 (three-vrm): the humanoid names the head, neck and eye bones.
+      const { VRMLoaderPlugin, VRMUtils } = await import('@pixiv/three-vrm');
+      vrmUtils = VRMUtils;
+      loader.register((parser) => new VRMLoaderPlugin(parser));
+    }
+    gltf = await loader.parseAsync(
+      bytes,
+      typeof source === 'string' ? LoaderUtils.extractUrlBase(source) : '',
+    );
   } catch (e) {
     const where = typeof source === 'string' ? source : `${source.byteLength}-byte buffer`;
     throw new HeadFormatError(`cannot read head ${where}: ${e instanceof Error ? e.message : String(e)}`);
@@ -94,7 +129,7 @@ export async function loadHead(
     const vrm = (gltf.userData as { vrm?: VRM }).vrm;
     let bones: AvatarBones = {};
     if (vrm) {
-      if (vrm.meta.metaVersion === '0') VRMUtils.rotateVRM0(vrm); // VRM 0.x faces −z; emoface's frame faces +z
+      if (vrm.meta.metaVersion === '0') vrmUtils?.rotateVRM0(vrm); // VRM 0.x faces −z; emoface's frame faces +z
       const h = vrm.humanoid;
       bones = {
         head: h.getRawBoneNode('head'),

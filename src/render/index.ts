@@ -29,7 +29,12 @@ export {
   type ArkitMap,
 } from './arkit.js';
 export { bindArkitHead, type ArkitBinding, type AvatarBones } from './arkit-head.js';
-export { detectTextureSupport, setDracoDecoderPath, setKtx2TranscoderPath } from './decoders.js';
+export {
+  detectTextureSupport,
+  meshoptDecoder,
+  setDracoDecoderPath,
+  setKtx2TranscoderPath,
+} from './decoders.js';
 export {
   applyExpressionWeights,
   applyFeatureDisplacements,

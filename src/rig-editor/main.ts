@@ -9,6 +9,7 @@
 import './rig.css';
 import { WebIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+import { meshoptDecoder } from '../render/decoders.js';
 import { createEditorView } from '../render/editor.js';
 import { createEditorStore, type EditorStore } from './actions.js';
 import { mountAnchors } from './panels/anchors.js';
@@ -24,7 +25,10 @@ import { mountView } from './panels/view.js';
 
 /** Mounts the editor on rig.html and opens `?head=URL&rig=URL` when given; returns its store. */
 export function mountRigEditor(): EditorStore {
-  const io = new WebIO().registerExtensions(ALL_EXTENSIONS);
+  // meshopt-compressed files (KTX2 and WebP images are kept as bytes); Draco files need draco3d's decoder.
+  const io = new WebIO()
+    .registerExtensions(ALL_EXTENSIONS)
+    .registerDependencies({ 'meshopt.decoder': meshoptDecoder });
   const store = createEditorStore();
   const canvas = byId<HTMLCanvasElement>('view');
   const view = createEditorView(canvas, { preserveDrawingBuffer: true });

@@ -44,4 +44,15 @@ describe('rig editor with a full-body avatar', () => {
     expect(errors).toEqual([]);
     await page.close();
   });
+
+  it('opens the meshopt + KTX2 twin (glTF-Transform with three’s meshopt decoder)', async () => {
+    const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+    const errors = collectErrors(page);
+    await page.goto(`${server.url}/rig.html`);
+    await page.setInputFiles('#file', 'public/avatars/mh-arkit.ktx2.glb');
+    await page.waitForSelector('body[data-state=loaded]', { timeout: 90_000 });
+    expect(await page.textContent('#scale-msg')).toMatch(/^a full body 1\.67 m tall: in metres/);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
 });

@@ -3,9 +3,16 @@
  * a drop on the view, or the page's `?head=URL&rig=URL`.
  */
 import type { WebIO } from '@gltf-transform/core';
+import { meshoptDecoder } from '../../render/decoders.js';
 import { importRig } from '../../rig/format.js';
 import type { EditorStore } from '../actions.js';
 import { byId, guard } from './dom.js';
+
+/** Reads a glb, meshopt-compressed or not (the decoder's wasm is compiled first). */
+async function readGlb(io: WebIO, bytes: Uint8Array) {
+  await meshoptDecoder.ready;
+  return io.readBinary(bytes);
+}
 
 /** Opens a chosen or dropped file: a rig JSON, a self-contained .gltf, or a .glb. */
 export async function openFile(store: EditorStore, io: WebIO, file: File): Promise<void> {
@@ -17,7 +24,7 @@ export async function openFile(store: EditorStore, io: WebIO, file: File): Promi
   if (/\.gltf$/i.test(file.name)) {
     const json = JSON.parse(new TextDecoder().decode(bytes)) as object;
     await store.actions.openHead(file.name, () => io.readJSON({ json: json as never, resources: {} }));
-  } else await store.actions.openHead(file.name, () => io.readBinary(bytes));
+  } else await store.actions.openHead(file.name, () => readGlb(io, bytes));
 }
 
 /** Opens the head at `url`, with the rig JSON at `rigUrl` when given. */
@@ -29,7 +36,7 @@ export async function openUrl(store: EditorStore, io: WebIO, url: string, rigUrl
     const res = await fetch(url);
     if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
     const bytes = new Uint8Array(await res.arrayBuffer());
-    await store.actions.openHead(name, () => io.readBinary(bytes));
+    await store.actions.openHead(name, () => readGlb(io, bytes));
   }
 }
 
