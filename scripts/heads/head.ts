@@ -137,7 +137,7 @@ export async function buildHead(
     normalTargets: normalTargets(head, hair, targets, expressions),
   });
   const eye = eyeMesh(head, spec);
-  const skin = skinTextures(head, rig, spec.hairSeed);
+  const skin = await skinTextures(head, rig, spec.hairSeed);
   const glb = await writeHeadGlb({
     primitives,
     targetNames,

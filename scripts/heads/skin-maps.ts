@@ -1,16 +1,16 @@
 /**
  * The generated skin textures of a head (CC0 by construction: seeded noise and shapes placed by the
  * head's own anchors, no photographs): a detail map (redness, roughness, mottling), a tiling pore normal
- * map and the expression wrinkle height map, encoded (JPEG; the wrinkle heights as PNG, whose
+ * map and the expression wrinkle height map, encoded (JPEG; the wrinkle heights as lossless WebP, whose
  * channels must not bleed into each other), plus the parameters the skin shader needs (stored in the glb
  * as `extras.emoface.skin`).
  */
 import jpeg from 'jpeg-js';
-import { PNG } from 'pngjs';
 import type { HeadBase } from './base.js';
 import { fbm2, hash01 } from './noise.js';
 import type { Rig } from './rig.js';
 import { SKIN_UV, texelMetres, windowMetres } from './skin-uv.js';
+import { encodeWebp } from './texture-codecs.js';
 import { WRINKLE_HEIGHT_M, wrinkleMap, wrinkleSplit, type FaceLandmarks } from './wrinkle-maps.js';
 
 /** Edge of the detail map (texels) over the uv window. */
@@ -25,7 +25,7 @@ export const PORE_TILE_M = 0.02;
 /** One encoded image for the glb. */
 export interface SkinImage {
   readonly name: string;
-  readonly mimeType: 'image/jpeg' | 'image/png';
+  readonly mimeType: 'image/jpeg' | 'image/webp';
   readonly data: Uint8Array;
 }
 
@@ -169,14 +169,12 @@ function encodeJpeg(rgb: Uint8Array, n: number, quality: number): Uint8Array {
   return new Uint8Array(jpeg.encode({ data: rgba, width: n, height: n }, quality).data);
 }
 
-function encodePng(rgba: Uint8Array, n: number): Uint8Array {
-  const png = new PNG({ width: n, height: n });
-  png.data = Buffer.from(rgba);
-  return new Uint8Array(PNG.sync.write(png, { colorType: 6, deflateLevel: 9 }));
-}
-
-/** Builds the skin textures of one head. Deterministic: same head and seed, same bytes. */
-export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextures {
+/**
+ * Builds the skin textures of one head. Deterministic: same head and seed, same bytes. The wrinkle
+ * heights are lossless WebP (libwebp's WebAssembly build: less than half the PNG's bytes, the same
+ * pixels); detail and pores stay JPEG.
+ */
+export async function skinTextures(head: HeadBase, rig: Rig, seed: number): Promise<SkinTextures> {
   const m = faceLandmarks(head, rig);
   const wrinkles = wrinkleMap(m, WRINKLE_SIZE, seed);
   const images: SkinImage[] = [
@@ -186,7 +184,14 @@ export function skinTextures(head: HeadBase, rig: Rig, seed: number): SkinTextur
       data: encodeJpeg(detailMap(m, DETAIL_SIZE, seed), DETAIL_SIZE, 90),
     },
     { name: 'SkinPores', mimeType: 'image/jpeg', data: encodeJpeg(poreMap(PORE_SIZE, seed), PORE_SIZE, 88) },
-    { name: 'Wrinkles', mimeType: 'image/png', data: encodePng(wrinkles, WRINKLE_SIZE) },
+    {
+      name: 'Wrinkles',
+      mimeType: 'image/webp',
+      data: await encodeWebp(
+        { data: wrinkles, width: WRINKLE_SIZE, height: WRINKLE_SIZE },
+        { lossless: true },
+      ),
+    },
   ];
   const w = SKIN_UV.window;
   const split = wrinkleSplit(m);

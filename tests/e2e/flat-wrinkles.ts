@@ -19,14 +19,8 @@ export function writeFlatWrinkleHead(src: string, out: string): void {
   let bin = glb.subarray(binStart + 8, binStart + 8 + binLength);
   for (const image of json.images) {
     if (!image.name?.startsWith('Wrinkles')) continue;
-    const old = PNG.sync.read(
-      Buffer.from(
-        bin
-          .subarray(json.bufferViews[image.bufferView]!.byteOffset ?? 0)
-          .subarray(0, json.bufferViews[image.bufferView]!.byteLength),
-      ),
-    );
-    const flat = new PNG({ width: old.width, height: old.height });
+    // Uniform, so its size does not matter; PNG whatever the head's map is encoded as (WebP today).
+    const flat = new PNG({ width: 64, height: 64 });
     flat.data.fill(128);
     const bytes = PNG.sync.write(flat, { colorType: 6 });
     const pad = (4 - (bin.length % 4)) % 4;
@@ -34,6 +28,7 @@ export function writeFlatWrinkleHead(src: string, out: string): void {
     bin = Buffer.concat([bin, Buffer.alloc(pad), bytes]);
     json.bufferViews.push({ buffer: 0, byteOffset: offset, byteLength: bytes.length });
     image.bufferView = json.bufferViews.length - 1;
+    image.mimeType = 'image/png';
   }
   const binPad = Buffer.alloc((4 - (bin.length % 4)) % 4);
   bin = Buffer.concat([bin, binPad]);
