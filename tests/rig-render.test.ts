@@ -94,8 +94,8 @@ describe('loadHead errors', () => {
   it('names the missing targets', async () => {
     // Rename one target in the JSON chunk (same length, so the glb stays well-formed).
     const b = new Uint8Array(bytes('male'));
-    const text = new TextDecoder().decode(b);
-    const at = text.indexOf('"Blink.Right"');
+    // (a byte offset: decoding the whole file as text would shift it wherever the header's bytes are not UTF-8)
+    const at = Buffer.from(b.buffer).indexOf('"Blink.Right"');
     expect(at).toBeGreaterThan(0);
     b.set(new TextEncoder().encode('"Blink.Rigxx"'), at);
     await expect(loadHead(b.buffer)).rejects.toThrow(/lacks morph target\(s\): Blink\.Right/);
