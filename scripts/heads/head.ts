@@ -187,7 +187,7 @@ export async function buildHead(
     normalTargets: normalTargets(head, hair, targets, expressions),
   });
   const eye = eyeMesh(head, spec);
-  const skin = skinTextures(head, rig, spec.hairSeed, spec.skinAge, spec.wrinkleRest);
+  const skin = await skinTextures(head, rig, spec.hairSeed, spec.skinAge, spec.wrinkleRest);
   const glb = await writeHeadGlb({
     primitives,
     targetNames,

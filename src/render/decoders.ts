@@ -1,15 +1,24 @@
 /**
  * The decoders of compressed glTF files, all three's own, bundled with the app — nothing is fetched
- * from a CDN: meshopt (EXT_meshopt_compression; `meshopt_decoder.module.js`, an ES module) and Draco
+ * from a CDN: meshopt (EXT_meshopt_compression; `meshopt_decoder.module.js`, an ES module), Draco
  * (KHR_draco_mesh_compression; three's `DRACO_GLTF_CONFIG` points at its wasm and wrapper beside
- * DRACOLoader through `import.meta.url`, so the bundler emits them as assets). WebP textures
- * (EXT_texture_webp) are decoded by the browser.
+ * DRACOLoader through `import.meta.url`, so the bundler emits them as assets) and KTX2 / Basis Universal
+ * textures (KHR_texture_basisu; `ktx2.ts`, a chunk of its own loaded for files that use KTX2, whose
+ * KTX2Loader finds `libs/basis/basis_transcoder.{js,wasm}` the same way).
+ * WebP textures (EXT_texture_webp) are decoded by the browser.
  */
+import type { WebGLRenderer } from 'three';
 import { DRACOLoader, DRACO_GLTF_CONFIG } from 'three/examples/jsm/loaders/DRACOLoader.js';
 import type { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 
 let draco: DRACOLoader | null = null;
+let dracoPath: string | null = null;
+let ktx2Path: string | null = null;
+/** The renderer whose GPU formats the KTX2 transcoder targets (the first one created). */
+let ktx2Renderer: WebGLRenderer | null = null;
+
+const folder = (path: string) => (path.endsWith('/') ? path : `${path}/`);
 
 /**
  * Serves the Draco decoder from your own folder instead of the bundled assets (a folder holding
@@ -17,10 +26,31 @@ let draco: DRACOLoader | null = null;
  * `new URL(…, import.meta.url)` assets.
  */
 export function setDracoDecoderPath(path: string): void {
-  dracoPath = path.endsWith('/') ? path : `${path}/`;
+  dracoPath = folder(path);
   draco?.setDecoderPath(dracoPath);
 }
-let dracoPath: string | null = null;
+
+/**
+ * Serves the Basis Universal transcoder of KTX2 textures from your own folder instead of the bundled
+ * assets (a folder holding three's `examples/jsm/libs/basis/basis_transcoder.js` and
+ * `basis_transcoder.wasm`), for setups whose bundler does not emit `new URL(…, import.meta.url)`
+ * assets. Call it before the first KTX2 file loads.
+ */
+export function setKtx2TranscoderPath(path: string): void {
+  ktx2Path = folder(path);
+}
+
+/**
+ * Tells the KTX2 transcoder which compressed texture formats the GPU takes (three's
+ * `KTX2Loader.detectSupport`). `createFaceRenderer` and the editor view call it; the first renderer
+ * wins. A KTX2 file read before any renderer exists is transcoded to plain RGBA8.
+ */
+export function detectTextureSupport(renderer: WebGLRenderer): void {
+  ktx2Renderer ??= renderer;
+}
+
+/** three's meshopt decoder, for glTF-Transform too (`registerDependencies({ 'meshopt.decoder': … })`). */
+export const meshoptDecoder = MeshoptDecoder;
 
 /** Adds the meshopt and (in a browser) Draco decoders to a loader; returns it. */
 export function withDecoders(loader: GLTFLoader): GLTFLoader {
@@ -30,4 +60,15 @@ export function withDecoders(loader: GLTFLoader): GLTFLoader {
     loader.setDRACOLoader(draco);
   }
   return loader;
+}
+
+/**
+ * Adds the KTX2 loader (`ktx2.ts`, loaded now: only files that use KTX2 pay for it) to a loader.
+ * @throws naming the page's Content-Security-Policy when it stops the transcoder (a file that cannot
+ *   be transcoded fails whole: GLTFLoader would show the mesh without its texture)
+ */
+export async function withKtx2(loader: GLTFLoader): Promise<GLTFLoader> {
+  const { KTX2_CSP_ERROR, sharedKtx2Loader, workersMayEval } = await import('./ktx2.js');
+  if (!(await workersMayEval())) throw new Error(KTX2_CSP_ERROR);
+  return loader.setKTX2Loader(sharedKtx2Loader(ktx2Path, ktx2Renderer));
 }

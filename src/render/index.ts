@@ -41,7 +41,12 @@ export {
   type ArkitMapOrigin,
   type SolvedArkitMap,
 } from './arkit-solve.js';
-export { setDracoDecoderPath } from './decoders.js';
+export {
+  detectTextureSupport,
+  meshoptDecoder,
+  setDracoDecoderPath,
+  setKtx2TranscoderPath,
+} from './decoders.js';
 export { attachSculpted, type SculptedBinding } from './sculpted.js';
 export {
   DEFORMATIONS,
