@@ -5,7 +5,7 @@
  * and an edited file is solved again.
  */
 import { readFileSync } from 'node:fs';
-import { Logger, NodeIO } from '@gltf-transform/core';
+import { Logger, NodeIO, type Document } from '@gltf-transform/core';
 import { describe, expect, it } from 'vitest';
 import { FEATURES, FIELD_LENGTH, parseArkitMap } from '../src/engine/index.js';
 import { clearArkitMapCache, loadHead } from '../src/render/index.js';
@@ -16,10 +16,16 @@ const committed = JSON.parse(readFileSync('public/avatars/mh-arkit.map.json', 'u
   shapes: string[];
 };
 
+/** Node has no image decoding for three's GLTFLoader: the fixture's skin map is left out (not what is tested). */
+function dropTextures(doc: Document): void {
+  for (const t of doc.getRoot().listTextures()) t.dispose();
+}
+
 /** The fixture's bytes with every node's extras (the embedded map) removed; `nudge` edits one byte of a name. */
 async function stripped(nudge = false): Promise<ArrayBuffer> {
   const doc = await io.readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.glb')));
   for (const n of doc.getRoot().listNodes()) n.setExtras({});
+  dropTextures(doc);
   if (nudge) doc.getRoot().getAsset().generator = 'emoface test (edited)';
   const b = await io.writeBinary(doc);
   return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
@@ -56,7 +62,9 @@ describe('an ARKit avatar without an embedded map', () => {
   );
 
   it('with its map embedded, uses it and solves nothing', { timeout: 60_000 }, async () => {
-    const b = readFileSync('public/avatars/mh-arkit.glb');
+    const doc = await io.readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.glb')));
+    dropTextures(doc);
+    const b = await io.writeBinary(doc);
     const head = await loadHead(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer);
     expect(head.arkit!.solved).toBeUndefined();
   });

@@ -74,7 +74,7 @@ describe('the editor shows an avatar with its own textures', () => {
     const doc = await new NodeIO()
       .setLogger(new Logger(Logger.Verbosity.ERROR))
       .readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.glb')));
-    // The fixture has plain colours: give the head a planar uv map and a checker texture, as exports have.
+    // Give the head a planar uv map and a checker texture of its own (the fixture's skin map is a JPEG).
     const png = new PNG({ width: 8, height: 8 });
     for (let i = 0; i < 64; i++)
       png.data.set((i + (i >> 3)) % 2 ? [200, 40, 40, 255] : [40, 40, 200, 255], 4 * i);
@@ -118,6 +118,12 @@ describe('the editor shows an avatar with its own textures', () => {
     expect(Buffer.from(textures[i]!.bytes).equals(image)).toBe(true);
     // KTX2 needs a transcoder: left plain; untextured primitives get none.
     expect(textures[all.findIndex((p) => p.primitive === teeth)]).toBeNull();
-    expect(textures.filter((t) => t !== null)).toHaveLength(1);
+    // Every other primitive with a PNG/JPEG/WebP base colour texture (the fixture's skin map) gets it.
+    const textured = all.filter((p) => {
+      const t = p.primitive.getMaterial()?.getBaseColorTexture();
+      return !!t && t.getMimeType() !== 'image/ktx2' && !!p.primitive.getAttribute('TEXCOORD_0');
+    });
+    expect(textured.length).toBeGreaterThan(1);
+    expect(textures.filter((t) => t !== null)).toHaveLength(textured.length);
   });
 });
