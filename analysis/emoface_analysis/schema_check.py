@@ -129,7 +129,7 @@ def compile_schemas(schemas: Mapping[str, dict[str, Any]], format_checker: Forma
         checks: list[Check] = []
         add = checks.append
         for k, v in s.items():
-            if k in _ANNOTATIONS or k in ("properties", "additionalProperties"):
+            if k in _ANNOTATIONS or k in ("properties", "additionalProperties", "then", "else"):
                 continue
             if k == "type":
                 names = [v] if isinstance(v, str) else list(v)
@@ -178,6 +178,14 @@ def compile_schemas(schemas: Mapping[str, dict[str, Any]], format_checker: Forma
                 add(lambda x, c=name: not isinstance(x, dict) or all(c(p) for p in x))
             elif k == "$ref":
                 add(ref(base, v))
+            elif k == "if":
+                # if / then / else: `then` applies where `if` holds, `else` where it does not.
+                cond = node(base, v)
+                then = node(base, s["then"]) if "then" in s else None
+                other = node(base, s["else"]) if "else" in s else None
+                add(
+                    lambda x, c=cond, t=then, e=other: (t is None or t(x)) if c(x) else (e is None or e(x))
+                )
             else:
                 raise Unsupported(f"keyword {k!r}")
         if "properties" in s or "additionalProperties" in s:
