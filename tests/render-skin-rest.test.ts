@@ -3,10 +3,9 @@
  * its wrinkle map at rest with per-region weights, and an expression deepens them:
  * weight = rest + (1 − rest) × the expression's weight. Heads without it (today's two) are unchanged.
  */
-import { BufferGeometry, Mesh, MeshStandardMaterial, Texture } from 'three';
 import { describe, expect, it } from 'vitest';
 import { WRINKLE_WEIGHT_COUNT, blend, createField, wrinkleWeights } from '../src/engine/index.js';
-import { skinShadingOn } from '../src/render/skin.js';
+import { skinShadingOn, type SkinTextureSet } from '../src/render/skin.js';
 import { OLD } from '../scripts/heads/set.js';
 
 const EXTRAS = {
@@ -18,8 +17,15 @@ const EXTRAS = {
   wrinkleSplit: [0.3, 0.1],
   textures: { detail: 'SkinDetail', pores: 'SkinPores', wrinkles: 'Wrinkles' },
 };
-const textures = () => ({ detail: new Texture(), pores: new Texture(), wrinkles: new Texture() });
-const skinMesh = () => new Mesh(new BufferGeometry(), new MeshStandardMaterial({ name: 'Skin' }));
+// Only src/render/ imports three: stand-ins with just what skinShadingOn touches (no GPU, no shader).
+const vector = () => ({ set: () => undefined });
+const texture = () => ({ repeat: vector(), offset: vector() });
+const textures = () =>
+  ({ detail: texture(), pores: texture(), wrinkles: texture() }) as unknown as SkinTextureSet;
+const skinMesh = () =>
+  ({
+    material: { name: 'Skin', clone: () => ({ normalScale: vector() }) },
+  }) as unknown as Parameters<typeof skinShadingOn>[0];
 
 describe('skin shading: resting wrinkles', () => {
   it('shows the rest weights on a neutral face and deepens them with an expression', () => {
