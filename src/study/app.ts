@@ -150,7 +150,7 @@ export async function runStudy(root: HTMLElement, options: RunStudyOptions = {})
   // cannot be shown stops the study at once, in one line naming the head and what is missing (nothing
   // half-renders); the flow waiting on the heads then never resumes.
   const headFailed = (err: unknown): Promise<never> => {
-    protocolErrorScreen(root, [err instanceof Error ? err.message : String(err)]);
+    protocolErrorScreen(root, err instanceof AggregateError ? err.errors.map(errorText) : [errorText(err)]);
     return new Promise<never>(() => undefined);
   };
   let heads =
@@ -307,11 +307,19 @@ async function loadHeads(
       files.set(
         url,
         loadHead(new URL(url, document.baseURI).href, { deformation }).catch((err: unknown) => {
-          throw new Error(
-            `head "${names.get(id)}" (${url}): ${err instanceof Error ? err.message : String(err)}`,
-          );
+          throw new Error(`head "${names.get(id)}" (${url}): ${errorText(err)}`);
         }),
       );
+  // Every file settles before anything is reported, so a second failing head is named too (and no
+  // rejection is left unobserved).
+  const settled = await Promise.allSettled([...files.values()]);
+  const failures = settled.flatMap((s) => (s.status === 'rejected' ? [s.reason as unknown] : []));
+  if (failures.length === 1) throw failures[0];
+  if (failures.length) throw new AggregateError(failures, `${failures.length} heads could not be loaded`);
   const entries = await Promise.all([...urls].map(async ([id, url]) => [id, await files.get(url)!] as const));
   return new Map(entries);
+}
+
+function errorText(err: unknown): string {
+  return err instanceof Error ? err.message : String(err);
 }

@@ -54,6 +54,32 @@ describe('a file with no face', () => {
     await context.close();
   });
 
+  it('names every head that cannot be loaded, one line each, not only the first', async () => {
+    const context = await browser.newContext({
+      viewport: { width: 1280, height: 800 },
+      serviceWorkers: 'block',
+    });
+    const page = await context.newPage();
+    const protocol = JSON.parse(readFileSync('src/study/protocols/broekens2010.json', 'utf8')) as {
+      heads: Record<string, string>;
+    };
+    protocol.heads = { male: 'box.glb', female: 'box2.glb' };
+    await page.route('**/two-box-protocol.json', (r) => r.fulfill({ json: protocol }));
+    await page.route('**/box*.glb', (r) => r.fulfill({ body: box, contentType: 'model/gltf-binary' }));
+    await page.goto(
+      `${server.url}/study.html?protocol=${encodeURIComponent(`${server.url}/two-box-protocol.json`)}`,
+    );
+    const alert = page.getByRole('alert');
+    await alert.waitFor({ timeout: 60_000 });
+    const items = (await alert.locator('li').allTextContents()).sort();
+    expect(items).toHaveLength(2);
+    expect(items[0]).toMatch(/^head "female" \(box2\.glb\): /);
+    expect(items[1]).toMatch(/^head "male" \(box\.glb\): /);
+    for (const item of items) expect(item).toMatch(MISSING);
+    expect(await page.locator('canvas').count()).toBe(0);
+    await context.close();
+  });
+
   it('in <emoface-head>: an error event and one status line naming the rig editor', async () => {
     const page = await browser.newPage({ viewport: { width: 1100, height: 800 } });
     await page.route('**/box.glb', (r) => r.fulfill({ body: box, contentType: 'model/gltf-binary' }));
