@@ -14,6 +14,7 @@ import {
 import { stimulusField } from '../study/stimulus.js';
 import { ArrayBufferTarget, Muxer } from 'webm-muxer';
 import type { StimulusJob } from './render-args.js';
+import { wrapLabel } from './sheet-label.js';
 
 /** A job as sent to the page: the head as a URL. */
 export type PageJob = Omit<StimulusJob, 'head'> & { headUrl: string };
@@ -58,21 +59,31 @@ async function render(job: PageJob): Promise<string> {
   return canvas.toDataURL('image/png');
 }
 
-/** Composes a labelled contact sheet from data URLs. */
+/**
+ * Composes a labelled contact sheet from data URLs: `columns` cells of `cell` px, each label below
+ * its image, wrapped to the cell's width (every label gets as many lines as the longest needs).
+ */
 async function sheet(
   items: { label: string; url: string }[],
   columns: number,
   cell: number,
 ): Promise<string> {
   const rows = Math.ceil(items.length / columns);
-  const labelH = Math.max(14, Math.round(cell / 14));
+  const lineH = Math.max(14, Math.round(cell / 14));
+  const font = `${Math.round(lineH * 0.75)}px sans-serif`;
+  const measure = document.createElement('canvas').getContext('2d')!;
+  measure.font = font;
+  const lines = items.map((item) =>
+    wrapLabel(item.label, Math.max(1, cell - 6), (t) => measure.measureText(t).width),
+  );
+  const labelH = lineH * Math.max(1, ...lines.map((l) => l.length));
   const c = document.createElement('canvas');
   c.width = columns * cell;
   c.height = rows * (cell + labelH);
   const ctx = c.getContext('2d')!;
   ctx.fillStyle = '#ffffff';
   ctx.fillRect(0, 0, c.width, c.height);
-  ctx.font = `${Math.round(labelH * 0.75)}px sans-serif`;
+  ctx.font = font;
   ctx.textAlign = 'center';
   ctx.textBaseline = 'middle';
   for (const [i, item] of items.entries()) {
@@ -83,7 +94,8 @@ async function sheet(
     const y = Math.floor(i / columns) * (cell + labelH);
     ctx.drawImage(img, x, y, cell, cell);
     ctx.fillStyle = '#1b1b1b';
-    ctx.fillText(item.label, x + cell / 2, y + cell + labelH / 2);
+    for (const [k, line] of lines[i]!.entries())
+      ctx.fillText(line, x + cell / 2, y + cell + (k + 0.5) * lineH);
   }
   return c.toDataURL('image/png');
 }
