@@ -3,35 +3,17 @@
  * stimuli and a protocol, overridden by the command line or the spec's defaults, and a head without a
  * sculpted companion named before any browser starts.
  */
-import { copyFileSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { copyFileSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { parseRenderArgs } from '../../src/cli/render-args.js';
-import { expandBatch, sculptedFile } from '../../src/cli/render-batch.js';
+import { batchFixture } from './batch-fixture.js';
+import { sculptedFile } from '../../src/cli/render-batch.js';
 import { sculptedUrl } from '../../src/render/sculpted-format.js';
 import { validateProtocol } from '../../src/generated/validators.js';
 
-const dir = mkdtempSync(join(tmpdir(), 'emoface-deformation-'));
+const { dir, expand, protocolFile: protocolWith } = batchFixture('deformation');
+const protocolFile = (v: string | undefined) => protocolWith('deformation', v);
 const root = new URL('../..', import.meta.url).pathname;
-let specs = 0;
-
-function expand(spec: object, argv: string[] = []) {
-  const file = join(dir, `spec-${++specs}.json`);
-  writeFileSync(file, JSON.stringify(spec));
-  const args = parseRenderArgs([...argv, '--batch', file, '--out', join(dir, 'out')]);
-  return expandBatch(file, args.job, args.given);
-}
-
-/** The paper's protocol with `deformation` set (or left out), its heads the bundled files. */
-function protocolFile(deformation: string | undefined): string {
-  const p = JSON.parse(readFileSync(join(root, 'src/study/protocols/broekens2010.json'), 'utf8'));
-  if (deformation !== undefined) p.deformation = deformation;
-  p.heads = { male: join(root, 'public/heads/male.glb'), female: join(root, 'public/heads/female.glb') };
-  const file = join(dir, `protocol-${deformation ?? 'none'}.json`);
-  writeFileSync(file, JSON.stringify(p));
-  return file;
-}
 
 describe('deformation in batch specs and protocols', () => {
   it('is read from defaults and from each stimulus; regions when absent', () => {

@@ -1,34 +1,10 @@
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
+import { batchFixture } from './batch-fixture.js';
 import { UsageError, parseRenderArgs } from '../../src/cli/render-args.js';
-import { expandBatch } from '../../src/cli/render-batch.js';
 import { LIGHT_PRESETS, parseLightPreset } from '../../src/render/light-preset.js';
 
-const dir = mkdtempSync(join(tmpdir(), 'emoface-light-'));
-const root = new URL('../..', import.meta.url).pathname;
-
-let specs = 0;
-
-/** Writes a batch spec (and optionally a protocol next to it) and expands it with a command line. */
-function expand(spec: object, argv: string[] = []) {
-  const file = join(dir, `spec-${++specs}.json`);
-  writeFileSync(file, JSON.stringify(spec));
-  const args = parseRenderArgs([...argv, '--batch', file, '--out', join(dir, 'out')]);
-  return expandBatch(file, args.job, args.given);
-}
-
-/** The paper's protocol with `light` set (or left out for undefined), written next to the specs. */
-function protocolFile(light: string | undefined): string {
-  const p = JSON.parse(readFileSync(join(root, 'src/study/protocols/broekens2010.json'), 'utf8'));
-  if (light === undefined) delete p.light;
-  else p.light = light;
-  p.heads = { male: join(root, 'public/heads/male.glb'), female: join(root, 'public/heads/female.glb') };
-  const file = join(dir, `protocol-${light ?? 'none'}.json`);
-  writeFileSync(file, JSON.stringify(p));
-  return file;
-}
+const { expand, protocolFile: protocolWith } = batchFixture('light');
+const protocolFile = (v: string | undefined) => protocolWith('light', v);
 
 describe('light presets', () => {
   it('are studio (the default) and flat; anything else is an error naming the value and the allowed ones', () => {
