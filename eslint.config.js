@@ -73,6 +73,8 @@ export default tseslint.config(
     ignores: [
       'dist/**',
       'dist-lib/**',
+      'dist-server/**',
+      'release/**',
       'docs/api/**',
       '.cache/**',
       'src/generated/**',

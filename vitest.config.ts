@@ -4,8 +4,15 @@ import { pgBinDir } from './src/server/pg-cluster.js';
 /** Without PostgreSQL the `postgres` project's tests are all SKIPPED (a name pattern nothing matches), never passed. */
 const HAVE_PG = pgBinDir() !== undefined;
 
-/** Server test files that do not depend on the store (SQLite-only ones are in SQLITE_ONLY). */
-const SQLITE_ONLY = ['tests/server/db.test.ts', 'tests/server/faults.test.ts'];
+/**
+ * Server test files that run on SQLite only: its own database and faults, and the production install
+ * (once per run is enough: it compiles better-sqlite3).
+ */
+const SQLITE_ONLY = [
+  'tests/server/db.test.ts',
+  'tests/server/faults.test.ts',
+  'tests/server/production.test.ts',
+];
 /** Tests of what only PostgreSQL has: its migrations, several app processes on one database. */
 const POSTGRES_ONLY = ['tests/server/pg.test.ts', 'tests/server/cluster.test.ts'];
 

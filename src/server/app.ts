@@ -4,7 +4,9 @@ import { createServer, type IncomingMessage, type Server, type ServerResponse } 
 import { handleApi, type ApiContext } from './api.js';
 import type { SessionTokens } from './auth.js';
 import { HttpError, SECURITY_HEADERS, sendError, sendJson } from './http.js';
+import openapiDocument from './openapi.json' with { type: 'json' };
 import { RateLimiter } from './ratelimit.js';
+import { SCHEMA_DIR } from './schemas.js';
 import { serveStatic } from './static.js';
 import type { ResultsStore } from './store.js';
 import { createValidators } from './validate.js';
@@ -31,8 +33,6 @@ export interface AppOptions {
   readonly log?: (message: string) => void;
 }
 
-const SCHEMA_DIR = new URL('../../schemas/', import.meta.url);
-
 function clientIp(req: IncomingMessage, trustProxy: boolean): string {
   if (trustProxy) {
     const fwd = req.headers['x-forwarded-for'];
@@ -54,7 +54,7 @@ export function createApp(o: AppOptions): Server {
     tokens: o.tokens,
     adminToken: o.adminToken,
     validators: createValidators(),
-    openapi: readFileSync(new URL('./openapi.json', import.meta.url), 'utf8'),
+    openapi: JSON.stringify(openapiDocument),
     schemas,
     now,
     sessionLimiter: new RateLimiter(o.sessionsPerHour ?? 0, Date.now, 3_600_000),

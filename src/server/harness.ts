@@ -129,14 +129,30 @@ export interface ChildServer {
   readonly exited: Promise<void>;
 }
 
+/** Which server {@link spawnServer} starts, and where. */
+export interface SpawnOptions {
+  /** Working directory, i.e. the install whose dist/ and data it uses. Default: this repository. */
+  readonly cwd?: string;
+  /**
+   * Arguments of `node`. Default `['--import', 'tsx', 'src/server/main.ts']`: the source, as `npm start`
+   * runs it in a development install; `['dist-server/server/main.js']` is the compiled server.
+   */
+  readonly args?: readonly string[];
+}
+
 /**
- * Starts the server (`node --import tsx src/server/main.ts`, as `npm start` runs it) on a free loopback
- * port over `dataDir`, with the {@link ADMIN} token, no build, no rate limit and no session or connection limit (`env` overrides);
- * resolves once it prints its URL, rejects after 30 s or when it exits first.
+ * Starts the server (by default from source, as `npm start` runs it in a development install) on a free
+ * loopback port over `dataDir`, with the {@link ADMIN} token, no build, no rate limit and no session or
+ * connection limit (`env` overrides; `EMOFACE_NO_BUILD: ''` keeps the build check); resolves once it
+ * prints its URL, rejects after 30 s or when it exits first.
  */
-export function spawnServer(dataDir: string, env: Record<string, string> = {}): Promise<ChildServer> {
-  const proc = spawn(process.execPath, ['--import', 'tsx', 'src/server/main.ts'], {
-    cwd: ROOT,
+export function spawnServer(
+  dataDir: string,
+  env: Record<string, string> = {},
+  options: SpawnOptions = {},
+): Promise<ChildServer> {
+  const proc = spawn(process.execPath, options.args ?? ['--import', 'tsx', 'src/server/main.ts'], {
+    cwd: options.cwd ?? ROOT,
     env: {
       ...process.env,
       PORT: '0',

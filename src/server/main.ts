@@ -1,10 +1,12 @@
 /**
- * `npm start`: builds the app when dist/ is missing or stale, then serves the viewer, the study and
- * the results API on one port. Configuration: see config.ts and docs/server.md.
+ * The results server's entry point: builds the app when dist/ is missing or stale (a development
+ * install; a production install serves the dist/ it was shipped), then serves the viewer, the study and
+ * the results API on one port. `npm start` runs it (scripts/start.js: from source under tsx, or
+ * compiled, dist-server/server/main.js, with plain node). Configuration: see config.ts and docs/server.md.
  */
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
-import { buildReason, runBuild } from './build.js';
+import { ensureBuilt } from './build.js';
 import { loadConfig } from './config.js';
 import { startServer } from './server.js';
 import { redactUrl } from './store-pg.js';
@@ -12,13 +14,7 @@ import { redactUrl } from './store-pg.js';
 async function main(): Promise<void> {
   const root = process.cwd();
   const config = loadConfig();
-  if (!config.noBuild) {
-    const reason = buildReason(root, config.distDir);
-    if (reason) {
-      console.log(`emoface: building the app (${reason}) …`);
-      runBuild(root);
-    }
-  }
+  if (!config.noBuild) ensureBuilt(root, config.distDir, (line) => console.log(line));
   const running = await startServer(config);
   const { url, admin } = running;
   const study = ['study.html', join('study', 'index.html')].find((p) => existsSync(join(config.distDir, p)));

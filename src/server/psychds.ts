@@ -11,6 +11,7 @@ import { strToU8, zipSync } from 'fflate';
 import type { ResultsDocument } from '../study/session.js';
 import { csvCell, tidyRows } from './export.js';
 import { HttpError } from './http.js';
+import { SCHEMA_DIR } from './schemas.js';
 import type { ResultsStore } from './store.js';
 
 /** One column of the dictionary. */
@@ -20,9 +21,10 @@ export interface PsychDsVariable {
   readonly unitText?: string;
 }
 
-const DICTIONARY = JSON.parse(
-  readFileSync(new URL('../../schemas/psychds-variables.json', import.meta.url), 'utf8'),
-) as { schemaVersion: string; variables: PsychDsVariable[] };
+const DICTIONARY = JSON.parse(readFileSync(new URL('psychds-variables.json', SCHEMA_DIR), 'utf8')) as {
+  schemaVersion: string;
+  variables: PsychDsVariable[];
+};
 
 /** The columns of every data file, in order. */
 export const PSYCHDS_COLUMNS: readonly string[] = DICTIONARY.variables.map((v) => v.name);

@@ -1,6 +1,11 @@
 import { readFileSync } from 'node:fs';
 
-const SCHEMA_DIR = new URL('../../schemas/', import.meta.url);
+/**
+ * The repository's schemas/ directory, which the server reads at run time (served under /api/schemas/).
+ * Resolved against this module: src/server/ from source, dist-server/server/ compiled
+ * (vite.server.config.ts keeps the bundle at the same depth below the root).
+ */
+export const SCHEMA_DIR = new URL('../../schemas/', import.meta.url);
 
 /** Base of every emoface schema `$id`. */
 export const SCHEMA_BASE = 'https://emoface.dev/schemas/';

@@ -8,25 +8,18 @@
 import { createServer, request, type Server } from 'node:http';
 import { Agent } from 'node:http';
 import { afterAll, describe, expect, it } from 'vitest';
-import {
-  ADMIN,
-  call,
-  participant,
-  spawnServer,
-  tempDir,
-  type ChildServer,
-} from '../../src/server/harness.js';
+import { ADMIN, call, participant, tempDir } from '../../src/server/harness.js';
 import type { TrialRecord } from '../../src/study/session.js';
-import { exportAll, freshDatabase } from './helpers.js';
+import { childServers, expectKilled, killWhen, readStored } from './children.js';
+import { freshDatabase } from './helpers.js';
 
 const CLIENTS = 24;
 const KILL_AFTER_ACKS = 300;
 
 const dirs = [tempDir('emoface-cluster-a-'), tempDir('emoface-cluster-b-')];
-const children: ChildServer[] = [];
+const spawnServer = childServers();
 let proxy: Server | undefined;
 afterAll(async () => {
-  for (const c of children) c.proc.kill('SIGKILL');
   await new Promise((r) => (proxy ? proxy.close(r) : r(undefined)));
   for (const d of dirs) d.cleanup();
 });
@@ -85,7 +78,6 @@ describe('two app processes on one PostgreSQL behind a round-robin proxy', () =>
     const env = { EMOFACE_DATABASE_URL: await freshDatabase() };
     // Both start at once: the schema is migrated once, under the database's advisory lock.
     const [a, b] = await Promise.all(dirs.map((d) => spawnServer(d.dir, env)));
-    children.push(a!, b!);
     const rr = await roundRobin([new URL(a!.url), new URL(b!.url)]);
     proxy = rr.server;
     const base = rr.url;
@@ -106,13 +98,7 @@ describe('two app processes on one PostgreSQL behind a round-robin proxy', () =>
     );
 
     const acked = new Map<string, number>(); // "sessionId/index" → acknowledgements received
-    let killed = false;
-    const killer = setInterval(() => {
-      if (killed || acked.size < KILL_AFTER_ACKS) return;
-      killed = true;
-      clearInterval(killer);
-      a!.proc.kill('SIGKILL');
-    }, 3);
+    const killer = killWhen(a!, () => acked.size, KILL_AFTER_ACKS);
     let resentStored = 0;
     await Promise.all(
       sessions.map(async (s) => {
@@ -127,10 +113,7 @@ describe('two app processes on one PostgreSQL behind a round-robin proxy', () =>
         await until2xx(() => call(base, 'POST', `/api/sessions/${s.sessionId}/complete`, { token: s.token }));
       }),
     );
-    clearInterval(killer);
-    await a!.exited;
-    expect(killed).toBe(true);
-    expect(a!.proc.signalCode).toBe('SIGKILL');
+    await expectKilled(a!, killer);
     expect(rr.routed[0]).toBeGreaterThan(KILL_AFTER_ACKS / 4); // both processes served writes
     console.log(
       `cluster: ${acked.size} trials acknowledged, ${resentStored} resends found their trial already stored; routed ${rr.routed.join(' / ')}`,
@@ -138,26 +121,16 @@ describe('two app processes on one PostgreSQL behind a round-robin proxy', () =>
 
     const exp = await until2xx(async () => call(b!.url, 'GET', '/api/admin/export.json', { token: ADMIN }));
     expect(exp).toBe(200);
-    const list = (await call(b!.url, 'GET', '/api/admin/sessions?limit=1000', { token: ADMIN })).json
-      .sessions as {
-      sessionId: string;
-      clientSessionId: string;
-      trials: number;
-      completedAt: string | null;
-    }[];
-    const serverIdOf = new Map(list.map((l) => [l.clientSessionId, l.sessionId]));
-    const stored = new Map<string, number>();
-    const docs = (await exportAll(b!.url)).results;
+    const { docs, serverIdOf, copies, sessions: list } = await readStored(b!.url);
     expect(docs.length).toBe(CLIENTS);
     for (const doc of docs) {
       const sid = serverIdOf.get(doc.session.id)!;
       expect(doc.session.completedAt).not.toBeNull();
       const s = sessions.find((x) => x.sessionId === sid)!;
       expect(doc.trials).toEqual(s.trials); // every trial, in order, each once, exactly as sent
-      for (const t of doc.trials) stored.set(`${sid}/${t.index}`, (stored.get(`${sid}/${t.index}`) ?? 0) + 1);
     }
-    for (const key of acked.keys()) expect(stored.get(key), key).toBe(1);
-    expect(stored.size).toBe(acked.size);
+    for (const key of acked.keys()) expect(copies.get(key), key).toBe(1);
+    expect(copies.size).toBe(acked.size);
     expect(list.every((l) => l.trials === sessions[0]!.trials.length)).toBe(true);
   }, 180_000);
 });

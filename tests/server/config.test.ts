@@ -1,7 +1,7 @@
 import { mkdirSync, utimesSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
-import { buildReason } from '../../src/server/build.js';
+import { buildReason, ensureBuilt } from '../../src/server/build.js';
 import { loadConfig } from '../../src/server/config.js';
 import { tempDir } from '../../src/server/harness.js';
 
@@ -91,5 +91,27 @@ describe('buildReason (npm start builds only when needed)', () => {
     expect(buildReason(dir, dist)).toBeUndefined();
     utimesSync(join(dir, 'src/app/main.ts'), t(20), t(20));
     expect(buildReason(dir, dist)).toMatch(/sources changed/);
+  });
+});
+
+describe('ensureBuilt without vite (a production install)', () => {
+  it('serves the dist/ it has, stale or not, and names the way to a build when there is none', () => {
+    const { dir, cleanup } = tempDir('emoface-prod-');
+    cleanups.push(cleanup);
+    const dist = join(dir, 'dist');
+    mkdirSync(join(dir, 'src/app'), { recursive: true });
+    writeFileSync(join(dir, 'index.html'), '');
+    const log: string[] = [];
+    expect(() => ensureBuilt(dir, dist, (l) => log.push(l))).toThrow(
+      /holds no built app and vite is not installed here .*npm run release/,
+    );
+    mkdirSync(dist);
+    writeFileSync(join(dist, 'index.html'), '');
+    const t = (s: number) => new Date(Date.UTC(2026, 0, 1, 0, 0, s));
+    utimesSync(join(dist, 'index.html'), t(0), t(0));
+    writeFileSync(join(dir, 'src/app/main.ts'), ''); // newer than the build: a development install would rebuild
+    expect(buildReason(dir, dist)).toMatch(/sources changed/);
+    expect(() => ensureBuilt(dir, dist, (l) => log.push(l))).not.toThrow();
+    expect(log).toEqual([]); // no build attempted
   });
 });

@@ -1,31 +1,20 @@
 import { afterAll, describe, expect, it } from 'vitest';
-import {
-  ADMIN,
-  call,
-  createSession,
-  participant,
-  spawnServer,
-  tempDir,
-  type ChildServer,
-} from '../../src/server/harness.js';
-import { exportAll, storeEnv } from './helpers.js';
+import { call, createSession, participant, tempDir } from '../../src/server/harness.js';
 import type { TrialRecord } from '../../src/study/session.js';
+import { childServers, expectKilled, killWhen, readStored } from './children.js';
+import { exportAll, storeEnv } from './helpers.js';
 
 const CLIENTS = 24;
 const LANES = 3;
 const KILL_AFTER_ACKS = 400;
 
 const tmp = tempDir('emoface-crash-');
-const children: ChildServer[] = [];
-afterAll(() => {
-  for (const c of children) c.proc.kill('SIGKILL');
-  tmp.cleanup();
-});
+const spawnServer = childServers();
+afterAll(() => tmp.cleanup());
 
 describe('kill -9 of the server', () => {
   it('loses no acknowledged trial and stores nothing that was not sent; it restarts on the same data', async () => {
     const first = await spawnServer(tmp.dir, await storeEnv(tmp.dir));
-    children.push(first);
     const sessions = await Promise.all(
       Array.from({ length: CLIENTS }, async (_, c) => {
         const p = participant(`crash-${c}`);
@@ -34,10 +23,11 @@ describe('kill -9 of the server', () => {
     );
     const acked = new Map<string, TrialRecord>(); // "sessionId/index" → trial, 2xx received
     const sent = new Map<string, TrialRecord>(); // every request started
-    let killed = false;
+    // The kill comes from a timer of its own, while every client has a request on the wire.
+    const killer = killWhen(first, () => acked.size, KILL_AFTER_ACKS);
     const lane = async (s: (typeof sessions)[number], trials: TrialRecord[]) => {
       for (const t of trials) {
-        if (killed) return;
+        if (killer.killed) return;
         const key = `${s.sessionId}/${t.index}`;
         sent.set(key, t);
         try {
@@ -48,18 +38,11 @@ describe('kill -9 of the server', () => {
           if (r.status === 201) acked.set(key, t);
           else throw new Error(`unexpected ${r.status} ${r.text}`);
         } catch (err) {
-          if (killed) return; // the connection died with the server: not acknowledged
+          if (killer.killed) return; // the connection died with the server: not acknowledged
           throw err;
         }
       }
     };
-    // The kill comes from a timer of its own, while every client has a request on the wire.
-    const killer = setInterval(() => {
-      if (acked.size < KILL_AFTER_ACKS) return;
-      clearInterval(killer);
-      killed = true;
-      first.proc.kill('SIGKILL');
-    }, 3);
     // Each client writes over LANES connections at once, so the server has requests queued when it dies.
     await Promise.all(
       sessions.flatMap((s) =>
@@ -71,29 +54,15 @@ describe('kill -9 of the server', () => {
         ),
       ),
     );
-    clearInterval(killer);
-    await first.exited;
-    expect(killed).toBe(true);
-    expect(first.proc.signalCode).toBe('SIGKILL');
+    await expectKilled(first, killer);
     const inFlight = [...sent.keys()].filter((k) => !acked.has(k));
     console.log(`kill -9 after ${acked.size} acknowledged trials; ${inFlight.length} were in flight`);
 
     const second = await spawnServer(tmp.dir, await storeEnv(tmp.dir));
-    children.push(second);
-    const exp = await exportAll(second.url);
-    const stored = new Map<string, unknown>();
+    const { docs, serverIdOf, trials: stored } = await readStored(second.url);
     const bySession = new Map(sessions.map((s) => [s.sessionId, s]));
-    const list = (await call(second.url, 'GET', '/api/admin/sessions', { token: ADMIN })).json.sessions as {
-      sessionId: string;
-      clientSessionId: string;
-    }[];
-    const serverIdOf = new Map(list.map((l) => [l.clientSessionId, l.sessionId]));
-    for (const doc of exp.results) {
-      const sid = serverIdOf.get(doc.session.id)!;
-      expect(bySession.has(sid)).toBe(true);
-      for (const t of doc.trials) stored.set(`${sid}/${t.index}`, t);
-    }
-    expect(exp.results.length).toBe(CLIENTS);
+    for (const doc of docs) expect(bySession.has(serverIdOf.get(doc.session.id)!)).toBe(true);
+    expect(docs.length).toBe(CLIENTS);
     for (const [key, t] of acked) expect(stored.get(key), `acknowledged ${key} is missing`).toEqual(t);
     for (const [key, t] of stored) {
       expect(sent.has(key), `${key} was stored but never sent`).toBe(true);
