@@ -1,8 +1,8 @@
 /**
  * The production install, step by step as docs/server.md ("Production install") tells an operator:
- *  1. a clean copy of the repository (the files git tracks or would track, none it ignores: no dist/,
- *     no dist-server/, no node_modules) gets the development install (this checkout's node_modules)
- *     and runs `npm run release`;
+ *  1. a clean clone of the repository at HEAD (committed files only, as CI sees them: no dist/, no
+ *     dist-server/, no node_modules; commit first to test a change) gets the development install (this
+ *     checkout's node_modules) and runs `npm run release`;
  *  2. the tarball is unpacked elsewhere and `npm ci --omit=dev` installs it (from the npm cache where
  *     it can: --prefer-offline), compiling better-sqlite3;
  *  3. the compiled server runs under plain node, with no TypeScript tooling and no vite on disk:
@@ -12,7 +12,6 @@
  */
 import { execFileSync } from 'node:child_process';
 import {
-  cpSync,
   existsSync,
   mkdirSync,
   mkdtempSync,
@@ -25,7 +24,7 @@ import {
 } from 'node:fs';
 import { builtinModules } from 'node:module';
 import { tmpdir } from 'node:os';
-import { dirname, join } from 'node:path';
+import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { ADMIN, call, createSession, participant, tempDir } from '../../src/server/harness.js';
 import { childServers } from './children.js';
@@ -36,6 +35,7 @@ let tmp = '';
 let prod = ''; // the unpacked release, installed
 const data = tempDir('emoface-prod-data-');
 let installLog = '';
+let head = '';
 
 /** A clean plain-node environment: nothing of this test run's module resolution leaks in. */
 const PLAIN = { NODE_OPTIONS: '', NODE_PATH: '', EMOFACE_NO_BUILD: '' };
@@ -63,19 +63,9 @@ function du(dir: string): number {
 beforeAll(() => {
   tmp = mkdtempSync(join(tmpdir(), 'emoface-prod-'));
   const tree = join(tmp, 'clone');
-  const files = execFileSync(
-    'git',
-    ['-C', ROOT, 'ls-files', '-z', '--cached', '--others', '--exclude-standard'],
-    {
-      encoding: 'utf8',
-    },
-  )
-    .split('\0')
-    .filter((f) => f !== '' && existsSync(join(ROOT, f)) && statSync(join(ROOT, f)).isFile());
-  for (const f of files) {
-    mkdirSync(dirname(join(tree, f)), { recursive: true });
-    cpSync(join(ROOT, f), join(tree, f));
-  }
+  head = execFileSync('git', ['-C', ROOT, 'rev-parse', 'HEAD'], { encoding: 'utf8' }).trim();
+  execFileSync('git', ['clone', '--quiet', '--no-checkout', ROOT, tree]);
+  execFileSync('git', ['-C', tree, 'checkout', '--quiet', head]);
   expect(existsSync(join(tree, 'dist'))).toBe(false);
   symlinkSync(join(ROOT, 'node_modules'), join(tree, 'node_modules')); // the build machine's `npm install`
   const released = run('npm', ['run', 'release'], tree);
@@ -105,8 +95,8 @@ describe('the production install (npm run release → npm ci --omit=dev → node
     for (const f of ['dist/index.html', 'dist/study.html', COMPILED[0]!, 'schemas/results.schema.json'])
       expect(existsSync(join(prod, f)), f).toBe(true);
     expect(existsSync(join(prod, 'src')), 'no TypeScript sources in a release').toBe(false);
-    const release = JSON.parse(readFileSync(join(prod, 'release.json'), 'utf8')) as { commit: string | null };
-    expect(release.commit).toMatch(/^[0-9a-f]{40}$/);
+    const release = JSON.parse(readFileSync(join(prod, 'release.json'), 'utf8')) as Record<string, unknown>;
+    expect(release).toMatchObject({ commit: head, dirty: false });
 
     const nm = join(prod, 'node_modules');
     expect(existsSync(join(nm, 'better-sqlite3/build/Release/better_sqlite3.node')), installLog).toBe(true);
