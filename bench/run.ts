@@ -1,6 +1,6 @@
 /**
  * `npm run bench [-- <name>…] [--quick] [--check]`: runs the benchmarks of issue 8 (all, or the named
- * ones: timing, loading, engine, render, analysis, server, observe, viewer, avatar), prints every figure beside its goal, and
+ * ones: timing, loading, engine, render, analysis, server, start, observe, viewer, avatar), prints every figure beside its goal, and
  * writes bench/results.json (figures of benchmarks not run are kept from the previous file).
  *
  * `--check` compares with the committed bench/results.json instead of overwriting it, and exits 1 when
@@ -18,6 +18,7 @@ import { benchLoading } from './loading.js';
 import { benchObserve } from './observe.js';
 import { benchRender } from './render.js';
 import { benchServer } from './server.js';
+import { benchStart } from './start.js';
 import { benchTiming } from './timing.js';
 import { benchViewer } from './viewer.js';
 import { benchAvatar } from './avatar.js';
@@ -29,6 +30,7 @@ const BENCHES: Record<string, (o: BenchOptions) => Promise<Figure[]>> = {
   render: benchRender,
   analysis: benchAnalysis,
   server: benchServer,
+  start: benchStart,
   observe: benchObserve,
   viewer: benchViewer,
   avatar: benchAvatar,
