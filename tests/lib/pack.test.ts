@@ -95,6 +95,12 @@ describe('npm pack → npm install → use', () => {
     expect(existsSync(join(pkg, 'public/heads/male.sculpted.glb'))).toBe(false);
     const manifest = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8')) as Record<string, unknown>;
     expect(manifest.dependencies).toBeUndefined(); // nothing but the peer three
+    // The results server's run-time dependencies (better-sqlite3, pg) are deploy/'s, a workspace of the
+    // repository: a library user installs none of them (docs/server.md, "Production install").
+    expect(manifest.optionalDependencies).toBeUndefined();
+    expect(existsSync(join(pkg, 'deploy'))).toBe(false);
+    expect(existsSync(join(dir, 'node_modules/better-sqlite3'))).toBe(false);
+    expect(existsSync(join(dir, 'node_modules/pg'))).toBe(false);
   });
 
   it('imports in node: the engine without three, the renderer and the element with it', () => {
