@@ -24,7 +24,11 @@ afterAll(() => rmSync(tmp, { recursive: true, force: true }));
 const directives = (key: string) =>
   [...unit.matchAll(new RegExp(`^${key}=(.*)$`, 'gm'))].map((m) => m[1]!.trim());
 
-const HAVE_SYSTEMD_ANALYZE = spawnSync('systemd-analyze', ['--version']).status === 0;
+const has = (cmd: string, arg: string) => spawnSync(cmd, [arg]).status === 0;
+const HAVE_SYSTEMD_ANALYZE = has('systemd-analyze', '--version');
+/** The proxies are not part of the project's install (Debian's nginx-light and caddy, where a person installed them). */
+const HAVE_NGINX = has('nginx', '-v');
+const HAVE_CADDY = has('caddy', 'version');
 
 /** Seconds of an nginx/Caddy duration like `60s`, `2m`. */
 function seconds(text: string): number {
@@ -56,6 +60,52 @@ describe('the deployment examples', () => {
     });
     const exposure = Number(/Overall exposure level for \S+: ([\d.]+)/.exec(security)?.[1]);
     expect(exposure).toBeLessThanOrEqual(2); // docs/server.md: 1.3 "OK"; a dropped hardening line shows here
+  });
+
+  it.skipIf(!HAVE_NGINX)('nginx -t accepts the nginx example (with a self-signed certificate)', () => {
+    execFileSync(
+      'openssl',
+      [
+        'req',
+        '-x509',
+        '-newkey',
+        'rsa:2048',
+        '-nodes',
+        '-days',
+        '1',
+        '-subj',
+        '/CN=study.example.org',
+        '-keyout',
+        join(tmp, 'key.pem'),
+        '-out',
+        join(tmp, 'cert.pem'),
+      ],
+      { stdio: 'ignore' },
+    );
+    const site = nginx
+      .replace(/\/etc\/letsencrypt\/live\/[^/]+\/fullchain\.pem/, join(tmp, 'cert.pem'))
+      .replace(/\/etc\/letsencrypt\/live\/[^/]+\/privkey\.pem/, join(tmp, 'key.pem'));
+    writeFileSync(join(tmp, 'emoface.conf'), site);
+    writeFileSync(
+      join(tmp, 'nginx.conf'),
+      `pid ${tmp}/nginx.pid;\nerror_log ${tmp}/error.log;\nevents {}\nhttp {\n  access_log off;\n  include ${tmp}/emoface.conf;\n}\n`,
+    );
+    const r = spawnSync('nginx', ['-t', '-c', join(tmp, 'nginx.conf'), '-p', tmp], { encoding: 'utf8' });
+    expect(r.status, r.stderr).toBe(0);
+    expect(r.stderr).toMatch(/test is successful/);
+  });
+
+  it.skipIf(!HAVE_CADDY)('caddy validate accepts the Caddyfile', () => {
+    const r = spawnSync(
+      'caddy',
+      ['validate', '--config', join(ROOT, 'deploy/Caddyfile'), '--adapter', 'caddyfile'],
+      {
+        encoding: 'utf8',
+        env: { ...process.env, XDG_DATA_HOME: tmp, XDG_CONFIG_HOME: tmp },
+      },
+    );
+    expect(r.status, r.stderr).toBe(0);
+    expect(r.stdout + r.stderr).toMatch(/Valid configuration/);
   });
 
   it('the unit sets what config.ts reads: loopback, the port, the state directory, the proxy', () => {
