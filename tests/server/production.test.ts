@@ -49,13 +49,17 @@ const run = (cmd: string, args: string[], cwd: string) =>
     env: { ...process.env, ...PLAIN, npm_config_loglevel: 'warn' },
   });
 
-/** Bytes under `dir` (files only; links not followed). */
-function du(dir: string): number {
+/** Bytes of the files under `dir`, each hard-linked file once (as du counts them); links not followed. */
+function du(dir: string, seen = new Set<number>()): number {
   let n = 0;
   for (const e of readdirSync(dir, { withFileTypes: true })) {
     const p = join(dir, e.name);
-    if (e.isDirectory()) n += du(p);
-    else if (e.isFile()) n += statSync(p).size;
+    if (e.isDirectory()) n += du(p, seen);
+    else if (e.isFile()) {
+      const st = statSync(p);
+      if (!seen.has(st.ino)) n += st.size;
+      seen.add(st.ino);
+    }
   }
   return n;
 }
@@ -125,8 +129,9 @@ describe('the production install (npm run release → npm ci --omit=dev → node
     };
     const paths = Object.keys(installed.packages);
     for (const p of paths) expect(lock.packages[p]?.dev, p).not.toBe(true);
+    const packages = paths.filter((p) => p.startsWith('node_modules/') && !lock.packages[p]?.link);
     const mib = du(nm) / 2 ** 20;
-    console.log(`production node_modules: ${paths.length} packages, ${mib.toFixed(1)} MiB`);
+    console.log(`production node_modules: ${packages.length} packages, ${mib.toFixed(1)} MiB`);
     expect(mib).toBeLessThan(40); // better-sqlite3 with its build (~28 MiB) and pg: a new dependency shows here
   });
 
