@@ -24,9 +24,10 @@ step() { echo; echo "== $*"; }
 
 # A fresh clone's first run must be green and skip nothing: everything the suites need from outside
 # is fetched here, before any suite starts (the unit tests include browser checks, tests/lib/pack.test.ts).
-step "prerequisites (chromium, PostgreSQL, the MakeHuman CC0 wheel, the analysis venv)"
+step "prerequisites (chromium, PostgreSQL, nginx and caddy, the MakeHuman CC0 wheel, the analysis venv)"
 bash scripts/ensure-chromium.sh || exit 1
 bash scripts/ensure-postgres.sh
+bash scripts/ensure-proxies.sh
 wheel=.cache/anny/anny-0.6.2-py3-none-any.whl
 if [ ! -f "$wheel" ]; then
   mkdir -p .cache/anny
