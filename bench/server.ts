@@ -21,9 +21,20 @@ import { loadavg } from 'node:os';
 import { join } from 'node:path';
 import pg from 'pg';
 import { createRng } from '../src/engine/index.js';
-import { cpuMs, createSession, participant, send, spawnServer, tempDir } from '../src/server/harness.js';
+import {
+  ADMIN,
+  call,
+  cpuMs,
+  createSession,
+  participant,
+  send,
+  spawnServer,
+  tempDir,
+} from '../src/server/harness.js';
+import type { MetricsWindow } from '../src/server/metrics.js';
 import { pgBinDir, startPgCluster, type PgCluster } from '../src/server/pg-cluster.js';
 import { PG_POOL_SIZE } from '../src/server/store-pg.js';
+import type { TrialRecord } from '../src/study/session.js';
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
 import { percentile } from './lib/stats.js';
@@ -35,6 +46,54 @@ const OPEN_LOOP = { participants: 1000, minS: 5, maxS: 10 };
 const STRESS = 200;
 
 type Store = 'sqlite' | 'postgres';
+
+/** A session on the server: its id and write token. */
+export interface SessionKey {
+  readonly sessionId: string;
+  readonly token: string;
+}
+
+/**
+ * The stress scenario's client (here and in tests/server/load.test.ts): every participant at once,
+ * each PUTting its trials one after another over `agent`, then `finish` (e.g. completing the
+ * session), which returns a failure's description or undefined.
+ * @returns each PUT's latency (ms, from its start to the end of its answer) and every failure
+ */
+export async function backToBack(
+  url: URL,
+  agent: Agent,
+  people: readonly { readonly trials: readonly TrialRecord[] }[],
+  sessions: readonly SessionKey[],
+  finish?: (s: SessionKey) => Promise<string | undefined>,
+): Promise<{ latencies: number[]; failures: string[] }> {
+  const latencies: number[] = [];
+  const failures: string[] = [];
+  await Promise.all(
+    people.map(async (p, i) => {
+      const s = sessions[i]!;
+      for (const t of p.trials) {
+        const start = performance.now();
+        const path = `/api/sessions/${s.sessionId}/trials/${t.index}`;
+        const status = await send(agent, url, 'PUT', path, s.token, t);
+        latencies.push(performance.now() - start);
+        if (status !== 201) failures.push(`${s.sessionId}/${t.index}: ${status}`);
+      }
+      const failed = await finish?.(s);
+      if (failed !== undefined) failures.push(failed);
+    }),
+  );
+  return { latencies, failures };
+}
+
+/** The server's own view of a window (GET /api/admin/metrics; a read starts the next window). */
+async function serverMetrics(base: string): Promise<MetricsWindow> {
+  const r = await call(base, 'GET', '/api/admin/metrics', { token: ADMIN });
+  if (r.status !== 200) throw new Error(`metrics: ${r.status} ${r.text}`);
+  return r.json as unknown as MetricsWindow;
+}
+
+/** The service-time spread of trial PUTs in a metrics window. */
+const TRIAL_ROUTE = 'PUT /api/sessions/{id}/trials/{index}';
 
 const load = () => loadavg()[0]!.toFixed(1);
 
@@ -177,6 +236,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
           await new Promise((r) => setTimeout(r, 100));
         }
       })();
+      await serverMetrics(child.url); // the window starts now (not with the sessions' creation)
       const cpu0 = cpuMs(child.proc.pid);
       const t0 = performance.now();
       let next = 0;
@@ -212,6 +272,9 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
       await Promise.all(pending);
       probing = false;
       await probe;
+      const inside = await serverMetrics(child.url);
+      const served = inside.routes[TRIAL_ROUTE];
+      if (!served) throw new Error(`${store}: the server counted no ${TRIAL_ROUTE}`);
       probeAgent.destroy();
       const cpu = (cpuMs(child.proc.pid) - cpu0) / latencies.length;
       agent.destroy();
@@ -222,7 +285,9 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
         `${name}: ${OPEN_LOOP.participants} participants each sending a trial every ${OPEN_LOOP.minS}–${OPEN_LOOP.maxS} s ` +
         `(open loop: a seeded schedule fixed in advance, requests not waiting for answers), ${latencies.length} PUTs in ${seconds} s (${rate.toFixed(0)}/s; ${resent} resent once after a closed connection); ` +
         `latency from the request's start; from the scheduled time p50 ${ms(fromDue, 50)} / p99 ${ms(fromDue, 99)} ms (the client started requests late by p50 ${ms(lags, 50)} / p99 ${ms(lags, 99)} ms); ` +
-        `the machine's floor, /api/health every 100 ms meanwhile: p50 ${ms(health, 50)} / p99 ${ms(health, 99)} ms; server CPU ${cpu.toFixed(2)} ms per PUT; ` +
+        `the machine's floor, /api/health every 100 ms meanwhile: p50 ${ms(health, 50)} / p99 ${ms(health, 99)} ms; ` +
+        `inside the server (GET /api/admin/metrics): trial PUT service time p50 ${served.p50Ms.toFixed(1)} / p99 ${served.p99Ms.toFixed(1)} / max ${served.maxMs.toFixed(1)} ms, event-loop delay p50 ${inside.eventLoopDelay.p50Ms.toFixed(1)} / p99 ${inside.eventLoopDelay.p99Ms.toFixed(1)} / max ${inside.eventLoopDelay.maxMs.toFixed(1)} ms, ${inside.gc.count} GCs (${inside.gc.totalMs.toFixed(0)} ms, longest ${inside.gc.maxMs.toFixed(1)} ms); ` +
+        `server CPU ${cpu.toFixed(2)} ms per PUT; the client is this process, the server a child process; ` +
         `machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;
       out.push(
         {
@@ -243,6 +308,26 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
           unit: 'ms',
           goal: { op: '<=', value: 20 },
           detail: `max ${percentile(latencies, 100).toFixed(1)} ms; ${what}`,
+          digits: 1,
+        },
+        {
+          id: id('openLoopServerP99'),
+          section,
+          label: `${name}: the server's part of it: trial PUT service time p99, measured inside the server`,
+          value: served.p99Ms,
+          unit: 'ms',
+          better: 'lower',
+          detail: `from the request's headers to the last byte of the answer (body, validation, the group commit), GET /api/admin/metrics over the run; p50 ${served.p50Ms.toFixed(1)} ms, max ${served.maxMs.toFixed(1)} ms, ${served.count} PUTs`,
+          digits: 1,
+        },
+        {
+          id: id('openLoopLoopDelayP99'),
+          section,
+          label: `${name}: the server's event-loop delay p99 during it`,
+          value: inside.eventLoopDelay.p99Ms,
+          unit: 'ms',
+          better: 'lower',
+          detail: `perf_hooks.monitorEventLoopDelay in the server (10 ms timer): p50 ${inside.eventLoopDelay.p50Ms.toFixed(1)} ms, max ${inside.eventLoopDelay.maxMs.toFixed(1)} ms; GC ${inside.gc.count} pauses, ${inside.gc.totalMs.toFixed(0)} ms in all, longest ${inside.gc.maxMs.toFixed(1)} ms`,
           digits: 1,
         },
       );
@@ -270,32 +355,16 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
       for (const t of warm.trials.slice(0, 10))
         await send(agent, url, 'PUT', `/api/sessions/${w.sessionId}/trials/${t.index}`, w.token, t);
       const sessions = await Promise.all(people.map((p) => createSession(child.url, p.body)));
-      const latencies: number[] = [];
-      let failures = 0;
       const cpu0 = cpuMs(child.proc.pid);
       const t0 = performance.now();
-      await Promise.all(
-        people.map(async (p, i) => {
-          const { sessionId, token } = sessions[i]!;
-          for (const t of p.trials) {
-            const start = performance.now();
-            const status = await send(
-              agent,
-              url,
-              'PUT',
-              `/api/sessions/${sessionId}/trials/${t.index}`,
-              token,
-              t,
-            );
-            latencies.push(performance.now() - start);
-            if (status !== 201) failures++;
-          }
-        }),
-      );
+      const { latencies, failures } = await backToBack(url, agent, people, sessions);
       const seconds = (performance.now() - t0) / 1000;
       const cpu = (cpuMs(child.proc.pid) - cpu0) / latencies.length;
       agent.destroy();
-      if (failures) throw new Error(`${store}: ${failures} of ${latencies.length} trial PUTs failed`);
+      if (failures.length)
+        throw new Error(
+          `${store}: ${failures.length} of ${latencies.length} trial PUTs failed: ${failures[0]}`,
+        );
       const n = latencies.length;
       const throughput = n / seconds;
       const what = `${name}, STRESS (not a study's load): ${STRESS} concurrent participants × ${people[0]!.trials.length} trials back to back = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine; machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;

@@ -5,6 +5,7 @@ import { csvExportChunks, exportHeaders, jsonExportChunks } from './export.js';
 import { writePsychDsExport } from './psychds.js';
 import { streamChunks } from './stream.js';
 import { HttpError, readJson, sendJson } from './http.js';
+import type { ServerMetrics } from './metrics.js';
 import type { RateLimiter } from './ratelimit.js';
 import type { ResultsStore } from './store.js';
 import { check, type BodyValidators } from './validate.js';
@@ -35,6 +36,8 @@ export interface ApiContext {
   readonly sessionLimiter: RateLimiter;
   /** The client's key for the limits (its IP address). */
   readonly clientKey: (req: IncomingMessage) => string;
+  /** The server's measurements of itself (GET /api/admin/metrics). */
+  readonly metrics: ServerMetrics;
 }
 
 type Handler = (
@@ -198,6 +201,11 @@ const exportPsychDs: Handler = async (ctx, req, res) => {
   await writePsychDsExport(res, ctx.store, ctx.now().toISOString());
 };
 
+const metrics: Handler = async (ctx, req, res) => {
+  requireAdmin(ctx, req);
+  sendJson(res, 200, ctx.metrics.read());
+};
+
 const openapi: Handler = async (ctx, _req, res) => {
   res.writeHead(200, { 'Content-Type': 'application/json; charset=utf-8', 'Cache-Control': 'no-cache' });
   res.end(ctx.openapi);
@@ -225,6 +233,7 @@ export const ROUTES: readonly Route[] = [
   { method: 'GET', pattern: /^\/api\/admin\/export\.json$/, handler: exportJson },
   { method: 'GET', pattern: /^\/api\/admin\/export\.csv$/, handler: exportCsv },
   { method: 'GET', pattern: /^\/api\/admin\/export\.psychds\.zip$/, handler: exportPsychDs },
+  { method: 'GET', pattern: /^\/api\/admin\/metrics$/, handler: metrics },
   { method: 'GET', pattern: /^\/api\/openapi\.json$/, handler: openapi },
   { method: 'GET', pattern: /^\/api\/schemas\/([a-z0-9.-]+\.json)$/, handler: schema },
   { method: 'GET', pattern: /^\/api\/health$/, handler: health },

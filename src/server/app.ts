@@ -4,6 +4,7 @@ import { createServer, type IncomingMessage, type Server, type ServerResponse } 
 import { handleApi, type ApiContext } from './api.js';
 import type { SessionTokens } from './auth.js';
 import { HttpError, SECURITY_HEADERS, sendError, sendJson } from './http.js';
+import { ServerMetrics } from './metrics.js';
 import { RateLimiter } from './ratelimit.js';
 import { serveStatic } from './static.js';
 import type { ResultsStore } from './store.js';
@@ -59,6 +60,7 @@ export function createApp(o: AppOptions): Server {
     now,
     sessionLimiter: new RateLimiter(o.sessionsPerHour ?? 0, Date.now, 3_600_000),
     clientKey: (req) => clientIp(req, o.trustProxy ?? false),
+    metrics: new ServerMetrics(),
   };
   const limiter = new RateLimiter(o.rateLimitPerMinute);
   const overLimit = new WeakSet<Socket>();
@@ -107,6 +109,10 @@ export function createApp(o: AppOptions): Server {
   }
 
   const server = createServer((req, res) => {
+    const t0 = performance.now();
+    res.once('finish', () =>
+      ctx.metrics.record(req.method ?? 'GET', (req.url ?? '/').split('?')[0]!, performance.now() - t0),
+    );
     handle(req, res).catch((err: unknown) => {
       if (res.headersSent) {
         log(`error after response started: ${(err as Error).stack ?? String(err)}`);
@@ -154,6 +160,7 @@ export function createApp(o: AppOptions): Server {
       });
     });
   }
+  server.once('close', () => ctx.metrics.close());
   server.requestTimeout = 30_000;
   // A participant sends a trial every few seconds: keep its connection open between trials (Node's
   // default of 5 s would close it before nearly every trial, and a new connection costs more than the

@@ -2,7 +2,8 @@ import pg from 'pg';
 import { randomToken } from './auth.js';
 import { SCHEMA_VERSION } from './db.js';
 import { HttpError } from './http.js';
-import type { SessionRow, StoreBackend, WriteTx } from './store.js';
+import type { ExportSnapshot, SessionRow, StoreBackend, WriteTx } from './store-backend.js';
+import { tx, type PgTx } from './store-pg-tx.js';
 import { GroupWriter } from './writer.js';
 
 /**
@@ -58,15 +59,6 @@ export function redactUrl(url: string): string {
 /** Errors after which a write may simply be sent again (deadlock, serialization failure). */
 const RETRYABLE = new Set(['40P01', '40001']);
 
-interface PgTx extends WriteTx {
-  readonly client: pg.PoolClient;
-  /** A job without a savepoint met a database error: the transaction can only roll back. */
-  aborted: boolean;
-}
-
-const q = (client: pg.PoolClient, name: string, text: string, values: unknown[]) =>
-  client.query({ name, text, values });
-
 /**
  * The PostgreSQL store (EMOFACE_DATABASE_URL): a pool of {@link PG_POOL_SIZE} connections, writes
  * through a {@link GroupWriter} on one of them (each batch one transaction, committed with
@@ -89,14 +81,15 @@ export class PgBackend implements StoreBackend {
       begin: async () => {
         const client = await pool.connect();
         try {
-          await client.query('BEGIN');
           // With a quota, batches of all processes take the usage row in turn: the check is exact.
-          const used = this.#quota
-            ? Number(
-                (await q(client, 'usage_lock', 'SELECT bytes FROM emoface_usage WHERE id = 1 FOR UPDATE', []))
-                  .rows[0].bytes,
-              )
-            : 0;
+          // BEGIN and the lock in one round trip (the simple query protocol takes both).
+          let used = 0;
+          if (this.#quota) {
+            const r = (await client.query(
+              'BEGIN; SELECT bytes FROM emoface_usage WHERE id = 1 FOR UPDATE',
+            )) as unknown as pg.QueryResult[];
+            used = Number(r[1]!.rows[0].bytes);
+          } else await client.query('BEGIN');
           return tx(client, used);
         } catch (err) {
           client.release(true);
@@ -108,13 +101,17 @@ export class PgBackend implements StoreBackend {
       // A database error (it carries a SQLSTATE) aborts the transaction; a refusal thrown in
       // JavaScript (HttpError) leaves it as it was.
       poisoned: (t) => t.aborted,
-      beforeCommit: async (t) => {
+      // A batch's trials go to the database together (tx().storeTrial gathers them into one statement).
+      concurrent: true,
+      commit: async (t) => {
         // (PostgreSQL would answer COMMIT of an aborted transaction with a silent ROLLBACK.)
         if (t.aborted) throw new Error('the batch transaction was aborted by a database error');
-        if (t.reservedBytes !== 0)
-          await q(t.client, 'usage_add', 'UPDATE emoface_usage SET bytes = bytes + $1 WHERE id = 1', [
-            t.reservedBytes,
-          ]);
+        const add = t.reservedBytes;
+        if (!Number.isSafeInteger(add)) throw new Error(`reserved bytes ${add} is not an integer`);
+        // The usage row and the commit in one round trip; were the UPDATE to fail, COMMIT is not run.
+        await t.client.query(
+          add === 0 ? 'COMMIT' : `UPDATE emoface_usage SET bytes = bytes + ${add} WHERE id = 1; COMMIT`,
+        );
       },
       abort: async (t) => {
         await t.client.query('ROLLBACK').catch(() => undefined);
@@ -244,51 +241,37 @@ export class PgBackend implements StoreBackend {
     return (await this.pool.query<{ n: number }>('SELECT count(*)::integer AS n FROM sessions')).rows[0]!.n;
   }
 
-  /** Reads on a connection of its own inside one REPEATABLE READ, READ ONLY transaction (a snapshot). */
-  async *exportRows(
-    pageSize: number,
-  ): AsyncGenerator<{ row: SessionRow; trials: () => AsyncGenerator<string> }> {
+  /** A connection of its own inside one REPEATABLE READ, READ ONLY transaction. */
+  async exportSnapshot(): Promise<ExportSnapshot> {
     const client = await this.pool.connect();
     try {
       await client.query('BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY');
-      let page = (
-        await client.query<SessionRow>('SELECT * FROM sessions ORDER BY created_at, id LIMIT $1', [pageSize])
-      ).rows;
-      while (page.length > 0) {
-        for (const row of page) {
-          yield {
-            row,
-            async *trials() {
-              let last = -1;
-              for (;;) {
-                const rows = (
-                  await client.query<{ idx: number; body: string }>(
-                    'SELECT idx, body FROM trials WHERE session_id = $1 AND idx > $2 ORDER BY idx LIMIT $3',
-                    [row.id, last, pageSize],
-                  )
-                ).rows;
-                if (rows.length === 0) return;
-                for (const t of rows) yield t.body;
-                last = rows[rows.length - 1]!.idx;
-              }
-            },
-          };
-        }
-        const tail = page[page.length - 1]!;
-        page = (
-          await client.query<SessionRow>(
-            'SELECT * FROM sessions WHERE (created_at, id) > ($1, $2) ORDER BY created_at, id LIMIT $3',
-            [tail.created_at, tail.id, pageSize],
-          )
-        ).rows;
-      }
-    } finally {
-      // The snapshot ends however the export ends (finished, or the client went away).
-      await client.query('COMMIT').then(
-        () => client.release(),
-        () => client.release(true),
-      );
+    } catch (err) {
+      client.release(true);
+      throw err;
     }
+    return {
+      sessionsAfter: async (limit, after) =>
+        (after === undefined
+          ? await client.query<SessionRow>('SELECT * FROM sessions ORDER BY created_at, id LIMIT $1', [limit])
+          : await client.query<SessionRow>(
+              'SELECT * FROM sessions WHERE (created_at, id) > ($1, $2) ORDER BY created_at, id LIMIT $3',
+              [after.created_at, after.id, limit],
+            )
+        ).rows,
+      trialsAfter: async (sessionId, after, limit) =>
+        (
+          await client.query<{ idx: number; body: string }>(
+            'SELECT idx, body FROM trials WHERE session_id = $1 AND idx > $2 ORDER BY idx LIMIT $3',
+            [sessionId, after, limit],
+          )
+        ).rows,
+      close: () =>
+        client.query('COMMIT').then(
+          () => client.release(),
+          () => client.release(true),
+        ),
+    };
   }
 
   async secret(
@@ -314,93 +297,4 @@ export class PgBackend implements StoreBackend {
     this.#closed ??= this.#writer.idle().then(() => this.pool.end());
     return this.#closed;
   }
-}
-
-/** The write statements of a batch on `client`. */
-function tx(client: pg.PoolClient, usedBytes: number): PgTx {
-  const one = async (name: string, text: string, values: unknown[]) =>
-    (await q(client, name, text, values)).rows[0] as SessionRow | undefined;
-  return {
-    client,
-    usedBytes,
-    reservedBytes: 0,
-    aborted: false,
-    session: (id, lock) =>
-      one(
-        `session_${lock}`,
-        `SELECT * FROM sessions WHERE id = $1 FOR ${lock === 'share' ? 'SHARE' : 'UPDATE'}`,
-        [id],
-      ),
-    sessionByKey: (h) => one('session_by_key', 'SELECT * FROM sessions WHERE idem_key_hash = $1', [h]),
-    insertSession: async (r) =>
-      (
-        await q(
-          client,
-          'insert_session',
-          `INSERT INTO sessions (id, idem_key_hash, create_body, doc, protocol_id, participant_id, planned_trials, created_at)
-           VALUES ($1, $2, $3, $4, $5, $6, $7, $8) ON CONFLICT DO NOTHING`,
-          [
-            r.id,
-            r.idem_key_hash,
-            r.create_body,
-            r.doc,
-            r.protocol_id,
-            r.participant_id,
-            r.planned_trials,
-            r.created_at,
-          ],
-        )
-      ).rowCount === 1,
-    trial: async (id, i) =>
-      (await q(client, 'trial', 'SELECT body FROM trials WHERE session_id = $1 AND idx = $2', [id, i]))
-        .rows[0]?.body as string | undefined,
-    storeTrial: async (id, i, body, at, mayInsert) => {
-      // One round trip: the session row locked FOR SHARE (a completion waits for this commit), the
-      // stored trial from the statement's snapshot, and the insert only when all allow it.
-      const r = await q(
-        client,
-        'store_trial',
-        `WITH s AS (SELECT completed_at FROM sessions WHERE id = $1 FOR SHARE),
-              old AS (SELECT body FROM trials WHERE session_id = $1 AND idx = $2),
-              ins AS (INSERT INTO trials (session_id, idx, body, received_at)
-                      SELECT $1, $2, $3, $4 FROM s
-                      WHERE s.completed_at IS NULL AND NOT EXISTS (SELECT 1 FROM old) AND $5::boolean
-                      ON CONFLICT DO NOTHING RETURNING 1)
-         SELECT EXISTS (SELECT 1 FROM s) AS found, (SELECT completed_at FROM s) AS completed_at,
-                (SELECT body FROM old) AS stored, EXISTS (SELECT 1 FROM ins) AS inserted`,
-        [id, i, body, at, mayInsert],
-      );
-      const row = r.rows[0] as {
-        found: boolean;
-        completed_at: string | null;
-        stored: string | null;
-        inserted: boolean;
-      };
-      return {
-        found: row.found,
-        completedAt: row.completed_at,
-        stored: row.stored ?? undefined,
-        inserted: row.inserted,
-      };
-    },
-    complete: async (id, at) =>
-      void (await q(
-        client,
-        'complete',
-        'UPDATE sessions SET completed_at = $1 WHERE id = $2 AND completed_at IS NULL',
-        [at, id],
-      )),
-    countTrials: async (id) =>
-      (
-        await q(client, 'count_trials', 'SELECT count(*)::integer AS n FROM trials WHERE session_id = $1', [
-          id,
-        ])
-      ).rows[0].n as number,
-    updateDoc: async (id, doc, participant) =>
-      void (await q(client, 'update_doc', 'UPDATE sessions SET doc = $1, participant_id = $2 WHERE id = $3', [
-        doc,
-        participant,
-        id,
-      ])),
-  };
 }

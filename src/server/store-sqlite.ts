@@ -3,7 +3,7 @@ import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { readOrCreateSecret } from './auth.js';
 import { openDatabase } from './db.js';
-import type { SessionRow, StoreBackend, WriteTx } from './store.js';
+import type { ExportSnapshot, SessionRow, StoreBackend, WriteTx } from './store-backend.js';
 import { GroupWriter } from './writer.js';
 
 /** A batch on the one SQLite connection: the prepared statements and the batch's quota bookkeeping. */
@@ -88,7 +88,6 @@ export class SqliteBackend implements StoreBackend {
       exec: (_t, sql) => db.exec(sql),
       alive: () => db.inTransaction,
       poisoned: () => !db.inTransaction,
-      beforeCommit: () => undefined,
       abort: () => {
         if (db.inTransaction) db.exec('ROLLBACK');
       },
@@ -136,10 +135,8 @@ export class SqliteBackend implements StoreBackend {
     return this.#q.count.get()!.n;
   }
 
-  /** Reads from a read-only connection of its own inside one read transaction (a WAL snapshot). */
-  async *exportRows(
-    pageSize: number,
-  ): AsyncGenerator<{ row: SessionRow; trials: () => AsyncGenerator<string> }> {
+  /** A read-only connection of its own inside one read transaction (a WAL snapshot). */
+  exportSnapshot(): ExportSnapshot {
     const reader = new Database(this.db.name, { readonly: true, fileMustExist: true });
     try {
       reader.pragma('busy_timeout = 5000');
@@ -147,34 +144,24 @@ export class SqliteBackend implements StoreBackend {
       const first = reader.prepare<[number], SessionRow>(
         'SELECT * FROM sessions ORDER BY created_at, id LIMIT ?',
       );
-      const after = reader.prepare<[string, string, number], SessionRow>(
+      const next = reader.prepare<[string, string, number], SessionRow>(
         'SELECT * FROM sessions WHERE (created_at, id) > (?, ?) ORDER BY created_at, id LIMIT ?',
       );
       const trials = reader.prepare<[string, number, number], { idx: number; body: string }>(
         'SELECT idx, body FROM trials WHERE session_id = ? AND idx > ? ORDER BY idx LIMIT ?',
       );
-      let page = first.all(pageSize);
-      while (page.length > 0) {
-        for (const row of page) {
-          yield {
-            row,
-            async *trials() {
-              let last = -1;
-              for (;;) {
-                const rows = trials.all(row.id, last, pageSize);
-                if (rows.length === 0) return;
-                for (const t of rows) yield t.body;
-                last = rows[rows.length - 1]!.idx;
-              }
-            },
-          };
-        }
-        const tail = page[page.length - 1]!;
-        page = after.all(tail.created_at, tail.id, pageSize);
-      }
-    } finally {
-      if (reader.inTransaction) reader.exec('COMMIT');
+      return {
+        sessionsAfter: (limit, after) =>
+          after === undefined ? first.all(limit) : next.all(after.created_at, after.id, limit),
+        trialsAfter: (sessionId, after, limit) => trials.all(sessionId, after, limit),
+        close: () => {
+          if (reader.inTransaction) reader.exec('COMMIT');
+          reader.close();
+        },
+      };
+    } catch (err) {
       reader.close();
+      throw err;
     }
   }
 

@@ -3,6 +3,7 @@ import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generat
 import { canonicalJson } from '../study/canonical.js';
 import { checkSessionUpdate, checkTrial, plannedTrials, type SessionDoc } from './consistency.js';
 import { HttpError } from './http.js';
+import type { SessionRow, StoreBackend, WriteTx } from './store-backend.js';
 
 /**
  * A session-create body: a results document (schemas/results.schema.json) without trials; its
@@ -26,66 +27,7 @@ export interface SessionSummary {
   readonly plannedTrials: number;
 }
 
-/** A row of the sessions table (the same columns in both stores). */
-export interface SessionRow {
-  id: string;
-  idem_key_hash: string | null;
-  create_body: string;
-  doc: string;
-  protocol_id: string;
-  participant_id: string;
-  planned_trials: number;
-  created_at: string;
-  completed_at: string | null;
-}
-
-/** A value, or a promise of it: the SQLite store answers synchronously, the PostgreSQL one not. */
-type Maybe<T> = T | Promise<T>;
-
-/**
- * The statements a write runs inside its group transaction. Uniqueness (one session per
- * idempotency key, one trial per session and index) is the database's: an insert that meets a
- * stored key returns false instead of writing.
- */
-export interface WriteTx {
-  /** A session; `lock` 'share' holds it against completion until commit, 'update' against any change. */
-  session(id: string, lock: 'share' | 'update'): Maybe<SessionRow | undefined>;
-  sessionByKey(keyHash: string): Maybe<SessionRow | undefined>;
-  /** Inserts a session; false when its idempotency key is already stored. */
-  insertSession(row: SessionRow): Maybe<boolean>;
-  trial(sessionId: string, index: number): Maybe<string | undefined>;
-  /**
-   * In one step (one statement on PostgreSQL, holding the session row against a concurrent
-   * completion): reads the session's completion and the trial stored at `index`, and inserts `body`
-   * there when the session exists, is not completed, has no trial at `index`, and `mayInsert`.
-   * `inserted` false with nothing `stored` and `mayInsert`: another transaction stored that index
-   * meanwhile (the unique key decided).
-   */
-  storeTrial(
-    sessionId: string,
-    index: number,
-    body: string,
-    receivedAt: string,
-    mayInsert: boolean,
-  ): Maybe<StoreTrialResult>;
-  /** Sets completed_at unless already set. */
-  complete(sessionId: string, completedAt: string): Maybe<void>;
-  countTrials(sessionId: string): Maybe<number>;
-  updateDoc(sessionId: string, doc: string, participantId: string): Maybe<void>;
-  /** Bytes stored when this batch began (the quota's base; see {@link StoreBackend.storedBytes}). */
-  readonly usedBytes: number;
-  /** Bytes this batch adds so far (the store moves it; the backend books it at commit). */
-  reservedBytes: number;
-}
-
-/** What {@link WriteTx.storeTrial} found and did. */
-export interface StoreTrialResult {
-  readonly found: boolean;
-  readonly completedAt: string | null;
-  /** The body stored at the index before this statement, if any. */
-  readonly stored: string | undefined;
-  readonly inserted: boolean;
-}
+export type { ExportSnapshot, SessionRow, StoreBackend, StoreTrialResult, WriteTx } from './store-backend.js';
 
 /** One session of an export: its document without trials, and its trials (read lazily, in pages). */
 export interface ExportSession {
@@ -94,40 +36,18 @@ export interface ExportSession {
   trials(): AsyncGenerator<TrialRecord>;
 }
 
-/**
- * A database the results store runs on: SQLite (store-sqlite.ts, the default) or PostgreSQL
- * (store-pg.ts, EMOFACE_DATABASE_URL). It owns the connections, the schema and its migrations, the
- * group writer and the stored-bytes count; the store above it owns every rule.
- */
-export interface StoreBackend {
-  /**
-   * Runs `fn` in the next group transaction; resolves after its commit (src/server/writer.ts).
-   * `savepoint` false: `fn` changes nothing when it throws (see GroupWriter.run).
-   */
-  write<T>(fn: (tx: WriteTx) => Maybe<T>, savepoint?: boolean): Promise<T>;
-  /** Called when a write failed other than by a refusal (the commit failed): forget cached state. */
-  afterFailure(): void;
-  sessionById(id: string): Maybe<SessionRow | undefined>;
-  /** Up to `limit` sessions after session `after` (default the start) in (created_at, id) order, with trial counts. */
-  listPage(limit: number, after?: string): Maybe<(SessionRow & { n: number })[]>;
-  countSessions(): Maybe<number>;
-  /** Every session with its trials in index order, from one snapshot, in pages of `pageSize`. */
-  exportRows(pageSize: number): AsyncGenerator<{ row: SessionRow; trials: () => AsyncGenerator<string> }>;
-  /** Bytes of JSON stored (session documents and trials), as the data quota counts them. */
-  storedBytes(): Maybe<number>;
-  /** Largest group commit so far (diagnostics). */
-  readonly maxBatch: number;
-  /**
-   * A secret shared by every process on this database (`server-secret`, `admin-token`): read, or
-   * created on first use. `where` names where it is kept, for the start-up banner.
-   */
-  secret(name: 'server-secret' | 'admin-token'): Maybe<{ value: string; created: boolean; where: string }>;
-  /** Waits for queued writes, closes the connections. */
-  close(): Promise<void>;
-}
+/** Parsed session documents kept for the trial checks (about 6 KB each: 12 MB; a study's active sessions). */
+const DOC_CACHE = 2048;
 
-/** Parsed session documents kept for the trial checks (about 6 KB each). */
-const DOC_CACHE = 256;
+/** A write's share of its batch's quota reservation (ResultsStore's #write). */
+interface Reservation {
+  /** Counts `bytes` more, or throws 507 when they would pass the quota. */
+  take(bytes: number): void;
+  /** Counts `bytes` more when they fit; whether they did. */
+  hold(bytes: number): boolean;
+  /** Takes back `bytes` this write counted. */
+  give(bytes: number): void;
+}
 
 const sha256 = (s: string) => createHash('sha256').update(s, 'utf8').digest('hex');
 
@@ -171,15 +91,35 @@ export class ResultsStore {
     return this.#b.maxBatch;
   }
 
-  /** Runs a write in a group transaction; a refused write takes its quota reservation back. */
-  #write<T>(fn: (tx: WriteTx) => Promise<T>, savepoint = true): Promise<T> {
+  /**
+   * Runs a write in a group transaction; a refused write takes its quota reservation back. `fn`
+   * reserves through the {@link Reservation} it is given (jobs without a savepoint may run at once
+   * in one batch, so each takes back only its own).
+   */
+  #write<T>(fn: (tx: WriteTx, reserve: Reservation) => Promise<T>, savepoint = true): Promise<T> {
     return this.#b
       .write(async (tx) => {
-        const at = tx.reservedBytes;
+        let mine = 0;
+        const reserve: Reservation = {
+          take: (bytes) => {
+            this.#reserve(tx, bytes);
+            mine += bytes;
+          },
+          hold: (bytes) => {
+            if (!this.#fits(tx, bytes)) return false;
+            tx.reservedBytes += bytes;
+            mine += bytes;
+            return true;
+          },
+          give: (bytes) => {
+            tx.reservedBytes -= bytes;
+            mine -= bytes;
+          },
+        };
         try {
-          return await fn(tx);
+          return await fn(tx, reserve);
         } catch (err) {
-          tx.reservedBytes = at; // this write's savepoint rolls back: so does its reservation
+          tx.reservedBytes -= mine; // this write's savepoint rolls back: so does its reservation
           throw err;
         }
       }, savepoint)
@@ -200,13 +140,16 @@ export class ResultsStore {
 
   /** Throws 507 when `bytes` more would pass the data quota; otherwise counts them. */
   #reserve(tx: WriteTx, bytes: number): void {
-    if (!this.#fits(tx, bytes))
-      throw new HttpError(
-        507,
-        'quota_exceeded',
-        `the server's data quota (${Math.round(this.#maxBytes / 1048576)} MiB, EMOFACE_MAX_DATA_MB) is reached; nothing of this request was stored, and data already acknowledged is kept`,
-      );
+    if (!this.#fits(tx, bytes)) throw this.#full();
     tx.reservedBytes += bytes;
+  }
+
+  #full(): HttpError {
+    return new HttpError(
+      507,
+      'quota_exceeded',
+      `the server's data quota (${Math.round(this.#maxBytes / 1048576)} MiB, EMOFACE_MAX_DATA_MB) is reached; nothing of this request was stored, and data already acknowledged is kept`,
+    );
   }
 
   /**
@@ -226,7 +169,7 @@ export class ResultsStore {
         ]);
       return { sessionId: prior.id, created: false };
     };
-    return this.#write(async (tx) => {
+    return this.#write(async (tx, reserve) => {
       if (keyHash !== null) {
         const prior = await tx.sessionByKey(keyHash);
         if (prior) return replay(prior);
@@ -235,7 +178,7 @@ export class ResultsStore {
       delete doc.trials;
       const docText = JSON.stringify(doc);
       const bytes = Buffer.byteLength(canonical) + Buffer.byteLength(docText);
-      this.#reserve(tx, bytes);
+      reserve.take(bytes);
       const id = randomUUID();
       const inserted = await tx.insertSession({
         id,
@@ -250,7 +193,7 @@ export class ResultsStore {
       });
       if (!inserted) {
         // another process stored this key meanwhile: the database's unique key decided
-        tx.reservedBytes -= bytes;
+        reserve.give(bytes);
         return replay((await tx.sessionByKey(keyHash!))!);
       }
       return { sessionId: id, created: true };
@@ -283,7 +226,7 @@ export class ResultsStore {
     const doc: Record<string, unknown> = { ...body };
     delete doc.trials;
     const text = JSON.stringify(doc);
-    return this.#write(async (tx) => {
+    return this.#write(async (tx, reserve) => {
       const row = await this.#session(tx, sessionId, 'update');
       const stored = JSON.parse(row.doc) as SessionDoc; // fresh: another process may have updated it
       checkSessionUpdate(stored, body);
@@ -294,7 +237,7 @@ export class ResultsStore {
           'session_completed',
           `session ${sessionId} is completed; its document is final`,
         );
-      this.#reserve(tx, Math.max(0, Buffer.byteLength(text) - Buffer.byteLength(row.doc)));
+      reserve.take(Math.max(0, Buffer.byteLength(text) - Buffer.byteLength(row.doc)));
       await tx.updateDoc(sessionId, text, body.participant.id);
       this.#docs.set(sessionId, doc as SessionDoc);
       return { updated: true };
@@ -314,13 +257,16 @@ export class ResultsStore {
         { field: '/index', message: 'is already stored with a different body' },
       ]);
     };
-    return this.#write(async (tx) => {
+    return this.#write(async (tx, reserve) => {
       // A cached document means the session exists (sessions are never deleted); else read it (404).
       const doc = this.#docs.get(sessionId) ?? this.#doc(await this.#session(tx, sessionId, 'share'));
       checkTrial(doc, trial);
       const bytes = Buffer.byteLength(text);
-      const fits = this.#fits(tx, bytes);
+      // Held while the statement runs (other trials of the batch may be checked meanwhile), and
+      // given back unless it inserted: the quota is never passed, not even by trials sent together.
+      const fits = reserve.hold(bytes);
       const r = await tx.storeTrial(sessionId, index, text, this.#now().toISOString(), fits);
+      if (fits && !r.inserted) reserve.give(bytes);
       if (!r.found) throw new HttpError(404, 'not_found', `no session ${sessionId}`);
       if (r.stored !== undefined) return same(r.stored);
       if (r.completedAt !== null)
@@ -329,12 +275,9 @@ export class ResultsStore {
           'session_completed',
           `session ${sessionId} is completed; it takes no new trials`,
         );
-      this.#reserve(tx, bytes); // 507 when it does not fit
-      if (!r.inserted) {
-        // another process stored this index meanwhile: the database's unique key decided
-        tx.reservedBytes -= bytes;
-        return same((await tx.trial(sessionId, index))!);
-      }
+      if (!fits) throw this.#full();
+      // another process stored this index meanwhile: the database's unique key decided
+      if (!r.inserted) return same((await tx.trial(sessionId, index))!);
       return { created: true };
       // No savepoint: the one write (storeTrial's insert) happens only when every check passed, and
       // nothing after it throws, so a refused trial has changed nothing.
@@ -395,16 +338,30 @@ export class ResultsStore {
    * @param pageSize sessions per query and trials per query (default 100).
    */
   async *exportSessions(pageSize = 100): AsyncGenerator<ExportSession> {
-    for await (const { row: r, trials } of this.#b.exportRows(pageSize)) {
-      const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
-      const head = { ...created, session: { ...created.session, completedAt: r.completed_at } };
-      yield {
-        sessionId: r.id,
-        head,
-        async *trials() {
-          for await (const t of trials()) yield JSON.parse(t) as TrialRecord;
-        },
-      };
+    const snap = await this.#b.exportSnapshot();
+    try {
+      for (let page = await snap.sessionsAfter(pageSize); page.length > 0;) {
+        for (const r of page) {
+          const created = JSON.parse(r.doc) as Omit<SessionCreateBody, 'trials'>;
+          const head = { ...created, session: { ...created.session, completedAt: r.completed_at } };
+          yield {
+            sessionId: r.id,
+            head,
+            async *trials() {
+              for (let last = -1; ;) {
+                const rows = await snap.trialsAfter(r.id, last, pageSize);
+                if (rows.length === 0) return;
+                for (const t of rows) yield JSON.parse(t.body) as TrialRecord;
+                last = rows[rows.length - 1]!.idx;
+              }
+            },
+          };
+        }
+        page = await snap.sessionsAfter(pageSize, page[page.length - 1]!);
+      }
+    } finally {
+      // The snapshot ends however the export ends (finished, or the client went away).
+      await snap.close();
     }
   }
 

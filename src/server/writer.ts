@@ -18,12 +18,22 @@ export interface TxDriver<Tx> {
    * database error aborts a PostgreSQL transaction): then the whole batch fails, nothing acknowledged.
    */
   poisoned(tx: Tx, err: unknown): boolean;
-  /** Just before COMMIT (per-batch bookkeeping, e.g. the quota counter). */
-  beforeCommit?(tx: Tx): unknown;
+  /**
+   * Commits `tx`, with any per-batch bookkeeping (the quota counter) in the same round trip.
+   * Default: `exec(tx, 'COMMIT')`.
+   */
+  commit?(tx: Tx): unknown;
   /** Ends `tx` after a failure (ROLLBACK where still open, give back a pooled connection); never throws. */
   abort(tx: Tx, err: unknown): void | Promise<void>;
   /** After COMMIT returned (give back a pooled connection). */
   done?(tx: Tx): void;
+  /**
+   * Run a batch's jobs without a savepoint all at once (after those with one, in order), so that
+   * their statements can travel together (the PostgreSQL store sends a batch's trials as one
+   * statement). Default false: every job in queue order, one after another (SQLite, where a statement
+   * costs no round trip).
+   */
+  readonly concurrent?: boolean;
 }
 
 interface Job<Tx> {
@@ -58,6 +68,9 @@ export class GroupWriter<Tx> {
    * @param savepoint run it in a savepoint of its own (default). `false` saves two round trips on a
    *   client-server database, for a job that changes nothing when it throws (one statement that
    *   writes only when all its checks pass); a database error in it then fails the whole batch.
+   *   With {@link TxDriver.concurrent} such jobs of a batch run at once, so a job without a
+   *   savepoint must not depend on the order of the others (jobs of one batch were all queued
+   *   before any of them was answered, so any order is one the clients could have seen).
    */
   run<T>(fn: (tx: Tx) => T | Promise<T>, savepoint = true): Promise<T> {
     return new Promise<T>((resolve, reject) => {
@@ -90,29 +103,37 @@ export class GroupWriter<Tx> {
     this.#queue = [];
     if (jobs.length > this.maxBatch) this.maxBatch = jobs.length;
     const d = this.#driver;
-    const outcomes: { ok: boolean; value: unknown }[] = [];
+    const outcomes: { ok: boolean; value: unknown }[] = new Array(jobs.length);
     let tx: Tx | undefined;
     try {
       tx = await d.begin();
-      for (const job of jobs) {
-        if (job.savepoint) await d.exec(tx, 'SAVEPOINT job');
+      const t = tx;
+      const one = async (job: Job<Tx>, i: number): Promise<void> => {
+        if (job.savepoint) await d.exec(t, 'SAVEPOINT job');
         try {
-          const value = await job.run(tx);
-          if (job.savepoint) await d.exec(tx, 'RELEASE job');
-          outcomes.push({ ok: true, value });
+          const value = await job.run(t);
+          if (job.savepoint) await d.exec(t, 'RELEASE job');
+          outcomes[i] = { ok: true, value };
         } catch (err) {
           // SQLITE_FULL, SQLITE_IOERR and the like roll back the whole transaction, not just the
           // savepoint: then nothing of this batch is stored, and every job fails with this error.
-          if (!d.alive(tx)) throw err;
+          if (!d.alive(t)) throw err;
           if (job.savepoint) {
-            await d.exec(tx, 'ROLLBACK TO job');
-            await d.exec(tx, 'RELEASE job');
-          } else if (d.poisoned(tx, err)) throw err;
-          outcomes.push({ ok: false, value: err });
+            await d.exec(t, 'ROLLBACK TO job');
+            await d.exec(t, 'RELEASE job');
+          } else if (d.poisoned(t, err)) throw err;
+          outcomes[i] = { ok: false, value: err };
         }
-      }
-      await d.beforeCommit?.(tx);
-      await d.exec(tx, 'COMMIT');
+      };
+      if (d.concurrent) {
+        for (const [i, job] of jobs.entries()) if (job.savepoint) await one(job, i);
+        const rest = await Promise.allSettled(
+          jobs.map((job, i) => (job.savepoint ? undefined : one(job, i))),
+        );
+        const failed = rest.find((r) => r.status === 'rejected');
+        if (failed) throw failed.reason;
+      } else for (const [i, job] of jobs.entries()) await one(job, i);
+      await (d.commit ? d.commit(tx) : d.exec(tx, 'COMMIT'));
     } catch (err) {
       // The commit itself failed (disk full, I/O error, the connection lost): nothing of this
       // batch is acknowledged.

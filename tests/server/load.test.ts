@@ -1,6 +1,7 @@
 import { Agent } from 'node:http';
 import { afterAll, describe, expect, it } from 'vitest';
 import { percentile } from '../../bench/lib/stats.js';
+import { backToBack } from '../../bench/server.js';
 import {
   cpuMs,
   createSession,
@@ -29,30 +30,13 @@ describe('load on loopback', () => {
     const url = new URL(base);
     const agent = new Agent({ keepAlive: true, maxSockets: PARTICIPANTS + 10 });
     const people = Array.from({ length: PARTICIPANTS }, (_, i) => participant(`load-${i}`));
-    const latencies: number[] = [];
-    const failures: string[] = [];
+    const sessions = await Promise.all(people.map((p) => createSession(base, p.body)));
     const t0 = performance.now();
     const cpu0 = cpuMs(child.proc.pid);
-    await Promise.all(
-      people.map(async (p) => {
-        const { sessionId, token } = await createSession(base, p.body);
-        for (const t of p.trials) {
-          const start = performance.now();
-          const status = await send(
-            agent,
-            url,
-            'PUT',
-            `/api/sessions/${sessionId}/trials/${t.index}`,
-            token,
-            t,
-          );
-          latencies.push(performance.now() - start);
-          if (status !== 201) failures.push(`${sessionId}/${t.index}: ${status}`);
-        }
-        const done = await send(agent, url, 'POST', `/api/sessions/${sessionId}/complete`, token);
-        if (done !== 200) failures.push(`${sessionId} complete: ${done}`);
-      }),
-    );
+    const { latencies, failures } = await backToBack(url, agent, people, sessions, async (s) => {
+      const done = await send(agent, url, 'POST', `/api/sessions/${s.sessionId}/complete`, s.token);
+      return done === 200 ? undefined : `${s.sessionId} complete: ${done}`;
+    });
     const seconds = (performance.now() - t0) / 1000;
     agent.destroy();
     const serverCpu = cpuMs(child.proc.pid) - cpu0;

@@ -161,6 +161,64 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
     });
   });
 
+  it('a batch’s trials go as one statement: the same index twice in it is stored once, a different body is a 409', async () => {
+    const url = await freshDatabase();
+    const store = new ResultsStore(await open(url));
+    const [a, b] = [participant('pg-batch-a'), participant('pg-batch-b')];
+    const sa = (await store.createSession(a.body)).sessionId;
+    const sb = (await store.createSession(b.body)).sessionId;
+    await store.putTrial(sb, 0, b.trials[0]!); // b's document is cached, a's is read in the batch
+    const t = a.trials[0]!;
+    const settled = await Promise.allSettled([
+      store.putTrial(sa, t.index, t),
+      store.putTrial(sa, t.index, t),
+      store.putTrial(sa, t.index, { ...t, naturalness: t.naturalness === 1 ? 2 : 1 }),
+      ...b.trials.slice(1, 6).map((x) => store.putTrial(sb, x.index, x)),
+    ]);
+    expect(store.maxBatch).toBeGreaterThanOrEqual(settled.length); // all in one batch
+    expect(settled.map((r) => (r.status === 'fulfilled' ? r.value.created : r.reason.status))).toEqual([
+      true,
+      false,
+      409,
+      true,
+      true,
+      true,
+      true,
+      true,
+    ]);
+    const rows = await sql(url, 'SELECT session_id, idx, body FROM trials ORDER BY session_id, idx');
+    expect(rows).toHaveLength(7);
+    expect(rows.find((r) => r.session_id === sa)!.body).toBe(JSON.stringify(t));
+  });
+
+  it('trials sent together never pass the data quota', async () => {
+    const url = await freshDatabase();
+    const p = participant('pg-batch-quota');
+    const probe = new ResultsStore(await open(url, true));
+    const { sessionId } = await probe.createSession(p.body);
+    await probe.putTrial(sessionId, 0, p.trials[0]!);
+    const base = await probe.storedBytes();
+    const next = p.trials.slice(1, 7);
+    const sizes = next.map((t) => Buffer.byteLength(JSON.stringify(t)));
+    // room for the first three of the six, not for the fourth
+    const quota = base + sizes[0]! + sizes[1]! + sizes[2]! + Math.floor(sizes[3]! / 2);
+    const store = new ResultsStore(await open(url, true), undefined, quota);
+    await store.putTrial(sessionId, 0, p.trials[0]!); // caches the document: the six go in one statement
+    const settled = await Promise.allSettled(next.map((t) => store.putTrial(sessionId, t.index, t)));
+    const created = settled.filter((r) => r.status === 'fulfilled').length;
+    for (const r of settled)
+      if (r.status === 'rejected') expect(r.reason).toMatchObject({ status: 507, code: 'quota_exceeded' });
+    expect(created).toBeGreaterThanOrEqual(1);
+    expect(created).toBeLessThan(6);
+    const [row] = await sql(
+      url,
+      `SELECT (SELECT coalesce(sum(octet_length(create_body) + octet_length(doc)), 0) FROM sessions)
+            + (SELECT coalesce(sum(octet_length(body)), 0) FROM trials) AS n`,
+    );
+    expect(Number(row!.n)).toBeLessThanOrEqual(quota);
+    expect(await store.storedBytes()).toBe(Number(row!.n));
+  });
+
   it('the data quota counts what every process stored (one usage row in the database)', async () => {
     const url = await freshDatabase();
     const quota = 64 * 1024;

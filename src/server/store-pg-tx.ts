@@ -1,0 +1,176 @@
+/**
+ * The statements of a PostgreSQL write batch (store-pg.ts): prepared statements on the batch's
+ * connection, queued one after another, and the trials of a batch gathered into one statement.
+ */
+import type pg from 'pg';
+import type { SessionRow, StoreTrialResult, WriteTx } from './store-backend.js';
+
+/** A batch's transaction on one pooled connection. */
+export interface PgTx extends WriteTx {
+  readonly client: pg.PoolClient;
+  /** A job without a savepoint met a database error: the transaction can only roll back. */
+  aborted: boolean;
+}
+
+/**
+ * One prepared statement on `client`. The statements of a batch's jobs, which run at once, queue
+ * here one after another (node-postgres runs one query at a time per connection and will refuse to
+ * queue them itself in pg 9).
+ */
+const q = (client: pg.PoolClient, name: string, text: string, values: unknown[]): Promise<pg.QueryResult> => {
+  const prior = queued.get(client) ?? Promise.resolve();
+  const r = prior.then(() => client.query({ name, text, values }));
+  const tail = r.then(
+    () => undefined,
+    () => undefined,
+  );
+  queued.set(client, tail);
+  void tail.then(() => {
+    if (queued.get(client) === tail) queued.delete(client);
+  });
+  return r;
+};
+const queued = new WeakMap<pg.PoolClient, Promise<void>>();
+
+/** A trial waiting in {@link tx} for the statement that stores a batch's trials together. */
+interface GatheredTrial {
+  readonly sessionId: string;
+  readonly index: number;
+  readonly body: string;
+  readonly receivedAt: string;
+  readonly mayInsert: boolean;
+  readonly resolve: (r: StoreTrialResult) => void;
+  readonly reject: (err: unknown) => void;
+}
+
+/**
+ * Stores trials in one statement, each as {@link WriteTx.storeTrial} says: the sessions' rows locked
+ * FOR SHARE (in id order, so that concurrent batches of other processes cannot deadlock on them; a
+ * completion waits for this commit), the trials already stored from the statement's snapshot, and
+ * the insert only where all allow it (the unique key decides between concurrent transactions). No two
+ * of `trials` have the same session and index. One row per trial, in the order given.
+ */
+const STORE_TRIALS = `
+WITH i AS (SELECT * FROM unnest($1::text[], $2::integer[], $3::text[], $4::text[], $5::boolean[])
+             WITH ORDINALITY AS i(session_id, idx, body, received_at, may, n)),
+     s AS (SELECT id, completed_at FROM sessions WHERE id IN (SELECT session_id FROM i) ORDER BY id FOR SHARE),
+     old AS (SELECT t.session_id, t.idx, t.body FROM trials t JOIN i ON t.session_id = i.session_id AND t.idx = i.idx),
+     ins AS (INSERT INTO trials (session_id, idx, body, received_at)
+             SELECT i.session_id, i.idx, i.body, i.received_at FROM i JOIN s ON s.id = i.session_id
+             WHERE s.completed_at IS NULL AND i.may
+               AND NOT EXISTS (SELECT 1 FROM old WHERE old.session_id = i.session_id AND old.idx = i.idx)
+             ON CONFLICT DO NOTHING RETURNING session_id, idx)
+SELECT s.id IS NOT NULL AS found, s.completed_at, old.body AS stored, ins.idx IS NOT NULL AS inserted
+FROM i LEFT JOIN s ON s.id = i.session_id
+       LEFT JOIN old ON old.session_id = i.session_id AND old.idx = i.idx
+       LEFT JOIN ins ON ins.session_id = i.session_id AND ins.idx = i.idx
+ORDER BY i.n`;
+
+async function storeTrials(
+  client: pg.PoolClient,
+  trials: readonly GatheredTrial[],
+): Promise<StoreTrialResult[]> {
+  const r = await q(client, 'store_trials', STORE_TRIALS, [
+    trials.map((t) => t.sessionId),
+    trials.map((t) => t.index),
+    trials.map((t) => t.body),
+    trials.map((t) => t.receivedAt),
+    trials.map((t) => t.mayInsert),
+  ]);
+  return (
+    r.rows as { found: boolean; completed_at: string | null; stored: string | null; inserted: boolean }[]
+  ).map((row) => ({
+    found: row.found,
+    completedAt: row.completed_at,
+    stored: row.stored ?? undefined,
+    inserted: row.inserted,
+  }));
+}
+
+/** The write statements of a batch on `client` (BEGIN already sent); `usedBytes` the quota's base. */
+export function tx(client: pg.PoolClient, usedBytes: number): PgTx {
+  const one = async (name: string, text: string, values: unknown[]) =>
+    (await q(client, name, text, values)).rows[0] as SessionRow | undefined;
+  // storeTrial calls of this turn of the event loop, sent together by flush()
+  let gathered: GatheredTrial[] = [];
+  let keys = new Set<string>();
+  let scheduled = false;
+  const flush = () => {
+    const these = gathered;
+    gathered = [];
+    keys = new Set();
+    scheduled = false;
+    if (these.length === 0) return;
+    storeTrials(client, these).then(
+      (rows) => these.forEach((t, k) => t.resolve(rows[k]!)),
+      (err: unknown) => these.forEach((t) => t.reject(err)),
+    );
+  };
+  return {
+    client,
+    usedBytes,
+    reservedBytes: 0,
+    aborted: false,
+    session: (id, lock) =>
+      one(
+        `session_${lock}`,
+        `SELECT * FROM sessions WHERE id = $1 FOR ${lock === 'share' ? 'SHARE' : 'UPDATE'}`,
+        [id],
+      ),
+    sessionByKey: (h) => one('session_by_key', 'SELECT * FROM sessions WHERE idem_key_hash = $1', [h]),
+    insertSession: async (r) =>
+      (
+        await q(
+          client,
+          'insert_session',
+          `INSERT INTO sessions (id, idem_key_hash, create_body, doc, protocol_id, participant_id, planned_trials, created_at)
+           VALUES ($1, $2, $3, $4, $5, $6, $7, $8) ON CONFLICT DO NOTHING`,
+          [
+            r.id,
+            r.idem_key_hash,
+            r.create_body,
+            r.doc,
+            r.protocol_id,
+            r.participant_id,
+            r.planned_trials,
+            r.created_at,
+          ],
+        )
+      ).rowCount === 1,
+    trial: async (id, i) =>
+      (await q(client, 'trial', 'SELECT body FROM trials WHERE session_id = $1 AND idx = $2', [id, i]))
+        .rows[0]?.body as string | undefined,
+    storeTrial: (sessionId, index, body, receivedAt, mayInsert) =>
+      new Promise<StoreTrialResult>((resolve, reject) => {
+        const key = `${sessionId}/${index}`;
+        // The same index twice in one statement would look inserted twice: the second goes in the next.
+        if (keys.has(key)) flush();
+        gathered.push({ sessionId, index, body, receivedAt, mayInsert, resolve, reject });
+        keys.add(key);
+        if (!scheduled) {
+          scheduled = true;
+          // after this turn of the event loop: the batch's jobs have all reached their storeTrial
+          setImmediate(flush);
+        }
+      }),
+    complete: async (id, at) =>
+      void (await q(
+        client,
+        'complete',
+        'UPDATE sessions SET completed_at = $1 WHERE id = $2 AND completed_at IS NULL',
+        [at, id],
+      )),
+    countTrials: async (id) =>
+      (
+        await q(client, 'count_trials', 'SELECT count(*)::integer AS n FROM trials WHERE session_id = $1', [
+          id,
+        ])
+      ).rows[0].n as number,
+    updateDoc: async (id, doc, participant) =>
+      void (await q(client, 'update_doc', 'UPDATE sessions SET doc = $1, participant_id = $2 WHERE id = $3', [
+        doc,
+        participant,
+        id,
+      ])),
+  };
+}
