@@ -183,6 +183,38 @@ describe(`results API on a real ${STORE} database`, { timeout: 30_000 }, () => {
     };
   });
 
+  it('the admin reads the server’s own measurements, a window at a time', async () => {
+    server = await startTest();
+    expect((await call(server.url, 'GET', '/api/admin/metrics')).status).toBe(401);
+    await call(server.url, 'GET', '/api/admin/metrics', { token: ADMIN }); // the next window starts
+    const p = participant('api-metrics');
+    const { sessionId, token } = await createSession(server.url, p.body);
+    for (const t of p.trials.slice(0, 3))
+      await call(server.url, 'PUT', `/api/sessions/${sessionId}/trials/${t.index}`, { token, body: t });
+    const r = await call(server.url, 'GET', '/api/admin/metrics', { token: ADMIN });
+    expect(r.status).toBe(200);
+    const m = r.json as {
+      routes: Record<string, { count: number; p50Ms: number; p99Ms: number; maxMs: number }>;
+      eventLoopDelay: { count: number; p99Ms: number };
+      gc: { count: number };
+      seconds: number;
+    };
+    expect(Object.keys(m.routes).sort()).toEqual([
+      'GET /api/admin/metrics',
+      'POST /api/sessions',
+      'PUT /api/sessions/{id}/trials/{index}',
+    ]);
+    const put = m.routes['PUT /api/sessions/{id}/trials/{index}']!;
+    expect(put.count).toBe(3);
+    expect(put.p50Ms).toBeGreaterThan(0);
+    expect(put.p50Ms).toBeLessThanOrEqual(put.p99Ms);
+    expect(put.p99Ms).toBeLessThanOrEqual(put.maxMs);
+    expect(m.seconds).toBeGreaterThan(0);
+    expect(m.eventLoopDelay.p99Ms).toBeGreaterThanOrEqual(0);
+    const again = await call(server.url, 'GET', '/api/admin/metrics', { token: ADMIN });
+    expect(Object.keys((again.json as typeof m).routes)).toEqual(['GET /api/admin/metrics']);
+  });
+
   it('documents every route in openapi.json, served at /api/openapi.json', async () => {
     server = await startTest();
     const r = await call(server.url, 'GET', '/api/openapi.json');
