@@ -10,10 +10,16 @@ import { startServer, type RunningServer } from '../../src/server/server.js';
 import { DEFAULT_PROTOCOL, type Protocol } from '../../src/study/protocol.js';
 import type { ResultsDocument } from '../../src/study/session.js';
 import { ADMIN, tempDir } from '../../src/server/harness.js';
+import { pgBinDir, startPgCluster } from '../../src/server/pg-cluster.js';
 import { exportAll, testConfig } from '../server/helpers.js';
 import { buildOnce, launch } from './browser.js';
 
 const root = new URL('../..', import.meta.url).pathname;
+const HAVE_PG = pgBinDir() !== undefined;
+if (!HAVE_PG)
+  console.warn(
+    'study-server: PostgreSQL is not installed (apt-get install postgresql): its PostgreSQL flow is SKIPPED, not passed',
+  );
 const tmp = tempDir('emoface-e2e-server-');
 let server: RunningServer;
 let browser: Browser;
@@ -71,82 +77,115 @@ async function rate(page: Page, i: number): Promise<void> {
   await expect.poll(() => currentIndex(page).catch(() => 99)).not.toBe(i);
 }
 
-async function storedTrials(): Promise<number> {
-  const exp = await exportAll(server.url);
+async function storedTrials(base: string): Promise<number> {
+  const exp = await exportAll(base);
   return exp.results.reduce((n, d) => n + d.trials.length, 0);
+}
+
+/**
+ * The study through `on`: online for two trials, offline for three (queued in the browser), online
+ * again (the queue drains), a reload, the last trial; the server's export equals the browser's document.
+ */
+async function offlineAndReload(on: RunningServer): Promise<void> {
+  // context.route does not see a service worker's requests: this runs without one (the next test has it).
+  const context = await browser.newContext({
+    viewport: { width: 1024, height: 768 },
+    serviceWorkers: 'block',
+  });
+  const page = await context.newPage();
+  const seen = watch(page);
+  const stored = () => storedTrials(on.url);
+  const protocolUrl = `${on.url}/e2e-protocol.json`;
+  await context.route(protocolUrl, (route) => route.fulfill({ json: SHORT }));
+  const url = `${on.url}/study.html?participant=${PID}&protocol=${encodeURIComponent(protocolUrl)}&STUDY_ID=e2e`;
+  await page.goto(url);
+
+  await page.getByRole('checkbox', { name: 'I agree to take part' }).check();
+  await page.getByRole('button', { name: 'Continue' }).click();
+  await page.getByLabel('Age').fill('31');
+  await page.getByLabel('Gender').fill('non-binary');
+  await page.getByLabel('Cultural background').fill('Dutch');
+  await page.getByRole('button', { name: 'Continue' }).click();
+  await page.getByRole('heading', { name: 'Instructions' }).waitFor();
+  await page.getByRole('button', { name: 'Continue' }).click();
+  await page.getByRole('img', { name: 'Stimulus' }).waitFor();
+
+  // Online: the session and the first two trials reach the server.
+  await rate(page, 0);
+  await rate(page, 1);
+  await expect.poll(stored, { timeout: 20_000 }).toBe(2);
+
+  // Offline for three trials: they stay queued in the browser.
+  await context.setOffline(true);
+  for (const i of [2, 3, 4]) await rate(page, i);
+  expect(await stored()).toBe(2);
+  const queue = JSON.parse(
+    (await page.evaluate((k) => localStorage.getItem(`emoface:upload:${k}`), `${SHORT.id}:${PID}`))!,
+  ) as { trials: Record<string, unknown> };
+  expect(Object.keys(queue.trials).sort()).toEqual(['2', '3', '4']);
+
+  // Back online: the queue drains without waiting for the backoff (the "online" event).
+  await context.setOffline(false);
+  await expect.poll(stored, { timeout: 20_000 }).toBe(5);
+
+  // One more trial, then a reload; the study resumes at the next trial.
+  await rate(page, 5);
+  await page.reload();
+  await page.getByRole('img', { name: 'Stimulus' }).waitFor();
+  await rate(page, 6);
+
+  await page.getByRole('heading', { name: 'Thank you' }).waitFor();
+  await expect
+    .poll(() => page.locator('.save-status').textContent(), { timeout: 30_000 })
+    .toBe('Your answers have been saved on the server.');
+
+  const local = JSON.parse((await page.evaluate((k) => localStorage.getItem(k), KEY))!) as ResultsDocument;
+  expect(local.trials).toHaveLength(7);
+  const exp = await exportAll(on.url);
+  expect(exp.results).toHaveLength(1);
+  expect(exp.results[0]).toEqual(local);
+  const list = await fetch(`${on.url}/api/admin/sessions`, {
+    headers: { authorization: `Bearer ${ADMIN}` },
+  });
+  expect(((await list.json()) as { sessions: { trials: number }[] }).sessions[0]!.trials).toBe(7);
+
+  expect(seen.csp, seen.csp.join('\n')).toEqual([]);
+  expect(seen.errors, seen.errors.join('\n')).toEqual([]);
+  await context.close();
 }
 
 describe('the study against the results server', () => {
   it(
     'loses nothing when the browser is offline for part of the study and reloads',
     { timeout: 300_000 },
+    () => offlineAndReload(server),
+  );
+
+  // The server's tests run on both stores (vitest.config.ts); of the browser's, this one flow runs on
+  // PostgreSQL too (a throwaway cluster; about 40 s more): it crosses every write route the study
+  // page uses, resends included. Without PostgreSQL it is skipped, never passed.
+  it.skipIf(!HAVE_PG)(
+    'the same on PostgreSQL: loses nothing when the browser is offline for part of the study and reloads',
+    { timeout: 300_000 },
     async () => {
-      // context.route does not see a service worker's requests: this test runs without one (the next one has it).
-      const context = await browser.newContext({
-        viewport: { width: 1024, height: 768 },
-        serviceWorkers: 'block',
-      });
-      const page = await context.newPage();
-      const seen = watch(page);
-      const protocolUrl = `${server.url}/e2e-protocol.json`;
-      await context.route(protocolUrl, (route) => route.fulfill({ json: SHORT }));
-      const url = `${server.url}/study.html?participant=${PID}&protocol=${encodeURIComponent(protocolUrl)}&STUDY_ID=e2e`;
-      await page.goto(url);
-
-      await page.getByRole('checkbox', { name: 'I agree to take part' }).check();
-      await page.getByRole('button', { name: 'Continue' }).click();
-      await page.getByLabel('Age').fill('31');
-      await page.getByLabel('Gender').fill('non-binary');
-      await page.getByLabel('Cultural background').fill('Dutch');
-      await page.getByRole('button', { name: 'Continue' }).click();
-      await page.getByRole('heading', { name: 'Instructions' }).waitFor();
-      await page.getByRole('button', { name: 'Continue' }).click();
-      await page.getByRole('img', { name: 'Stimulus' }).waitFor();
-
-      // Online: the session and the first two trials reach the server.
-      await rate(page, 0);
-      await rate(page, 1);
-      await expect.poll(storedTrials, { timeout: 20_000 }).toBe(2);
-
-      // Offline for three trials: they stay queued in the browser.
-      await context.setOffline(true);
-      for (const i of [2, 3, 4]) await rate(page, i);
-      expect(await storedTrials()).toBe(2);
-      const queue = JSON.parse(
-        (await page.evaluate((k) => localStorage.getItem(`emoface:upload:${k}`), `${SHORT.id}:${PID}`))!,
-      ) as { trials: Record<string, unknown> };
-      expect(Object.keys(queue.trials).sort()).toEqual(['2', '3', '4']);
-
-      // Back online: the queue drains without waiting for the backoff (the "online" event).
-      await context.setOffline(false);
-      await expect.poll(storedTrials, { timeout: 20_000 }).toBe(5);
-
-      // One more trial, then a reload; the study resumes at the next trial.
-      await rate(page, 5);
-      await page.reload();
-      await page.getByRole('img', { name: 'Stimulus' }).waitFor();
-      await rate(page, 6);
-
-      await page.getByRole('heading', { name: 'Thank you' }).waitFor();
-      await expect
-        .poll(() => page.locator('.save-status').textContent(), { timeout: 30_000 })
-        .toBe('Your answers have been saved on the server.');
-
-      const local = JSON.parse(
-        (await page.evaluate((k) => localStorage.getItem(k), KEY))!,
-      ) as ResultsDocument;
-      expect(local.trials).toHaveLength(7);
-      const exp = await exportAll(server.url);
-      expect(exp.results).toHaveLength(1);
-      expect(exp.results[0]).toEqual(local);
-      const list = await fetch(`${server.url}/api/admin/sessions`, {
-        headers: { authorization: `Bearer ${ADMIN}` },
-      });
-      expect(((await list.json()) as { sessions: { trials: number }[] }).sessions[0]!.trials).toBe(7);
-
-      expect(seen.csp, seen.csp.join('\n')).toEqual([]);
-      expect(seen.errors, seen.errors.join('\n')).toEqual([]);
-      await context.close();
+      const cluster = await startPgCluster();
+      const data = tempDir('emoface-e2e-server-pg-');
+      try {
+        const config = testConfig(data.dir, {
+          distDir: `${root}dist`,
+          databaseUrl: await cluster.createDatabase(),
+        });
+        const pgServer = await startServer(config, () => undefined);
+        try {
+          expect(pgServer.storeKind).toBe('postgres');
+          await offlineAndReload(pgServer);
+        } finally {
+          await pgServer.close();
+        }
+      } finally {
+        cluster.stop();
+        data.cleanup();
+      }
     },
   );
 
