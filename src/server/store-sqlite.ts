@@ -31,6 +31,10 @@ export class SqliteBackend implements StoreBackend {
     const q = {
       sessionById: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE id = ?'),
       sessionByKey: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE idem_key_hash = ?'),
+      // a trial needs only this of its session (not the ~12 KB of its documents)
+      completedAt: db.prepare<[string], { completed_at: string | null }>(
+        'SELECT completed_at FROM sessions WHERE id = ?',
+      ),
       insertSession: db.prepare(
         `INSERT INTO sessions (id, idem_key_hash, create_body, doc, protocol_id, participant_id, planned_trials, created_at)
          VALUES (@id, @idem_key_hash, @create_body, @doc, @protocol_id, @participant_id, @planned_trials, @created_at)
@@ -65,7 +69,7 @@ export class SqliteBackend implements StoreBackend {
       insertSession: (row) => q.insertSession.run(row).changes === 1,
       trial: (id, i) => q.trial.get(id, i)?.body,
       storeTrial: (id, i, body, at, mayInsert) => {
-        const session = q.sessionById.get(id);
+        const session = q.completedAt.get(id);
         const stored = q.trial.get(id, i)?.body;
         const completedAt = session?.completed_at ?? null;
         const inserted =
