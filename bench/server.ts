@@ -33,7 +33,9 @@ import {
 } from '../src/server/harness.js';
 import type { MetricsWindow } from '../src/server/metrics.js';
 import { pgBinDir, startPgCluster, type PgCluster } from '../src/server/pg-cluster.js';
-import { PG_POOL_SIZE } from '../src/server/store-pg.js';
+import { PgBackend, PG_POOL_SIZE } from '../src/server/store-pg.js';
+import { SqliteBackend } from '../src/server/store-sqlite.js';
+import { ResultsStore } from '../src/server/store.js';
 import type { TrialRecord } from '../src/study/session.js';
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
@@ -90,6 +92,38 @@ async function serverMetrics(base: string): Promise<MetricsWindow> {
   const r = await call(base, 'GET', '/api/admin/metrics', { token: ADMIN });
   if (r.status !== 200) throw new Error(`metrics: ${r.status} ${r.text}`);
   return r.json as unknown as MetricsWindow;
+}
+
+/**
+ * The store without HTTP: the saturation scenario's trials (STRESS participants back to back) written
+ * through a ResultsStore in this process, on a fresh database of the same kind, with the server's
+ * quota setting (on, 1 GiB): what the write path alone sustains, trials/s.
+ */
+export async function storeAlone(store: Store, cluster?: PgCluster): Promise<number> {
+  const tmp = tempDir('emoface-bench-alone-');
+  const backend =
+    store === 'postgres'
+      ? await PgBackend.open(await cluster!.createDatabase(), true)
+      : new SqliteBackend(tmp.dir);
+  const rs = new ResultsStore(backend, undefined, 1024 * 1048576);
+  try {
+    const people = Array.from({ length: STRESS }, (_, i) => participant(`alone-${i}`));
+    const ids = await Promise.all(people.map((p) => rs.createSession(p.body)));
+    let n = 0;
+    const t0 = performance.now();
+    await Promise.all(
+      people.map(async (p, i) => {
+        for (const t of p.trials) {
+          await rs.putTrial(ids[i]!.sessionId, t.index, t);
+          n++;
+        }
+      }),
+    );
+    return n / ((performance.now() - t0) / 1000);
+  } finally {
+    await rs.close();
+    tmp.cleanup();
+  }
 }
 
 /** The service-time spread of trial PUTs in a metrics window. */
@@ -342,6 +376,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
   const rawS = o.quick ? 2 : 5;
   const raw = await rawCommitRate(store, rawS, trialBytes, store === 'postgres' ? PG_POOL_SIZE : 1, cluster);
   const rawOne = store === 'postgres' ? await rawCommitRate(store, rawS, trialBytes, 1, cluster) : raw;
+  const alone = await storeAlone(store, cluster);
   {
     const s = await freshStore(store, cluster);
     const child = await spawnServer(s.dir, s.env);
@@ -401,6 +436,16 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
           unit: 'PUT/s',
           better: 'higher',
           detail: `server CPU ${cpu.toFixed(2)} ms per PUT (/proc, 10 ms ticks); ${what}`,
+          digits: 0,
+        },
+        {
+          id: id('storeAlone'),
+          section,
+          label: `${name}: the store alone (no HTTP), ${STRESS} participants back to back`,
+          value: alone,
+          unit: 'trial/s',
+          better: 'higher',
+          detail: `the same trials through ResultsStore.putTrial in the bench's process (no HTTP, no client), fresh database, quota on; ${((100 * alone) / raw).toFixed(0)} % of the raw commit rate: what the write path sustains when the HTTP server and its client do not share the cores with it`,
           digits: 0,
         },
         {
