@@ -99,7 +99,7 @@ async function serverMetrics(base: string): Promise<MetricsWindow> {
  * through a ResultsStore in this process, on a fresh database of the same kind, with the server's
  * quota setting (on, 1 GiB): what the write path alone sustains, trials/s.
  */
-export async function storeAlone(store: Store, cluster?: PgCluster): Promise<number> {
+async function storeAlone(store: Store, cluster?: PgCluster): Promise<number> {
   const tmp = tempDir('emoface-bench-alone-');
   const backend =
     store === 'postgres'

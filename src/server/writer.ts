@@ -46,7 +46,8 @@ interface Job<Tx> {
 /**
  * Group commit: write operations queued while the previous batch commits (or during one turn of the
  * event loop) run in a single transaction, each inside its own savepoint so one failing operation
- * rolls back only itself, and their promises settle only after that transaction has committed — on
+ * rolls back only itself (or, for a job that writes in one statement only when all its checks pass,
+ * without one: see {@link GroupWriter.run}), and their promises settle only after that transaction has committed — on
  * SQLite with synchronous=FULL, on PostgreSQL with synchronous_commit on: after the data is on disk.
  * Under load this turns hundreds of fsyncs into one without weakening the guarantee that an
  * acknowledged write is durable. One batch is in flight at a time per writer.
