@@ -162,7 +162,7 @@ describe('the study against the results server', () => {
   );
 
   // The server's tests run on both stores (vitest.config.ts); of the browser's, this one flow runs on
-  // PostgreSQL too (a throwaway cluster; about 40 s more): it crosses every write route the study
+  // PostgreSQL too (a throwaway cluster; as long as the SQLite run, 1–1.5 min): it crosses every write route the study
   // page uses, resends included. Without PostgreSQL it is skipped, never passed.
   it.skipIf(!HAVE_PG)(
     'the same on PostgreSQL: loses nothing when the browser is offline for part of the study and reloads',
