@@ -131,16 +131,127 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(checked).toBeGreaterThan(8);
   });
 
+  it('lateralStretch reaches R·(1 + k) straight outward and R towards the midline and straight up', () => {
+    const seed = nearestVertex(mesh, [0.024, -0.07, 0]);
+    const region: RegionSettings = { radius: 0.03, peak: 1, falloff: 0, side: 'both', avoidLids: false };
+    const k = 0.5;
+    const w = geodesicWeights(P, mesh.adjacency, seed, () => true, { ...region, lateralStretch: k }, 1, null);
+    const f = (d: number, R: number) => {
+      const t = d / R;
+      const x = t < 1 ? (1 - t * t) ** 2 : 0;
+      return x < WEIGHT_EPSILON ? 0 : x;
+    };
+    let out = 0,
+      medial = 0,
+      up = 0;
+    for (let v = 0; v < n; v++) {
+      const dx = P[3 * v]! - P[3 * seed]!,
+        dy = P[3 * v + 1]! - P[3 * seed + 1]!;
+      if (dy === 0 && dx > 0) {
+        // Straight outward (+x for a left feature): the radius is R·(1 + k).
+        expect(w[v]!, `dx=${dx}`).toBeCloseTo(f(dx, region.radius * (1 + k)), 5);
+        out++;
+      } else if (dy === 0 && dx < 0) {
+        expect(w[v]!, `dx=${dx}`).toBeCloseTo(f(-dx, region.radius), 5);
+        medial++;
+      } else if (Math.abs(dx) < 1e-9 && dy !== 0) {
+        // Straight up or down: cos θ = 0, the plain radius.
+        expect(w[v]!, `dy=${dy}`).toBeCloseTo(f(Math.abs(dy), region.radius), 5);
+        up++;
+      }
+    }
+    expect([out, medial, up].every((c) => c > 10)).toBe(true);
+    // The mirror partner (side −1) stretches towards −x instead.
+    const right = geodesicWeights(
+      P,
+      mesh.adjacency,
+      seed,
+      () => true,
+      { ...region, lateralStretch: k },
+      -1,
+      null,
+    );
+    const probe = nearestVertex(mesh, [0.024 - 0.036, -0.07, 0]);
+    expect(right[probe]!).toBeGreaterThan(0);
+    expect(w[probe]).toBe(0);
+  });
+
+  it('avoidCorners fades the region to 0 at the lip-corner anchors, smoothly over [inner, outer]', () => {
+    const seed = nearestVertex(mesh, [0, -0.06, 0]);
+    const corners = [nearestVertex(mesh, [0.024, -0.072, 0]), nearestVertex(mesh, [-0.024, -0.072, 0])];
+    const region: RegionSettings = { radius: 0.05, peak: 1, falloff: 0.4, side: 'both', avoidLids: false };
+    const plain = geodesicWeights(P, mesh.adjacency, seed, () => true, region, -1, null);
+    const faded = geodesicWeights(
+      P,
+      mesh.adjacency,
+      seed,
+      () => true,
+      { ...region, avoidCorners: [0, 0.02] },
+      -1,
+      null,
+      0,
+      corners,
+    );
+    for (const c of corners) {
+      expect(plain[c]!).toBeGreaterThan(0.5);
+      expect(faded[c]).toBe(0);
+    }
+    let checked = 0;
+    for (let v = 0; v < n; v++) {
+      // On the row through the corners the surface distance to the nearer one is the straight one.
+      if (Math.abs(P[3 * v + 1]! - P[3 * corners[0]! + 1]!) > 1e-9) continue;
+      const d = Math.min(...corners.map((c) => Math.abs(P[3 * v]! - P[3 * c]!)));
+      const want = plain[v]! * smoothstep(0, 0.02, d);
+      expect(faded[v]!, `x=${P[3 * v]}`).toBeCloseTo(want < WEIGHT_EPSILON ? 0 : want, 5);
+      checked++;
+    }
+    expect(checked).toBeGreaterThan(20);
+    // Without the corner vertices the parameter does nothing (the editor passes them).
+    expect(
+      geodesicWeights(P, mesh.adjacency, seed, () => true, { ...region, avoidCorners: [0, 0.02] }, -1, null),
+    ).toEqual(plain);
+  });
+
+  it('depthScale measures the distance straight, depth scaled, over what the surface walk reaches', () => {
+    // The grid tilted (z = y): straight 3D distance hypot(dx, dy, dy); with depthScale 0 the depth is ignored.
+    const tilted = Float64Array.from(P, (x, i) => (i % 3 === 2 ? P[i - 1]! : x));
+    const seed = nearestVertex(mesh, [0.011, -0.065, 0]);
+    const region: RegionSettings = { radius: 0.02, peak: 1, falloff: 0, side: 'both', avoidLids: false };
+    const below = (v: number) => tilted[3 * v + 1]! <= tilted[3 * seed + 1]! + 0.004;
+    for (const s of [0, 0.85]) {
+      const w = geodesicWeights(tilted, mesh.adjacency, seed, below, { ...region, depthScale: s }, 1, null);
+      expect(w[seed]).toBe(1);
+      let checked = 0;
+      for (let v = 0; v < n; v++) {
+        const dx = tilted[3 * v]! - tilted[3 * seed]!,
+          dy = tilted[3 * v + 1]! - tilted[3 * seed + 1]!;
+        const t = Math.hypot(dx, dy, s * dy) / region.radius;
+        const want = below(v) && t < 1 ? (1 - t * t) ** 2 : 0;
+        expect(w[v]!, `s=${s} dx=${dx} dy=${dy}`).toBeCloseTo(want < WEIGHT_EPSILON ? 0 : want, 5);
+        if (want > 0.05 && dx !== 0 && dy !== 0) checked++;
+      }
+      // Off the rows and columns the straight distance is shorter than the walk along the grid's edges.
+      expect(checked).toBeGreaterThan(20);
+    }
+  });
+
   it('gives the editor the weights the heads build gets for the same anchors and parameters', () => {
     const a = anchors();
     const regions = { ...DEFAULT_REGIONS } as Record<FeatureName, RegionSettings>;
-    for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const)
-      regions[f] = { ...BUNDLED_REGIONS[f], kind: 'geodesic', side: 'both' };
+    const checkedFeatures = [
+      'LipCornerLeft',
+      'BrowInnerLeft',
+      'CheekLeft',
+      'Nostrils',
+      'LipUpperLeft',
+    ] as const;
+    for (const f of checkedFeatures) regions[f] = { ...BUNDLED_REGIONS[f], kind: 'geodesic', side: 'both' };
     const editor = computeWeights({ mesh, anchors: a, regions });
     const lidSum = new Float32Array(n);
     for (const f of FEATURES.filter((f) => f.startsWith('Lid')))
       for (let v = 0; v < n; v++) lidSum[v]! += editor[f]![v]!;
-    for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const) {
+    const corners = [nearestVertex(mesh, a.LipCornerLeft), nearestVertex(mesh, a.LipCornerRight)];
+    for (const f of checkedFeatures) {
       // The call scripts/heads/rig.ts makes, with the editor's lid weights as the lid weight.
       const seed = nearestVertex(mesh, a[f]);
       const scale = regions[f].lidFadeScale ?? 1;
@@ -151,8 +262,10 @@ describe('geodesicWeights (the one region formula)', () => {
           seed,
           () => true,
           regions[f],
-          1,
+          f === 'Nostrils' ? -1 : 1,
           (v) => scale * lidSum[v]!,
+          0,
+          corners,
         ),
         mesh.adjacency,
         seed,
@@ -209,10 +322,30 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBeUndefined();
     expect(DEFAULT_REGIONS.LidUpperLeft.smoothRounds).toBe(10);
     expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
+    expect(DEFAULT_REGIONS.LipCornerLeft.lateralStretch).toBe(0.5);
+    expect(DEFAULT_REGIONS.Nostrils.avoidCorners).toEqual([0, 0.025]);
+    expect(DEFAULT_REGIONS.LipUpperLeft).toMatchObject({ depthScale: 0.85 });
+    expect(DEFAULT_REGIONS.LipUpperLeft.smoothRounds).toBeUndefined();
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
     expect(rig.regions.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
     expect(rig.regions.BrowOuterLeft.smoothRounds).toBe(60);
     expect(rig.regions.BrowOuterLeft.lidRamp).toBeUndefined();
+    expect(rig.regions.LipCornerLeft.lateralStretch).toBe(BUNDLED_REGIONS.LipCornerLeft.lateralStretch);
+    expect(rig.regions.Nostrils.avoidCorners).toEqual(BUNDLED_REGIONS.Nostrils.avoidCorners);
+    expect(rig.regions.LipUpperRight.depthScale).toBe(BUNDLED_REGIONS.LipUpperRight.depthScale);
+    expect(rig.regions.LipLowerRight.depthScale).toBeUndefined();
+    expect(() =>
+      importRig({
+        ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
+        anchors: [
+          {
+            feature: 'Nostrils',
+            position: [0, 0, 0],
+            region: { kind: 'geodesic', radius: 0.05, peak: 1, avoidCorners: [0.03, 0.01] },
+          },
+        ],
+      }),
+    ).toThrow(/avoidCorners = \[0.03,0.01\], expected \[inner, outer\]/);
     expect(() =>
       importRig({
         ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),

@@ -118,6 +118,7 @@ export const LIP_COUPLING = Object.freeze({
   cheekBunch: 0.3,
   part: 0.12,
   midline: 0.02,
+  riseStretch: 1.2,
 });
 
 /** The CC0 lips mask value (0…1) a vertex needs to be a lip-corner candidate. */
@@ -292,6 +293,8 @@ export function buildRig(
         params,
         sideOf(feature),
         (v) => lidScale * lidWeight(v),
+        0,
+        [cornerL, cornerR],
       );
     }
     skinWeights = finishRegion(skinWeights, adj, a, params);
