@@ -176,65 +176,6 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(w[probe]).toBe(0);
   });
 
-  it('avoidCorners fades the region to 0 at the lip-corner anchors, smoothly over [inner, outer]', () => {
-    const seed = nearestVertex(mesh, [0, -0.06, 0]);
-    const corners = [nearestVertex(mesh, [0.024, -0.072, 0]), nearestVertex(mesh, [-0.024, -0.072, 0])];
-    const region: RegionSettings = { radius: 0.05, peak: 1, falloff: 0.4, side: 'both', avoidLids: false };
-    const plain = geodesicWeights(P, mesh.adjacency, seed, () => true, region, -1, null);
-    const faded = geodesicWeights(
-      P,
-      mesh.adjacency,
-      seed,
-      () => true,
-      { ...region, avoidCorners: [0, 0.02] },
-      -1,
-      null,
-      0,
-      corners,
-    );
-    for (const c of corners) {
-      expect(plain[c]!).toBeGreaterThan(0.5);
-      expect(faded[c]).toBe(0);
-    }
-    let checked = 0;
-    for (let v = 0; v < n; v++) {
-      // On the row through the corners the surface distance to the nearer one is the straight one.
-      if (Math.abs(P[3 * v + 1]! - P[3 * corners[0]! + 1]!) > 1e-9) continue;
-      const d = Math.min(...corners.map((c) => Math.abs(P[3 * v]! - P[3 * c]!)));
-      const want = plain[v]! * smoothstep(0, 0.02, d);
-      expect(faded[v]!, `x=${P[3 * v]}`).toBeCloseTo(want < WEIGHT_EPSILON ? 0 : want, 5);
-      checked++;
-    }
-    expect(checked).toBeGreaterThan(20);
-    // Without the corner vertices the parameter does nothing (the editor passes them).
-    expect(
-      geodesicWeights(P, mesh.adjacency, seed, () => true, { ...region, avoidCorners: [0, 0.02] }, -1, null),
-    ).toEqual(plain);
-  });
-
-  it('depthScale measures the distance straight, depth scaled, over what the surface walk reaches', () => {
-    // The grid tilted (z = y): straight 3D distance hypot(dx, dy, dy); with depthScale 0 the depth is ignored.
-    const tilted = Float64Array.from(P, (x, i) => (i % 3 === 2 ? P[i - 1]! : x));
-    const seed = nearestVertex(mesh, [0.011, -0.065, 0]);
-    const region: RegionSettings = { radius: 0.02, peak: 1, falloff: 0, side: 'both', avoidLids: false };
-    const below = (v: number) => tilted[3 * v + 1]! <= tilted[3 * seed + 1]! + 0.004;
-    for (const s of [0, 0.85]) {
-      const w = geodesicWeights(tilted, mesh.adjacency, seed, below, { ...region, depthScale: s }, 1, null);
-      expect(w[seed]).toBe(1);
-      let checked = 0;
-      for (let v = 0; v < n; v++) {
-        const dx = tilted[3 * v]! - tilted[3 * seed]!,
-          dy = tilted[3 * v + 1]! - tilted[3 * seed + 1]!;
-        const t = Math.hypot(dx, dy, s * dy) / region.radius;
-        const want = below(v) && t < 1 ? (1 - t * t) ** 2 : 0;
-        expect(w[v]!, `s=${s} dx=${dx} dy=${dy}`).toBeCloseTo(want < WEIGHT_EPSILON ? 0 : want, 5);
-        if (want > 0.05 && dx !== 0 && dy !== 0) checked++;
-      }
-      // Off the rows and columns the straight distance is shorter than the walk along the grid's edges.
-      expect(checked).toBeGreaterThan(20);
-    }
-  });
-
   it('gives the editor the weights the heads build gets for the same anchors and parameters', () => {
     const a = anchors();
     const regions = { ...DEFAULT_REGIONS } as Record<FeatureName, RegionSettings>;
@@ -250,7 +191,6 @@ describe('geodesicWeights (the one region formula)', () => {
     const lidSum = new Float32Array(n);
     for (const f of FEATURES.filter((f) => f.startsWith('Lid')))
       for (let v = 0; v < n; v++) lidSum[v]! += editor[f]![v]!;
-    const corners = [nearestVertex(mesh, a.LipCornerLeft), nearestVertex(mesh, a.LipCornerRight)];
     for (const f of checkedFeatures) {
       // The call scripts/heads/rig.ts makes, with the editor's lid weights as the lid weight.
       const seed = nearestVertex(mesh, a[f]);
@@ -262,10 +202,8 @@ describe('geodesicWeights (the one region formula)', () => {
           seed,
           () => true,
           regions[f],
-          f === 'Nostrils' ? -1 : 1,
+          1,
           (v) => scale * lidSum[v]!,
-          0,
-          corners,
         ),
         mesh.adjacency,
         seed,
@@ -322,30 +260,24 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBeUndefined();
     expect(DEFAULT_REGIONS.LidUpperLeft.smoothRounds).toBe(10);
     expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
-    expect(DEFAULT_REGIONS.LipCornerLeft.lateralStretch).toBe(0.5);
-    expect(DEFAULT_REGIONS.Nostrils.avoidCorners).toEqual([0, 0.025]);
-    expect(DEFAULT_REGIONS.LipUpperLeft).toMatchObject({ depthScale: 0.85 });
-    expect(DEFAULT_REGIONS.LipUpperLeft.smoothRounds).toBeUndefined();
+    expect(DEFAULT_REGIONS.LipCornerLeft.lateralStretch).toBeUndefined();
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
     expect(rig.regions.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
     expect(rig.regions.BrowOuterLeft.smoothRounds).toBe(60);
     expect(rig.regions.BrowOuterLeft.lidRamp).toBeUndefined();
-    expect(rig.regions.LipCornerLeft.lateralStretch).toBe(BUNDLED_REGIONS.LipCornerLeft.lateralStretch);
-    expect(rig.regions.Nostrils.avoidCorners).toEqual(BUNDLED_REGIONS.Nostrils.avoidCorners);
-    expect(rig.regions.LipUpperRight.depthScale).toBe(BUNDLED_REGIONS.LipUpperRight.depthScale);
-    expect(rig.regions.LipLowerRight.depthScale).toBeUndefined();
+    expect(rig.regions.LipCornerLeft.lateralStretch).toBeUndefined();
     expect(() =>
       importRig({
         ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
         anchors: [
           {
-            feature: 'Nostrils',
+            feature: 'LipCornerLeft',
             position: [0, 0, 0],
-            region: { kind: 'geodesic', radius: 0.05, peak: 1, avoidCorners: [0.03, 0.01] },
+            region: { kind: 'geodesic', radius: 0.042, peak: 1, lateralStretch: -1 },
           },
         ],
       }),
-    ).toThrow(/avoidCorners = \[0.03,0.01\], expected \[inner, outer\]/);
+    ).toThrow(/lateralStretch = -1, expected 0 ≤ x ≤ 4/);
     expect(() =>
       importRig({
         ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),

@@ -11,6 +11,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { EXPRESSION_IDS, FEATURES, expressionVectors, toRendererFrame } from '../src/engine/index.js';
 import { BASIS_AXES, REQUIRED_TARGETS } from '../src/render/names.js';
 import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
+import { LIP_COUPLING } from '../scripts/heads/rig.js';
 
 /** Morph targets are normalised int16 over ±1 m (KHR_mesh_quantization). */
 const STEP = 1 / 32767;
@@ -157,8 +158,9 @@ describe.each(HEADS)('%s head', (name) => {
       for (const f of FEATURES) {
         const w = weights(h, prim, f);
         // Only the lip corners carry couplings (scripts/heads/rig.ts LIP_COUPLING): outward pull → lips
-        // part (y) and roll (z), the x response fades at the midline; upward pull → cheek bunches (z).
-        // Their .z target is weight × z; the .x one's x component is at most the weight.
+        // part (y) and roll (z), the x response fades at the midline; upward pull → cheek bunches (z);
+        // up and back, the region stretched outward (`rise`). The .x one's x component is at most the
+        // weight, the .z one's z component at least the weight and at most 1.
         const coupled = prim !== 'mouth' && f.startsWith('LipCorner');
         BASIS_AXES.forEach((axis, a) => {
           const d = h.targets.get(prim)!.get(`${f}.${axis}`)!;
@@ -172,6 +174,7 @@ describe.each(HEADS)('%s head', (name) => {
               if (coupled && a === 1) continue; // lips part / close with the corner's rise (not a weight)
               if (value < 0 || value > 1) outside++;
               if (coupled && a === 0 && value <= w[v]! + STEP) continue;
+              if (coupled && a === 2 && value >= w[v]! - STEP) continue;
               if (Math.abs(value - w[v]!) > STEP) axisMismatch++;
               if (value > 0) nonZero++;
             }
@@ -276,7 +279,11 @@ describe.each(HEADS)('%s head', (name) => {
     for (const a of h.rig.anchors) {
       const w = weights(h, 'skin', a.feature);
       const moved = [...support(w)];
-      expect(moved.length, a.feature).toBe(a.region.skinVertexCount);
+      // The lip corners' z (and y) response is their region plus the rise (the region stretched outward to
+      // R·(1 + riseStretch), scripts/heads/rig.ts LIP_COUPLING), so it moves more skin than the region.
+      const rise = a.feature.startsWith('LipCorner') ? LIP_COUPLING.riseStretch : 0;
+      if (rise) expect(moved.length, a.feature).toBeGreaterThan(a.region.skinVertexCount);
+      else expect(moved.length, a.feature).toBe(a.region.skinVertexCount);
       // The anchor sits on its vertex and is (nearly) the most weighted point.
       expect(P[3 * a.skinVertex]!).toBeCloseTo(a.position[0]!, 5);
       expect(w[a.skinVertex]!, a.feature).toBeGreaterThan(0.8 * a.region.peak);
@@ -290,8 +297,8 @@ describe.each(HEADS)('%s head', (name) => {
           P[3 * v + 2]! - a.position[2]!,
         );
         if (a.region.radius !== undefined)
-          expect(d, `${a.feature} vertex ${v}`).toBeLessThanOrEqual(a.region.radius + 1e-6);
-        expect(d).toBeLessThanOrEqual(a.region.extent + 1e-6);
+          expect(d, `${a.feature} vertex ${v}`).toBeLessThanOrEqual(a.region.radius * (1 + rise) + 1e-6);
+        if (!rise) expect(d).toBeLessThanOrEqual(a.region.extent + 1e-6);
         maxW = Math.max(maxW, w[v]!);
         cx += w[v]! * P[3 * v]!;
         sw += w[v]!;

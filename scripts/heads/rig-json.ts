@@ -49,8 +49,6 @@ function regionJson(a: Anchor, p: RegionSettings, head: HeadBase, onOuter: (v: n
     ...(p.smoothRounds ? { smoothRounds: p.smoothRounds } : {}),
     ...(geodesic && p.lidFadeScale !== undefined ? { lidFadeScale: p.lidFadeScale } : {}),
     ...(geodesic && p.lateralStretch ? { lateralStretch: p.lateralStretch } : {}),
-    ...(geodesic && p.avoidCorners ? { avoidCorners: [...p.avoidCorners] } : {}),
-    ...(geodesic && p.depthScale !== undefined ? { depthScale: p.depthScale } : {}),
     skinVertexCount: moved,
     extent: Number(maxDist.toFixed(6)),
   };

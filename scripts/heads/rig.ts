@@ -104,8 +104,11 @@ export function openEyes(head: HeadBase, opening: LidOpening): void {
  * the lip) and the lower lip drops (`lowerDrop`), so a broad smile parts the lips and shows the upper
  * teeth, and a corner pulled inward presses them; pulled up, the lips part a little more (`part`: the
  * upper lip up, the lower down; pulled down, they close) and the cheek above the corner bunches forward
- * (`cheekBunch`). Fields: broad falloffs of `radius` (lips, within ~2 cm of the corner's height) and
- * `cheekRadius` (cheek, above the corner), × (1 − the corner's own weight), so the corner itself moves
+ * (`cheekBunch`). Up or down and forward or back, the skin beside the mouth follows further out: the
+ * region stretched to R·(1 + `riseStretch`) straight outward (src/rig/weights.ts `lateralDistance`), less
+ * the region itself (`rise`), so joy's 17 mm rise and 12 mm pull back spread over the cheek. Fields: broad
+ * falloffs of `radius` (lips, within ~2 cm of the corner's height) and `cheekRadius` (cheek, above the
+ * corner), × (1 − the corner's own weight), and `rise`, all 0 at the corner, so the corner itself moves
  * exactly its Table 1 displacement. Sideways (x only) the corner's weight fades to 0 at the midline over
  * `midline` (m).
  */
@@ -118,7 +121,7 @@ export const LIP_COUPLING = Object.freeze({
   cheekBunch: 0.3,
   part: 0.12,
   midline: 0.02,
-  riseStretch: 1.2,
+  riseStretch: 0.8,
 });
 
 /** The CC0 lips mask value (0…1) a vertex needs to be a lip-corner candidate. */
@@ -245,6 +248,26 @@ export function buildRig(
       (v) => fadeLids(v) * smoothstep(0.004, 0.016, y(v) - level),
     );
     const k = LIP_COUPLING;
+    // Up, down, forward and back the corner's region reaches further outward (weights.ts
+    // `lateralDistance`, R·(1 + riseStretch) straight out): the y and z columns get the stretched region's
+    // extra weight, so joy's rise and pull back spread over the cheek beside the mouth instead of turning
+    // it over at the nasolabial line; the x column, and so every pull inward or outward alone (anger,
+    // surprise, disgust), keeps the plain region.
+    const stretched = finishRegion(
+      geodesicWeights(
+        P,
+        adj,
+        a,
+        () => true,
+        { ...regions[feature], lateralStretch: k.riseStretch },
+        s,
+        (v) => lidWeight(v),
+      ),
+      adj,
+      a,
+      regions[feature],
+    );
+    const rise = Float32Array.from(stretched, (ws, v) => (v === a ? 0 : Math.max(0, ws - w[v]!)));
     // Sideways, the corner's own weight fades to 0 at the midline (the x column only), so corners pulled
     // inward press the lips instead of creasing the philtrum.
     const medial = Float32Array.from(w, (wv, v) => cleanWeight(wv * (1 - midlineFactor(x(v), s, k.midline))));
@@ -256,6 +279,8 @@ export function buildRig(
       { from: 1, to: 1, coefficient: k.part, field: up },
       { from: 1, to: 1, coefficient: -k.part, field: low },
       { from: 1, to: 2, coefficient: k.cheekBunch, field: cheek },
+      { from: 1, to: 1, coefficient: 1, field: rise },
+      { from: 2, to: 2, coefficient: 1, field: rise },
     ];
   };
   const anchors = FEATURES.map((feature): Anchor => {
@@ -293,8 +318,6 @@ export function buildRig(
         params,
         sideOf(feature),
         (v) => lidScale * lidWeight(v),
-        0,
-        [cornerL, cornerR],
       );
     }
     skinWeights = finishRegion(skinWeights, adj, a, params);

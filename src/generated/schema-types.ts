@@ -437,12 +437,8 @@ export interface RigRegionParams {
   smoothRounds?: number;
   /** Share of the lid weight the lid fade uses (the cheeks: 0.5). Absent = 1. */
   lidFadeScale?: number;
-  /** Reach further outward, away from the midline: the falloff sees d / (1 + k·smoothstep(0, 1, cos θ)), θ the angle between the anchor-to-vertex line and the feature's outward x axis, so the region reaches R·(1 + k) straight outward and R towards the midline, up and down (the lip corners: 0.5). Absent = 0. */
+  /** Reach further outward, away from the midline: the falloff sees d / (1 + k·smoothstep(0, 1, cos θ)), θ the angle between the anchor-to-vertex line and the feature's outward x axis, so the region reaches R·(1 + k) straight outward and R towards the midline, up and down. The bundled heads use it for the lip corners' rise only (their y and z responses), not as a region parameter. Absent = 0. */
   lateralStretch?: number;
-  /** [inner, outer] (m): fade to 0 at the lip-corner anchors, × smoothstep(inner, outer, surface distance to the nearer corner) (the nostrils: [0, 0.025]). Absent = no fade. */
-  avoidCorners?: [number, number];
-  /** Measure the falloff's distance straight from the anchor with the depth scaled, hypot(dx, dy, s·dz), over the vertices a surface walk on the allowed side reaches within 1.5 R, instead of along the surface (the upper lips: 0.85, so the lip's inner face moves with its front). Absent = the surface distance. */
-  depthScale?: number;
 }
 
 export interface RigBlink {

@@ -83,35 +83,14 @@ function smoothing(
   };
 }
 
-/** A region's `lateralStretch`, `avoidCorners` and `depthScale` as the rig JSON records them (absent: none). */
-function shape(
-  r: Record<string, unknown>,
-  i: number,
-): Pick<RegionSettings, 'lateralStretch' | 'avoidCorners' | 'depthScale'> {
+/** A region's `lateralStretch` as the rig JSON records it (absent: 0). */
+function stretch(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'lateralStretch'> {
   const k = r['lateralStretch'];
-  const c = r['avoidCorners'];
-  const s = r['depthScale'];
   if (k !== undefined && !(typeof k === 'number' && k >= 0 && k <= 4))
     throw new RigFormatError(
       `rig JSON: anchors[${i}].region.lateralStretch = ${JSON.stringify(k)}, expected 0 ≤ x ≤ 4`,
     );
-  const corners =
-    Array.isArray(c) && c.length === 2 && c.every((x) => typeof x === 'number' && x >= 0 && x <= 1)
-      ? ([c[0], c[1]] as [number, number])
-      : null;
-  if (c !== undefined && (!corners || corners[0] >= corners[1]))
-    throw new RigFormatError(
-      `rig JSON: anchors[${i}].region.avoidCorners = ${JSON.stringify(c)}, expected [inner, outer] in metres, 0 ≤ inner < outer ≤ 1`,
-    );
-  if (s !== undefined && !(typeof s === 'number' && s >= 0 && s <= 1))
-    throw new RigFormatError(
-      `rig JSON: anchors[${i}].region.depthScale = ${JSON.stringify(s)}, expected 0 ≤ x ≤ 1`,
-    );
-  return {
-    ...(typeof k === 'number' && k > 0 ? { lateralStretch: k } : {}),
-    ...(corners ? { avoidCorners: corners } : {}),
-    ...(typeof s === 'number' ? { depthScale: s } : {}),
-  };
+  return typeof k === 'number' && k > 0 ? { lateralStretch: k } : {};
 }
 
 /** A rig read back for editing. */
@@ -201,7 +180,7 @@ export function importRig(json: unknown): ImportedRig {
         ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
         ...share(r, i),
         ...smoothing(r, i),
-        ...shape(r, i),
+        ...stretch(r, i),
       };
       if (e['weights'] === 'file') fromFile.add(f);
     } else {
@@ -216,7 +195,7 @@ export function importRig(json: unknown): ImportedRig {
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
           ...share(r, i),
           ...smoothing(r, i),
-          ...shape(r, i),
+          ...stretch(r, i),
         };
       fromFile.add(f);
     }

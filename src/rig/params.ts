@@ -63,22 +63,9 @@ export interface RegionSettings {
    * Reach further outward, away from the midline: the falloff sees d ÷ (1 + k · smoothstep(0, 1, cos θ)),
    * θ the angle between the anchor-to-vertex line and the feature's outward x axis, so the region reaches
    * R·(1 + k) straight outward and R towards the midline, up and down (weights.ts `lateralDistance`; the
-   * lip corners). Absent = 0.
+   * bundled lip corners' rise, scripts/heads/rig.ts `LIP_COUPLING.riseStretch`). Absent = 0.
    */
   readonly lateralStretch?: number;
-  /**
-   * Fade to 0 at the lip-corner anchors: × smoothstep(inner, outer, d), d the surface distance to the nearer
-   * corner (m; weights.ts `avoidCorners`; the nostrils, which carry the upper lip up while the corners stay).
-   * Absent = no fade.
-   */
-  readonly avoidCorners?: [inner: number, outer: number];
-  /**
-   * Measure the falloff's distance straight from the anchor with the depth scaled, hypot(dx, dy, s·dz),
-   * s in [0, 1], over the vertices a surface walk on the allowed side reaches within 1.5 R (weights.ts
-   * `depthDistance`), instead of along the surface: the upper lips' inner face moves with their front.
-   * Absent = the surface distance.
-   */
-  readonly depthScale?: number;
 }
 
 /** Step towards the neighbours' mean per smoothing round ({@link RegionSettings.smoothRounds}). */
@@ -155,40 +142,16 @@ const innerBrow: RegionSettings = { ...bundled(0.03, 1, 'upper', 0.024), midline
  */
 const cheek: RegionSettings = { ...bundled(0.045, 1, 'upper'), lidRamp: true };
 
-/**
- * The lip corners: 42 mm, peak 1, both sides of the mouth, reaching half as far again straight outward
- * (`lateralStretch` 0.5: 63 mm), so joy's 30 mm pull out, up and back (21.6, 16.8, −12 mm at 2.4) spreads
- * over the cheek beside the mouth instead of turning the skin over at the nasolabial line, while the
- * region reaches no further towards the nose or the eye. Not smoothed (the anchor is the region's sharpest
- * point; smoothing pinches the skin round it).
- */
-const lipCorner: RegionSettings = { ...bundled(0.042, 1, 'both'), lateralStretch: 0.5 };
-
-/**
- * The nostrils: 50 mm from the subnasale, peak 1, flat to 40 % of R (the lower nose and the upper lip rise
- * as a whole, the skin bunches at the nose root), faded to 0 within 25 mm of the lip corners
- * (`avoidCorners`): in disgust the plateau carries the upper lip 19 mm up while the corners stay.
- */
-const nostrils: RegionSettings = { ...bundled(0.05, 1, 'upper', undefined, 0.4), avoidCorners: [0, 0.025] };
-
-/**
- * The upper lips: 20 mm, peak 1, upper side, the distance measured straight with the depth × 0.85
- * (`depthScale`) and not smoothed: the lip's inner face moves with its red, so the upper lip rises as
- * a whole (disgust: 22 mm with the nose at 2.4) instead of its rim and inner face turning over. (Smoothed
- * 60 rounds with the anchor pinned, as before, the weight fell to 0.6 one vertex from the anchor.)
- */
-const lipUpper: RegionSettings = { ...bundled(0.02, 1, 'upper'), depthScale: 0.85 };
-
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
   Jaw: smoothed(jaw, 60),
-  Nostrils: nostrils,
+  Nostrils: bundled(0.05, 1, 'upper', undefined, 0.4),
   LipLowerLeft: smoothed(bundled(0.02, 1, 'lower'), 60),
   LipLowerRight: smoothed(bundled(0.02, 1, 'lower'), 60),
-  LipUpperLeft: lipUpper,
-  LipUpperRight: lipUpper,
-  LipCornerLeft: lipCorner,
-  LipCornerRight: lipCorner,
+  LipUpperLeft: smoothed(bundled(0.02, 1, 'upper'), 60),
+  LipUpperRight: smoothed(bundled(0.02, 1, 'upper'), 60),
+  LipCornerLeft: bundled(0.042, 1, 'both'),
+  LipCornerRight: bundled(0.042, 1, 'both'),
   CheekLeft: smoothed(cheek, 10),
   CheekRight: smoothed(cheek, 10),
   LidLowerLeft: lid('lower'),
@@ -272,8 +235,6 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     ...(r.smoothRounds ? { smoothRounds: r.smoothRounds } : {}),
     ...(r.lidFadeScale !== undefined ? { lidFadeScale: r.lidFadeScale } : {}),
     ...(r.lateralStretch ? { lateralStretch: r.lateralStretch } : {}),
-    ...(r.avoidCorners ? { avoidCorners: [r.avoidCorners[0], r.avoidCorners[1]] } : {}),
-    ...(r.depthScale !== undefined ? { depthScale: r.depthScale } : {}),
   };
 }
 

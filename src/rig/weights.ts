@@ -69,20 +69,10 @@ export function geodesicWeights(
   side: 1 | -1,
   lidWeight: ((v: number) => number) | null,
   midlineX = 0,
-  corners: readonly number[] = [],
 ): Float32Array {
   const stretch = region.lateralStretch ?? 0;
-  const depth = region.depthScale;
-  const reach = region.radius * (depth !== undefined ? DEPTH_WALK : 1 + stretch);
-  const walked = surfaceDistance(positions, adj, [seed], allowed, reach);
-  const d =
-    depth !== undefined
-      ? depthDistance(positions, seed, depth, walked)
-      : stretch > 0
-        ? lateralDistance(positions, seed, side, stretch, walked)
-        : walked;
-  const cornerFade =
-    region.avoidCorners && corners.length ? avoidCorners(positions, adj, corners, region.avoidCorners) : null;
+  const walked = surfaceDistance(positions, adj, [seed], allowed, region.radius * (1 + stretch));
+  const d = stretch > 0 ? lateralDistance(positions, seed, side, stretch, walked) : walked;
   const fade = region.avoidLids ? lidWeight : null;
   const mid = region.midlineFade;
   // lidRamp: the distance to the skin the lid fade zeroes, for a linear ramp from the anchor to it.
@@ -105,44 +95,18 @@ export function geodesicWeights(
       mid !== undefined
         ? midlineFactor(positions[3 * v]! - midlineX, side, mid, region.midlineShare === true)
         : 1;
-    return cleanWeight(w * f * m * (cornerFade ? cornerFade[v]! : 1));
+    return cleanWeight(w * f * m);
   });
-}
-
-/** How far (× R) the surface walk of a `depthScale` region goes to find the vertices it may move. */
-export const DEPTH_WALK = 1.5;
-
-/**
- * The distance of a region with `depthScale` s, as its falloff sees it: straight from the anchor with the
- * depth scaled, hypot(dx, dy, s·dz), for the vertices the surface walk reached (within
- * {@link DEPTH_WALK} × R on the allowed side), ∞ elsewhere. For the upper lips: the lip's inner face,
- * behind its red, then moves with the front of the lip instead of lagging behind and turning over when
- * the lip rises (disgust: 22 mm at 2.4 with the nose), and no smoothing is needed to even it out.
- * @param walked the surface distances (m)
- */
-export function depthDistance(
-  positions: Float64Array,
-  seed: number,
-  s: number,
-  walked: Float64Array,
-): Float64Array {
-  const sx = positions[3 * seed]!,
-    sy = positions[3 * seed + 1]!,
-    sz = positions[3 * seed + 2]!;
-  return Float64Array.from(walked, (dist, v) =>
-    Number.isFinite(dist)
-      ? Math.hypot(positions[3 * v]! - sx, positions[3 * v + 1]! - sy, s * (positions[3 * v + 2]! - sz))
-      : Infinity,
-  );
 }
 
 /**
  * The surface distance of a region with `lateralStretch` k, as its falloff sees it: d ÷ (1 + k ·
  * smoothstep(0, 1, cos θ)), θ the angle between the straight line from the anchor to the vertex and the
  * feature's outward x axis (`side`). So the region reaches R·(1 + k) straight outward, R towards the
- * midline and straight up or down, in between smoothly: the lip corners' pull out and up in a smile
- * spreads over the cheek beside the mouth instead of turning the skin over at the nasolabial line, and
- * the region does not reach further towards the nose or the eye.
+ * midline and straight up or down, in between smoothly. The bundled lip corners' rise uses it
+ * (scripts/heads/rig.ts `LIP_COUPLING.riseStretch`): joy's pull up and back spreads over the cheek beside
+ * the mouth instead of turning the skin over at the nasolabial line, and reaches no further towards the
+ * nose or the eye.
  * @param walked the surface distances (m), walked to R·(1 + k)
  */
 export function lateralDistance(
@@ -163,24 +127,6 @@ export function lateralDistance(
     const r = Math.hypot(ex, ey, ez);
     return r > 0 ? dist / (1 + k * smoothstep(0, 1, (side * ex) / r)) : dist;
   });
-}
-
-/**
- * The factor of a region with `avoidCorners` [inner, outer]: smoothstep(inner, outer, d), d the surface
- * distance (m, any vertex) to the nearer lip-corner anchor: 0 at the mouth corners, 1 from `outer` on.
- * The nostrils' region carries the upper lip up with the nose (disgust: 19 mm at 2.4) while the corners
- * stay; without it the commissure's small triangles between the raised upper lip and the lower lip turn
- * over.
- * @param corners the two lip-corner anchor vertices
- */
-export function avoidCorners(
-  positions: Float64Array,
-  adj: Adjacency,
-  corners: readonly number[],
-  fade: readonly [number, number],
-): Float64Array {
-  const d = surfaceDistance(positions, adj, corners, () => true, fade[1]);
-  return Float64Array.from(d, (x) => smoothstep(fade[0], fade[1], x));
 }
 
 /** The split lines: mouth line y(x), the eye line y of each eye, and the midline x (m). */
@@ -246,11 +192,8 @@ export function regionWeights(
           v === seed || (side === 'upper' ? P[3 * v + 1]! >= splitY(v) : P[3 * v + 1]! < splitY(v));
   const scale = region.lidFadeScale ?? 1;
   const fade = lidSum && !isLid(feature) ? (v: number) => scale * lidSum[v]! : null;
-  const corners = region.avoidCorners
-    ? [nearestVertex(mesh, anchors.LipCornerLeft), nearestVertex(mesh, anchors.LipCornerRight)]
-    : [];
   const w = finishRegion(
-    geodesicWeights(P, mesh.adjacency, seed, allowed, region, sideOf(feature), fade, lines.midlineX, corners),
+    geodesicWeights(P, mesh.adjacency, seed, allowed, region, sideOf(feature), fade, lines.midlineX),
     mesh.adjacency,
     seed,
     region,
