@@ -131,16 +131,67 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(checked).toBeGreaterThan(8);
   });
 
+  it('lateralStretch reaches R·(1 + k) straight outward and R towards the midline and straight up', () => {
+    const seed = nearestVertex(mesh, [0.024, -0.07, 0]);
+    const region: RegionSettings = { radius: 0.03, peak: 1, falloff: 0, side: 'both', avoidLids: false };
+    const k = 0.5;
+    const w = geodesicWeights(P, mesh.adjacency, seed, () => true, { ...region, lateralStretch: k }, 1, null);
+    const f = (d: number, R: number) => {
+      const t = d / R;
+      const x = t < 1 ? (1 - t * t) ** 2 : 0;
+      return x < WEIGHT_EPSILON ? 0 : x;
+    };
+    let out = 0,
+      medial = 0,
+      up = 0;
+    for (let v = 0; v < n; v++) {
+      const dx = P[3 * v]! - P[3 * seed]!,
+        dy = P[3 * v + 1]! - P[3 * seed + 1]!;
+      if (dy === 0 && dx > 0) {
+        // Straight outward (+x for a left feature): the radius is R·(1 + k).
+        expect(w[v]!, `dx=${dx}`).toBeCloseTo(f(dx, region.radius * (1 + k)), 5);
+        out++;
+      } else if (dy === 0 && dx < 0) {
+        expect(w[v]!, `dx=${dx}`).toBeCloseTo(f(-dx, region.radius), 5);
+        medial++;
+      } else if (Math.abs(dx) < 1e-9 && dy !== 0) {
+        // Straight up or down: cos θ = 0, the plain radius.
+        expect(w[v]!, `dy=${dy}`).toBeCloseTo(f(Math.abs(dy), region.radius), 5);
+        up++;
+      }
+    }
+    expect([out, medial, up].every((c) => c > 10)).toBe(true);
+    // The mirror partner (side −1) stretches towards −x instead.
+    const right = geodesicWeights(
+      P,
+      mesh.adjacency,
+      seed,
+      () => true,
+      { ...region, lateralStretch: k },
+      -1,
+      null,
+    );
+    const probe = nearestVertex(mesh, [0.024 - 0.036, -0.07, 0]);
+    expect(right[probe]!).toBeGreaterThan(0);
+    expect(w[probe]).toBe(0);
+  });
+
   it('gives the editor the weights the heads build gets for the same anchors and parameters', () => {
     const a = anchors();
     const regions = { ...DEFAULT_REGIONS } as Record<FeatureName, RegionSettings>;
-    for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const)
-      regions[f] = { ...BUNDLED_REGIONS[f], kind: 'geodesic', side: 'both' };
+    const checkedFeatures = [
+      'LipCornerLeft',
+      'BrowInnerLeft',
+      'CheekLeft',
+      'Nostrils',
+      'LipUpperLeft',
+    ] as const;
+    for (const f of checkedFeatures) regions[f] = { ...BUNDLED_REGIONS[f], kind: 'geodesic', side: 'both' };
     const editor = computeWeights({ mesh, anchors: a, regions });
     const lidSum = new Float32Array(n);
     for (const f of FEATURES.filter((f) => f.startsWith('Lid')))
       for (let v = 0; v < n; v++) lidSum[v]! += editor[f]![v]!;
-    for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const) {
+    for (const f of checkedFeatures) {
       // The call scripts/heads/rig.ts makes, with the editor's lid weights as the lid weight.
       const seed = nearestVertex(mesh, a[f]);
       const scale = regions[f].lidFadeScale ?? 1;
@@ -209,10 +260,24 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBeUndefined();
     expect(DEFAULT_REGIONS.LidUpperLeft.smoothRounds).toBe(10);
     expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
+    expect(DEFAULT_REGIONS.LipCornerLeft.lateralStretch).toBeUndefined();
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
     expect(rig.regions.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
     expect(rig.regions.BrowOuterLeft.smoothRounds).toBe(60);
     expect(rig.regions.BrowOuterLeft.lidRamp).toBeUndefined();
+    expect(rig.regions.LipCornerLeft.lateralStretch).toBeUndefined();
+    expect(() =>
+      importRig({
+        ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
+        anchors: [
+          {
+            feature: 'LipCornerLeft',
+            position: [0, 0, 0],
+            region: { kind: 'geodesic', radius: 0.042, peak: 1, lateralStretch: -1 },
+          },
+        ],
+      }),
+    ).toThrow(/lateralStretch = -1, expected 0 ≤ x ≤ 4/);
     expect(() =>
       importRig({
         ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),

@@ -437,6 +437,8 @@ export interface RigRegionParams {
   smoothRounds?: number;
   /** Share of the lid weight the lid fade uses (the cheeks: 0.5). Absent = 1. */
   lidFadeScale?: number;
+  /** Reach further outward, away from the midline: the falloff sees d / (1 + k·smoothstep(0, 1, cos θ)), θ the angle between the anchor-to-vertex line and the feature's outward x axis, so the region reaches R·(1 + k) straight outward and R towards the midline, up and down. The bundled heads use it for the lip corners' rise only (their y and z responses), not as a region parameter. Absent = 0. */
+  lateralStretch?: number;
 }
 
 export interface RigBlink {

@@ -83,6 +83,16 @@ function smoothing(
   };
 }
 
+/** A region's `lateralStretch` as the rig JSON records it (absent: 0). */
+function stretch(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'lateralStretch'> {
+  const k = r['lateralStretch'];
+  if (k !== undefined && !(typeof k === 'number' && k >= 0 && k <= 4))
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.lateralStretch = ${JSON.stringify(k)}, expected 0 ≤ x ≤ 4`,
+    );
+  return typeof k === 'number' && k > 0 ? { lateralStretch: k } : {};
+}
+
 /** A rig read back for editing. */
 export interface ImportedRig {
   readonly anchors: AnchorPositions;
@@ -170,6 +180,7 @@ export function importRig(json: unknown): ImportedRig {
         ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
         ...share(r, i),
         ...smoothing(r, i),
+        ...stretch(r, i),
       };
       if (e['weights'] === 'file') fromFile.add(f);
     } else {
@@ -184,6 +195,7 @@ export function importRig(json: unknown): ImportedRig {
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
           ...share(r, i),
           ...smoothing(r, i),
+          ...stretch(r, i),
         };
       fromFile.add(f);
     }

@@ -59,6 +59,13 @@ export interface RegionSettings {
   readonly lidRamp?: boolean;
   /** The share of the lid weight the lid fade uses, (0, 1] (the cheeks yield less to the lower lid). Absent = 1. */
   readonly lidFadeScale?: number;
+  /**
+   * Reach further outward, away from the midline: the falloff sees d ÷ (1 + k · smoothstep(0, 1, cos θ)),
+   * θ the angle between the anchor-to-vertex line and the feature's outward x axis, so the region reaches
+   * R·(1 + k) straight outward and R towards the midline, up and down (weights.ts `lateralDistance`; the
+   * bundled lip corners' rise, scripts/heads/rig.ts `LIP_COUPLING.riseStretch`). Absent = 0.
+   */
+  readonly lateralStretch?: number;
 }
 
 /** Step towards the neighbours' mean per smoothing round ({@link RegionSettings.smoothRounds}). */
@@ -227,6 +234,7 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     ...(r.lidRamp ? { lidRamp: true } : {}),
     ...(r.smoothRounds ? { smoothRounds: r.smoothRounds } : {}),
     ...(r.lidFadeScale !== undefined ? { lidFadeScale: r.lidFadeScale } : {}),
+    ...(r.lateralStretch ? { lateralStretch: r.lateralStretch } : {}),
   };
 }
 

@@ -13,7 +13,7 @@
  * (mesh.ts `follow`). Pure: no three.js, no DOM.
  */
 import { FEATURES, type FeatureName } from '../engine/index.js';
-import { cleanWeight, exactAtAnchor, falloffWeight, lidFade, midlineFactor } from './falloff.js';
+import { cleanWeight, exactAtAnchor, falloffWeight, lidFade, midlineFactor, smoothstep } from './falloff.js';
 import { surfaceDistance, type Adjacency } from './geometry.js';
 import { nearestVertex, type WeldedMesh } from './mesh.js';
 import { SMOOTH_STEP, isLid, type RegionSettings } from './params.js';
@@ -70,7 +70,9 @@ export function geodesicWeights(
   lidWeight: ((v: number) => number) | null,
   midlineX = 0,
 ): Float32Array {
-  const d = surfaceDistance(positions, adj, [seed], allowed, region.radius);
+  const stretch = region.lateralStretch ?? 0;
+  const walked = surfaceDistance(positions, adj, [seed], allowed, region.radius * (1 + stretch));
+  const d = stretch > 0 ? lateralDistance(positions, seed, side, stretch, walked) : walked;
   const fade = region.avoidLids ? lidWeight : null;
   const mid = region.midlineFade;
   // lidRamp: the distance to the skin the lid fade zeroes, for a linear ramp from the anchor to it.
@@ -94,6 +96,36 @@ export function geodesicWeights(
         ? midlineFactor(positions[3 * v]! - midlineX, side, mid, region.midlineShare === true)
         : 1;
     return cleanWeight(w * f * m);
+  });
+}
+
+/**
+ * The surface distance of a region with `lateralStretch` k, as its falloff sees it: d ÷ (1 + k ·
+ * smoothstep(0, 1, cos θ)), θ the angle between the straight line from the anchor to the vertex and the
+ * feature's outward x axis (`side`). So the region reaches R·(1 + k) straight outward, R towards the
+ * midline and straight up or down, in between smoothly. The bundled lip corners' rise uses it
+ * (scripts/heads/rig.ts `LIP_COUPLING.riseStretch`): joy's pull up and back spreads over the cheek beside
+ * the mouth instead of turning the skin over at the nasolabial line, and reaches no further towards the
+ * nose or the eye.
+ * @param walked the surface distances (m), walked to R·(1 + k)
+ */
+export function lateralDistance(
+  positions: Float64Array,
+  seed: number,
+  side: 1 | -1,
+  k: number,
+  walked: Float64Array,
+): Float64Array {
+  const sx = positions[3 * seed]!,
+    sy = positions[3 * seed + 1]!,
+    sz = positions[3 * seed + 2]!;
+  return Float64Array.from(walked, (dist, v) => {
+    if (!Number.isFinite(dist) || dist === 0) return dist;
+    const ex = positions[3 * v]! - sx,
+      ey = positions[3 * v + 1]! - sy,
+      ez = positions[3 * v + 2]! - sz;
+    const r = Math.hypot(ex, ey, ez);
+    return r > 0 ? dist / (1 + k * smoothstep(0, 1, (side * ex) / r)) : dist;
   });
 }
 
