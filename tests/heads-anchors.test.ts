@@ -3,14 +3,22 @@
  * (scripts/heads/rig.ts) put each of the 18 anchors on every head on the same mesh landmark as on the
  * bundled head of the same sex: the hm08 vertex that head uses, or a vertex within ANCHOR_TOLERANCE of
  * where that vertex lies on this head; on the front of the skin (all but the lip corners, in the
- * commissure); mirror images left and right. (The rig editor's `autoPlace`, src/rig/autoplace.ts,
- * is not the set's placement: its midline walk fails on 6 of the 12 profiles; docs/heads.md.)
+ * commissure); mirror images left and right. And the rig editor's automatic placement (src/rig/autoplace.ts
+ * `autoPlace`, from the geometry alone, on the committed glb as the editor opens it) lands within
+ * AUTO_LANDMARK_TOLERANCE of the same landmarks on every head.
  * Skipped without the wheel in .cache/anny.
  */
 import { existsSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { FeatureName } from '../src/engine/index.js';
+import { NodeIO } from '@gltf-transform/core';
+import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+import { readFileSync } from 'node:fs';
+import { FEATURES } from '../src/engine/index.js';
+import { autoPlace, eyeCentres } from '../src/rig/autoplace.js';
 import { castFromFront } from '../src/rig/geometry.js';
+import { readHead } from '../src/rig/gltf.js';
+import { weldPrimitives } from '../src/rig/mesh.js';
 import { buildHeadBase, type HeadBase } from '../scripts/heads/base.js';
 import { eyeOpeningOf } from '../scripts/heads/head.js';
 import { buildRig, openEyes, type Rig } from '../scripts/heads/rig.js';
@@ -37,8 +45,19 @@ export const FRONT_TOLERANCE = (f: FeatureName) => (/^Lid/.test(f) ? 0.003 : 0.0
 /** How far (m) a right anchor may lie from its left twin's mirror image: exact, but the lip corners 2 mm. */
 export const MIRROR_TOLERANCE = (f: FeatureName) => (/^LipCorner/.test(f) ? 0.002 : 1e-6);
 
+/**
+ * How far (m) the rig editor's `autoPlace` may land from the landmark (the bundled same-sex head's hm08
+ * vertex, on this head). Measured worst over the twelve (2026-12-22): cheeks 9.8 mm (male-old-asian),
+ * chin 6.7, subnasale 6.7 (male-young-asian; the build's rule lands on the same vertex), brows 5.7
+ * (inner) and 4.9 (outer), upper lids 4.7, upper lips 4.0, lip corners 4.0, lower lids 3.3, lower lips
+ * 1.6.
+ */
+export const AUTO_LANDMARK_TOLERANCE = (f: FeatureName) =>
+  /^(Lip|Lid)/.test(f) ? 0.005 : /^(Cheek|Brow)/.test(f) ? 0.01 : 0.0075;
+
 interface Built {
   readonly id: string;
+  readonly file: string;
   readonly sex: 'female' | 'male';
   readonly head: HeadBase;
   readonly rig: Rig;
@@ -47,7 +66,7 @@ interface Built {
 function build(files: SourceFiles, spec: (typeof HEAD_SET)[number]): Built {
   const head = buildHeadBase(files, spec.macroTargets);
   openEyes(head, eyeOpeningOf(files, spec));
-  return { id: spec.identity!.id, sex: spec.identity!.sex, head, rig: buildRig(head) };
+  return { id: spec.identity!.id, file: spec.name, sex: spec.identity!.sex, head, rig: buildRig(head) };
 }
 
 const dist = (a: ArrayLike<number>, b: ArrayLike<number>) =>
@@ -126,4 +145,37 @@ describe.skipIf(!cached)('the head set: anchors on the same landmarks', () => {
       }
     }
   });
+
+  it('has the rig editor’s autoPlace land on the same landmarks (the committed glb, as the editor opens it)', async () => {
+    const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
+    const table: string[] = [];
+    const worst = new Map<FeatureName, number>();
+    for (const h of heads) {
+      const path = `public/heads/${h.file}.glb`;
+      if (!existsSync(path)) continue;
+      const source = readHead(await io.readBinary(new Uint8Array(readFileSync(path))));
+      const placed = autoPlace(weldPrimitives(source.primitives), { eyes: eyeCentres(source) });
+      const ref = reference[h.sex];
+      const row: string[] = [];
+      for (const f of FEATURES) {
+        const hm = ref.anchors.find((r) => r.feature === f)!.hm08Vertex;
+        const d = dist(placed.anchors[f], hm08Position(h.head, hm));
+        worst.set(f, Math.max(worst.get(f) ?? 0, d));
+        row.push((d * 1000).toFixed(1));
+        expect(d, `${h.id} ${f}: autoPlace ${(d * 1000).toFixed(1)} mm from hm08 ${hm}`).toBeLessThanOrEqual(
+          AUTO_LANDMARK_TOLERANCE(f),
+        );
+      }
+      table.push(`| ${h.id} | ${row.join(' | ')} |`);
+    }
+    expect(table.length).toBeGreaterThanOrEqual(2);
+    if (process.env['EMOFACE_ANCHOR_TABLE'])
+      console.log(
+        [
+          `| head | ${FEATURES.join(' | ')} |`,
+          ...table,
+          `worst: ${[...worst].map(([f, d]) => `${f} ${(d * 1000).toFixed(1)}`).join(', ')}`,
+        ].join('\n'),
+      );
+  }, 120_000);
 });

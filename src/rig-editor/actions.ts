@@ -9,7 +9,7 @@ import type { Document } from '@gltf-transform/core';
 import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../engine/index.js';
 import { applyPoint, compose, IDENTITY, rotation, scaling, type Affine } from '../rig/affine.js';
 import { arkitAnchorPositions, arkitFaceOf, fitEditorArkit } from '../rig/arkit-edit.js';
-import { autoPlace, mirrorAnchor, snapToVertex } from '../rig/autoplace.js';
+import { autoPlace, eyeCentres, mirrorAnchor, snapToVertex } from '../rig/autoplace.js';
 import { bodyScale, headOfBody } from '../rig/body.js';
 import { checkScale } from '../rig/checks.js';
 import type { ImportedRig } from '../rig/format.js';
@@ -105,7 +105,7 @@ function settleOpened(s: EditorState, rig: ImportedRig | null): EditorState {
     // Already rigged but no rig JSON: guess the anchors, keep the file's weights.
     let n = s;
     try {
-      n = { ...n, anchors: { ...autoPlace(faceOf(L.mesh)).anchors } };
+      n = { ...n, anchors: { ...autoPlace(faceOf(L.mesh), { eyes: eyeCentres(L.source) }).anchors } };
       n = buildRigging(n, new Set(FEATURES));
       return withStatus(
         n,
@@ -273,7 +273,7 @@ export function createEditorStore(overrides: Partial<EditorState> = {}): EditorS
 
     autoPlace() {
       const s = get();
-      const a = autoPlace(faceOf(requireHead(s).mesh));
+      const a = autoPlace(faceOf(requireHead(s).mesh), { eyes: eyeCentres(requireHead(s).source) });
       let n: EditorState = {
         ...s,
         head: { ...requireHead(s), midlineX: a.midlineX },

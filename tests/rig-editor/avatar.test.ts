@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { Logger, NodeIO } from '@gltf-transform/core';
 import { describe, expect, it } from 'vitest';
 import { FEATURES } from '../../src/engine/index.js';
-import { autoPlace } from '../../src/rig/autoplace.js';
+import { autoPlace, eyeCentres } from '../../src/rig/autoplace.js';
 import { bodyScale, headOfBody } from '../../src/rig/body.js';
 import { checkOrientation, checkScale } from '../../src/rig/checks.js';
 import { weldPrimitives } from '../../src/rig/mesh.js';
@@ -46,7 +46,14 @@ describe('a full-body avatar in the rig library', () => {
     const mesh = await body();
     const head = headOfBody(mesh.positions, mesh.indices);
     expect(checkOrientation(head.positions).ok).toBe(true);
-    const placed = autoPlace(weldPrimitives([head])).anchors;
+    // The eyes as the editor finds them: the file's eyeball primitives (no emoface pivots in this file).
+    const { readHead } = await import('../../src/rig/gltf.js');
+    const doc = await new NodeIO()
+      .setLogger(new Logger(Logger.Verbosity.ERROR))
+      .readBinary(new Uint8Array(readFileSync('public/avatars/mh-arkit.glb')));
+    const eyes = eyeCentres(readHead(doc));
+    expect(eyes).not.toBeNull();
+    const placed = autoPlace(weldPrimitives([head]), { eyes }).anchors;
     // Against the anchors located from the avatar's ARKit shapes (within 7 mm of the bundled heads').
     const located = (
       JSON.parse(readFileSync('public/avatars/mh-arkit.map.json', 'utf8')) as {
@@ -60,9 +67,11 @@ describe('a full-body avatar in the rig library', () => {
         return [f, Math.hypot(p[0] - q[0]!, p[1] - q[1]!, p[2] - q[2]!)];
       }),
     );
-    // The midline profile anchors (jaw, nostrils, lips) agree within 7 mm; the template-scaled upper
-    // face (cheeks, lids, brows) within 25 mm (measured 12–24 mm: the template is the bundled male's).
-    for (const f of FEATURES) expect(dist[f], f).toBeLessThan(/^(Jaw|Nostrils|Lip)/.test(f) ? 0.007 : 0.025);
+    // Every anchor within 7.5 mm (measured 2026-12-22: outer brows 6.8, inner brows 5.9, chin 5.8, lower
+    // lips 4.9, upper lids 4.0, the rest ≤ 2.8 mm; before the eyes were used, the template-scaled upper
+    // face was 12–24 mm off).
+    if (process.env['EMOFACE_ANCHOR_TABLE']) console.log(dist);
+    for (const f of FEATURES) expect(dist[f], f).toBeLessThan(0.0075);
   });
 });
 

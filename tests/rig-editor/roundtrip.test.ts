@@ -10,7 +10,7 @@ import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { describe, expect, it } from 'vitest';
 import { FEATURES } from '../../src/engine/index.js';
 import { REQUIRED_TARGETS, loadHead } from '../../src/render/index.js';
-import { autoPlace } from '../../src/rig/autoplace.js';
+import { autoPlace, eyeCentres } from '../../src/rig/autoplace.js';
 import { editorRigJson, importRig, RigFormatError } from '../../src/rig/format.js';
 import { readHead, writeRiggedHead } from '../../src/rig/gltf.js';
 import { HeadRigging } from '../../src/rig/rigging.js';
@@ -110,7 +110,9 @@ describe('an unrigged head (male with its targets and Head extras stripped)', ()
     const rigging = new HeadRigging(source, importRig(rigJson('male')).anchors, undefined, {
       keepFileWeights: false,
     });
-    const guess = autoPlace(rigging.mesh);
+    // The eyes as the editor finds them: the eyeball primitives (the stripped file has no pivots).
+    expect(source.pivots).toBeNull();
+    const guess = autoPlace(rigging.mesh, { eyes: eyeCentres(source) });
     const bundled = importRig(rigJson('male')).anchors;
     const far: string[] = [];
     for (const f of FEATURES) {
