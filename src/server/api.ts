@@ -6,6 +6,7 @@ import { writePsychDsExport } from './psychds.js';
 import { streamChunks } from './stream.js';
 import { HttpError, readJson, sendJson } from './http.js';
 import type { RateLimiter } from './ratelimit.js';
+import type { Heads } from '../study/head-sample.js';
 import type { ResultsStore } from './store.js';
 import { check, type BodyValidators } from './validate.js';
 
@@ -28,6 +29,8 @@ export interface ApiContext {
   readonly tokens: SessionTokens;
   readonly adminToken: string;
   readonly validators: BodyValidators;
+  /** The head catalogue that protocols sampling heads are checked against (app.ts). */
+  readonly headCatalogue: Heads;
   readonly openapi: string;
   readonly schemas: ReadonlyMap<string, string>;
   readonly now: () => Date;
@@ -94,7 +97,7 @@ const createSession: Handler = async (ctx, req, res) => {
     throw new HttpError(400, 'validation', 'session: pilot sessions are not stored on the server', [
       { field: '/session/pilot', message: 'pilot sessions are not stored on the server' },
     ]);
-  checkSessionCreate(body);
+  checkSessionCreate(body, ctx.headCatalogue);
   const client = ctx.clientKey(req);
   const wait = ctx.sessionLimiter.take(client);
   if (wait > 0)
@@ -124,7 +127,7 @@ const updateSession: Handler = async (ctx, req, res, [sessionId]) => {
     await readJson(req, LIMITS.sessionCreate),
     'session update',
   );
-  checkSessionCreate(body);
+  checkSessionCreate(body, ctx.headCatalogue);
   const { updated } = await ctx.store.updateSession(sessionId!, body);
   sendJson(res, 200, { sessionId, updated });
 };

@@ -1,4 +1,6 @@
 import { readdirSync, readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { parseHeadCatalogue, type Heads } from '../study/head-sample.js';
 import type { Socket } from 'node:net';
 import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
 import { handleApi, type ApiContext } from './api.js';
@@ -25,6 +27,11 @@ export interface AppOptions {
   readonly maxConnectionsPerClient?: number;
   /** Origins allowed to call the participant routes cross-origin; empty = CORS off. */
   readonly corsOrigins?: readonly string[];
+  /**
+   * The head catalogue sessions of protocols that sample heads are checked against (default: the
+   * package's own, public/heads/heads.json; {@link loadHeadCatalogue}).
+   */
+  readonly headCatalogue?: Heads;
   /** Server clock (default the system's). */
   readonly now?: () => Date;
   /** Where unexpected errors are logged (default console.error). Clients never see them. */
@@ -32,6 +39,29 @@ export interface AppOptions {
 }
 
 const SCHEMA_DIR = new URL('../../schemas/', import.meta.url);
+
+/** The package's head catalogue (the one `npm run heads` writes and the app serves as heads/heads.json). */
+export const PACKAGE_HEAD_CATALOGUE = fileURLToPath(
+  new URL('../../public/heads/heads.json', import.meta.url),
+);
+
+/**
+ * Reads and validates a head catalogue file (schemas/heads.schema.json, aliases naming its heads).
+ * @throws Error naming the file and every problem
+ */
+export function loadHeadCatalogue(path: string = PACKAGE_HEAD_CATALOGUE): Heads {
+  let doc: unknown;
+  try {
+    doc = JSON.parse(readFileSync(path, 'utf8'));
+  } catch (err) {
+    throw new Error(`head catalogue ${path}: ${(err as Error).message}`);
+  }
+  try {
+    return parseHeadCatalogue(doc, path);
+  } catch (err) {
+    throw new Error(`head catalogue ${path} is invalid: ${(err as Error).message}`);
+  }
+}
 
 function clientIp(req: IncomingMessage, trustProxy: boolean): string {
   if (trustProxy) {
@@ -54,6 +84,7 @@ export function createApp(o: AppOptions): Server {
     tokens: o.tokens,
     adminToken: o.adminToken,
     validators: createValidators(),
+    headCatalogue: o.headCatalogue ?? loadHeadCatalogue(),
     openapi: readFileSync(new URL('./openapi.json', import.meta.url), 'utf8'),
     schemas,
     now,

@@ -35,6 +35,12 @@ export interface ServerConfig {
    * or a row of the PostgreSQL database that every process reads).
    */
   readonly sessionSecret: string | undefined;
+  /**
+   * The head catalogue (schemas/heads.schema.json) that sessions of protocols sampling heads are checked
+   * against: env EMOFACE_HEAD_CATALOGUE (a path). Unset: the catalogue the server serves
+   * (`<distDir>/heads/heads.json`) when there is one, else the package's `public/heads/heads.json`.
+   */
+  readonly headCatalogue: string | undefined;
   /** Skip the build-if-needed step. Env EMOFACE_NO_BUILD=1 (tests, or a deploy that ships dist/). */
   readonly noBuild: boolean;
 }
@@ -78,6 +84,7 @@ export function loadConfig(env: NodeJS.ProcessEnv = process.env, cwd: string = p
       .filter((s) => s !== ''),
     databaseUrl,
     sessionSecret,
+    headCatalogue: env.EMOFACE_HEAD_CATALOGUE ? resolve(cwd, env.EMOFACE_HEAD_CATALOGUE) : undefined,
     noBuild: env.EMOFACE_NO_BUILD === '1',
   };
 }

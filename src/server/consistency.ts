@@ -7,7 +7,13 @@
 import type { SessionCreateBody, TrialRecord } from '../generated/schema-types.js';
 import { parseProtocol, ProtocolError, type Protocol } from '../study/protocol.js';
 import { planTrials, trialCondition, type TrialPlan } from '../study/session.js';
-import { conditionIdentity, sampledHeadNames, type HeadQuery } from '../study/head-sample.js';
+import {
+  conditionIdentity,
+  resolveHeadSamples,
+  sampledHeadNames,
+  type HeadQuery,
+  type Heads,
+} from '../study/head-sample.js';
 import { balancedLatinSquare } from '../study/order.js';
 import { canonicalJson } from '../study/canonical.js';
 import { HttpError } from './http.js';
@@ -34,19 +40,18 @@ const list = (xs: readonly (string | number)[], max = 12): string =>
  * Checks a schema-valid session-create body against its own protocol: the protocol's consistency
  * ({@link parseProtocol}: known heads, gains and expressions, unique ids), the label order a
  * permutation of the protocol's label ids, the trial order every condition × expression pair exactly
- * once, and the block order (when present) a permutation of the condition ids.
+ * once, and the block order (when present) a permutation of the condition ids. With the server's head
+ * `catalogue`, a protocol head that samples it must resolve there (every listed id or alias a head of
+ * the catalogue, every query matching one; {@link resolveHeadSamples}) and the session's head samples
+ * must be exactly those heads (id, sex, age, ancestry), in the catalogue's order.
  * @throws HttpError 400 naming the field.
  */
-export function checkSessionCreate(body: SessionCreateBody): void {
+export function checkSessionCreate(body: SessionCreateBody, catalogue?: Heads): void {
   const what = 'session';
   try {
     parseProtocol(body.protocol, { source: 'protocol' });
   } catch (err) {
-    if (!(err instanceof ProtocolError)) throw err;
-    const first = err.problems[0] ?? 'is invalid';
-    const m = /^([A-Za-z0-9_.[\]-]+): (.*)$/.exec(first);
-    const field = m ? '/protocol/' + m[1]!.replace(/\[(\d+)\]/g, '/$1').replace(/\./g, '/') : '/protocol';
-    invalid(what, field, m ? m[2]! : first);
+    protocolInvalid(what, err);
   }
   const p = body.protocol;
   const s = body.session;
@@ -84,7 +89,59 @@ export function checkSessionCreate(body: SessionCreateBody): void {
       p.conditions.map((c) => c.id),
       'the protocol’s condition ids',
     );
+  // The protocol's sampled heads must exist in the server's catalogue before the samples are compared.
+  const resolved = catalogue ? resolveOnServer(body, catalogue) : null;
   checkHeadSamples(body);
+  if (resolved) checkCatalogueSamples(body, resolved);
+}
+
+/** A {@link ProtocolError}'s first problem as a 400 on its /protocol field; other errors rethrown. */
+function protocolInvalid(what: string, err: unknown): never {
+  if (!(err instanceof ProtocolError)) throw err;
+  const first = err.problems[0] ?? 'is invalid';
+  const m = /^([A-Za-z0-9_.[\]-]+): (.*)$/.exec(first);
+  const field = m ? '/protocol/' + m[1]!.replace(/\[(\d+)\]/g, '/$1').replace(/\./g, '/') : '/protocol';
+  invalid(what, field, m ? m[2]! : first);
+}
+
+/** The protocol's sampled heads resolved against the server's catalogue; a 400 on the protocol's field when one does not resolve. */
+function resolveOnServer(body: SessionCreateBody, catalogue: Heads): ReturnType<typeof resolveHeadSamples> {
+  try {
+    return resolveHeadSamples(body.protocol, catalogue, 'the server’s head catalogue');
+  } catch (err) {
+    protocolInvalid('session', err);
+  }
+}
+
+/**
+ * The session's head samples equal to the heads the server's catalogue resolves: the same heads, in
+ * the same order, with the catalogue's sex, age and ancestry.
+ */
+function checkCatalogueSamples(
+  body: SessionCreateBody,
+  resolved: ReturnType<typeof resolveHeadSamples>,
+): void {
+  const what = 'session';
+  const identity = (h: { id: string; sex: string; age: string; ancestry: string }) =>
+    canonicalJson({ id: h.id, sex: h.sex, age: h.age, ancestry: h.ancestry });
+  for (const [name, want] of Object.entries(resolved)) {
+    const field = `/session/headSamples/${seg(name)}/heads`;
+    const got = body.session.headSamples![name]!.heads;
+    if (got.length !== want.length)
+      invalid(
+        what,
+        field,
+        `has ${got.length} heads; the server’s head catalogue resolves heads.${name} to ${want.length} (${list(want.map((h) => h.id))})`,
+      );
+    got.forEach((h, i) => {
+      if (identity(h) !== identity(want[i]!))
+        invalid(
+          what,
+          `${field}/${i}`,
+          `is ${identity(h)}; the server’s head catalogue has ${identity(want[i]!)} there (heads.${name}, in the catalogue’s order)`,
+        );
+    });
+  }
 }
 
 /**

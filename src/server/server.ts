@@ -1,6 +1,8 @@
 import type { AddressInfo } from 'node:net';
 import type { Server } from 'node:http';
-import { createApp } from './app.js';
+import { existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { createApp, loadHeadCatalogue, PACKAGE_HEAD_CATALOGUE } from './app.js';
 import { loadAdminToken, SessionTokens, type AdminToken } from './auth.js';
 import type { ServerConfig } from './config.js';
 import { PgBackend } from './store-pg.js';
@@ -30,8 +32,16 @@ export async function openBackend(config: ServerConfig): Promise<StoreBackend> {
   return new SqliteBackend(config.dataDir);
 }
 
+/** The head catalogue file of `config` ({@link ServerConfig.headCatalogue}). */
+export function headCatalogueFile(config: ServerConfig): string {
+  if (config.headCatalogue !== undefined) return config.headCatalogue;
+  const served = join(config.distDir, 'heads', 'heads.json');
+  return existsSync(served) ? served : PACKAGE_HEAD_CATALOGUE;
+}
+
 /** Opens the database of `config` and starts listening. Does not build the app (see build.ts). */
 export async function startServer(config: ServerConfig, log?: (m: string) => void): Promise<RunningServer> {
+  const headCatalogue = loadHeadCatalogue(headCatalogueFile(config));
   const backend = await openBackend(config);
   try {
     const store = new ResultsStore(
@@ -51,6 +61,7 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
       sessionsPerHour: config.sessionsPerHour,
       maxConnectionsPerClient: config.maxConnectionsPerClient,
       corsOrigins: config.corsOrigins,
+      headCatalogue,
       ...(log ? { log } : {}),
     });
     await new Promise<void>((resolve, reject) => {

@@ -24,6 +24,7 @@ describe('loadConfig', () => {
       corsOrigins: [],
       databaseUrl: undefined,
       sessionSecret: undefined,
+      headCatalogue: undefined,
       noBuild: false,
     });
   });
@@ -41,6 +42,7 @@ describe('loadConfig', () => {
         EMOFACE_NO_BUILD: '1',
         EMOFACE_DATABASE_URL: 'postgres://emoface:pw@db.example:5432/emoface',
         EMOFACE_SECRET: 's'.repeat(32),
+        EMOFACE_HEAD_CATALOGUE: 'heads/heads.json',
       },
       '/srv/app',
     );
@@ -54,6 +56,7 @@ describe('loadConfig', () => {
       corsOrigins: ['https://a.example', 'https://b.example'],
       databaseUrl: 'postgres://emoface:pw@db.example:5432/emoface',
       sessionSecret: 's'.repeat(32),
+      headCatalogue: '/srv/app/heads/heads.json',
       noBuild: true,
     });
   });

@@ -31,6 +31,7 @@ export function testConfig(dataDir: string, over: Partial<ServerConfig> = {}): S
     corsOrigins: [],
     databaseUrl: undefined,
     sessionSecret: undefined,
+    headCatalogue: undefined,
     noBuild: true,
     ...over,
   };
