@@ -74,7 +74,11 @@ export function checkRows(cat: Heads, observations: readonly Observation[]): Hea
     cells: [['neutral', 'neutral'] as const, ...BASICS].map(([e, label]) => {
       const name = e === 'neutral' ? `${h.id}-neutral` : `${h.id}-${e}-${GAIN}`;
       const o = byName.get(name);
-      if (!o) throw new Error(`observations have no image ${name}.png`);
+      // The observer leaves out an image in which it finds no face (src/cli/observe.ts): a miss.
+      if (!o) {
+        if (e === 'neutral') throw new Error(`observations have no image ${name}.png (no face found?)`);
+        return { expression: e, top: 'no face', score: 0, target: 0, hit: false };
+      }
       return {
         expression: e,
         top: o.top,

@@ -97,13 +97,34 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
  */
 const FOLD_GUARD = { outside24: 0.012, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
 /**
- * The same guards for the rest of the head set, at what it reaches (measured: outside at 2.4 ≤ 2.26 %,
- * female-old-asian, the asian heads' narrower mouths under joy; all at 1.2 ≤ 0.91 %; glabella at 2.4
- * ≤ 0.75 %, at 1.2 ≤ 0.075 %). Regression guards, not the goal (docs/heads.md, "The head set").
+ * The rest of the head set: the bundled heads' guards wherever a head meets them, and where it does not,
+ * its own ceiling just above what it reaches (measured 2026-12-22, outside the glabella at 2.4 / all at
+ * 1.2 / glabella at 2.4: female-young-asian 2.15 / 0.75 %, female-old-asian 2.26 / 0.91 %, male-young-asian
+ * 1.56 / 0.50 %, male-old-asian 1.22 / 0.46 %, female-old-caucasian 1.37 / 0.44 %, male-old-caucasian
+ * 1.28 / 0.44 %; female-young-african glabella 0.75 %; joy on the asian heads' narrower mouths is the
+ * worst). The african heads and male-old-african meet the bundled guards. Regression guards, not the
+ * goal (docs/heads.md, "The rig checks on every head").
  */
-const SET_FOLD_GUARD = { outside24: 0.025, total12: 0.01, glabella24: 0.008, glabella12: 0.001 };
-/** Largest gap (m) between the lid margins of a closed blink on the rest of the set (measured ≤ 2.0 mm, the asian heads). */
-const BLINK_GAP_SET = 0.0025;
+const SET_FOLD_GUARD: Readonly<Record<string, Partial<typeof FOLD_GUARD>>> = {
+  'female-young-african': { glabella24: 0.008 },
+  'female-young-asian': { outside24: 0.023, total12: 0.008 },
+  'female-old-asian': { outside24: 0.024, total12: 0.0095 },
+  'female-old-caucasian': { outside24: 0.0145, total12: 0.0047 },
+  'male-young-asian': { outside24: 0.0165, total12: 0.0053 },
+  'male-old-asian': { outside24: 0.013, total12: 0.0049 },
+  'male-old-caucasian': { outside24: 0.0135, total12: 0.0047 },
+};
+/** Largest gap (m) between the lid margins of a closed blink: 1.5 mm (every head but three asian ones). */
+const BLINK_GAP = 0.0015;
+/**
+ * The heads whose closed lids leave a wider slit (measured 2026-12-22: female-young-asian 1.58 mm,
+ * male-young-asian 1.87, male-old-asian 2.00; every other head ≤ 1.26 mm).
+ */
+const SET_BLINK_GAP: Readonly<Record<string, number>> = {
+  'female-young-asian': 0.0017,
+  'male-young-asian': 0.002,
+  'male-old-asian': 0.0021,
+};
 /** Today's two heads, whose guards are the tight ones. */
 const isBundled = (name: string) => name === 'male' || name === 'female';
 
@@ -360,8 +381,12 @@ describe.each(HEADS)('%s head', (name) => {
       worst.glabella24 = Math.max(worst.glabella24, c24.inZone / c24.triangles);
       worst.glabella12 = Math.max(worst.glabella12, c12.inZone / c12.triangles);
     }
+    if (process.env['EMOFACE_FOLD_TABLE'])
+      console.log(
+        `folds ${name}: outside 2.4 ${(100 * worst.outside24).toFixed(2)} %, all 1.2 ${(100 * worst.total12).toFixed(2)} %, glabella 2.4 ${(100 * worst.glabella24).toFixed(2)} %, 1.2 ${(100 * worst.glabella12).toFixed(3)} %`,
+      );
     // Regression guards at what the bundled heads reach (docs/heads.md; the goal is 0.5 % outside at 2.4).
-    const guard = isBundled(name) ? FOLD_GUARD : SET_FOLD_GUARD;
+    const guard = { ...FOLD_GUARD, ...(isBundled(name) ? {} : SET_FOLD_GUARD[name]) };
     expect(worst.outside24).toBeLessThan(guard.outside24);
     expect(worst.total12).toBeLessThan(guard.total12);
     // The forced glabella fold: Table 1 carries the inner brows past each other above a gain of ≈ 1.23.
@@ -385,8 +410,12 @@ describe.each(HEADS)('%s head', (name) => {
       const at = (v: number, t: number) =>
         [0, 1, 2].map((d) => P[3 * v + d]! + t * blink[3 * v + d]! - c[d]!);
       expect(at(up, 1)[1]! - at(up, 0)[1]!).toBeLessThan(-0.005); // upper margin comes down > 5 mm
-      // and meets the lower one (within 1.5 mm on the bundled two; the rest of the set: BLINK_GAP_SET)
-      expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(isBundled(name) ? 0.0015 : BLINK_GAP_SET);
+      // and meets the lower one (within 1.5 mm; three asian heads: SET_BLINK_GAP)
+      if (process.env['EMOFACE_FOLD_TABLE'])
+        console.log(
+          `blink gap ${name} ${side}: ${(1000 * Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toFixed(2)} mm`,
+        );
+      expect(Math.abs(at(up, 1)[1]! - at(lo, 1)[1]!)).toBeLessThan(SET_BLINK_GAP[name] ?? BLINK_GAP);
       for (let v = 0; v < P.length / 3; v++) {
         if (!(blink[3 * v + 1] || blink[3 * v + 2])) continue;
         const p0 = at(v, 0);
