@@ -10,6 +10,13 @@ const src = (path: string) => resolve(import.meta.dirname, 'src', path);
 
 export default defineConfig({
   publicDir: false, // the heads ship from public/heads (package.json "files"), not copied
+  base: './', // asset URLs relative to the module (the KTX2 transcoder's worker), for the user's bundler
+  // The KTX2 transcoder's worker (src/render/ktx2-worker.ts): an ES module importing the user's three,
+  // with three's transcoder script inlined as text.
+  worker: {
+    format: 'es',
+    rollupOptions: { external: (id: string) => /^three($|\/)/.test(id) && !id.endsWith('?raw') },
+  },
   build: {
     target: 'es2022',
     outDir: 'dist-lib',

@@ -52,6 +52,48 @@ export function detectTextureSupport(renderer: WebGLRenderer): void {
 /** three's meshopt decoder, for glTF-Transform too (`registerDependencies({ 'meshopt.decoder': … })`). */
 export const meshoptDecoder = MeshoptDecoder;
 
+let dracoModule: Promise<unknown> | null = null;
+
+/** Runs a classic script from `src` (same-origin: a page's `script-src 'self'` allows it, no eval). */
+function loadScript(src: string): Promise<void> {
+  return new Promise((resolve, reject) => {
+    const script = document.createElement('script');
+    script.src = src;
+    script.onload = () => resolve();
+    script.onerror = () => reject(new Error(`cannot load the Draco decoder from ${src}`));
+    document.head.append(script);
+  });
+}
+
+/**
+ * Draco's decoder module, for glTF-Transform in the rig editor
+ * (`registerDependencies({ 'draco3d.decoder': await dracoDecoderModule() })`): the same files three's
+ * DRACOLoader runs in its workers (`draco_wasm_wrapper.js` and `draco_decoder.wasm`, the bundled assets
+ * or those of {@link setDracoDecoderPath}), on the page's own thread. The wrapper is a classic script,
+ * loaded by a `<script>` element (it defines `DracoDecoderModule`), so no eval is needed. Loaded once.
+ */
+export function dracoDecoderModule(): Promise<unknown> {
+  dracoModule ??= (async () => {
+    const js = dracoPath ? `${dracoPath}draco_wasm_wrapper.js` : DRACO_GLTF_CONFIG.js;
+    const wasm = dracoPath ? `${dracoPath}draco_decoder.wasm` : DRACO_GLTF_CONFIG.wasm;
+    const [wasmBinary] = await Promise.all([
+      fetch(wasm).then((r) => {
+        if (!r.ok) throw new Error(`cannot load the Draco decoder from ${wasm}: HTTP ${r.status}`);
+        return r.arrayBuffer();
+      }),
+      loadScript(js),
+    ]);
+    const create = (globalThis as { DracoDecoderModule?: (config: object) => unknown }).DracoDecoderModule;
+    if (!create) throw new Error(`${js} did not define DracoDecoderModule`);
+    // Wrapped: the emscripten module is thenable, which a Promise would try to unwrap.
+    const { draco } = await new Promise<{ draco: unknown }>((resolve) => {
+      create({ wasmBinary, onModuleLoaded: (draco: unknown) => resolve({ draco }) });
+    });
+    return draco;
+  })();
+  return dracoModule;
+}
+
 /** Adds the meshopt and (in a browser) Draco decoders to a loader; returns it. */
 export function withDecoders(loader: GLTFLoader): GLTFLoader {
   loader.setMeshoptDecoder(MeshoptDecoder);
@@ -68,7 +110,7 @@ export function withDecoders(loader: GLTFLoader): GLTFLoader {
  *   be transcoded fails whole: GLTFLoader would show the mesh without its texture)
  */
 export async function withKtx2(loader: GLTFLoader): Promise<GLTFLoader> {
-  const { KTX2_CSP_ERROR, sharedKtx2Loader, workersMayEval } = await import('./ktx2.js');
-  if (!(await workersMayEval())) throw new Error(KTX2_CSP_ERROR);
+  const { KTX2_CSP_ERROR, sharedKtx2Loader, transcoderMayEval } = await import('./ktx2.js');
+  if (!ktx2Path && !(await transcoderMayEval())) throw new Error(KTX2_CSP_ERROR);
   return loader.setKTX2Loader(sharedKtx2Loader(ktx2Path, ktx2Renderer));
 }

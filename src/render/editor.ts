@@ -29,6 +29,7 @@ import { createLightRig } from './light.js';
 import { editorSkin, type EditorSkinInput } from './editor-skin.js';
 import type { SkinShading } from './skin.js';
 import { detectTextureSupport } from './decoders.js';
+import { FIELD_OF_VIEW_DEG, placeCamera } from './view.js';
 
 /** One mesh to show: positions (m, xyz), triangles (null = non-indexed), RGBA base colour. */
 export interface EditorMeshInput {
@@ -123,7 +124,7 @@ export function createEditorView(
   const light = createLightRig(renderer, scene);
   const axes = new AxesHelper(0.05);
   scene.add(axes);
-  const camera = new PerspectiveCamera(25, 1, 0.005, 100);
+  const camera = new PerspectiveCamera(FIELD_OF_VIEW_DEG, 1, 0.005, 100);
   const controls = new OrbitControls(camera, canvas);
   controls.enableDamping = false;
   const group = new Group();
@@ -256,9 +257,8 @@ export function createEditorView(
     },
     frame(target, distance, yawDeg = 0) {
       const t = new Vector3(target[0], target[1], target[2]);
-      const yaw = (yawDeg * Math.PI) / 180;
-      camera.position.set(t.x + distance * Math.sin(yaw), t.y, t.z + distance * Math.cos(yaw));
-      camera.near = distance / 100;
+      placeCamera(camera, { distance, yaw: (yawDeg * Math.PI) / 180 }, t); // the viewer's presets' placement
+      camera.near = distance / 100; // then room to zoom in and out
       camera.far = distance * 100;
       camera.updateProjectionMatrix();
       controls.target.copy(t);

@@ -26,7 +26,8 @@ import { mountView } from './panels/view.js';
 
 /** Mounts the editor on rig.html and opens `?head=URL&rig=URL` when given; returns its store. */
 export function mountRigEditor(): EditorStore {
-  // meshopt-compressed files (KTX2 and WebP images are kept as bytes); Draco files need draco3d's decoder.
+  // meshopt-compressed files (KTX2 and WebP images are kept as bytes); Draco's decoder is added by
+  // panels/files.ts for the files that use it.
   const io = new WebIO()
     .registerExtensions(ALL_EXTENSIONS)
     .registerDependencies({ 'meshopt.decoder': meshoptDecoder });

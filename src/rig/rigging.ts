@@ -32,6 +32,18 @@ const centreOf = (arrays: readonly Float32Array[]): Vec3 | null => {
   return [(min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 2];
 };
 
+/**
+ * The eyeball centres of a head read for rigging: the file's eye pivots, else the centres of its eye
+ * meshes; null with neither.
+ */
+export function sourceEyes(source: Pick<HeadSource, 'pivots' | 'eyes'>): { left: Vec3; right: Vec3 } | null {
+  const p = source.pivots;
+  if (p) return { left: p.eyeLeft, right: p.eyeRight };
+  const l = centreOf(source.eyes.left.map((s) => s.positions)),
+    r = centreOf(source.eyes.right.map((s) => s.positions));
+  return l && r ? { left: l, right: r } : null;
+}
+
 /** A head being rigged. */
 export class HeadRigging {
   readonly mesh: WeldedMesh;
@@ -92,11 +104,8 @@ export class HeadRigging {
   /** Eye pivots: the file's, else the centres of the eye meshes, else estimated from the lid anchors. */
   eyes(): EyePivots {
     const est = estimateEyes(this.anchors);
-    const p = this.source.pivots;
-    if (p) return { left: p.eyeLeft, right: p.eyeRight, radius: est.radius, from: 'file' };
-    const l = centreOf(this.source.eyes.left.map((s) => s.positions)),
-      r = centreOf(this.source.eyes.right.map((s) => s.positions));
-    if (l && r) return { left: l, right: r, radius: est.radius, from: 'eye meshes' };
+    const found = sourceEyes(this.source);
+    if (found) return { ...found, radius: est.radius, from: this.source.pivots ? 'file' : 'eye meshes' };
     return { left: est.left, right: est.right, radius: est.radius, from: 'lid anchors' };
   }
 

@@ -3,7 +3,14 @@ import type { Socket } from 'node:net';
 import { createServer, type IncomingMessage, type Server, type ServerResponse } from 'node:http';
 import { handleApi, type ApiContext } from './api.js';
 import type { SessionTokens } from './auth.js';
-import { HttpError, SECURITY_HEADERS, sendError, sendJson } from './http.js';
+import {
+  HttpError,
+  SECURITY_HEADERS,
+  TRANSCODER_WORKER_CSP,
+  TRANSCODER_WORKER_PATH,
+  sendError,
+  sendJson,
+} from './http.js';
 import { RateLimiter } from './ratelimit.js';
 import { serveStatic } from './static.js';
 import type { ResultsStore } from './store.js';
@@ -80,6 +87,7 @@ export function createApp(o: AppOptions): Server {
         throw new HttpError(405, 'method_not_allowed', `${req.method} is not allowed on ${path}`, [], {
           Allow: 'GET, HEAD',
         });
+      if (TRANSCODER_WORKER_PATH.test(path)) res.setHeader('Content-Security-Policy', TRANSCODER_WORKER_CSP);
       if (!serveStatic(o.distDir, req, res, path)) throw new HttpError(404, 'not_found', `no page ${path}`);
       return;
     }

@@ -47,6 +47,20 @@ export const SECURITY_HEADERS: Readonly<Record<string, string>> = Object.freeze(
   'Permissions-Policy': 'camera=(), microphone=(), geolocation=(), payment=(), usb=()',
 });
 
+/**
+ * The KTX2 transcoder's worker script (`src/render/ktx2-worker.ts`, built to
+ * `/assets/ktx2-worker-<hash>.js`). A worker loaded from a URL runs under the policy of its own
+ * response, not the page's: this one gets {@link TRANSCODER_WORKER_CSP} instead of the pages' policy.
+ */
+export const TRANSCODER_WORKER_PATH = /^\/assets\/ktx2-worker-[\w-]+\.js$/;
+
+/**
+ * The transcoder worker's policy: it may compile code ('unsafe-eval': three's Basis transcoder, built
+ * with emscripten's embind, makes its bindings with `new Function`) and WebAssembly, and may load and
+ * fetch nothing (its wasm is posted to it by the page). The pages keep {@link SECURITY_HEADERS}' policy.
+ */
+export const TRANSCODER_WORKER_CSP = "default-src 'none'; script-src 'unsafe-eval' 'wasm-unsafe-eval'";
+
 /** Sends `body` as JSON with `status`. API responses are never cached. */
 export function sendJson(
   res: ServerResponse,

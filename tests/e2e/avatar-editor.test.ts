@@ -3,20 +3,23 @@
  * the orientation check passes on its head, and auto-place puts the 18 anchors on its face. With its
  * map stripped, the editor fits it (residuals per expression), an anchor is corrected by a click and
  * the map refitted, and the map JSON (valid by schemas/arkit-map.schema.json) and the .glb with the map
- * embedded download (the map inside it is the one downloaded). Textures: the avatar's own.
+ * embedded download (the map inside it is the one downloaded). The view frames the body's face and
+ * zooms out to the whole body, and shows the avatar's own skin map (its pixels, against the same file
+ * without the map). The Draco and meshopt + KTX2 twins open with the same vertices.
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import Ajv2020 from 'ajv/dist/2020.js';
 import type { Browser } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { strippedFixture } from '../../bench/avatar.js';
-import { collectErrors, launch, serveDist } from './browser.js';
+import { collectErrors, launch, regionDiff, serveDist } from './browser.js';
+import { untexturedAvatarGlb } from './untextured-glb.js';
 
 const DIR = '.cache/avatar-editor';
 type Hooks = {
   anchors(): Record<string, number[]>;
   project(f: string): [number, number] | null;
-  state(): { placed: number };
+  state(): { placed: number; vertices: number; loaded: string | null };
 };
 
 let server: { url: string; close: () => Promise<void> };
@@ -128,6 +131,87 @@ describe('rig editor with a full-body avatar', () => {
     };
     const embedded = gltf.nodes.map((n) => n.extras?.emoface?.arkitMap).find((m) => m);
     expect(embedded).toEqual(map);
+  });
+
+  it('frames the face of the body, zooms out, and shows the avatar’s skin map', async () => {
+    mkdirSync(DIR, { recursive: true });
+    const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+    const errors = collectErrors(page);
+    const hooks = <T>(fn: (h: Hooks) => T) =>
+      page.evaluate(`(${fn.toString()})(window.emofaceRigEditor)`) as Promise<T>;
+    await page.goto(`${server.url}/rig.html`);
+    await page.setInputFiles('#file', 'public/avatars/mh-arkit.glb');
+    await page.waitForSelector('body[data-state=loaded]', { timeout: 90_000 });
+    await page.waitForTimeout(500); // the texture decodes after the mesh shows
+    const view = page.locator('#view');
+    const textured = await view.screenshot({ path: `${DIR}/editor-face.png` });
+
+    // The face fills the view: brow to chin is over a third of its height (the whole 1.67 m body
+    // would put them 2 % apart), and the eyes' midpoint is near the middle.
+    await page.click('#auto');
+    await page.waitForSelector('body[data-state=rigged]', { timeout: 90_000 });
+    const box = (await view.boundingBox())!;
+    const span = async () => {
+      const [, yb] = (await hooks((h) => h.project('BrowInnerLeft')))!;
+      const [, yj] = (await hooks((h) => h.project('Jaw')))!;
+      return (yj - yb) / box.height;
+    };
+    const framed = await span();
+    expect(framed).toBeGreaterThan(0.33);
+    const [xl] = (await hooks((h) => h.project('LidUpperLeft')))!;
+    const [xr] = (await hooks((h) => h.project('LidUpperRight')))!;
+    expect(Math.abs((xl + xr) / 2 / box.width - 0.5)).toBeLessThan(0.05);
+    // Scroll to zoom out: the whole body.
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    for (let i = 0; i < 12; i++) await page.mouse.wheel(0, 400);
+    await page.waitForTimeout(300);
+    const zoomed = await span();
+    expect(zoomed).toBeLessThan(framed / 3);
+    await view.screenshot({ path: `${DIR}/editor-zoomed-out.png` });
+
+    // The skin map shows: the face differs from the same avatar without it.
+    await page.locator('#file').setInputFiles({
+      name: 'bare.glb',
+      mimeType: 'model/gltf-binary',
+      buffer: await untexturedAvatarGlb(),
+    });
+    await expect.poll(() => hooks((h) => h.state().loaded), { timeout: 90_000 }).toBe('bare.glb');
+    await page.waitForTimeout(500);
+    const bare = await view.screenshot({ path: `${DIR}/editor-face-bare.png` });
+    const FACE = { x0: 0.42, y0: 0.3, x1: 0.58, y1: 0.7 };
+    const diff = await regionDiff(page, textured, bare, FACE);
+    console.log(
+      `editor: face ${framed.toFixed(2)} of the view high, zoomed out ${zoomed.toFixed(3)}; skin map vs none ${diff.toFixed(1)} levels`,
+    );
+    expect(diff).toBeGreaterThan(10);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('opens the Draco twin (draco3d’s decoder from the app’s own assets) with the same vertices', async () => {
+    const context = await browser.newContext({
+      viewport: { width: 1200, height: 800 },
+      serviceWorkers: 'block',
+    });
+    const requests: string[] = [];
+    context.on('request', (r) => requests.push(r.url()));
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    const hooks = <T>(fn: (h: Hooks) => T) =>
+      page.evaluate(`(${fn.toString()})(window.emofaceRigEditor)`) as Promise<T>;
+    await page.goto(`${server.url}/rig.html`);
+    await page.setInputFiles('#file', 'public/avatars/mh-arkit.glb');
+    await page.waitForSelector('body[data-state=loaded]', { timeout: 90_000 });
+    const plain = (await hooks((h) => h.state())).vertices;
+    expect(plain).toBeGreaterThan(10_000);
+    await page.setInputFiles('#file', 'public/avatars/mh-arkit.draco.glb');
+    await expect.poll(() => hooks((h) => h.state().loaded), { timeout: 90_000 }).toBe('mh-arkit.draco.glb');
+    expect((await hooks((h) => h.state())).vertices).toBe(plain);
+    expect(await page.textContent('#scale-msg')).toMatch(/^a full body 1\.67 m tall: in metres/);
+    expect(requests.filter((u) => /\/assets\/draco_decoder-[\w-]+\.wasm$/.test(u)).length).toBeGreaterThan(0);
+    expect(requests.filter((u) => !u.startsWith(`${server.url}/`) && !/^(blob|data):/.test(u))).toEqual([]);
+    expect(errors).toEqual([]);
+    await context.close();
   });
 
   it('opens the meshopt + KTX2 twin (glTF-Transform with three’s meshopt decoder)', async () => {

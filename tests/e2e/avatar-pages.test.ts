@@ -106,7 +106,7 @@ describe('the ARKit avatar in <emoface-head>', () => {
 
 describe('a KTX2-textured avatar, decoded by the app’s own transcoder', () => {
   it(
-    'loads in the viewer with no request leaving the app’s origin; under a CSP without unsafe-eval, one line',
+    'loads in the viewer and in the element under the examples’ strict page policy, nothing from another origin; a worker without eval, one line',
     { timeout: 240_000 },
     async () => {
       // Service workers blocked so that every fetch, the transcoder's included, is seen here.
@@ -130,24 +130,44 @@ describe('a KTX2-textured avatar, decoded by the app’s own transcoder', () => 
       expect(foreign).toEqual([]);
       expect(errors).toEqual([]);
 
-      // The examples send the app server's strict policy (script-src 'self' 'wasm-unsafe-eval'): three's
-      // transcoder cannot run there, and the element says so in one line instead of never loading.
+      // The examples carry the app server's strict page policy (a meta tag: script-src 'self'
+      // 'wasm-unsafe-eval'); the transcoder runs in its own same-origin worker, which that policy does
+      // not reach (vite preview sends the worker no policy), so the element loads the file.
+      const inElement = (p: Page) =>
+        p.evaluate(
+          () =>
+            new Promise<string>((resolve) => {
+              const c = document.querySelector('#c')!;
+              c.addEventListener('load', () => resolve('loaded'), { once: true });
+              c.addEventListener('error', (e) => resolve(String((e as CustomEvent).detail.error)), {
+                once: true,
+              });
+              c.setAttribute('head', '../avatars/mh-arkit.ktx2.glb');
+            }),
+        );
       await page.goto(`${server.url}/examples/heads.html`);
       await page.waitForSelector('body[data-ready=true]', { timeout: 60_000 });
-      const failed = page.evaluate(
-        () =>
-          new Promise<string>((resolve) => {
-            const c = document.querySelector('#c')!;
-            c.addEventListener('load', () => resolve('loaded'), { once: true });
-            c.addEventListener('error', (e) => resolve(String((e as CustomEvent).detail.error)), {
-              once: true,
-            });
-            c.setAttribute('head', '../avatars/mh-arkit.ktx2.glb');
-          }),
-      );
-      const message = await failed;
+      expect(await inElement(page)).toBe('loaded');
+      expect(errors).toEqual([]);
+      await page.close();
+
+      // A server that gives the worker script the pages' strict policy too: one line, not a hang.
+      const strict = await context.newPage();
+      await strict.route(/\/assets\/ktx2-worker-[\w-]+\.js$/, async (route) => {
+        const response = await route.fetch();
+        await route.fulfill({
+          response,
+          headers: {
+            ...response.headers(),
+            'content-security-policy': "script-src 'self' 'wasm-unsafe-eval'",
+          },
+        });
+      });
+      await strict.goto(`${server.url}/examples/heads.html`);
+      await strict.waitForSelector('body[data-ready=true]', { timeout: 60_000 });
+      const message = await inElement(strict);
       expect(message.split('\n').length).toBe(1);
-      expect(message).toMatch(/Content-Security-Policy forbids 'unsafe-eval'.*WebP or PNG/);
+      expect(message).toMatch(/worker script .* forbids 'unsafe-eval'.*WebP or PNG/);
       await context.close();
     },
   );

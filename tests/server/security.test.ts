@@ -50,6 +50,28 @@ describe('security headers', { timeout: 30_000 }, () => {
     );
   });
 
+  it('gives the KTX2 transcoder’s worker script its own policy (eval in that worker only)', async () => {
+    server = await startTest();
+    const policy = async (path: string) =>
+      (await call(server!.url, 'GET', path)).headers.get('content-security-policy') ?? '';
+    const worker = await policy('/assets/ktx2-worker-7WUwUxVl.js');
+    expect(worker).toBe("default-src 'none'; script-src 'unsafe-eval' 'wasm-unsafe-eval'");
+    // Everything else, look-alikes included, keeps the pages' policy.
+    for (const path of [
+      '/',
+      '/assets/app.js',
+      '/assets/ktx2-worker-7WUwUxVl.js.map',
+      '/ktx2-worker-7WUwUxVl.js',
+      '/assets/x/ktx2-worker-7WUwUxVl.js',
+      '/assets/ktx2-CJiILBXp.js',
+      '/api/health',
+    ]) {
+      const csp = await policy(path);
+      expect(csp, path).toContain("script-src 'self' 'wasm-unsafe-eval'");
+      expect(csp, path).not.toMatch(/'unsafe-eval'/);
+    }
+  });
+
   it('serves nothing outside the built app', async () => {
     server = await startTest();
     for (const path of [

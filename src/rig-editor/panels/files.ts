@@ -3,15 +3,28 @@
  * a drop on the view, or the page's `?head=URL&rig=URL`.
  */
 import type { WebIO } from '@gltf-transform/core';
-import { meshoptDecoder } from '../../render/decoders.js';
+import { dracoDecoderModule, meshoptDecoder } from '../../render/decoders.js';
+import { gltfExtensionsUsed } from '../../render/head.js';
 import { importRig } from '../../rig/format.js';
 import type { EditorStore } from '../actions.js';
 import { byId, guard } from './dom.js';
 
-/** Reads a glb, meshopt-compressed or not (the decoder's wasm is compiled first). */
+/** The mesh compressions the editor decodes; it writes its files uncompressed. */
+const MESH_COMPRESSION = new Set(['EXT_meshopt_compression', 'KHR_draco_mesh_compression']);
+
+/**
+ * Reads a glb, uncompressed, meshopt- or Draco-compressed (the decoders' wasm compiled first: Draco's
+ * only for a file that uses it), and drops the compression extensions, so that what the editor
+ * exports is written uncompressed (glTF-Transform has no encoders here).
+ */
 async function readGlb(io: WebIO, bytes: Uint8Array) {
   await meshoptDecoder.ready;
-  return io.readBinary(bytes);
+  const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
+  if (gltfExtensionsUsed(buffer).includes('KHR_draco_mesh_compression'))
+    io.registerDependencies({ 'draco3d.decoder': await dracoDecoderModule() });
+  const doc = await io.readBinary(bytes);
+  for (const e of doc.getRoot().listExtensionsUsed()) if (MESH_COMPRESSION.has(e.extensionName)) e.dispose();
+  return doc;
 }
 
 /** Opens a chosen or dropped file: a rig JSON, a self-contained .gltf, or a .glb. */

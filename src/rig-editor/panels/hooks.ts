@@ -23,6 +23,13 @@ export function mountHooks(store: EditorStore, view: EditorView): void {
         placed: placedFeatures(s).length,
         fromFile: s.rigging ? [...s.rigging.fromFile] : [],
         transform: s.head?.transform ?? null,
+        /** Vertices of the file's meshes as read (all primitives, eyes included). */
+        vertices: s.head
+          ? [...s.head.source.primitives, ...s.head.source.eyes.left, ...s.head.source.eyes.right].reduce(
+              (n, p) => n + p.positions.length / 3,
+              0,
+            )
+          : 0,
       };
     },
   };

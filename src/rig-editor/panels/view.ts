@@ -5,7 +5,10 @@
  */
 import { FEATURES } from '../../engine/index.js';
 import type { EditorMarker, EditorView } from '../../render/editor.js';
+import { VIEW_TARGET } from '../../render/view.js';
+import { bodyScale, HEAD_CROP, headOfBody } from '../../rig/body.js';
 import { bounds } from '../../rig/mesh.js';
+import { sourceEyes } from '../../rig/rigging.js';
 import type { EditorStore } from '../actions.js';
 import { expressionMix, heatWeights, posedPositions, type BlinkShape } from '../pose.js';
 import { baseTextures, skinInputs, tableField } from '../skin-input.js';
@@ -21,8 +24,30 @@ function differ(): (next: readonly unknown[]) => boolean {
   };
 }
 
-/** Points the camera at the face of the head in `positions` (from +z, a little above the middle). */
-function frameHead(view: EditorView, positions: ArrayLike<number>): void {
+/** How far the camera starts from the face (m): a 0.25 m head fills the view with some margin. */
+const FACE_DISTANCE = 0.65;
+
+/**
+ * Points the camera at the face. A full body (1.0–2.3 m) is framed by its face as the viewer's
+ * camera presets frame one: at {@link VIEW_TARGET} from the midpoint of its eyes (the head frame's
+ * origin), from +z, here at {@link FACE_DISTANCE} — scroll to zoom out to the whole body. A body without
+ * eyes is framed by its top 0.3 m, a head by its bounds (from +z, a little above the middle).
+ */
+function frameHead(view: EditorView, head: NonNullable<EditorState['head']>): void {
+  const body = bodyScale(head.mesh.positions);
+  const eyes = body && sourceEyes(head.source);
+  if (body && eyes) {
+    const u = 1 / body.scale; // metres to the file's units
+    const mid = [0, 1, 2].map((d) => (eyes.left[d]! + eyes.right[d]!) / 2);
+    view.frame(
+      [mid[0]! + VIEW_TARGET[0] * u, mid[1]! + VIEW_TARGET[1] * u, mid[2]! + VIEW_TARGET[2] * u],
+      FACE_DISTANCE * u,
+    );
+    return;
+  }
+  const positions = body
+    ? headOfBody(head.mesh.positions, head.mesh.indices, HEAD_CROP / body.scale).positions
+    : head.mesh.positions;
   const { min, max } = bounds(positions);
   const h = Math.max(max[0] - min[0], max[1] - min[1], max[2] - min[2]);
   view.frame(
@@ -58,7 +83,7 @@ export function mountView(store: EditorStore, view: EditorView, canvas: HTMLCanv
           vertexColors: p.vertexColors,
         })),
       );
-      frameHead(view, L.mesh.positions);
+      frameHead(view, L);
       const skins = skinInputs(L.source);
       skins.forEach((input, i) => {
         if (input) void view.setSkin(i, input).then(() => view.render());
