@@ -7,7 +7,7 @@
  * KTX2Loader finds `libs/basis/basis_transcoder.{js,wasm}` the same way).
  * WebP textures (EXT_texture_webp) are decoded by the browser.
  */
-import type { WebGLRenderer } from 'three';
+import type { CompressedTexture, WebGLRenderer } from 'three';
 import { DRACOLoader, DRACO_GLTF_CONFIG } from 'three/examples/jsm/loaders/DRACOLoader.js';
 import type { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
@@ -110,7 +110,23 @@ export function withDecoders(loader: GLTFLoader): GLTFLoader {
  *   be transcoded fails whole: GLTFLoader would show the mesh without its texture)
  */
 export async function withKtx2(loader: GLTFLoader): Promise<GLTFLoader> {
+  return loader.setKTX2Loader(await ktx2Loader());
+}
+
+/** The page's KTX2Loader (`ktx2.ts`, loaded now), once its transcoder's worker is known to run. */
+async function ktx2Loader() {
   const { KTX2_CSP_ERROR, sharedKtx2Loader, transcoderMayEval } = await import('./ktx2.js');
   if (!ktx2Path && !(await transcoderMayEval())) throw new Error(KTX2_CSP_ERROR);
-  return loader.setKTX2Loader(sharedKtx2Loader(ktx2Path, ktx2Renderer));
+  return sharedKtx2Loader(ktx2Path, ktx2Renderer);
+}
+
+/**
+ * Transcodes one KTX2 image (the bytes of a `image/ktx2` glTF image) with the page's KTX2Loader, as
+ * GLTFLoader does for a file's textures: for the rig editor's view.
+ * @throws as {@link withKtx2}, or the transcoder's own error for bytes that are no KTX2 file
+ */
+export async function decodeKtx2(bytes: Uint8Array): Promise<CompressedTexture> {
+  const loader = await ktx2Loader();
+  const buffer = bytes.slice().buffer;
+  return new Promise((resolve, reject) => loader.parse(buffer, resolve, reject));
 }

@@ -28,7 +28,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { createLightRig } from './light.js';
 import { editorSkin, type EditorSkinInput } from './editor-skin.js';
 import type { SkinShading } from './skin.js';
-import { detectTextureSupport } from './decoders.js';
+import { decodeKtx2, detectTextureSupport } from './decoders.js';
 import { FIELD_OF_VIEW_DEG, placeCamera } from './view.js';
 
 /** One mesh to show: positions (m, xyz), triangles (null = non-indexed), RGBA base colour. */
@@ -40,7 +40,7 @@ export interface EditorMeshInput {
   readonly vertexColors?: Float32Array | null;
 }
 
-/** A mesh's own base colour texture: its uvs (TEXCOORD_0) and the encoded image (png, jpeg, webp). */
+/** A mesh's own base colour texture: its uvs (TEXCOORD_0) and the encoded image (png, jpeg, webp, ktx2). */
 export interface EditorTextureInput {
   readonly uvs: Float32Array;
   readonly bytes: Uint8Array;
@@ -75,8 +75,8 @@ export interface EditorView {
    */
   setSkin(i: number, skin: EditorSkinInput): Promise<void>;
   /**
-   * Shows mesh `i` with its own base colour texture (resolves once the image is decoded); hidden while
-   * a heat map is shown on it.
+   * Shows mesh `i` with its own base colour texture (resolves once the image is decoded: by the browser,
+   * KTX2 by the page's Basis transcoder); hidden while a heat map is shown on it.
    */
   setTexture(i: number, texture: EditorTextureInput): Promise<void>;
   /** The wrinkles of a feature field (54 numbers, Table 1 frame `[z, x, y]`, m) on every skin set. */
@@ -219,9 +219,13 @@ export function createEditorView(
     async setTexture(i, input) {
       const m = meshes[i];
       if (!m) return;
-      const bitmap = await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType }));
+      const tex =
+        input.mimeType === 'image/ktx2'
+          ? await decodeKtx2(input.bytes)
+          : new Texture(
+              await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType })),
+            );
       if (meshes[i] !== m) return; // meshes replaced meanwhile
-      const tex = new Texture(bitmap);
       tex.flipY = false; // glTF's uv origin
       tex.colorSpace = SRGBColorSpace;
       tex.wrapS = tex.wrapT = RepeatWrapping;

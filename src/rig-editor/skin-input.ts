@@ -46,7 +46,7 @@ export function tableField(disp: ArrayLike<number>, out = new Float64Array(54)):
 
 /**
  * The avatar's own base colour textures, one input per primitive (null where a primitive has none, or
- * no TEXCOORD_0, or an image the browser cannot decode by itself: KTX2).
+ * no TEXCOORD_0, or an image that is none of PNG, JPEG, WebP and KTX2).
  */
 export function baseTextures(primitives: readonly SourcePrimitive[]): (EditorTextureInput | null)[] {
   return primitives.map((p) => {
@@ -54,7 +54,7 @@ export function baseTextures(primitives: readonly SourcePrimitive[]): (EditorTex
     const uv = p.primitive.getAttribute('TEXCOORD_0');
     const bytes = tex?.getImage();
     const mimeType = tex?.getMimeType() ?? '';
-    if (!tex || !uv || !bytes || !/^image\/(png|jpeg|webp)$/.test(mimeType)) return null;
+    if (!tex || !uv || !bytes || !/^image\/(png|jpeg|webp|ktx2)$/.test(mimeType)) return null;
     const uvs = new Float32Array(2 * uv.getCount());
     const e = [0, 0];
     for (let v = 0; v < uv.getCount(); v++) uvs.set(uv.getElement(v, e), 2 * v);

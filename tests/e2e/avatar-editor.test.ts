@@ -5,7 +5,8 @@
  * the map refitted, and the map JSON (valid by schemas/arkit-map.schema.json) and the .glb with the map
  * embedded download (the map inside it is the one downloaded). The view frames the body's face and
  * zooms out to the whole body, and shows the avatar's own skin map (its pixels, against the same file
- * without the map). The Draco and meshopt + KTX2 twins open with the same vertices.
+ * without the map; the KTX2 twin's map, transcoded, as the JPEG one). The Draco twin opens with the
+ * same vertices as the uncompressed file, the meshopt + KTX2 twin opens.
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import Ajv2020 from 'ajv/dist/2020.js';
@@ -145,6 +146,7 @@ describe('rig editor with a full-body avatar', () => {
     await page.waitForTimeout(500); // the texture decodes after the mesh shows
     const view = page.locator('#view');
     const textured = await view.screenshot({ path: `${DIR}/editor-face.png` });
+    await page.screenshot({ path: `${DIR}/editor-page.png` }); // docs/images/rig-editor-avatar-face.png
 
     // The face fills the view: brow to chin is over a third of its height (the whole 1.67 m body
     // would put them 2 % apart), and the eyes' midpoint is near the middle.
@@ -178,8 +180,25 @@ describe('rig editor with a full-body avatar', () => {
     await expect.poll(() => hooks((h) => h.state().loaded), { timeout: 90_000 }).toBe('bare.glb');
     await page.waitForTimeout(500);
     const bare = await view.screenshot({ path: `${DIR}/editor-face-bare.png` });
+    // The KTX2 twin's map, transcoded by the page's Basis transcoder, shows as the JPEG one does.
+    await page.setInputFiles('#file', 'public/avatars/mh-arkit.ktx2.glb');
+    await expect.poll(() => hooks((h) => h.state().loaded), { timeout: 90_000 }).toBe('mh-arkit.ktx2.glb');
     const FACE = { x0: 0.42, y0: 0.3, x1: 0.58, y1: 0.7 };
+    let ktx2 = bare;
+    await expect
+      .poll(
+        async () => {
+          ktx2 = await view.screenshot();
+          return regionDiff(page, ktx2, bare, FACE);
+        },
+        { timeout: 60_000 },
+      )
+      .toBeGreaterThan(10); // the map transcodes after the mesh shows
+    writeFileSync(`${DIR}/editor-face-ktx2.png`, ktx2);
     const diff = await regionDiff(page, textured, bare, FACE);
+    const ktx2Diff = await regionDiff(page, textured, ktx2, FACE);
+    console.log(`editor: KTX2 vs JPEG ${ktx2Diff.toFixed(1)} levels`);
+    expect(ktx2Diff).toBeLessThan(3);
     console.log(
       `editor: face ${framed.toFixed(2)} of the view high, zoomed out ${zoomed.toFixed(3)}; skin map vs none ${diff.toFixed(1)} levels`,
     );

@@ -3,6 +3,7 @@
  * process), under its real Content-Security-Policy: the page's policy stays strict (no 'unsafe-eval'),
  * the Basis transcoder runs in its same-origin worker under that script's own policy, and the skin shows
  * its decoded texture — the face looks like the WebP twin's and not like the same avatar without its map.
+ * The rig editor, served the same way, opens the Draco twin (its decoder a same-origin script, no eval).
  */
 import { writeFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright-core';
@@ -110,4 +111,20 @@ describe('a KTX2-textured avatar under the results server’s CSP', () => {
       await context.close();
     },
   );
+
+  it('the rig editor opens the Draco twin under the same policy', { timeout: 180_000 }, async () => {
+    const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+    const problems: string[] = [];
+    page.on('console', (m) => {
+      if (m.type() === 'error') problems.push(m.text());
+    });
+    page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+    const res = await page.goto(`${server.url}/rig.html`);
+    expect(res?.headers()['content-security-policy']).toBe(SECURITY_HEADERS['Content-Security-Policy']);
+    await page.setInputFiles('#file', 'public/avatars/mh-arkit.draco.glb');
+    await page.waitForSelector('body[data-state=loaded]', { timeout: 90_000 });
+    expect(await page.textContent('#scale-msg')).toMatch(/^a full body 1\.67 m tall: in metres/);
+    expect(problems, problems.join('\n')).toEqual([]);
+    await page.close();
+  });
 });

@@ -67,7 +67,7 @@ describe('a full-body avatar in the rig library', () => {
 });
 
 describe('the editor shows an avatar with its own textures', () => {
-  it('passes each textured primitive its uvs and base colour image (png, jpeg, webp; not KTX2)', async () => {
+  it('passes each textured primitive its uvs and base colour image (png, jpeg, webp, ktx2; not others)', async () => {
     const { PNG } = await import('pngjs');
     const { readHead } = await import('../../src/rig/gltf.js');
     const { baseTextures } = await import('../../src/rig-editor/skin-input.js');
@@ -93,7 +93,7 @@ describe('the editor shows an avatar with its own textures', () => {
     head.setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setArray(uv));
     const tex = doc.createTexture('skin').setImage(new Uint8Array(image)).setMimeType('image/png');
     head.getMaterial()!.setBaseColorTexture(tex);
-    const ktx = doc.createTexture('ktx').setImage(new Uint8Array(64)).setMimeType('image/ktx2');
+    const other = doc.createTexture('avif').setImage(new Uint8Array(64)).setMimeType('image/avif');
     const teeth = doc
       .getRoot()
       .listMeshes()
@@ -106,7 +106,7 @@ describe('the editor shows an avatar with its own textures', () => {
         .setType('VEC2')
         .setArray(new Float32Array(2 * teeth.getAttribute('POSITION')!.getCount())),
     );
-    teeth.getMaterial()!.setBaseColorTexture(ktx);
+    teeth.getMaterial()!.setBaseColorTexture(other);
 
     const source = readHead(doc);
     const all = [...source.primitives, ...source.eyes.left, ...source.eyes.right];
@@ -116,12 +116,17 @@ describe('the editor shows an avatar with its own textures', () => {
     expect(textures[i]).toMatchObject({ mimeType: 'image/png' });
     expect(Array.from(textures[i]!.uvs)).toEqual(Array.from(uv));
     expect(Buffer.from(textures[i]!.bytes).equals(image)).toBe(true);
-    // KTX2 needs a transcoder: left plain; untextured primitives get none.
-    expect(textures[all.findIndex((p) => p.primitive === teeth)]).toBeNull();
+    // An image neither the browser nor the Basis transcoder decodes: left plain; so are untextured ones.
+    const t = all.findIndex((p) => p.primitive === teeth);
+    expect(textures[t]).toBeNull();
+    // KTX2 goes to the view (which transcodes it, src/render/decoders.ts decodeKtx2).
+    other.setMimeType('image/ktx2');
+    expect(baseTextures(all)[t]).toMatchObject({ mimeType: 'image/ktx2' });
+    other.setMimeType('image/avif');
     // Every other primitive with a PNG/JPEG/WebP base colour texture (the fixture's skin map) gets it.
     const textured = all.filter((p) => {
       const t = p.primitive.getMaterial()?.getBaseColorTexture();
-      return !!t && t.getMimeType() !== 'image/ktx2' && !!p.primitive.getAttribute('TEXCOORD_0');
+      return !!t && t.getMimeType() !== 'image/avif' && !!p.primitive.getAttribute('TEXCOORD_0');
     });
     expect(textured.length).toBeGreaterThan(1);
     expect(textures.filter((t) => t !== null)).toHaveLength(textured.length);

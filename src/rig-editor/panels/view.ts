@@ -24,8 +24,8 @@ function differ(): (next: readonly unknown[]) => boolean {
   };
 }
 
-/** How far the camera starts from the face (m): a 0.25 m head fills the view with some margin. */
-const FACE_DISTANCE = 0.65;
+/** How far the camera starts from the face (m): a 0.25 m head fills most of the view. */
+const FACE_DISTANCE = 0.75;
 
 /**
  * Points the camera at the face. A full body (1.0–2.3 m) is framed by its face as the viewer's
