@@ -176,7 +176,8 @@ export function createEditorView(
         group.add(m);
         return m;
       });
-      light.prepare(group);
+      // Each new mesh (the light rig prepares an object once: the group would be skipped after the first head).
+      for (const m of meshes) light.prepare(m);
     },
     setPositions(i, positions) {
       const m = meshes[i];
@@ -223,7 +224,11 @@ export function createEditorView(
         input.mimeType === 'image/ktx2'
           ? await decodeKtx2(input.bytes)
           : new Texture(
-              await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType })),
+              // As three's ImageBitmapLoader (GLTFLoader): the image's own values, no colour conversion.
+              await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType }), {
+                premultiplyAlpha: 'none',
+                colorSpaceConversion: 'none',
+              }),
             );
       if (meshes[i] !== m) return; // meshes replaced meanwhile
       tex.flipY = false; // glTF's uv origin
