@@ -28,7 +28,8 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { createLightRig } from './light.js';
 import { editorSkin, type EditorSkinInput } from './editor-skin.js';
 import type { SkinShading } from './skin.js';
-import { detectTextureSupport } from './decoders.js';
+import { decodeKtx2, detectTextureSupport } from './decoders.js';
+import { FIELD_OF_VIEW_DEG, placeCamera } from './view.js';
 
 /** One mesh to show: positions (m, xyz), triangles (null = non-indexed), RGBA base colour. */
 export interface EditorMeshInput {
@@ -39,7 +40,7 @@ export interface EditorMeshInput {
   readonly vertexColors?: Float32Array | null;
 }
 
-/** A mesh's own base colour texture: its uvs (TEXCOORD_0) and the encoded image (png, jpeg, webp). */
+/** A mesh's own base colour texture: its uvs (TEXCOORD_0) and the encoded image (png, jpeg, webp, ktx2). */
 export interface EditorTextureInput {
   readonly uvs: Float32Array;
   readonly bytes: Uint8Array;
@@ -74,8 +75,8 @@ export interface EditorView {
    */
   setSkin(i: number, skin: EditorSkinInput): Promise<void>;
   /**
-   * Shows mesh `i` with its own base colour texture (resolves once the image is decoded); hidden while
-   * a heat map is shown on it.
+   * Shows mesh `i` with its own base colour texture (resolves once the image is decoded: by the browser,
+   * KTX2 by the page's Basis transcoder); hidden while a heat map is shown on it.
    */
   setTexture(i: number, texture: EditorTextureInput): Promise<void>;
   /** The wrinkles of a feature field (54 numbers, Table 1 frame `[z, x, y]`, m) on every skin set. */
@@ -123,7 +124,7 @@ export function createEditorView(
   const light = createLightRig(renderer, scene);
   const axes = new AxesHelper(0.05);
   scene.add(axes);
-  const camera = new PerspectiveCamera(25, 1, 0.005, 100);
+  const camera = new PerspectiveCamera(FIELD_OF_VIEW_DEG, 1, 0.005, 100);
   const controls = new OrbitControls(camera, canvas);
   controls.enableDamping = false;
   const group = new Group();
@@ -175,7 +176,8 @@ export function createEditorView(
         group.add(m);
         return m;
       });
-      light.prepare(group);
+      // Each new mesh (the light rig prepares an object once: the group would be skipped after the first head).
+      for (const m of meshes) light.prepare(m);
     },
     setPositions(i, positions) {
       const m = meshes[i];
@@ -218,9 +220,17 @@ export function createEditorView(
     async setTexture(i, input) {
       const m = meshes[i];
       if (!m) return;
-      const bitmap = await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType }));
+      const tex =
+        input.mimeType === 'image/ktx2'
+          ? await decodeKtx2(input.bytes)
+          : new Texture(
+              // As three's ImageBitmapLoader (GLTFLoader): the image's own values, no colour conversion.
+              await createImageBitmap(new Blob([input.bytes as BlobPart], { type: input.mimeType }), {
+                premultiplyAlpha: 'none',
+                colorSpaceConversion: 'none',
+              }),
+            );
       if (meshes[i] !== m) return; // meshes replaced meanwhile
-      const tex = new Texture(bitmap);
       tex.flipY = false; // glTF's uv origin
       tex.colorSpace = SRGBColorSpace;
       tex.wrapS = tex.wrapT = RepeatWrapping;
@@ -256,9 +266,8 @@ export function createEditorView(
     },
     frame(target, distance, yawDeg = 0) {
       const t = new Vector3(target[0], target[1], target[2]);
-      const yaw = (yawDeg * Math.PI) / 180;
-      camera.position.set(t.x + distance * Math.sin(yaw), t.y, t.z + distance * Math.cos(yaw));
-      camera.near = distance / 100;
+      placeCamera(camera, { distance, yaw: (yawDeg * Math.PI) / 180 }, t); // the viewer's presets' placement
+      camera.near = distance / 100; // then room to zoom in and out
       camera.far = distance * 100;
       camera.updateProjectionMatrix();
       controls.target.copy(t);
