@@ -13,6 +13,8 @@ import { weldPrimitives, nearestVertex, type PrimitiveGeometry } from '../src/ri
 import { BUNDLED_REGIONS, DEFAULT_REGIONS, type RegionSettings } from '../src/rig/params.js';
 import { importRig } from '../src/rig/format.js';
 import { combineTargets } from '../src/rig/targets.js';
+import { fitNoFold, fitRegion, lidColumnCap } from '../src/rig/cheek.js';
+import { foldedTriangles } from '../src/rig/folds.js';
 import {
   computeWeights,
   finishRegion,
@@ -141,10 +143,16 @@ describe('geodesicWeights (the one region formula)', () => {
     for (const f of FEATURES.filter((f) => f.startsWith('Lid')))
       for (let v = 0; v < n; v++) lidSum[v]! += editor[f]![v]!;
     for (const f of ['LipCornerLeft', 'BrowInnerLeft', 'CheekLeft'] as const) {
-      // The call scripts/heads/rig.ts makes, with the editor's lid weights as the lid weight.
+      // The calls scripts/heads/rig.ts makes, with the editor's lid weights as the lid weights: the
+      // column ramp against the lower lid of the region's eye, then the fit to the design moves.
       const seed = nearestVertex(mesh, a[f]);
       const scale = regions[f].lidFadeScale ?? 1;
-      const heads = finishRegion(
+      const share = regions[f].lidShare;
+      const cap =
+        share !== undefined
+          ? lidColumnCap({ positions: P, anchor: seed, lid: editor.LidLowerLeft!, share })
+          : null;
+      const finished = finishRegion(
         geodesicWeights(
           P,
           mesh.adjacency,
@@ -157,7 +165,15 @@ describe('geodesicWeights (the one region formula)', () => {
         mesh.adjacency,
         seed,
         regions[f],
+        cap,
       );
+      const heads = fitRegion(finished, {
+        positions: P,
+        indices: mesh.indices,
+        pinned: FEATURES.map((g) => nearestVertex(mesh, a[g])),
+        region: regions[f],
+        lowerLid: share !== undefined ? editor.LidLowerLeft! : null,
+      });
       expect(editor[f], f).toEqual(heads);
       expect(
         heads.some((w) => w > 0.3),
@@ -204,15 +220,44 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(rig.regions.CheekLeft.falloff).toBe(0);
   });
 
-  it('gives the editor the bundled smoothing and lid ramp: defaults, and read back from a bundled rig (importRig)', () => {
-    expect(DEFAULT_REGIONS.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
+  it('gives the editor the bundled smoothing, column ramp and fit: defaults, and read back from a bundled rig (importRig)', () => {
+    const close = (got: readonly number[] | undefined, want: number[]) => {
+      expect(got?.length).toBe(want.length);
+      want.forEach((m, i) => expect(got![i]).toBeCloseTo(m, 9));
+    };
+    expect(DEFAULT_REGIONS.CheekLeft.smoothRounds).toBe(10);
+    close(DEFAULT_REGIONS.CheekLeft.fitMoves, [0.0264, -0.0096]);
+    expect(DEFAULT_REGIONS.CheekLeft.lidShare).toBeCloseTo(1.7 / 11, 12);
+    expect(DEFAULT_REGIONS.CheekLeft.lidRamp).toBeUndefined();
     expect(DEFAULT_REGIONS.CheekLeft.lidFadeScale).toBeUndefined();
     expect(DEFAULT_REGIONS.LidUpperLeft.smoothRounds).toBe(10);
+    close(DEFAULT_REGIONS.LidUpperLeft.fitMoves, [0.0072, -0.0048]);
+    close(DEFAULT_REGIONS.LidLowerRight.fitMoves, [0.006, -0.0048]);
     expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
+    expect(DEFAULT_REGIONS.LipCornerLeft.fitMoves).toBeUndefined();
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
-    expect(rig.regions.CheekLeft).toMatchObject({ smoothRounds: 10, lidRamp: true });
+    expect(rig.regions.CheekLeft.smoothRounds).toBe(10);
+    close(rig.regions.CheekLeft.fitMoves, [0.0264, -0.0096]);
+    expect(rig.regions.CheekLeft.lidShare).toBeCloseTo(1.7 / 11, 6);
     expect(rig.regions.BrowOuterLeft.smoothRounds).toBe(60);
     expect(rig.regions.BrowOuterLeft.lidRamp).toBeUndefined();
+    expect(rig.regions.BrowOuterLeft.fitMoves).toBeUndefined();
+    for (const [k, bad, msg] of [
+      ['lidShare', 1, /lidShare = 1, expected 0 ≤ x < 1/],
+      ['fitMoves', [0.01, 'up'], /fitMoves = \[0.01,"up"\], expected up to 8 moves/],
+    ] as const)
+      expect(() =>
+        importRig({
+          ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
+          anchors: [
+            {
+              feature: 'Jaw',
+              position: [0, 0, 0],
+              region: { kind: 'geodesic', radius: 0.01, peak: 1, [k]: bad },
+            },
+          ],
+        }),
+      ).toThrow(msg);
     expect(() =>
       importRig({
         ...JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')),
@@ -237,6 +282,74 @@ describe('geodesicWeights (the one region formula)', () => {
         ],
       }),
     ).toThrow(/smoothRounds = 1.5, expected an integer ≥ 0/);
+  });
+});
+
+describe('cheek.ts (the column ramp and the fit to design moves)', () => {
+  const mesh = weldPrimitives([grid()]);
+  const P = mesh.positions;
+  const n = P.length / 3;
+  // A lower lid below an eye opening at y = 0.01: weight rising from 0 at y = 0 to 1 at its margin.
+  const lid = Float32Array.from({ length: n }, (_, v) => {
+    const y = P[3 * v + 1]!;
+    return y > 0.0101 || Math.abs(P[3 * v]! - 0.03) > 0.02 ? 0 : Math.min(1, Math.max(0, y / 0.01));
+  });
+  const seed = nearestVertex(mesh, [0.03, -0.014, 0]);
+  const k = 0.155;
+
+  it('caps the weight so the column between the anchor and the margin is squeezed evenly', () => {
+    const cap = lidColumnCap({ positions: P, anchor: seed, lid, share: k })!;
+    expect(cap[seed]).toBeCloseTo(1, 12);
+    // Moved up by M with the cap as its weight and the lid by k·M, the column keeps one rate.
+    const M = 0.0264;
+    const column: [number, number][] = [];
+    for (let v = 0; v < n; v++) {
+      if (Math.abs(P[3 * v]! - P[3 * seed]!) > 1e-9) continue;
+      const y = P[3 * v + 1]!;
+      if (y < P[3 * seed + 1]! || y > 0.0101) continue;
+      column.push([y, y + M * cap[v]! + k * M * lid[v]!]);
+    }
+    column.sort((a, b) => a[0] - b[0]);
+    expect(column.length).toBeGreaterThan(10);
+    const rate = (column.at(-1)![1] - column[0]![1]) / (column.at(-1)![0] - column[0]![0]);
+    expect(rate).toBeGreaterThan(0);
+    for (let i = 1; i < column.length; i++) {
+      const r = (column[i]![1] - column[i - 1]![1]) / (column[i]![0] - column[i - 1]![0]);
+      expect(r).toBeCloseTo(rate, 6);
+    }
+    expect(cap[nearestVertex(mesh, [0.03, 0.01, 0])]).toBeCloseTo(0, 9);
+    expect(() => lidColumnCap({ positions: P, anchor: seed, lid, share: 1 })).toThrow(/lidShare = 1/);
+  });
+
+  it('fits a region so that its design moves turn no triangle over, keeping the anchor and the support', () => {
+    const region: RegionSettings = { radius: 0.03, peak: 1, falloff: 0, side: 'both', avoidLids: false };
+    const w = finishRegion(
+      geodesicWeights(P, mesh.adjacency, seed, () => true, region, 1, null),
+      mesh.adjacency,
+      seed,
+      region,
+    );
+    const flips = (weights: Float32Array, m: number) => {
+      const delta = new Float32Array(3 * n);
+      for (let v = 0; v < n; v++) delta[3 * v + 1] = m * weights[v]!;
+      return foldedTriangles({ positions: P, indices: mesh.indices, delta, gain: 1 }).filter(Boolean).length;
+    };
+    // 22 mm up over a 30 mm region: 1.54 × 22 / 30 > 1, the skin above the anchor turns over.
+    expect(flips(w, 0.022)).toBeGreaterThan(0);
+    const fitted = Float32Array.from(w);
+    const short = fitNoFold({
+      positions: P,
+      indices: mesh.indices,
+      weights: fitted,
+      pinned: [seed],
+      moves: [{ move: [0, 0.022, 0], background: null }],
+      keep: 0.05,
+      sweeps: 400,
+    });
+    expect(short).toBe(0);
+    expect(flips(fitted, 0.022)).toBe(0);
+    expect(fitted[seed]).toBe(1);
+    for (let v = 0; v < n; v++) if (w[v] === 0) expect(fitted[v]).toBe(0);
   });
 });
 

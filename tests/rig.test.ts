@@ -91,11 +91,12 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
 }
 /**
  * Fold-over guards, shares of the outer skin triangles: outside the forced glabella fold at 2.4 (measured
- * ≤ 1.07 / 1.14 %, male / female: disgusted; the goal is 0.5 %), all at 1.2 (≤ 0.27 / 0.37 %: the goal
- * 0.5 % is met), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry) and 1.2 (≤ 0 / 0.07 %).
+ * ≤ 0.82 / 0.96 %, male / female: disgusted; the goal is 0.5 %, met by the other nine), all at 1.2
+ * (≤ 0.27 / 0.34 %: the goal 0.5 % is met), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry)
+ * and 1.2 (≤ 0 / 0.07 %).
  * See docs/heads.md.
  */
-const FOLD_GUARD = { outside24: 0.012, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
+const FOLD_GUARD = { outside24: 0.01, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
 /**
  * The same guards for the rest of the head set, at what it reaches (measured: outside at 2.4 ≤ 2.26 %,
  * female-old-asian, the asian heads' narrower mouths under joy; all at 1.2 ≤ 0.91 %; glabella at 2.4
@@ -367,6 +368,39 @@ describe.each(HEADS)('%s head', (name) => {
     // The forced glabella fold: Table 1 carries the inner brows past each other above a gain of ≈ 1.23.
     expect(worst.glabella24).toBeLessThan(guard.glabella24);
     expect(worst.glabella12).toBeLessThan(guard.glabella12);
+  });
+
+  it('the cheeks and lids fold nothing at 2.4, and every expression but disgust ≤ 0.5 % on the bundled heads', () => {
+    if (!isBundled(name)) return;
+    const P = h.positions.get('skin')!,
+      I = h.indices.get('skin')!;
+    const t = h.targets.get('skin')!;
+    const at = (f: string) => h.rig.anchors.find((a) => a.feature === f)!.position;
+    const zone = glabellaZone({
+      positions: P,
+      indices: I,
+      anchors: [at('BrowInnerLeft'), at('BrowInnerRight')],
+    });
+    for (const id of EXPRESSION_IDS) {
+      // Only the cheeks and lids moving (their basis targets × the Table 1 vectors): src/rig/cheek.ts.
+      const vectors = expressionVectors(id, 1);
+      const D = new Float64Array(P.length);
+      for (const f of FEATURES) {
+        if (!/^(Cheek|Lid)/.test(f)) continue;
+        const r = toRendererFrame(vectors[f]);
+        BASIS_AXES.forEach((axis, a) => {
+          const b = t.get(`${f}.${axis}`)!;
+          for (let i = 0; i < b.length; i++) D[i]! += r[a]! * b[i]!;
+        });
+      }
+      const own = countFolds(foldedTriangles({ positions: P, indices: I, delta: D, gain: 2.4 }), zone);
+      expect(own.folded, `${id}: cheeks and lids alone`).toBe(0);
+      const all = countFolds(
+        foldedTriangles({ positions: P, indices: I, delta: t.get(id)!, gain: 2.4 }),
+        zone,
+      );
+      if (id !== 'disgusted') expect(all.outside, id).toBeLessThanOrEqual(0.005);
+    }
   });
 
   it.each(['Left', 'Right'])(

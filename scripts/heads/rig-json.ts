@@ -48,6 +48,8 @@ function regionJson(a: Anchor, p: RegionSettings, head: HeadBase, onOuter: (v: n
     ...(geodesic && p.falloff > 0 ? { falloff: p.falloff } : {}),
     ...(p.smoothRounds ? { smoothRounds: p.smoothRounds } : {}),
     ...(geodesic && p.lidFadeScale !== undefined ? { lidFadeScale: p.lidFadeScale } : {}),
+    ...(geodesic && p.lidShare !== undefined ? { lidShare: Number(p.lidShare.toFixed(6)) } : {}),
+    ...(p.fitMoves?.length ? { fitMoves: p.fitMoves.map((m) => Number(m.toFixed(6))) } : {}),
     skinVertexCount: moved,
     extent: Number(maxDist.toFixed(6)),
   };

@@ -15,10 +15,14 @@
  * - Eyelids use the CC0 orbicularis03 (upper) and orbicularis04 (lower) weights made disjoint:
  *   upper = max(0, w03 − w04) / max, lower = max(0, w04 − w03) / max.
  * - The jaw uses the summed jaw-hierarchy weight / 0.75, clamped to 1; lower teeth and tongue get 1.
- * - Then each region but the lip corners', nostrils', inner brows' and lids' is Laplacian-smoothed with
- *   its anchor vertex pinned (`smoothRounds` in src/rig/params.ts BUNDLED_REGIONS, src/rig/smooth.ts), so
- *   it meets its neighbours without steep weight gradients (fewer fold-overs at 2.4); the cheeks fade
- *   over the lids by half their lid weight (`lidFadeScale`).
+ * - Then regions with `smoothRounds` (src/rig/params.ts BUNDLED_REGIONS) are Laplacian-smoothed with
+ *   their anchor vertex pinned (src/rig/smooth.ts), so they meet their neighbours without steep weight
+ *   gradients (fewer fold-overs at 2.4).
+ * - The cheeks do not fade over the lids: their column ramp (`lidShare`, src/rig/cheek.ts) caps them so
+ *   that the skin up to the lower-lid margin is squeezed evenly when the cheek rises with the lid; the
+ *   lids are computed first (the cheeks need the lower lid's weights). The cheeks and lids are then
+ *   fitted to Table 1's largest moves at 2.4 (`fitMoves`, src/rig/cheek.ts `fitRegion`) so that those
+ *   moves turn no skin triangle over; every anchor keeps its weight.
  */
 import { FEATURES, type FeatureName } from '../../src/engine/index.js';
 import { cleanWeight } from '../../src/rig/falloff.js';
@@ -28,6 +32,7 @@ import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
 import { finishRegion, geodesicWeights, sideOf } from '../../src/rig/weights.js';
 import { lidFade, midlineFactor, smoothstep } from '../../src/rig/falloff.js';
 import { bandFade, broadField, type Coupling } from '../../src/rig/response.js';
+import { fitRegion, lidColumnCap } from '../../src/rig/cheek.js';
 import type { HeadBase, Part } from './base.js';
 
 /** One placed anchor. */
@@ -257,6 +262,47 @@ export function buildRig(
       { from: 1, to: 2, coefficient: k.cheekBunch, field: cheek },
     ];
   };
+  const lidRegion = (feature: FeatureName) => {
+    const params = regions[feature];
+    const a = anchorVertex[feature];
+    const side = feature.endsWith('Left') ? 'left' : 'right';
+    const src = feature.startsWith('LidUpper') ? lids.upper[side] : lids.lower[side];
+    // Towards the eye corners the lid moves less (the canthi stay put), so the lids do not shear the
+    // skin there into folds; the mid-lid margin (the anchor) keeps its weight.
+    const c = x(a);
+    return Float32Array.from(src, (w, v) =>
+      cleanWeight(params.peak * w * (1 - smoothstep(CANTHUS_FADE[0], CANTHUS_FADE[1], Math.abs(x(v) - c)))),
+    );
+  };
+  // Every anchor keeps its weight in every region's fit (src/rig/cheek.ts `fitRegion`).
+  const pinned = Object.values(anchorVertex);
+  const fit = (w: Float32Array, feature: FeatureName, lowerLid: Float32Array | null = null) =>
+    fitRegion(w, { positions: P, indices: skin.indices, pinned, region: regions[feature], lowerLid });
+  // The lids' finished, fitted regions (the cheeks' column ramp and fit need the lower lids').
+  const finishedLids = new Map<FeatureName, Float32Array>();
+  const finishedLid = (feature: FeatureName) => {
+    let w = finishedLids.get(feature);
+    if (!w) {
+      w = fit(finishRegion(lidRegion(feature), adj, anchorVertex[feature], regions[feature]), feature);
+      finishedLids.set(feature, w);
+    }
+    return w;
+  };
+  const lowerLidOf = (feature: FeatureName) =>
+    finishedLid(sideOf(feature) > 0 ? 'LidLowerLeft' : 'LidLowerRight');
+  // The column ramp of a region with `lidShare` (the cheeks, src/rig/cheek.ts): against the finished
+  // lower lid of its eye, whose margin is found on the lid's weights before the fade to the canthi.
+  const columnCap = (feature: FeatureName, a: number) => {
+    const share = regions[feature].lidShare;
+    if (share === undefined) return null;
+    return lidColumnCap({
+      positions: P,
+      anchor: a,
+      lid: lowerLidOf(feature),
+      marginOf: sideOf(feature) > 0 ? lids.lower.left : lids.lower.right,
+      share,
+    });
+  };
   const anchors = FEATURES.map((feature): Anchor => {
     const params = regions[feature];
     const a = anchorVertex[feature];
@@ -268,14 +314,7 @@ export function buildRig(
       lowerTeethWeights = lowerTeethWeights.fill(params.peak);
       tongueWeights = tongueWeights.fill(params.peak);
     } else if (params.kind === 'lid-bones') {
-      const side = feature.endsWith('Left') ? 'left' : 'right';
-      const src = feature.startsWith('LidUpper') ? lids.upper[side] : lids.lower[side];
-      // Towards the eye corners the lid moves less (the canthi stay put), so the lids do not shear the
-      // skin there into folds; the mid-lid margin (the anchor) keeps its weight.
-      const c = x(a);
-      skinWeights = Float32Array.from(src, (w, v) =>
-        cleanWeight(params.peak * w * (1 - smoothstep(CANTHUS_FADE[0], CANTHUS_FADE[1], Math.abs(x(v) - c)))),
-      );
+      skinWeights = finishedLid(feature);
     } else {
       const allowed =
         params.side === 'upper'
@@ -294,7 +333,10 @@ export function buildRig(
         (v) => lidScale * lidWeight(v),
       );
     }
-    skinWeights = finishRegion(skinWeights, adj, a, params);
+    if (params.kind !== 'lid-bones') {
+      skinWeights = finishRegion(skinWeights, adj, a, params, columnCap(feature, a));
+      skinWeights = fit(skinWeights, feature, params.lidShare !== undefined ? lowerLidOf(feature) : null);
+    }
     return {
       feature,
       skinVertex: a,

@@ -437,6 +437,10 @@ export interface RigRegionParams {
   smoothRounds?: number;
   /** Share of the lid weight the lid fade uses (the cheeks: 0.5). Absent = 1. */
   lidFadeScale?: number;
+  /** The column ramp (src/rig/cheek.ts), in place of the lid fade: the weight is capped so that on every vertical line the skin between the anchor and its eye's lower-lid margin is squeezed evenly when the anchor rises and the lower lid rises lidShare times as much (the bundled cheeks: Table 1 joy's 1.7 / 11 mm). Absent = no column ramp. */
+  lidShare?: number;
+  /** Vertical design moves of the anchor (m, + up) the region is fitted to take without a skin triangle turning over (src/rig/cheek.ts fitRegion; with lidShare, the lower lid rises with it). The bundled cheeks and lids: Table 1's largest moves up and down at gain 2.4. Absent = no fit. */
+  fitMoves?: number[];
 }
 
 export interface RigBlink {
@@ -500,6 +504,7 @@ export interface RigBundled {
       kind: unknown;
       smoothRounds?: unknown;
       lidFadeScale?: unknown;
+      fitMoves?: unknown;
     };
     targets: [string, string, string];
   }[];
@@ -535,6 +540,8 @@ export interface RigEditor {
       midlineFade?: unknown;
       smoothRounds?: unknown;
       lidFadeScale?: unknown;
+      lidShare?: unknown;
+      fitMoves?: unknown;
     };
     /** geodesic: computed from the region; file: kept from the source glb's basis targets. */
     weights: "geodesic" | "file";

@@ -83,6 +83,31 @@ function smoothing(
   };
 }
 
+/** A region's column ramp and design moves (cheek.ts) as the rig JSON records them (absent: none). */
+function fitting(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'lidShare' | 'fitMoves'> {
+  const share = r['lidShare'];
+  const moves = r['fitMoves'];
+  if (share !== undefined && !(typeof share === 'number' && share >= 0 && share < 1))
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.lidShare = ${JSON.stringify(share)}, expected 0 ≤ x < 1`,
+    );
+  if (
+    moves !== undefined &&
+    !(
+      Array.isArray(moves) &&
+      moves.length <= 8 &&
+      moves.every((m) => typeof m === 'number' && Number.isFinite(m) && Math.abs(m) <= 1)
+    )
+  )
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.fitMoves = ${JSON.stringify(moves)}, expected up to 8 moves in metres, −1…1`,
+    );
+  return {
+    ...(typeof share === 'number' ? { lidShare: share } : {}),
+    ...(Array.isArray(moves) && moves.length ? { fitMoves: moves as number[] } : {}),
+  };
+}
+
 /** A rig read back for editing. */
 export interface ImportedRig {
   readonly anchors: AnchorPositions;
@@ -170,6 +195,7 @@ export function importRig(json: unknown): ImportedRig {
         ...(fade !== undefined ? { midlineFade: num('midlineFade', 1e-6, 1) } : {}),
         ...share(r, i),
         ...smoothing(r, i),
+        ...fitting(r, i),
       };
       if (e['weights'] === 'file') fromFile.add(f);
     } else {
@@ -184,6 +210,7 @@ export function importRig(json: unknown): ImportedRig {
           ...(typeof r['midlineFade'] === 'number' ? { midlineFade: r['midlineFade'] } : {}),
           ...share(r, i),
           ...smoothing(r, i),
+          ...fitting(r, i),
         };
       fromFile.add(f);
     }

@@ -3,7 +3,7 @@
  * type, the bundled heads' regions, the editor's defaults, how left and right pair up, the order the
  * editor asks for the anchors. Pure data; no three.js, no DOM.
  */
-import { FEATURES, type FeatureName } from '../engine/index.js';
+import { FEATURES, TABLE1, TABLE1_PROTOTYPES, type FeatureName } from '../engine/index.js';
 
 /** Which side of a split line a region may reach (the mouth line; for the lids, the eye line). */
 export type RegionSide = 'upper' | 'lower' | 'both';
@@ -59,6 +59,20 @@ export interface RegionSettings {
   readonly lidRamp?: boolean;
   /** The share of the lid weight the lid fade uses, (0, 1] (the cheeks yield less to the lower lid). Absent = 1. */
   readonly lidFadeScale?: number;
+  /**
+   * The column ramp (src/rig/cheek.ts): the weight is capped so that, on every vertical line, the skin
+   * between the anchor and the lower-lid margin of its eye is compressed evenly when the anchor rises and
+   * the lower lid rises `lidShare` times as much (the cheeks: Table 1 joy's 1.7 / 11 mm); it replaces the
+   * lid fade and `lidRamp`. In [0, 1). Absent = no column ramp.
+   */
+  readonly lidShare?: number;
+  /**
+   * Design moves of the anchor (vertical, m, + up) the region is fitted to take without a triangle of the
+   * skin turning over (src/rig/cheek.ts `fitRegion`; a region with `lidShare` with its lower lid rising
+   * too): where a triangle would keep less than 5 % of its area, its weights are moved the least that
+   * keeps it. The bundled cheeks and lids: Table 1's largest moves up and down at gain 2.4. Absent = none.
+   */
+  readonly fitMoves?: number[];
 }
 
 /** Step towards the neighbours' mean per smoothing round ({@link RegionSettings.smoothRounds}). */
@@ -105,11 +119,10 @@ const lid = (side: 'upper' | 'lower'): RegionSettings => ({
 
 /**
  * Smoothing of the bundled regions ({@link RegionSettings.smoothRounds}; rounds count mesh edges, hm08's
- * ≈ 2–4 mm on the face): 60 for the jaw, lips and outer brows; 10 for the cheeks, which also fade over
- * the lower lid by half its weight, so the lid's skin below the margin yields to the cheek raise as a
- * real lower lid does; 60 for the inner brows. None for the lip corners (their anchor is the region's
- * sharpest point; smoothing pinches the skin around it), the nostrils (their plateau carries the upper lip
- * up with the nose) and the lids (smoothed, they fold less but sadness reads less well to the machine
+ * ≈ 2–4 mm on the face): 60 for the jaw, lips and outer brows; 10 for the cheeks (below) and the upper
+ * lids; 60 for the inner brows. None for the lip corners (their anchor is the region's sharpest point;
+ * smoothing pinches the skin around it), the nostrils (their plateau carries the upper lip up with the
+ * nose) and the lower lids (smoothed, they fold less but sadness reads less well to the machine
  * observer). See docs/heads.md.
  */
 const smoothed = (r: RegionSettings, smoothRounds: number, lidFadeScale?: number): RegionSettings => ({
@@ -128,12 +141,56 @@ const smoothed = (r: RegionSettings, smoothRounds: number, lidFadeScale?: number
  */
 const innerBrow: RegionSettings = { ...bundled(0.03, 1, 'upper', 0.024), midlineShare: true };
 
+/** The highest intensity gain the regions are fitted for (the paper's stimuli go up to 2.4). */
+export const FIT_GAIN = 2.4;
+
+/** A feature's vertical Table 1 moves at {@link FIT_GAIN} (m, + up): the largest up and the largest down. */
+export function table1Moves(feature: FeatureName): number[] {
+  // Table 1's y is +down.
+  const ups = TABLE1_PROTOTYPES.map((p) => -TABLE1[p][feature][2] * FIT_GAIN);
+  const up = Math.max(0, ...ups),
+    down = Math.min(0, ...ups);
+  return [up, down].filter((m) => m !== 0);
+}
+
 /**
- * The cheeks: 45 mm, peak 1, ramped linearly from the anchor to the lower lid (`lidRamp`), so joy's 26 mm
- * raise squeezes the skin between the cheek anchor and the lid margin evenly instead of folding it below
- * the lid; smoothed 10 rounds.
+ * The lower lid's rise per unit of the cheek's in the Table 1 column that raises the cheek most (joy:
+ * 1.7 / 11 mm), the cheeks' `lidShare`.
  */
-const cheek: RegionSettings = { ...bundled(0.045, 1, 'upper'), lidRamp: true };
+export function cheekLidShare(): number {
+  let best = 0,
+    share = 0;
+  for (const p of TABLE1_PROTOTYPES) {
+    const up = -TABLE1[p].CheekLeft[2];
+    if (up > best) {
+      best = up;
+      share = -TABLE1[p].LidLowerLeft[2] / up;
+    }
+  }
+  return share;
+}
+
+/**
+ * The cheeks: 45 mm, peak 1, smoothed 10 rounds; instead of the lid fade, the column ramp (`lidShare`,
+ * src/rig/cheek.ts): on every vertical line the skin between the anchor and the lower-lid margin is
+ * squeezed evenly when the cheek rises with the lid as in joy; then fitted (`fitMoves`) so that Table 1's
+ * largest cheek moves at 2.4 (26.4 mm up with the lid, 9.6 mm down) turn no triangle over.
+ */
+const cheek = (side: 'Left' | 'Right'): RegionSettings => ({
+  ...bundled(0.045, 1, 'upper'),
+  smoothRounds: 10,
+  lidShare: cheekLidShare(),
+  fitMoves: table1Moves(`Cheek${side}`),
+});
+
+/**
+ * The lids, fitted (`fitMoves`) so that Table 1's largest lid moves at 2.4 (lower: 6 mm up, 4.8 mm down;
+ * upper: 7.2 mm up, 4.8 mm down) turn no triangle over: the rim behind the margin moves with it.
+ */
+const fittedLid = (r: RegionSettings, feature: FeatureName): RegionSettings => ({
+  ...r,
+  fitMoves: table1Moves(feature),
+});
 
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
@@ -145,12 +202,12 @@ export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Ob
   LipUpperRight: smoothed(bundled(0.02, 1, 'upper'), 60),
   LipCornerLeft: bundled(0.042, 1, 'both'),
   LipCornerRight: bundled(0.042, 1, 'both'),
-  CheekLeft: smoothed(cheek, 10),
-  CheekRight: smoothed(cheek, 10),
-  LidLowerLeft: lid('lower'),
-  LidLowerRight: lid('lower'),
-  LidUpperLeft: smoothed(lid('upper'), 10),
-  LidUpperRight: smoothed(lid('upper'), 10),
+  CheekLeft: cheek('Left'),
+  CheekRight: cheek('Right'),
+  LidLowerLeft: fittedLid(lid('lower'), 'LidLowerLeft'),
+  LidLowerRight: fittedLid(lid('lower'), 'LidLowerRight'),
+  LidUpperLeft: fittedLid(smoothed(lid('upper'), 10), 'LidUpperLeft'),
+  LidUpperRight: fittedLid(smoothed(lid('upper'), 10), 'LidUpperRight'),
   BrowInnerLeft: smoothed(innerBrow, 60),
   BrowInnerRight: smoothed(innerBrow, 60),
   BrowOuterLeft: smoothed(bundled(0.045, 1, 'upper'), 60),
@@ -227,6 +284,8 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     ...(r.lidRamp ? { lidRamp: true } : {}),
     ...(r.smoothRounds ? { smoothRounds: r.smoothRounds } : {}),
     ...(r.lidFadeScale !== undefined ? { lidFadeScale: r.lidFadeScale } : {}),
+    ...(r.lidShare !== undefined ? { lidShare: r.lidShare } : {}),
+    ...(r.fitMoves?.length ? { fitMoves: [...r.fitMoves] } : {}),
   };
 }
 

@@ -18,6 +18,7 @@ import { surfaceDistance, type Adjacency } from './geometry.js';
 import { nearestVertex, type WeldedMesh } from './mesh.js';
 import { SMOOTH_STEP, isLid, type RegionSettings } from './params.js';
 import { smoothWeights } from './smooth.js';
+import { capWeights, fitRegion, lidColumnCap } from './cheek.js';
 
 /** A point in the head frame (m). */
 export type Vec3 = readonly [number, number, number];
@@ -44,11 +45,15 @@ export function finishRegion(
   adj: Adjacency,
   anchor: number,
   region: RegionSettings,
+  cap: ArrayLike<number> | null = null,
 ): Float32Array {
-  return smoothWeights(exactAtAnchor(weights, anchor, region.peak), adj, [anchor], {
-    rounds: region.smoothRounds ?? 0,
-    step: SMOOTH_STEP,
-  });
+  const capped = (w: Float32Array) => (cap ? capWeights(w, cap, anchor) : w);
+  return capped(
+    smoothWeights(capped(exactAtAnchor(weights, anchor, region.peak)), adj, [anchor], {
+      rounds: region.smoothRounds ?? 0,
+      step: SMOOTH_STEP,
+    }),
+  );
 }
 
 /**
@@ -71,7 +76,8 @@ export function geodesicWeights(
   midlineX = 0,
 ): Float32Array {
   const d = surfaceDistance(positions, adj, [seed], allowed, region.radius);
-  const fade = region.avoidLids ? lidWeight : null;
+  // The column ramp (cheek.ts) takes the place of the lid fade.
+  const fade = region.avoidLids && region.lidShare === undefined ? lidWeight : null;
   const mid = region.midlineFade;
   // lidRamp: the distance to the skin the lid fade zeroes, for a linear ramp from the anchor to it.
   let toLids: Float64Array | null = null;
@@ -125,6 +131,14 @@ export function splitLines(a: AnchorPositions): SplitLines {
   };
 }
 
+/** What {@link regionWeights} fits a region against (cheek.ts): the anchors and the lower lids. */
+export interface RegionFit {
+  /** The anchor vertices of all features (their weights stay). */
+  readonly pinned: readonly number[];
+  readonly lowerLidLeft: Float32Array | null;
+  readonly lowerLidRight: Float32Array | null;
+}
+
 /** Inputs of {@link computeWeights}. */
 export interface WeightInput {
   readonly mesh: WeldedMesh;
@@ -141,6 +155,7 @@ export function regionWeights(
   feature: FeatureName,
   lines: SplitLines,
   lidSum: Float32Array | null,
+  fit: RegionFit | null = null,
 ): Float32Array {
   const { mesh, anchors, regions } = input;
   const region = regions[feature];
@@ -160,12 +175,28 @@ export function regionWeights(
           v === seed || (side === 'upper' ? P[3 * v + 1]! >= splitY(v) : P[3 * v + 1]! < splitY(v));
   const scale = region.lidFadeScale ?? 1;
   const fade = lidSum && !isLid(feature) ? (v: number) => scale * lidSum[v]! : null;
-  const w = finishRegion(
+  // The column ramp and the fit to the design moves (cheek.ts), against the lower lid of the region's eye.
+  const lowerLid = fit ? (sideOf(feature) > 0 ? fit.lowerLidLeft : fit.lowerLidRight) : null;
+  const cap =
+    region.lidShare !== undefined && lowerLid
+      ? lidColumnCap({ positions: P, anchor: seed, lid: lowerLid, share: region.lidShare })
+      : null;
+  let w = finishRegion(
     geodesicWeights(P, mesh.adjacency, seed, allowed, region, sideOf(feature), fade, lines.midlineX),
     mesh.adjacency,
     seed,
     region,
+    cap,
   );
+  if (fit) {
+    w = fitRegion(w, {
+      positions: P,
+      indices: mesh.indices,
+      pinned: fit.pinned,
+      region,
+      lowerLid: region.lidShare !== undefined ? lowerLid : null,
+    });
+  }
   // Unconnected parts near the skin (brows, lashes, teeth) move with the skin vertex under them.
   const follow = mesh.follow;
   for (let v = 0; v < follow.length; v++) if (follow[v]! >= 0) w[v] = w[follow[v]!]!;
@@ -184,12 +215,21 @@ export function computeWeights(
   const out: Partial<WeightMap> = {};
   const n = input.mesh.positions.length / 3;
   const lidSum = new Float32Array(n);
+  const pinned = FEATURES.map((f) => nearestVertex(input.mesh, input.anchors[f]));
+  const lidFit: RegionFit = { pinned, lowerLidLeft: null, lowerLidRight: null };
+  const lids: Partial<WeightMap> = {};
   for (const f of FEATURES.filter(isLid)) {
-    const w = regionWeights(input, f, lines, null);
+    const w = regionWeights(input, f, lines, null, lidFit);
+    lids[f] = w;
     for (let v = 0; v < n; v++) lidSum[v]! += w[v]!;
     if (features.includes(f)) out[f] = w;
   }
-  for (const f of features) if (!isLid(f)) out[f] = regionWeights(input, f, lines, lidSum);
+  const fit: RegionFit = {
+    pinned,
+    lowerLidLeft: lids.LidLowerLeft ?? null,
+    lowerLidRight: lids.LidLowerRight ?? null,
+  };
+  for (const f of features) if (!isLid(f)) out[f] = regionWeights(input, f, lines, lidSum, fit);
   return out;
 }
 
