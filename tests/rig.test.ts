@@ -98,11 +98,11 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
  */
 const FOLD_GUARD = { outside24: 0.01, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
 /**
- * The same guards for the rest of the head set, at what it reaches (measured: outside at 2.4 ≤ 2.26 %,
- * female-old-asian, the asian heads' narrower mouths under joy; all at 1.2 ≤ 0.91 %; glabella at 2.4
- * ≤ 0.75 %, at 1.2 ≤ 0.075 %). Regression guards, not the goal (docs/heads.md, "The head set").
+ * The same guards for the rest of the head set, at what it reaches (measured: outside at 2.4 ≤ 1.49 %,
+ * female-old-asian, the asian heads' narrower mouths under joy and disgust; all at 1.2 ≤ 0.39 %; glabella
+ * at 2.4 ≤ 0.75 %, at 1.2 ≤ 0.075 %). Regression guards, not the goal (docs/heads.md, "The head set").
  */
-const SET_FOLD_GUARD = { outside24: 0.025, total12: 0.01, glabella24: 0.008, glabella12: 0.001 };
+const SET_FOLD_GUARD = { outside24: 0.02, total12: 0.006, glabella24: 0.008, glabella12: 0.001 };
 /** Largest gap (m) between the lid margins of a closed blink on the rest of the set (measured ≤ 2.0 mm, the asian heads). */
 const BLINK_GAP_SET = 0.0025;
 /** Today's two heads, whose guards are the tight ones. */
