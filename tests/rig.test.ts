@@ -92,28 +92,27 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
 }
 /**
  * Fold-over guards, shares of the outer skin triangles: outside the forced glabella fold at 2.4 (measured
- * ≤ 1.07 / 1.14 %, male / female: disgusted; the goal is 0.5 %), all at 1.2 (≤ 0.27 / 0.37 %: the goal
- * 0.5 % is met), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry) and 1.2 (≤ 0 / 0.07 %).
+ * ≤ 0.82 / 0.96 %, male / female: disgusted; the goal is 0.5 %, met by the other nine), all at 1.2
+ * (≤ 0.27 / 0.34 %: the goal 0.5 % is met), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry)
+ * and 1.2 (≤ 0 / 0.07 %).
  * See docs/heads.md.
  */
-const FOLD_GUARD = { outside24: 0.012, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
+const FOLD_GUARD = { outside24: 0.01, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
 /**
  * The rest of the head set: the bundled heads' guards wherever a head meets them, and where it does not,
- * its own ceiling just above what it reaches (measured 2026-12-22, outside the glabella at 2.4 / all at
- * 1.2 / glabella at 2.4: female-young-asian 2.15 / 0.75 %, female-old-asian 2.26 / 0.91 %, male-young-asian
- * 1.56 / 0.50 %, male-old-asian 1.22 / 0.46 %, female-old-caucasian 1.37 / 0.44 %, male-old-caucasian
- * 1.28 / 0.44 %; female-young-african glabella 0.75 %; joy on the asian heads' narrower mouths is the
- * worst). The african heads and male-old-african meet the bundled guards. Regression guards, not the
- * goal (docs/heads.md, "The rig checks on every head").
+ * its own ceiling just above what it reaches (measured 2026-12-22 after the column ramp, the fitted cheeks
+ * and lids and the corners' lateral rise, outside the glabella at 2.4 / all at 1.2: female-young-asian
+ * 1.15 / 0.29 %, female-old-asian 1.49 / 0.31 %, female-old-caucasian 1.22 / 0.39 %, male-old-caucasian
+ * 1.21 / 0.29 %; female-young-african glabella at 2.4 0.75 %; joy and disgust around the narrower mouths
+ * are the worst). Every other head meets the bundled guards. Regression guards, not the goal
+ * (docs/heads.md, "The rig checks on every head").
  */
 const SET_FOLD_GUARD: Readonly<Record<string, Partial<typeof FOLD_GUARD>>> = {
   'female-young-african': { glabella24: 0.008 },
-  'female-young-asian': { outside24: 0.023, total12: 0.008 },
-  'female-old-asian': { outside24: 0.024, total12: 0.0095 },
-  'female-old-caucasian': { outside24: 0.0145, total12: 0.0047 },
-  'male-young-asian': { outside24: 0.0165, total12: 0.0053 },
-  'male-old-asian': { outside24: 0.013, total12: 0.0049 },
-  'male-old-caucasian': { outside24: 0.0135, total12: 0.0047 },
+  'female-young-asian': { outside24: 0.0125 },
+  'female-old-asian': { outside24: 0.016 },
+  'female-old-caucasian': { outside24: 0.013, total12: 0.0043 },
+  'male-old-caucasian': { outside24: 0.013 },
 };
 /** Largest gap (m) between the lid margins of a closed blink: 1.5 mm (every head but three asian ones). */
 const BLINK_GAP = 0.0015;
@@ -399,6 +398,39 @@ describe.each(HEADS)('%s head', (name) => {
     // The forced glabella fold: Table 1 carries the inner brows past each other above a gain of ≈ 1.23.
     expect(worst.glabella24).toBeLessThan(guard.glabella24);
     expect(worst.glabella12).toBeLessThan(guard.glabella12);
+  });
+
+  it('the cheeks and lids fold nothing at 2.4, and every expression but disgust ≤ 0.5 % on the bundled heads', () => {
+    if (!isBundled(name)) return;
+    const P = h.positions.get('skin')!,
+      I = h.indices.get('skin')!;
+    const t = h.targets.get('skin')!;
+    const at = (f: string) => h.rig.anchors.find((a) => a.feature === f)!.position;
+    const zone = glabellaZone({
+      positions: P,
+      indices: I,
+      anchors: [at('BrowInnerLeft'), at('BrowInnerRight')],
+    });
+    for (const id of EXPRESSION_IDS) {
+      // Only the cheeks and lids moving (their basis targets × the Table 1 vectors): src/rig/cheek.ts.
+      const vectors = expressionVectors(id, 1);
+      const D = new Float64Array(P.length);
+      for (const f of FEATURES) {
+        if (!/^(Cheek|Lid)/.test(f)) continue;
+        const r = toRendererFrame(vectors[f]);
+        BASIS_AXES.forEach((axis, a) => {
+          const b = t.get(`${f}.${axis}`)!;
+          for (let i = 0; i < b.length; i++) D[i]! += r[a]! * b[i]!;
+        });
+      }
+      const own = countFolds(foldedTriangles({ positions: P, indices: I, delta: D, gain: 2.4 }), zone);
+      expect(own.folded, `${id}: cheeks and lids alone`).toBe(0);
+      const all = countFolds(
+        foldedTriangles({ positions: P, indices: I, delta: t.get(id)!, gain: 2.4 }),
+        zone,
+      );
+      if (id !== 'disgusted') expect(all.outside, id).toBeLessThanOrEqual(0.005);
+    }
   });
 
   it.each(['Left', 'Right'])(

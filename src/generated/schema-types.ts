@@ -439,6 +439,10 @@ export interface RigRegionParams {
   lidFadeScale?: number;
   /** Reach further outward, away from the midline: the falloff sees d / (1 + k·smoothstep(0, 1, cos θ)), θ the angle between the anchor-to-vertex line and the feature's outward x axis, so the region reaches R·(1 + k) straight outward and R towards the midline, up and down. The bundled heads use it for the lip corners' rise only (their y and z responses), not as a region parameter. Absent = 0. */
   lateralStretch?: number;
+  /** The column ramp (src/rig/cheek.ts), in place of the lid fade: the weight is capped so that on every vertical line the skin between the anchor and its eye's lower-lid margin is squeezed evenly when the anchor rises and the lower lid rises lidShare times as much (the bundled cheeks: Table 1 joy's 1.7 / 11 mm). Absent = no column ramp. */
+  lidShare?: number;
+  /** Vertical design moves of the anchor (m, + up) the region is fitted to take without a skin triangle turning over (src/rig/cheek.ts fitRegion; with lidShare, the lower lid rises with it). The bundled cheeks and lids: Table 1's largest moves up and down at gain 2.4. Absent = no fit. */
+  fitMoves?: number[];
 }
 
 export interface RigBlink {
@@ -502,6 +506,7 @@ export interface RigBundled {
       kind: unknown;
       smoothRounds?: unknown;
       lidFadeScale?: unknown;
+      fitMoves?: unknown;
     };
     targets: [string, string, string];
   }[];
@@ -537,6 +542,8 @@ export interface RigEditor {
       midlineFade?: unknown;
       smoothRounds?: unknown;
       lidFadeScale?: unknown;
+      lidShare?: unknown;
+      fitMoves?: unknown;
     };
     /** geodesic: computed from the region; file: kept from the source glb's basis targets. */
     weights: "geodesic" | "file";
