@@ -6,30 +6,14 @@
  * The rig editor, served the same way, opens the Draco twin (its decoder a same-origin script, no eval).
  */
 import { writeFileSync } from 'node:fs';
-import type { Browser, Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { tempDir } from '../../src/server/harness.js';
+import type { Page } from 'playwright-core';
+import { describe, expect, it } from 'vitest';
 import { SECURITY_HEADERS, TRANSCODER_WORKER_CSP } from '../../src/server/http.js';
-import { startServer, type RunningServer } from '../../src/server/server.js';
-import { testConfig } from '../server/helpers.js';
-import { buildOnce, launch, regionDiff } from './browser.js';
+import { resultsServerAndBrowser } from './results-server.js';
+import { regionDiff } from './browser.js';
 import { untexturedAvatarGlb } from './untextured-glb.js';
 
-const root = new URL('../..', import.meta.url).pathname;
-const tmp = tempDir('emoface-e2e-ktx2-');
-let server: RunningServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  buildOnce();
-  server = await startServer(testConfig(tmp.dir, { distDir: `${root}dist` }), () => undefined);
-  browser = await launch();
-});
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-  tmp.cleanup();
-});
+const env = resultsServerAndBrowser('emoface-e2e-ktx2-');
 
 /** The avatar's face (cheeks, nose, lips) at 1 m frontal in the 1280 × 800 viewer. */
 const FACE = { x0: 0.44, y0: 0.36, x1: 0.56, y1: 0.66 };
@@ -44,7 +28,7 @@ describe('a KTX2-textured avatar under the results server’s CSP', () => {
     'decodes its texture in the transcoder’s own worker; the page keeps its strict policy',
     { timeout: 240_000 },
     async () => {
-      const context = await browser.newContext({
+      const context = await env.browser.newContext({
         viewport: { width: 1280, height: 800 },
         serviceWorkers: 'block',
       });
@@ -62,7 +46,7 @@ describe('a KTX2-textured avatar under the results server’s CSP', () => {
       );
 
       const open = async (head: string) => {
-        await page.goto(`${server.url}/?head=${head}`);
+        await page.goto(`${env.server.url}/?head=${head}`);
         await page.waitForSelector('body[data-ready=true]', { timeout: 60_000 });
         await expect
           .poll(() => page.evaluate(() => document.body.dataset.head), { timeout: 60_000 })
@@ -113,13 +97,13 @@ describe('a KTX2-textured avatar under the results server’s CSP', () => {
   );
 
   it('the rig editor opens the Draco twin under the same policy', { timeout: 180_000 }, async () => {
-    const page = await browser.newPage({ viewport: { width: 1200, height: 800 } });
+    const page = await env.browser.newPage({ viewport: { width: 1200, height: 800 } });
     const problems: string[] = [];
     page.on('console', (m) => {
       if (m.type() === 'error') problems.push(m.text());
     });
     page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-    const res = await page.goto(`${server.url}/rig.html`);
+    const res = await page.goto(`${env.server.url}/rig.html`);
     expect(res?.headers()['content-security-policy']).toBe(SECURITY_HEADERS['Content-Security-Policy']);
     await page.setInputFiles('#file', 'public/avatars/mh-arkit.draco.glb');
     await page.waitForSelector('body[data-state=loaded]', { timeout: 90_000 });

@@ -4,36 +4,23 @@
  * server exactly as saved in the browser, and neither page (study, viewer) breaks the server's CSP.
  */
 import { cpSync, writeFileSync } from 'node:fs';
-import type { Browser, Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import { describe, expect, it } from 'vitest';
 import { startServer, type RunningServer } from '../../src/server/server.js';
 import { DEFAULT_PROTOCOL, type Protocol } from '../../src/study/protocol.js';
 import type { ResultsDocument } from '../../src/study/session.js';
 import { ADMIN, tempDir } from '../../src/server/harness.js';
 import { pgBinDir, startPgCluster } from '../../src/server/pg-cluster.js';
 import { exportAll, testConfig } from '../server/helpers.js';
-import { buildOnce, launch } from './browser.js';
+import { ROOT, resultsServerAndBrowser } from './results-server.js';
 
-const root = new URL('../..', import.meta.url).pathname;
+const root = ROOT;
 const HAVE_PG = pgBinDir() !== undefined;
 if (!HAVE_PG)
   console.warn(
     'study-server: PostgreSQL is not installed (apt-get install postgresql): its PostgreSQL flow is SKIPPED, not passed',
   );
-const tmp = tempDir('emoface-e2e-server-');
-let server: RunningServer;
-let browser: Browser;
-
-beforeAll(async () => {
-  buildOnce();
-  server = await startServer(testConfig(tmp.dir, { distDir: `${root}dist` }), () => undefined);
-  browser = await launch();
-});
-afterAll(async () => {
-  await browser?.close();
-  await server?.close();
-  tmp.cleanup();
-});
+const env = resultsServerAndBrowser('emoface-e2e-server-');
 
 /** The paper's protocol cut to two conditions × three expressions and one practice face (7 trials). */
 const SHORT: Protocol = {
@@ -88,7 +75,7 @@ async function storedTrials(base: string): Promise<number> {
  */
 async function offlineAndReload(on: RunningServer): Promise<void> {
   // context.route does not see a service worker's requests: this runs without one (the next test has it).
-  const context = await browser.newContext({
+  const context = await env.browser.newContext({
     viewport: { width: 1024, height: 768 },
     serviceWorkers: 'block',
   });
@@ -158,7 +145,7 @@ describe('the study against the results server', () => {
   it(
     'loses nothing when the browser is offline for part of the study and reloads',
     { timeout: 300_000 },
-    () => offlineAndReload(server),
+    () => offlineAndReload(env.server),
   );
 
   // The server's tests run on both stores (vitest.config.ts); of the browser's, this one flow runs on
@@ -203,7 +190,7 @@ describe('the study against the results server', () => {
       const port = live.port;
       const base = live.url;
       const pid = 'e2e-offline-participant';
-      const context = await browser.newContext({ viewport: { width: 1024, height: 768 } });
+      const context = await env.browser.newContext({ viewport: { width: 1024, height: 768 } });
       const page = await context.newPage();
       const seen = watch(page);
       const admin = async () => {
@@ -279,9 +266,9 @@ describe('the study against the results server', () => {
   );
 
   it('the viewer shows a head under the server’s CSP', { timeout: 120_000 }, async () => {
-    const page = await browser.newPage({ viewport: { width: 1024, height: 768 } });
+    const page = await env.browser.newPage({ viewport: { width: 1024, height: 768 } });
     const seen = watch(page);
-    const res = await page.goto(`${server.url}/`);
+    const res = await page.goto(`${env.server.url}/`);
     expect(res?.headers()['content-security-policy']).toContain("default-src 'self'");
     await expect
       .poll(
