@@ -13,7 +13,7 @@ import { weldPrimitives, nearestVertex, type PrimitiveGeometry } from '../src/ri
 import { BUNDLED_REGIONS, DEFAULT_REGIONS, type RegionSettings } from '../src/rig/params.js';
 import { importRig } from '../src/rig/format.js';
 import { combineTargets } from '../src/rig/targets.js';
-import { fitNoFold, fitRegion, lidColumnCap } from '../src/rig/cheek.js';
+import { fitNoFold, fitRegion, fitTogether, lidColumnCap } from '../src/rig/cheek.js';
 import { foldedTriangles } from '../src/rig/folds.js';
 import {
   computeWeights,
@@ -218,13 +218,19 @@ describe('geodesicWeights (the one region formula)', () => {
         regions[f],
         cap,
       );
-      const heads = fitRegion(finished, {
+      const pinned = FEATURES.map((g) => nearestVertex(mesh, a[g]));
+      const alone = fitRegion(finished, {
         positions: P,
         indices: mesh.indices,
-        pinned: FEATURES.map((g) => nearestVertex(mesh, a[g])),
+        pinned,
         region: regions[f],
         lowerLid: share !== undefined ? editor.LidLowerLeft! : null,
       });
+      // The nostrils then fitted together with every other region (cheek.ts fitTogether).
+      const others = Object.fromEntries(FEATURES.filter((g) => g !== f).map((g) => [g, editor[g]!]));
+      const heads = regions[f].fitTogether
+        ? fitTogether(alone, { positions: P, indices: mesh.indices, pinned, feature: f, others })
+        : alone;
       expect(editor[f], f).toEqual(heads);
       expect(
         heads.some((w) => w > 0.3),
@@ -287,6 +293,8 @@ describe('geodesicWeights (the one region formula)', () => {
     expect(DEFAULT_REGIONS.LipCornerLeft.smoothRounds).toBeUndefined();
     expect(DEFAULT_REGIONS.LipCornerLeft.lateralStretch).toBeUndefined();
     expect(DEFAULT_REGIONS.LipCornerLeft.fitMoves).toBeUndefined();
+    expect(DEFAULT_REGIONS.Nostrils.fitTogether).toBe(true);
+    expect(DEFAULT_REGIONS.LipUpperLeft.fitTogether).toBeUndefined();
     const rig = importRig(JSON.parse(readFileSync('public/heads/male.rig.json', 'utf8')));
     expect(rig.regions.CheekLeft.smoothRounds).toBe(10);
     close(rig.regions.CheekLeft.fitMoves, [0.0264, -0.0096]);
@@ -307,7 +315,10 @@ describe('geodesicWeights (the one region formula)', () => {
       }),
     ).toThrow(/lateralStretch = -1, expected 0 ≤ x ≤ 4/);
     expect(rig.regions.BrowOuterLeft.fitMoves).toBeUndefined();
+    expect(rig.regions.Nostrils.fitTogether).toBe(true);
+    expect(rig.regions.BrowOuterLeft.fitTogether).toBeUndefined();
     for (const [k, bad, msg] of [
+      ['fitTogether', 'yes', /fitTogether = "yes", expected true or false/],
       ['lidShare', 1, /lidShare = 1, expected 0 ≤ x < 1/],
       ['fitMoves', [0.01, 'up'], /fitMoves = \[0.01,"up"\], expected up to 8 moves/],
     ] as const)

@@ -92,8 +92,8 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
 }
 /**
  * Fold-over guards, shares of the outer skin triangles: outside the forced glabella fold at 2.4 (measured
- * ≤ 0.82 / 0.96 %, male / female: disgusted; the goal is 0.5 %, met by the other nine), all at 1.2
- * (≤ 0.27 / 0.34 %: the goal 0.5 % is met), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry)
+ * by the fold probe ≤ 0.45 / 0.49 %, male / female: disgusted, with the nostrils fitted together with
+ * the other regions; counted on the built heads 0.44 / 0.56 %; the goal is 0.5 %), all at 1.2 (≤ 0.10 / 0.13 %), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry)
  * and 1.2 (≤ 0 / 0.07 %).
  * See docs/heads.md.
  */
@@ -400,7 +400,7 @@ describe.each(HEADS)('%s head', (name) => {
     expect(worst.glabella12).toBeLessThan(guard.glabella12);
   });
 
-  it('the cheeks and lids fold nothing at 2.4, and every expression but disgust ≤ 0.5 % on the bundled heads', () => {
+  it('the cheeks and lids fold nothing at 2.4, and every expression ≤ 0.5 % (disgust 0.6 %) on the bundled heads', () => {
     if (!isBundled(name)) return;
     const P = h.positions.get('skin')!,
       I = h.indices.get('skin')!;
@@ -429,7 +429,9 @@ describe.each(HEADS)('%s head', (name) => {
         foldedTriangles({ positions: P, indices: I, delta: t.get(id)!, gain: 2.4 }),
         zone,
       );
-      if (id !== 'disgusted') expect(all.outside, id).toBeLessThanOrEqual(0.005);
+      // Disgust, counted here on the built heads: 0.44 / 0.56 % (the fold probe, on the unquantized
+      // outer skin it builds in memory: 0.45 / 0.49 %); the goal 0.5 %, a guard of 0.6 %.
+      expect(all.outside, id).toBeLessThanOrEqual(id === 'disgusted' ? 0.006 : 0.005);
     }
   });
 

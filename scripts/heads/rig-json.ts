@@ -51,6 +51,7 @@ function regionJson(a: Anchor, p: RegionSettings, head: HeadBase, onOuter: (v: n
     ...(geodesic && p.lateralStretch ? { lateralStretch: p.lateralStretch } : {}),
     ...(geodesic && p.lidShare !== undefined ? { lidShare: Number(p.lidShare.toFixed(6)) } : {}),
     ...(p.fitMoves?.length ? { fitMoves: p.fitMoves.map((m) => Number(m.toFixed(6))) } : {}),
+    ...(p.fitTogether ? { fitTogether: true } : {}),
     skinVertexCount: moved,
     extent: Number(maxDist.toFixed(6)),
   };

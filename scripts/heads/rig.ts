@@ -32,7 +32,7 @@ import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
 import { finishRegion, geodesicWeights, sideOf } from '../../src/rig/weights.js';
 import { lidFade, midlineFactor, smoothstep } from '../../src/rig/falloff.js';
 import { bandFade, broadField, type Coupling } from '../../src/rig/response.js';
-import { fitRegion, lidColumnCap } from '../../src/rig/cheek.js';
+import { fitRegion, fitTogether, lidColumnCap } from '../../src/rig/cheek.js';
 import type { HeadBase, Part } from './base.js';
 
 /** One placed anchor. */
@@ -375,5 +375,23 @@ export function buildRig(
       couplings: feature.startsWith('LipCorner') ? lipCouplings(feature, a, skinWeights) : [],
     };
   });
-  return { anchors, lids, adjacency: adj };
+  // Regions fitted together with the others (src/rig/cheek.ts `fitTogether`: the nostrils), after them.
+  const others = Object.fromEntries(
+    anchors.filter((an) => !an.params.fitTogether).map((an) => [an.feature, an.skinWeights]),
+  );
+  const fitted = anchors.map((an) =>
+    an.params.fitTogether
+      ? {
+          ...an,
+          skinWeights: fitTogether(an.skinWeights, {
+            positions: P,
+            indices: skin.indices,
+            pinned,
+            feature: an.feature,
+            others,
+          }),
+        }
+      : an,
+  );
+  return { anchors: fitted, lids, adjacency: adj };
 }

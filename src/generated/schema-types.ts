@@ -443,6 +443,8 @@ export interface RigRegionParams {
   lidShare?: number;
   /** Vertical design moves of the anchor (m, + up) the region is fitted to take without a skin triangle turning over (src/rig/cheek.ts fitRegion; with lidShare, the lower lid rises with it). The bundled cheeks and lids: Table 1's largest moves up and down at gain 2.4. Absent = no fit. */
   fitMoves?: number[];
+  /** Fit the region to Table 1's columns at gain 2.4 that move its feature, with the other regions moving too (src/rig/cheek.ts fitTogether): in each such column the anchor moves its Table 1 vector and every other feature's region its own, and the weights are moved the least that keeps every skin triangle from turning over. The bundled nostrils (disgust: the nose rises 19 mm while the lips and cheeks move). Absent = false. */
+  fitTogether?: boolean;
 }
 
 export interface RigBlink {
@@ -507,6 +509,7 @@ export interface RigBundled {
       smoothRounds?: unknown;
       lidFadeScale?: unknown;
       fitMoves?: unknown;
+      fitTogether?: unknown;
     };
     targets: [string, string, string];
   }[];

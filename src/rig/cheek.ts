@@ -16,8 +16,9 @@
  * it (beside the eye) it falls on at the same rate. Linear in the weights, so in the feature field: any
  * blend, intensity or mood gets it; nothing knows the expressions. Pure: no three.js, no DOM.
  */
+import { FEATURES, TABLE1, TABLE1_PROTOTYPES, toRendererFrame, type FeatureName } from '../engine/index.js';
 import { cleanWeight } from './falloff.js';
-import type { RegionSettings } from './params.js';
+import { FIT_GAIN, type RegionSettings } from './params.js';
 
 /** Inputs of {@link lidColumnCap}. */
 export interface LidColumnInput {
@@ -252,6 +253,53 @@ export function fitRegion(weights: Float32Array, input: FitRegionInput): Float32
       }
       return { move: [0, m, 0] as const, background };
     }),
+    keep: FIT_KEEP,
+    sweeps: FIT_SWEEPS,
+  });
+  return w.map((x) => cleanWeight(x));
+}
+
+/** Inputs of {@link fitTogether}. */
+export interface FitTogetherInput {
+  readonly positions: ArrayLike<number>;
+  readonly indices: ArrayLike<number>;
+  /** The anchor vertices of all features (their weights stay). */
+  readonly pinned: readonly number[];
+  readonly feature: FeatureName;
+  /** The other features' finished skin weights (welded), which move with it. */
+  readonly others: Partial<Readonly<Record<FeatureName, ArrayLike<number>>>>;
+}
+
+/**
+ * A region fitted to Table 1's columns at {@link FIT_GAIN} that move its feature, with the other regions
+ * moving too ({@link RegionSettings.fitTogether}): in each such column the anchor moves its Table 1
+ * vector and every other region its own (the background), and {@link fitNoFold} moves this region's
+ * weights the least that keeps every triangle. Only geometry and Table 1; no expression is named.
+ */
+export function fitTogether(weights: Float32Array, input: FitTogetherInput): Float32Array {
+  const { positions, feature, others } = input;
+  const n = positions.length / 3;
+  const scaled = (v: readonly [number, number, number]) =>
+    toRendererFrame(v).map((x) => x * FIT_GAIN) as [number, number, number];
+  const moves = TABLE1_PROTOTYPES.filter((p) => TABLE1[p][feature].some((x) => x !== 0)).map((p) => {
+    const background = new Float32Array(3 * n);
+    for (const f of FEATURES) {
+      const w = others[f];
+      if (f === feature || !w) continue;
+      const m = scaled(TABLE1[p][f]);
+      if (m.every((x) => x === 0)) continue;
+      for (let v = 0; v < n; v++) for (let d = 0; d < 3; d++) background[3 * v + d]! += w[v]! * m[d]!;
+    }
+    return { move: scaled(TABLE1[p][feature]), background };
+  });
+  if (!moves.length) return weights;
+  const w = Float32Array.from(weights);
+  fitNoFold({
+    positions,
+    indices: input.indices,
+    weights: w,
+    pinned: input.pinned,
+    moves,
     keep: FIT_KEEP,
     sweeps: FIT_SWEEPS,
   });

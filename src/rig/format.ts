@@ -94,8 +94,16 @@ function stretch(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'l
 }
 
 /** A region's column ramp and design moves (cheek.ts) as the rig JSON records them (absent: none). */
-function fitting(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'lidShare' | 'fitMoves'> {
+function fitting(
+  r: Record<string, unknown>,
+  i: number,
+): Pick<RegionSettings, 'lidShare' | 'fitMoves' | 'fitTogether'> {
   const share = r['lidShare'];
+  const together = r['fitTogether'];
+  if (together !== undefined && typeof together !== 'boolean')
+    throw new RigFormatError(
+      `rig JSON: anchors[${i}].region.fitTogether = ${JSON.stringify(together)}, expected true or false`,
+    );
   const moves = r['fitMoves'];
   if (share !== undefined && !(typeof share === 'number' && share >= 0 && share < 1))
     throw new RigFormatError(
@@ -115,6 +123,7 @@ function fitting(r: Record<string, unknown>, i: number): Pick<RegionSettings, 'l
   return {
     ...(typeof share === 'number' ? { lidShare: share } : {}),
     ...(Array.isArray(moves) && moves.length ? { fitMoves: moves as number[] } : {}),
+    ...(together === true ? { fitTogether: true } : {}),
   };
 }
 

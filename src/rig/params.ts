@@ -80,6 +80,13 @@ export interface RegionSettings {
    * keeps it. The bundled cheeks and lids: Table 1's largest moves up and down at gain 2.4. Absent = none.
    */
   readonly fitMoves?: number[];
+  /**
+   * Fitted to Table 1's columns at {@link FIT_GAIN} that move the feature, with the other regions moving
+   * too (src/rig/cheek.ts `fitTogether`): in each such column the anchor moves its Table 1 vector and every
+   * other feature's region its own; where a triangle would keep less than 5 % of its area, this region's
+   * weights are moved the least that keeps it. After all other regions. The bundled nostrils. Absent = false.
+   */
+  readonly fitTogether?: boolean;
 }
 
 /** Step towards the neighbours' mean per smoothing round ({@link RegionSettings.smoothRounds}). */
@@ -202,7 +209,11 @@ const fittedLid = (r: RegionSettings, feature: FeatureName): RegionSettings => (
 /** The region parameters of the bundled heads (the same "vertex weights" for every morphology). */
 export const BUNDLED_REGIONS: Readonly<Record<FeatureName, RegionSettings>> = Object.freeze({
   Jaw: smoothed(jaw, 60),
-  Nostrils: bundled(0.05, 1, 'upper', undefined, 0.4),
+  Nostrils: {
+    ...bundled(0.05, 1, 'upper', undefined, 0.4),
+    fitMoves: table1Moves('Nostrils'),
+    fitTogether: true,
+  },
   LipLowerLeft: smoothed(bundled(0.02, 1, 'lower'), 60),
   LipLowerRight: smoothed(bundled(0.02, 1, 'lower'), 60),
   LipUpperLeft: smoothed(bundled(0.02, 1, 'upper'), 60),
@@ -294,6 +305,7 @@ export function asGeodesic(r: RegionSettings): RegionSettings & { readonly kind?
     ...(r.lateralStretch ? { lateralStretch: r.lateralStretch } : {}),
     ...(r.lidShare !== undefined ? { lidShare: r.lidShare } : {}),
     ...(r.fitMoves?.length ? { fitMoves: [...r.fitMoves] } : {}),
+    ...(r.fitTogether ? { fitTogether: true } : {}),
   };
 }
 

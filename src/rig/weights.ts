@@ -18,7 +18,7 @@ import { surfaceDistance, type Adjacency } from './geometry.js';
 import { nearestVertex, type WeldedMesh } from './mesh.js';
 import { SMOOTH_STEP, isLid, type RegionSettings } from './params.js';
 import { smoothWeights } from './smooth.js';
-import { capWeights, fitRegion, lidColumnCap } from './cheek.js';
+import { capWeights, fitRegion, fitTogether, lidColumnCap } from './cheek.js';
 
 /** A point in the head frame (m). */
 export type Vec3 = readonly [number, number, number];
@@ -262,6 +262,28 @@ export function computeWeights(
     lowerLidRight: lids.LidLowerRight ?? null,
   };
   for (const f of features) if (!isLid(f)) out[f] = regionWeights(input, f, lines, lidSum, fit);
+  // Regions fitted together with the others (cheek.ts `fitTogether`), after all the others.
+  const together = features.filter((f) => input.regions[f].fitTogether);
+  if (together.length) {
+    const all: Partial<WeightMap> = { ...lids, ...out };
+    for (const f of FEATURES)
+      if (!all[f] && !input.regions[f].fitTogether) all[f] = regionWeights(input, f, lines, lidSum, fit);
+    for (const f of together) {
+      const others = Object.fromEntries(
+        FEATURES.filter((g) => g !== f && !input.regions[g].fitTogether).map((g) => [g, all[g]!]),
+      );
+      const w = fitTogether(out[f]!, {
+        positions: input.mesh.positions,
+        indices: input.mesh.indices,
+        pinned,
+        feature: f,
+        others,
+      });
+      const follow = input.mesh.follow;
+      for (let v = 0; v < follow.length; v++) if (follow[v]! >= 0) w[v] = w[follow[v]!]!;
+      out[f] = w;
+    }
+  }
   return out;
 }
 
