@@ -26,25 +26,34 @@ afterAll(async () => {
 const MISSING =
   /neither an emoface rig \(a "Face" mesh with the Table 1 targets\) nor ARKit blendshapes .*: rig it in the rig editor \(rig\.html\)/;
 
+/**
+ * The study page with the paper's protocol whose heads are `heads` (merged over its own), every
+ * `box*.glb` served as the faceless box; resolves once the error screen shows, with its list items.
+ */
+async function studyErrorItems(heads: Record<string, string>) {
+  const context = await browser.newContext({
+    viewport: { width: 1280, height: 800 },
+    serviceWorkers: 'block',
+  });
+  const page = await context.newPage();
+  const protocol = JSON.parse(readFileSync('src/study/protocols/broekens2010.json', 'utf8')) as {
+    heads: Record<string, string>;
+  };
+  protocol.heads = { ...protocol.heads, ...heads };
+  await page.route('**/box-protocol.json', (r) => r.fulfill({ json: protocol }));
+  await page.route('**/box*.glb', (r) => r.fulfill({ body: box, contentType: 'model/gltf-binary' }));
+  await page.goto(
+    `${server.url}/study.html?protocol=${encodeURIComponent(`${server.url}/box-protocol.json`)}`,
+  );
+  const alert = page.getByRole('alert');
+  await alert.waitFor({ timeout: 60_000 });
+  const items = await alert.locator('li').allTextContents();
+  return { context, page, items };
+}
+
 describe('a file with no face', () => {
   it('stops the study before it starts, in one line naming the head and the rig editor', async () => {
-    const context = await browser.newContext({
-      viewport: { width: 1280, height: 800 },
-      serviceWorkers: 'block',
-    });
-    const page = await context.newPage();
-    const protocol = JSON.parse(readFileSync('src/study/protocols/broekens2010.json', 'utf8')) as {
-      heads: Record<string, string>;
-    };
-    protocol.heads = { ...protocol.heads, female: 'box.glb' };
-    await page.route('**/box-protocol.json', (r) => r.fulfill({ json: protocol }));
-    await page.route('**/box.glb', (r) => r.fulfill({ body: box, contentType: 'model/gltf-binary' }));
-    await page.goto(
-      `${server.url}/study.html?protocol=${encodeURIComponent(`${server.url}/box-protocol.json`)}`,
-    );
-    const alert = page.getByRole('alert');
-    await alert.waitFor({ timeout: 60_000 });
-    const items = await alert.locator('li').allTextContents();
+    const { context, page, items } = await studyErrorItems({ female: 'box.glb' });
     expect(items).toHaveLength(1);
     expect(items[0]!.split('\n')).toHaveLength(1);
     expect(items[0]).toMatch(/^head "female" \(box\.glb\): /);
@@ -55,23 +64,8 @@ describe('a file with no face', () => {
   });
 
   it('names every head that cannot be loaded, one line each, not only the first', async () => {
-    const context = await browser.newContext({
-      viewport: { width: 1280, height: 800 },
-      serviceWorkers: 'block',
-    });
-    const page = await context.newPage();
-    const protocol = JSON.parse(readFileSync('src/study/protocols/broekens2010.json', 'utf8')) as {
-      heads: Record<string, string>;
-    };
-    protocol.heads = { male: 'box.glb', female: 'box2.glb' };
-    await page.route('**/two-box-protocol.json', (r) => r.fulfill({ json: protocol }));
-    await page.route('**/box*.glb', (r) => r.fulfill({ body: box, contentType: 'model/gltf-binary' }));
-    await page.goto(
-      `${server.url}/study.html?protocol=${encodeURIComponent(`${server.url}/two-box-protocol.json`)}`,
-    );
-    const alert = page.getByRole('alert');
-    await alert.waitFor({ timeout: 60_000 });
-    const items = (await alert.locator('li').allTextContents()).sort();
+    const { context, page, items: shown } = await studyErrorItems({ male: 'box.glb', female: 'box2.glb' });
+    const items = [...shown].sort();
     expect(items).toHaveLength(2);
     expect(items[0]).toMatch(/^head "female" \(box2\.glb\): /);
     expect(items[1]).toMatch(/^head "male" \(box\.glb\): /);
