@@ -14,7 +14,7 @@ import { ADMIN, call, createSession } from '../../src/server/harness.js';
 import { parseHeadCatalogue } from '../../src/study/head-sample.js';
 import { simulateParticipant } from '../../src/study/simulate.js';
 import { catalogue as fixture, identityProtocol } from '../fixtures/sampled-protocol.js';
-import { exportAll, startTest } from './helpers.js';
+import { exportAll, startTest, thrownMessage } from './helpers.js';
 
 const packaged = loadHeadCatalogue();
 const heads = new Map(packaged.heads.map((h) => [h.id, h]));
@@ -30,14 +30,6 @@ function session(catalogue: typeof packaged, seed = 2) {
   const { trials, ...rest } = doc;
   return { body: { ...rest, session: { ...rest.session, completedAt: null } } as SessionCreateBody, trials };
 }
-const message = (fn: () => void): string => {
-  try {
-    fn();
-  } catch (err) {
-    return (err as Error).message;
-  }
-  return 'accepted';
-};
 
 describe('the package’s head catalogue', () => {
   it('is the one the server loads by default, and a bad file is named', () => {
@@ -54,7 +46,7 @@ describe('a session checked against the server’s catalogue', () => {
   const { body } = session(packaged);
 
   it('is accepted when its samples are the catalogue’s heads', () => {
-    expect(message(() => checkSessionCreate(body, packaged))).toBe('accepted');
+    expect(thrownMessage(() => checkSessionCreate(body, packaged))).toBe('accepted');
     expect(body.session.headSamples!.adults!.heads).toHaveLength(12);
   });
 
@@ -66,14 +58,14 @@ describe('a session checked against the server’s catalogue', () => {
         heads: { ...body.protocol.heads, pair: ['female', 'male-old-martian', 'male'] },
       },
     } as SessionCreateBody;
-    expect(message(() => checkSessionCreate(unknown, packaged))).toMatch(
+    expect(thrownMessage(() => checkSessionCreate(unknown, packaged))).toMatch(
       /^session: \/protocol\/heads\/pair\/1 "male-old-martian" is not a head of the catalogue \(the server’s head catalogue\); ids: female-young-african, /,
     );
     const child = {
       ...body,
       protocol: { ...body.protocol, heads: { ...body.protocol.heads, adults: { age: 'child' } } },
     } as SessionCreateBody;
-    expect(message(() => checkSessionCreate(child, packaged))).toBe(
+    expect(thrownMessage(() => checkSessionCreate(child, packaged))).toBe(
       'session: /protocol/heads/adults the query {"age":"child"} matches none of the catalogue\'s 12 heads (the server’s head catalogue); the catalogue has sex female, male; age young, old; ancestry african, asian, caucasian',
     );
   });
@@ -81,8 +73,8 @@ describe('a session checked against the server’s catalogue', () => {
   it('is refused when its samples come from another catalogue, or a head’s identity or order changed', () => {
     // The fixture catalogue has six of the twelve: the client resolved the query to six heads.
     const other = session(fixture).body;
-    expect(message(() => checkSessionCreate(other))).toBe('accepted');
-    expect(message(() => checkSessionCreate(other, packaged))).toMatch(
+    expect(thrownMessage(() => checkSessionCreate(other))).toBe('accepted');
+    expect(thrownMessage(() => checkSessionCreate(other, packaged))).toMatch(
       /^session: \/session\/headSamples\/adults\/heads has 6 heads; the server’s head catalogue resolves heads\.adults to 12 \("female-old-african", /,
     );
     const s = body.session.headSamples!;
@@ -94,7 +86,7 @@ describe('a session checked against the server’s catalogue', () => {
       ...body,
       session: { ...body.session, headSamples: { ...s, pair: swapped } },
     } as SessionCreateBody;
-    expect(message(() => checkSessionCreate(changed, packaged))).toBe(
+    expect(thrownMessage(() => checkSessionCreate(changed, packaged))).toBe(
       'session: /session/headSamples/pair/heads/1 is {"age":"old","ancestry":"asian","id":"male-old-asian","sex":"female"}; the server’s head catalogue has {"age":"old","ancestry":"asian","id":"male-old-asian","sex":"male"} there (heads.pair, in the catalogue’s order)',
     );
     const reordered = { ...s.adults!, heads: [...s.adults!.heads].reverse() };
@@ -102,7 +94,7 @@ describe('a session checked against the server’s catalogue', () => {
       ...body,
       session: { ...body.session, headSamples: { ...s, adults: reordered } },
     } as SessionCreateBody;
-    expect(message(() => checkSessionCreate(order, packaged))).toMatch(
+    expect(thrownMessage(() => checkSessionCreate(order, packaged))).toMatch(
       /^session: \/session\/headSamples\/adults\/heads\/0 is \{.*"id":"male-young-caucasian".*\}; the server’s head catalogue has \{.*"id":"female-old-african".*\} there/,
     );
   });

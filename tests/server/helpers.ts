@@ -121,3 +121,13 @@ export function exportValidator() {
     ajv.addSchema(readSchema(f));
   return ajv.getSchema('https://emoface.dev/schemas/results-export.schema.json')!;
 }
+
+/** The message `fn` throws, or `'accepted'` when it returns (for tables of refused inputs). */
+export function thrownMessage(fn: () => void): string {
+  try {
+    fn();
+  } catch (err) {
+    return (err as Error).message;
+  }
+  return 'accepted';
+}
