@@ -11,6 +11,7 @@ const HAVE_PG = pgBinDir() !== undefined;
 const SQLITE_ONLY = [
   'tests/server/db.test.ts',
   'tests/server/faults.test.ts',
+  'tests/server/sqlite-durability.test.ts',
   'tests/server/production.test.ts',
 ];
 /** Tests of what only PostgreSQL has: its migrations, several app processes on one database. */

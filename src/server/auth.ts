@@ -64,6 +64,8 @@ export async function loadAdminToken(source: SecretSource, fromEnv: string | und
  */
 export class SessionTokens {
   readonly #secret: Buffer;
+  /** Recently verified sessions' tokens (bytes), oldest first: at most {@link TOKEN_CACHE}. */
+  readonly #recent = new Map<string, Buffer>();
 
   constructor(secret: string) {
     this.#secret = Buffer.from(secret, 'utf8');
@@ -84,11 +86,27 @@ export class SessionTokens {
     return createHmac('sha256', this.#secret).update(`session:${sessionId}`).digest('base64url');
   }
 
-  /** Whether `token` is the write token of `sessionId` (constant time). */
+  /**
+   * Whether `token` is the write token of `sessionId`, in time independent of where they differ. Every
+   * token has the same public length (43 characters), so one of another length is refused at once;
+   * equal lengths are compared with `timingSafeEqual`. The HMAC of the {@link TOKEN_CACHE} sessions
+   * verified last is kept, so a participant's trials cost one comparison each.
+   */
   verify(sessionId: string, token: string): boolean {
-    return safeEqual(this.issue(sessionId), token);
+    let expected = this.#recent.get(sessionId);
+    if (expected) this.#recent.delete(sessionId);
+    else {
+      expected = Buffer.from(this.issue(sessionId), 'utf8');
+      if (this.#recent.size >= TOKEN_CACHE) this.#recent.delete(this.#recent.keys().next().value!);
+    }
+    this.#recent.set(sessionId, expected);
+    const given = Buffer.from(token, 'utf8');
+    return given.length === expected.length && timingSafeEqual(expected, given);
   }
 }
+
+/** Sessions whose expected write token {@link SessionTokens.verify} keeps (≈ 100 B each). */
+export const TOKEN_CACHE = 4096;
 
 /** The bearer token of an Authorization header, or undefined. */
 export function bearer(header: string | undefined): string | undefined {

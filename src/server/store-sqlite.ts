@@ -1,5 +1,6 @@
 import Database from 'better-sqlite3';
 import { mkdirSync } from 'node:fs';
+import { open, type FileHandle } from 'node:fs/promises';
 import { join } from 'node:path';
 import { readOrCreateSecret } from './auth.js';
 import { openDatabase } from './db.js';
@@ -12,22 +13,58 @@ interface SqliteTx extends WriteTx {
 }
 
 /**
- * The default store: one SQLite file in the data directory (db.ts: WAL, synchronous=FULL, the
- * schema and its migrations), one connection written through a {@link GroupWriter}, the secrets
- * as files beside it. The stored bytes are counted in memory: one process owns the file.
+ * Flushes a file's data to disk (fdatasync(2), on libuv's thread pool): what SQLite itself calls with
+ * synchronous=FULL. {@link SqliteBackend}'s test seam.
+ */
+export type DataSync = (file: FileHandle) => Promise<void>;
+
+/**
+ * Bytes of JSON stored since the last checkpoint past which a batch checkpoints: 4 MiB, about SQLite's
+ * default of 1,000 WAL pages.
+ */
+export const CHECKPOINT_BYTES = 4 * 1048576;
+
+/**
+ * The default store: one SQLite file in the data directory (db.ts: WAL, the schema and its
+ * migrations), one connection written through a {@link GroupWriter}, the secrets as files beside it.
+ * The stored bytes are counted in memory: one process owns the file.
+ *
+ * **Durability without blocking the event loop.** SQLite's synchronous=FULL would fsync the WAL inside
+ * every COMMIT, and better-sqlite3 runs that on the event loop: every request waits for the disk. So the
+ * writing connection runs with synchronous=OFF and automatic checkpoints off, and after each batch's
+ * COMMIT the store itself flushes the WAL with fdatasync on the thread pool — the sync
+ * synchronous=FULL would have made — and answers the batch's writes only after it returned; the next
+ * batch may run its statements meanwhile (GroupWriter's `durable`). A batch whose flush fails is
+ * failed (nothing of it acknowledged). Checkpoints run after a batch's COMMIT, once
+ * {@link CHECKPOINT_BYTES} have been stored since the last one: PASSIVE on this connection, then the
+ * database file is flushed the same way before the next batch begins, so SQLite never restarts the WAL
+ * over frames whose pages are not yet on disk. On close the connection returns to synchronous=FULL
+ * and checkpoints with its own syncs.
  */
 export class SqliteBackend implements StoreBackend {
   readonly db: Database.Database;
   readonly #dataDir: string;
   readonly #writer: GroupWriter<SqliteTx>;
   readonly #q;
+  readonly #sync: DataSync;
   #bytes = 0;
+  /** The WAL and database files, opened for flushing at the first need. */
+  #wal: Promise<FileHandle> | undefined;
+  #file: Promise<FileHandle> | undefined;
+  /** Bytes stored since the last checkpoint. */
+  #sinceCheckpoint = 0;
 
-  /** Opens (creating or migrating) `<dataDir>/emoface.sqlite`; see {@link openDatabase}. */
-  constructor(dataDir: string) {
+  /**
+   * Opens (creating or migrating) `<dataDir>/emoface.sqlite`; see {@link openDatabase}.
+   * @param sync how a file is flushed to disk (default fdatasync); tests pass one they control
+   */
+  constructor(dataDir: string, sync: DataSync = (f) => f.datasync()) {
     this.#dataDir = dataDir;
+    this.#sync = sync;
     const db = openDatabase(dataDir);
     this.db = db;
+    db.pragma('synchronous = OFF');
+    db.pragma('wal_autocheckpoint = 0');
     const q = {
       sessionById: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE id = ?'),
       sessionByKey: db.prepare<[string], SessionRow>('SELECT * FROM sessions WHERE idem_key_hash = ?'),
@@ -92,12 +129,43 @@ export class SqliteBackend implements StoreBackend {
       exec: (_t, sql) => db.exec(sql),
       alive: () => db.inTransaction,
       poisoned: () => !db.inTransaction,
+      commit: (t) => this.#commit(t.reservedBytes),
+      durable: () => this.#flushWal(),
       abort: () => {
         if (db.inTransaction) db.exec('ROLLBACK');
       },
       done: (t) => (this.#bytes += t.reservedBytes),
     });
     this.#recount();
+  }
+
+  /**
+   * A batch's COMMIT (not yet durable: synchronous=OFF) and, past {@link CHECKPOINT_BYTES} stored since
+   * the last checkpoint, a PASSIVE checkpoint with the WAL and then the database file flushed before
+   * the next batch may begin (it could otherwise restart the WAL over frames whose pages are not yet on
+   * disk). Rare: about every 4 MiB of data.
+   */
+  async #commit(bytes: number): Promise<void> {
+    this.db.exec('COMMIT');
+    this.#sinceCheckpoint += bytes;
+    if (this.#sinceCheckpoint < CHECKPOINT_BYTES) return;
+    this.#sinceCheckpoint = 0;
+    await this.#flushWal();
+    this.db.pragma('wal_checkpoint(PASSIVE)');
+    this.#file ??= open(this.db.name, 'r').catch((err: unknown) => {
+      this.#file = undefined;
+      throw err;
+    });
+    await this.#sync(await this.#file);
+  }
+
+  /** The WAL flushed to disk: what makes every batch committed before this call durable. */
+  async #flushWal(): Promise<void> {
+    this.#wal ??= open(`${this.db.name}-wal`, 'r').catch((err: unknown) => {
+      this.#wal = undefined;
+      throw err;
+    });
+    await this.#sync(await this.#wal);
   }
 
   /** Counts the stored bytes afresh (at start, and after a write whose commit failed). */
@@ -177,6 +245,10 @@ export class SqliteBackend implements StoreBackend {
 
   async close(): Promise<void> {
     await this.#writer.idle();
+    if (!this.db.open) return; // closed already
+    // The closing checkpoint, and the WAL's removal after it, with SQLite's own syncs.
+    this.db.pragma('synchronous = FULL');
     this.db.close();
+    for (const f of [this.#wal, this.#file]) await (await f?.catch(() => undefined))?.close();
   }
 }

@@ -23,6 +23,12 @@ export interface TxDriver<Tx> {
    * Default: `exec(tx, 'COMMIT')`.
    */
   commit?(tx: Tx): unknown;
+  /**
+   * After {@link commit}, with the writer already free for the next batch: makes the committed batch
+   * durable (the SQLite store flushes its WAL here, off the event loop), or throws, and then nothing of
+   * the batch is acknowledged. Default: nothing (the commit was durable).
+   */
+  durable?(tx: Tx): Promise<void>;
   /** Ends `tx` after a failure (ROLLBACK where still open, give back a pooled connection); never throws. */
   abort(tx: Tx, err: unknown): void | Promise<void>;
   /** After COMMIT returned (give back a pooled connection). */
@@ -50,13 +56,16 @@ interface Job<Tx> {
  * without one: see {@link GroupWriter.run}), and their promises settle only after that transaction has committed — on
  * SQLite with synchronous=FULL, on PostgreSQL with synchronous_commit on: after the data is on disk.
  * Under load this turns hundreds of fsyncs into one without weakening the guarantee that an
- * acknowledged write is durable. One batch is in flight at a time per writer.
+ * acknowledged write is durable. One batch runs its statements at a time per writer; with
+ * {@link TxDriver.durable}, the next batch may begin while the last one is made durable.
  */
 export class GroupWriter<Tx> {
   readonly #driver: TxDriver<Tx>;
   #queue: Job<Tx>[] = [];
   #scheduled = false;
   #running = false;
+  /** Committed batches whose {@link TxDriver.durable} has not returned yet. */
+  #settling = 0;
   /** Largest batch committed so far (diagnostics). */
   maxBatch = 0;
 
@@ -82,7 +91,7 @@ export class GroupWriter<Tx> {
 
   /** Resolves once every queued write has settled (for a clean close). */
   async idle(): Promise<void> {
-    while (this.#running || this.#scheduled || this.#queue.length > 0)
+    while (this.#running || this.#scheduled || this.#settling > 0 || this.#queue.length > 0)
       await new Promise((r) => setTimeout(r, 5));
   }
 
@@ -143,10 +152,21 @@ export class GroupWriter<Tx> {
       return;
     }
     d.done?.(tx);
-    jobs.forEach((job, i) => {
-      const o = outcomes[i]!;
-      if (o.ok) job.resolve(o.value);
-      else job.reject(o.value);
-    });
+    const settle = () =>
+      jobs.forEach((job, i) => {
+        const o = outcomes[i]!;
+        if (o.ok) job.resolve(o.value);
+        else job.reject(o.value);
+      });
+    if (!d.durable) return settle();
+    // The next batch may begin while this one becomes durable; its writes are answered after that.
+    this.#settling++;
+    const t = tx;
+    void d
+      .durable(t)
+      .then(settle, (err: unknown) => {
+        for (const job of jobs) job.reject(err);
+      })
+      .finally(() => this.#settling--);
   }
 }

@@ -1,6 +1,6 @@
 import { request } from 'node:http';
 import { afterEach, describe, expect, it } from 'vitest';
-import { safeEqual, SessionTokens } from '../../src/server/auth.js';
+import { safeEqual, SessionTokens, TOKEN_CACHE } from '../../src/server/auth.js';
 import { createApp } from '../../src/server/app.js';
 import type { ResultsStore } from '../../src/server/store.js';
 import { RateLimiter } from '../../src/server/ratelimit.js';
@@ -203,5 +203,20 @@ describe('tokens', { timeout: 30_000 }, () => {
     expect(a.verify('session-1', t)).toBe(true);
     expect(a.verify('session-2', t)).toBe(false);
     expect(b.verify('session-1', t)).toBe(false);
+  });
+
+  it('verifies the same way once a session is remembered and after it was forgotten', () => {
+    const a = new SessionTokens('s'.repeat(32));
+    const t = a.issue('session-1');
+    for (let k = 0; k < 3; k++) {
+      expect(a.verify('session-1', t)).toBe(true);
+      expect(a.verify('session-1', t.slice(0, -1) + (t.endsWith('A') ? 'B' : 'A'))).toBe(false);
+      expect(a.verify('session-1', t + 'x')).toBe(false);
+      expect(a.verify('session-1', '')).toBe(false);
+    }
+    // more sessions than it remembers: session-1 is forgotten, then verified afresh
+    for (let i = 0; i <= TOKEN_CACHE; i++) a.verify(`other-${i}`, 'x');
+    expect(a.verify('session-1', t)).toBe(true);
+    expect(a.verify('session-1', a.issue('session-2'))).toBe(false);
   });
 });
