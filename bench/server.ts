@@ -12,7 +12,7 @@
  *   transactions of a trial's size, autocommit, as fast as the database takes them (SQLite: its one
  *   writer; PostgreSQL: as many connections as a server process's pool).
  *
- * The machine is shared by 8 engineers (two cores, load 5–15): the load average at start and end, and
+ * The machine may be shared (two cores): the 1-minute load average at start and end, and
  * the latency of /api/health meanwhile (the machine's floor), go in the figures' details.
  */
 import Database from 'better-sqlite3';
@@ -322,7 +322,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
         `the machine's floor, /api/health every 100 ms meanwhile: p50 ${ms(health, 50)} / p99 ${ms(health, 99)} ms; ` +
         `inside the server (GET /api/admin/metrics): trial PUT service time p50 ${served.p50Ms.toFixed(1)} / p99 ${served.p99Ms.toFixed(1)} / max ${served.maxMs.toFixed(1)} ms, event-loop delay p50 ${inside.eventLoopDelay.p50Ms.toFixed(1)} / p99 ${inside.eventLoopDelay.p99Ms.toFixed(1)} / max ${inside.eventLoopDelay.maxMs.toFixed(1)} ms, ${inside.gc.count} GCs (${inside.gc.totalMs.toFixed(0)} ms, longest ${inside.gc.maxMs.toFixed(1)} ms); ` +
         `server CPU ${cpu.toFixed(2)} ms per PUT; the client is this process, the server a child process; ` +
-        `machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;
+        `2 cores, 1-minute load average ${load0} → ${load()} during the run`;
       out.push(
         {
           id: id('openLoopP50'),
@@ -402,7 +402,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
         );
       const n = latencies.length;
       const throughput = n / seconds;
-      const what = `${name}, STRESS (not a study's load): ${STRESS} concurrent participants × ${people[0]!.trials.length} trials back to back = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine; machine shared by 8 engineers (2 cores), load average ${load0} → ${load()} during the run`;
+      const what = `${name}, STRESS (not a study's load): ${STRESS} concurrent participants × ${people[0]!.trials.length} trials back to back = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine; 2 cores, 1-minute load average ${load0} → ${load()} during the run`;
       const rawWhat =
         store === 'postgres'
           ? `raw: ${raw.toFixed(0)} single-row durable INSERT commits/s over ${PG_POOL_SIZE} connections (${rawOne.toFixed(0)}/s over one), ${trialBytes} B rows, ${rawS} s, same cluster, same run`
