@@ -91,28 +91,25 @@ function weights(h: Loaded, prim: string, feature: string): Float64Array {
   return Float64Array.from({ length: d.length / 3 }, (_, v) => d[3 * v + 2]!);
 }
 /**
- * Fold-over guards, shares of the outer skin triangles: outside the forced glabella fold at 2.4 (measured
- * by the fold probe ≤ 0.45 / 0.49 %, male / female: disgusted, with the nostrils fitted together with
- * the other regions; counted on the built heads 0.44 / 0.56 %; the goal is 0.5 %), all at 1.2 (≤ 0.10 / 0.13 %), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry)
- * and 1.2 (≤ 0 / 0.07 %).
- * See docs/heads.md.
+ * Fold-over guards, shares of the outer skin triangles: outside the forced glabella fold at 2.4 (≤ 0.45 /
+ * 0.49 %, male / female: disgusted; the goal is 0.5 %, each expression held to it below), all at 1.2
+ * (≤ 0.10 / 0.13 %), and inside the glabella zone at 2.4 (≤ 0.20 / 0.66 %: angry) and 1.2 (≤ 0 / 0.07 %).
+ * The built files fold exactly what the fold probe's unquantised field folds (scripts/fold-gap.ts):
+ * the baked expressions are float32 (scripts/heads/gltf.ts `FLOAT_TARGET_BITS`). See docs/heads.md.
  */
 const FOLD_GUARD = { outside24: 0.01, total12: 0.004, glabella24: 0.007, glabella12: 0.001 };
 /**
  * The rest of the head set: the bundled heads' guards wherever a head meets them, and where it does not,
- * its own ceiling just above what it reaches (measured 2026-12-22 after the column ramp, the fitted cheeks
- * and lids and the corners' lateral rise, outside the glabella at 2.4 / all at 1.2: female-young-asian
- * 1.15 / 0.29 %, female-old-asian 1.49 / 0.31 %, female-old-caucasian 1.22 / 0.39 %, male-old-caucasian
- * 1.21 / 0.29 %; female-young-african glabella at 2.4 0.75 %; joy and disgust around the narrower mouths
- * are the worst). Every other head meets the bundled guards. Regression guards, not the goal
- * (docs/heads.md, "The rig checks on every head").
+ * its own ceiling just above what it reaches (measured 2026-12-22 on the heads with float32 baked
+ * expressions: female-young-asian outside the glabella at 2.4 1.13 %; glabella at 2.4 female-young-african
+ * 0.75 %, female-old-african 0.71 %; joy and disgust around the narrower mouths are the worst). Every
+ * other head meets the bundled guards. Regression guards, not the goal (docs/heads.md, "The rig checks on
+ * every head").
  */
 const SET_FOLD_GUARD: Readonly<Record<string, Partial<typeof FOLD_GUARD>>> = {
   'female-young-african': { glabella24: 0.008 },
-  'female-young-asian': { outside24: 0.0125 },
-  'female-old-asian': { outside24: 0.016 },
-  'female-old-caucasian': { outside24: 0.013, total12: 0.0043 },
-  'male-old-caucasian': { outside24: 0.013 },
+  'female-old-african': { glabella24: 0.0075 },
+  'female-young-asian': { outside24: 0.012 },
 };
 /** Largest gap (m) between the lid margins of a closed blink: 1.5 mm (every head but three asian ones). */
 const BLINK_GAP = 0.0015;
@@ -400,7 +397,7 @@ describe.each(HEADS)('%s head', (name) => {
     expect(worst.glabella12).toBeLessThan(guard.glabella12);
   });
 
-  it('the cheeks and lids fold nothing at 2.4, and every expression ≤ 0.5 % (disgust 0.6 %) on the bundled heads', () => {
+  it('the cheeks and lids fold nothing at 2.4, and every expression ≤ 0.5 % on the bundled heads', () => {
     if (!isBundled(name)) return;
     const P = h.positions.get('skin')!,
       I = h.indices.get('skin')!;
@@ -429,9 +426,9 @@ describe.each(HEADS)('%s head', (name) => {
         foldedTriangles({ positions: P, indices: I, delta: t.get(id)!, gain: 2.4 }),
         zone,
       );
-      // Disgust, counted here on the built heads: 0.44 / 0.56 % (the fold probe, on the unquantized
-      // outer skin it builds in memory: 0.45 / 0.49 %); the goal 0.5 %, a guard of 0.6 %.
-      expect(all.outside, id).toBeLessThanOrEqual(id === 'disgusted' ? 0.006 : 0.005);
+      // The goal, 0.5 %. The worst is disgust, 0.45 / 0.49 % (male / female; the same triangles as the fold
+      // probe's, scripts/fold-gap.ts); with int16 baked expressions it was 0.51 / 0.56 % here.
+      expect(all.outside, id).toBeLessThanOrEqual(0.005);
     }
   });
 

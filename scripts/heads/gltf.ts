@@ -41,10 +41,24 @@ export interface HeadFile {
   readonly generator: string;
   /** Images stored as glTF textures (named; the skin shader finds them by name). */
   readonly images?: readonly { name: string; mimeType: string; data: Uint8Array }[];
+  /**
+   * Targets whose positions are stored as float32 with {@link FLOAT_TARGET_BITS} of mantissa instead of
+   * normalised int16 ({@link TARGET_STEP}): the baked expressions (see {@link FLOAT_TARGET_BITS}).
+   */
+  readonly floatTargets?: readonly string[];
 }
 
 /** Quantisation step of the morph targets (m): normalised int16 over ±1 m (KHR_mesh_quantization). */
 export const TARGET_STEP = 1 / 32767;
+/**
+ * Mantissa bits of the float32 targets ({@link HeadFile.floatTargets}): a relative error under 1.3 × 10⁻⁴
+ * (≤ 1.7 µm on a baked expression's largest 13 mm move, against int16's 15 µm), the low bits zeroed so
+ * the file compresses better. The baked expressions are played at gains up to 2.4, where int16's error
+ * (2.4 × 15 µm = 37 µm) turned over triangles that the expression nearly collapses beside the lip
+ * corners (female disgust: 6 more of 8164 at 2.4); with 12 bits the glb folds exactly the triangles
+ * the unquantised field does (scripts/fold-gap.ts).
+ */
+export const FLOAT_TARGET_BITS = 12;
 const QUANTIZED = 'emoface:q';
 
 /** Float → normalised int (round to nearest), as KHR_mesh_quantization stores it. */
@@ -168,6 +182,7 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
 
   for (const im of head.images ?? []) doc.createTexture(im.name).setImage(im.data).setMimeType(im.mimeType);
   const mesh = doc.createMesh('Face');
+  const floatTargets = new Set(head.floatTargets ?? []);
   for (const p of head.primitives) {
     const prim = primitive(p.positions, p.normals, p.colors, p.indices, p.material);
     if (p.uvs) {
@@ -180,10 +195,11 @@ export async function writeHeadGlb(head: HeadFile): Promise<Uint8Array> {
     for (const name of head.targetNames) {
       const d = p.targets.get(name);
       if (!d) throw new Error(`primitive ${p.name} lacks target ${name}`);
+      const float = floatTargets.has(name);
       const acc = doc
-        .createAccessor(QUANTIZED)
+        .createAccessor(float ? undefined : QUANTIZED)
         .setType('VEC3')
-        .setArray(quantize(d, 32767, Int16Array))
+        .setArray(float ? compactNormals(d, 0, FLOAT_TARGET_BITS) : quantize(d, 32767, Int16Array))
         .setSparse(true)
         .setBuffer(buffer);
       const nd = p.normalTargets.get(name);

@@ -202,6 +202,8 @@ export async function buildHead(
       skin: skin.extras,
     },
     images: skin.images,
+    // The baked expressions are played at gains up to 2.4: float32, not int16 (gltf.ts FLOAT_TARGET_BITS).
+    floatTargets: expressions.ids,
     generator: 'emoface scripts/build-heads.ts',
   });
   const rigObject = rigJson({

@@ -65,17 +65,25 @@ export interface GlabellaInput {
 export const GLABELLA_BAND = 0.025;
 
 /**
+ * How far inside the inner-brow anchors' x a vertex must be to count as between them (m): 10 µm, so the
+ * anchor vertices themselves are outside whether the positions are float64 (the fold probe) or float32
+ * and the anchors rounded to 1 µm (a head file and its rig JSON, as the heads' tests read them); the
+ * face's edges are ≈ 1 mm.
+ */
+export const GLABELLA_TOLERANCE = 1e-5;
+
+/**
  * The forced glabella fold's zone, per triangle: true where each of its three vertices lies, on the
- * neutral head, strictly between the two inner-brow anchors' x (the strip the anchors cross when Table 1
- * carries them past each other) and within `band` of their mean y, on the front of the face (z above
+ * neutral head, strictly between the two inner-brow anchors' x (more than {@link GLABELLA_TOLERANCE}
+ * inside: the strip the anchors cross when Table 1 carries them past each other) and within `band` of their mean y, on the front of the face (z above
  * the anchors' mean z − `band`, so the back of the head is not counted).
  */
 export function glabellaZone(input: GlabellaInput): boolean[] {
   const { positions: P, indices: I, anchors } = input;
   const band = input.band ?? GLABELLA_BAND;
   const [l, r] = anchors;
-  const lo = Math.min(l[0]!, r[0]!),
-    hi = Math.max(l[0]!, r[0]!);
+  const lo = Math.min(l[0]!, r[0]!) + GLABELLA_TOLERANCE,
+    hi = Math.max(l[0]!, r[0]!) - GLABELLA_TOLERANCE;
   const y0 = (l[1]! + r[1]!) / 2,
     z0 = (l[2]! + r[2]!) / 2;
   const inside = (v: number) => {
