@@ -8,14 +8,18 @@
  * difference between the glb's target and the field (m), and whether the two glabella zones agree.
  * Exits 1 when any count differs.
  *
- * Usage: [GAIN=1.2,2.4] [DIR=public/heads] tsx scripts/fold-gap.ts [head ...]   (default: male female;
- *        any head of the set by file stem, e.g. female-old-african)
+ * PNG=dir writes `<dir>/<head>-<expression>-<gain>.png` (scripts/fold-picture.ts) of what the file folds,
+ * close up on the mouth (ZOOM=0 for the whole face), IDS=a,b limiting the expressions.
+ *
+ * Usage: [GAIN=1.2,2.4] [DIR=public/heads] [PNG=dir] [IDS=a,b] tsx scripts/fold-gap.ts [head ...]
+ *        (default: male female; any head of the set by file stem, e.g. female-old-african)
  */
 import { NodeIO } from '@gltf-transform/core';
 import { KHRMeshQuantization } from '@gltf-transform/extensions';
-import { readFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { EXPRESSION_IDS } from '../src/engine/index.js';
 import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
+import { foldPicture } from './fold-picture.js';
 import { buildHeadBase } from './heads/base.js';
 import { mouthInterior } from './heads/colors.js';
 import { buildHair } from './heads/hair.js';
@@ -29,6 +33,9 @@ import { ENGINE_EXPRESSIONS, basisTargets, expressionTargets } from './heads/tar
 const dir = process.env['DIR'] ?? 'public/heads';
 const gains = (process.env['GAIN'] ?? '1.2,2.4').split(',').map(Number);
 const names = process.argv.slice(2).length ? process.argv.slice(2) : ['male', 'female'];
+const ids = process.env['IDS'] ? process.env['IDS'].split(',') : EXPRESSION_IDS;
+const pngDir = process.env['PNG'];
+const zoom = process.env['ZOOM'] !== '0';
 const files = readSourceFiles(loadWheel('.cache/anny'), SET_TARGET_FILES);
 const io = new NodeIO().registerExtensions([KHRMeshQuantization]);
 let differs = false;
@@ -100,7 +107,7 @@ for (const name of names) {
     return `${best} ${(1000 * bd).toFixed(1)} mm`;
   };
   const pct = (x: number) => (100 * x).toFixed(2);
-  for (const id of EXPRESSION_IDS) {
+  for (const id of ids) {
     const D = expr.get(id)!.skin;
     const acc = skin.listTargets()[targetNames.indexOf(id)]!.getAttribute('POSITION')!;
     const F = new Float64Array(3 * acc.getCount());
@@ -116,6 +123,21 @@ for (const name of names) {
       const a = countFolds(mem, zone),
         b = countFolds(file, fileZone);
       if (a.folded !== b.folded || a.inZone !== b.inZone) differs = true;
+      if (pngDir) {
+        mkdirSync(pngDir, { recursive: true });
+        const mouthY = (at('LipCornerLeft')[1]! + at('LipCornerRight')[1]!) / 2;
+        const png = foldPicture({
+          positions: G,
+          indices: GI,
+          delta: F,
+          gain,
+          folded: file,
+          zone: fileZone,
+          anchors: json.anchors.map((an) => an.position),
+          ...(zoom ? { scale: 12000, centre: [0, mouthY + 0.008] as const } : {}),
+        });
+        writeFileSync(`${pngDir}/${name}-${id}-${gain}.png`, png);
+      }
       const only = (x: boolean[], y: boolean[]) =>
         x.flatMap((f, t) =>
           f && !y[t] ? [`${tris.slice(3 * t, 3 * t + 3).join(',')} (${near(tris[3 * t]!)})`] : [],
