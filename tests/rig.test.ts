@@ -432,6 +432,34 @@ describe.each(HEADS)('%s head', (name) => {
     }
   });
 
+  it('each baked expression folds the triangles its basis sum folds (what the renderer draws), at 1.2 and 2.4', () => {
+    const P = h.positions.get('skin')!,
+      I = h.indices.get('skin')!;
+    const t = h.targets.get('skin')!;
+    for (const id of EXPRESSION_IDS) {
+      const vectors = expressionVectors(id, 1);
+      const sum = new Float64Array(P.length);
+      for (const f of FEATURES) {
+        const r = toRendererFrame(vectors[f]);
+        BASIS_AXES.forEach((axis, a) => {
+          if (r[a] === 0) return;
+          const b = t.get(`${f}.${axis}`)!;
+          for (let i = 0; i < b.length; i++) sum[i]! += r[a]! * b[i]!;
+        });
+      }
+      // At most one triangle apart: one that the expression collapses to almost nothing turns on 60 nm
+      // (male-young-african disgust at 2.4, female-young-asian joy at 1.2). With int16 baked expressions
+      // (±15 µm) the bundled heads were up to 13 triangles apart at 2.4 (male disgust; female joy 8,
+      // disgust 6: scripts/fold-gap.ts).
+      for (const gain of [1.2, 2.4]) {
+        const drawn = foldedTriangles({ positions: P, indices: I, delta: sum, gain });
+        const baked = foldedTriangles({ positions: P, indices: I, delta: t.get(id)!, gain });
+        const apart = baked.filter((f, k) => f !== drawn[k]).length;
+        expect(apart, `${id} at ${gain}`).toBeLessThanOrEqual(isBundled(name) ? 0 : 1);
+      }
+    }
+  });
+
   it.each(['Left', 'Right'])(
     'Blink.%s closes that eye: the lids meet and stay outside the cornea',
     (side) => {

@@ -65,30 +65,33 @@ export interface GlabellaInput {
 export const GLABELLA_BAND = 0.025;
 
 /**
- * How far inside the inner-brow anchors' x a vertex must be to count as between them (m): 10 µm, so the
- * anchor vertices themselves are outside whether the positions are float64 (the fold probe) or float32
- * and the anchors rounded to 1 µm (a head file and its rig JSON, as the heads' tests read them); the
- * face's edges are ≈ 1 mm.
+ * How far inside each edge of the zone a vertex must be (m): 2 µm. The MakeHuman vertices and the anchors
+ * lie on a grid of a few µm, so some vertices sit exactly on an edge (the anchor vertices on the x edges;
+ * on male-old-caucasian two on the band's lower edge), where a head file's float32 positions and its rig
+ * JSON's anchors (rounded to 1 µm) would decide at random against the fold probe's float64; the nearest
+ * other vertices are ≥ 5.8 µm from an edge on the twelve heads. The face's edges are ≈ 1 mm.
  */
-export const GLABELLA_TOLERANCE = 1e-5;
+export const GLABELLA_TOLERANCE = 2e-6;
 
 /**
  * The forced glabella fold's zone, per triangle: true where each of its three vertices lies, on the
- * neutral head, strictly between the two inner-brow anchors' x (more than {@link GLABELLA_TOLERANCE}
- * inside: the strip the anchors cross when Table 1 carries them past each other) and within `band` of their mean y, on the front of the face (z above
- * the anchors' mean z − `band`, so the back of the head is not counted).
+ * neutral head, strictly between the two inner-brow anchors' x (the strip the anchors cross when Table 1
+ * carries them past each other) and within `band` of their mean y, on the front of the face (z above
+ * the anchors' mean z − `band`, so the back of the head is not counted); each by more than
+ * {@link GLABELLA_TOLERANCE}.
  */
 export function glabellaZone(input: GlabellaInput): boolean[] {
   const { positions: P, indices: I, anchors } = input;
   const band = input.band ?? GLABELLA_BAND;
   const [l, r] = anchors;
-  const lo = Math.min(l[0]!, r[0]!) + GLABELLA_TOLERANCE,
-    hi = Math.max(l[0]!, r[0]!) - GLABELLA_TOLERANCE;
+  const tol = GLABELLA_TOLERANCE;
+  const lo = Math.min(l[0]!, r[0]!) + tol,
+    hi = Math.max(l[0]!, r[0]!) - tol;
   const y0 = (l[1]! + r[1]!) / 2,
     z0 = (l[2]! + r[2]!) / 2;
   const inside = (v: number) => {
     const x = P[3 * v]!;
-    return x > lo && x < hi && Math.abs(P[3 * v + 1]! - y0) < band && P[3 * v + 2]! > z0 - band;
+    return x > lo && x < hi && Math.abs(P[3 * v + 1]! - y0) < band - tol && P[3 * v + 2]! > z0 - band + tol;
   };
   const out: boolean[] = [];
   for (let t = 0; t + 2 < I.length; t += 3) out.push(inside(I[t]!) && inside(I[t + 1]!) && inside(I[t + 2]!));
