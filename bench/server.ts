@@ -101,11 +101,12 @@ async function serverMetrics(base: string): Promise<MetricsWindow> {
  */
 async function storeAlone(store: Store, cluster?: PgCluster): Promise<number> {
   const tmp = tempDir('emoface-bench-alone-');
+  const quota = 1024 * 1048576;
   const backend =
     store === 'postgres'
-      ? await PgBackend.open(await cluster!.createDatabase(), true)
+      ? await PgBackend.open(await cluster!.createDatabase(), quota)
       : new SqliteBackend(tmp.dir);
-  const rs = new ResultsStore(backend, undefined, 1024 * 1048576);
+  const rs = new ResultsStore(backend, undefined, quota);
   try {
     const people = Array.from({ length: STRESS }, (_, i) => participant(`alone-${i}`));
     const ids = await Promise.all(people.map((p) => rs.createSession(p.body)));

@@ -28,8 +28,13 @@ export interface RunningServer {
  * checks the schema and migrates it (db.ts, store-pg.ts).
  */
 export async function openBackend(config: ServerConfig): Promise<StoreBackend> {
-  if (config.databaseUrl !== undefined) return PgBackend.open(config.databaseUrl, config.maxDataMb > 0);
+  if (config.databaseUrl !== undefined) return PgBackend.open(config.databaseUrl, quotaBytes(config));
   return new SqliteBackend(config.dataDir);
+}
+
+/** The data quota of `config` in bytes (`EMOFACE_MAX_DATA_MB`; 0 there: Infinity, none). */
+export function quotaBytes(config: ServerConfig): number {
+  return config.maxDataMb > 0 ? config.maxDataMb * 1048576 : Infinity;
 }
 
 /** The head catalogue file of `config` ({@link ServerConfig.headCatalogue}). */
@@ -44,11 +49,7 @@ export async function startServer(config: ServerConfig, log?: (m: string) => voi
   const headCatalogue = loadHeadCatalogue(headCatalogueFile(config));
   const backend = await openBackend(config);
   try {
-    const store = new ResultsStore(
-      backend,
-      undefined,
-      config.maxDataMb > 0 ? config.maxDataMb * 1048576 : Infinity,
-    );
+    const store = new ResultsStore(backend, undefined, quotaBytes(config));
     const admin = await loadAdminToken(backend, config.adminToken);
     const tokens = await SessionTokens.load(backend, config.sessionSecret);
     const server = createApp({

@@ -48,10 +48,32 @@ export interface WriteTx {
   complete(sessionId: string, completedAt: string): Maybe<void>;
   countTrials(sessionId: string): Maybe<number>;
   updateDoc(sessionId: string, doc: string, participantId: string): Maybe<void>;
-  /** Bytes stored when this batch began (the quota's base; see {@link StoreBackend.storedBytes}). */
+  /**
+   * The quota's base for this batch: the bytes stored when it began (see
+   * {@link StoreBackend.storedBytes}), plus what this process's other batches have committed since or
+   * hold reserved now, where several batches are in flight (PostgreSQL). Read at each check.
+   */
   readonly usedBytes: number;
   /** Bytes this batch adds so far (the store moves it; the backend books it at commit). */
   reservedBytes: number;
+}
+
+/**
+ * Thrown by a backend's commit when the batch's {@link WriteTx.reservedBytes} would take the stored
+ * bytes past the data quota, counted in the database at commit (PostgreSQL: another process, or a
+ * concurrent batch, stored them meanwhile). Nothing of the batch is stored; the store answers each
+ * of its writes 507 quota_exceeded.
+ */
+export class QuotaExceededError extends Error {
+  constructor(
+    /** Bytes the batch would have added. */
+    readonly bytes: number,
+    /** The quota (bytes). */
+    readonly maxBytes: number,
+  ) {
+    super(`the batch's ${bytes} bytes would pass the data quota of ${maxBytes} bytes`);
+    this.name = 'QuotaExceededError';
+  }
 }
 
 /** What {@link WriteTx.storeTrial} found and did. */

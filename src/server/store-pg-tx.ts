@@ -87,8 +87,11 @@ async function storeTrials(
   }));
 }
 
-/** The write statements of a batch on `client` (BEGIN already sent); `usedBytes` the quota's base. */
-export function tx(client: pg.PoolClient, usedBytes: number): PgTx {
+/**
+ * The write statements of a batch on `client` (BEGIN already sent); `usedBytes` computes the quota's
+ * base ({@link WriteTx.usedBytes}) at each check.
+ */
+export function tx(client: pg.PoolClient, usedBytes: () => number): PgTx {
   const one = async (name: string, text: string, values: unknown[]) =>
     (await q(client, name, text, values)).rows[0] as SessionRow | undefined;
   // storeTrial calls of this turn of the event loop, sent together by flush()
@@ -108,7 +111,9 @@ export function tx(client: pg.PoolClient, usedBytes: number): PgTx {
   };
   return {
     client,
-    usedBytes,
+    get usedBytes() {
+      return usedBytes();
+    },
     reservedBytes: 0,
     aborted: false,
     session: (id, lock) =>

@@ -2,7 +2,13 @@ import pg from 'pg';
 import { randomToken } from './auth.js';
 import { SCHEMA_VERSION } from './db.js';
 import { HttpError } from './http.js';
-import type { ExportSnapshot, SessionRow, StoreBackend, WriteTx } from './store-backend.js';
+import {
+  QuotaExceededError,
+  type ExportSnapshot,
+  type SessionRow,
+  type StoreBackend,
+  type WriteTx,
+} from './store-backend.js';
 import { tx, type PgTx } from './store-pg-tx.js';
 import { GroupWriter } from './writer.js';
 
@@ -60,74 +66,135 @@ export function redactUrl(url: string): string {
 const RETRYABLE = new Set(['40P01', '40001']);
 
 /**
+ * Batches a process keeps in flight ({@link GroupWriter}'s maxInFlight): while one waits for the
+ * database (its statements, its commit's fsync), the next is gathered and sent on another pooled
+ * connection, so the server's event loop is not idle waiting on one round trip at a time.
+ */
+export const PG_IN_FLIGHT = 2;
+
+/** SQLSTATE of the commit-time quota refusal (raised by {@link bookAndCommit}'s statement). */
+const QUOTA_SQLSTATE = 'EM507';
+
+/**
+ * The commit of a batch that adds `add` bytes, in one round trip (the simple query protocol runs the
+ * statements in turn and skips the rest after an error): the usage row updated — and, under a quota
+ * of `maxBytes`, only when the new total stays within it, else an error with {@link QUOTA_SQLSTATE}
+ * aborts the transaction before COMMIT. The row is locked from this UPDATE to the COMMIT only, so
+ * batches of all processes overlap until they book their bytes one after another; the check reads
+ * the row as the batch before it committed it (READ COMMITTED re-reads a row it waited for), so it
+ * is exact across processes.
+ */
+function bookAndCommit(add: number, maxBytes: number): string {
+  if (add === 0) return 'COMMIT';
+  if (!Number.isSafeInteger(add)) throw new Error(`reserved bytes ${add} is not an integer`);
+  if (maxBytes === Infinity) return `UPDATE emoface_usage SET bytes = bytes + ${add} WHERE id = 1; COMMIT`;
+  return `DO $$BEGIN
+  UPDATE emoface_usage SET bytes = bytes + ${add} WHERE id = 1 AND bytes + ${add} <= ${maxBytes};
+  IF NOT FOUND THEN
+    RAISE EXCEPTION 'emoface: % more bytes would pass the data quota of % bytes', ${add}, ${maxBytes}
+      USING ERRCODE = '${QUOTA_SQLSTATE}';
+  END IF;
+END$$; COMMIT`;
+}
+
+/**
  * The PostgreSQL store (EMOFACE_DATABASE_URL): a pool of {@link PG_POOL_SIZE} connections, writes
- * through a {@link GroupWriter} on one of them (each batch one transaction, committed with
- * synchronous_commit on before any of its writes is acknowledged), the schema migrated under an
- * advisory lock so processes starting together do not race. Every rule that must hold across
- * processes lives in the database: unique keys for idempotency and 409s, row locks between a trial
- * and its session's completion, the shared secrets, and the stored-bytes row of the data quota.
+ * through a {@link GroupWriter} with {@link PG_IN_FLIGHT} batches in flight (each batch one
+ * transaction on a pooled connection of its own, committed with synchronous_commit on before any of
+ * its writes is acknowledged), the schema migrated under an advisory lock so processes starting
+ * together do not race. Every rule that must hold across processes lives in the database: unique
+ * keys for idempotency and 409s, row locks between a trial and its session's completion, the shared
+ * secrets, and the stored-bytes row of the data quota, checked at each batch's commit. The batches
+ * of one process meet in the database exactly as those of two processes do.
  */
 export class PgBackend implements StoreBackend {
   readonly pool: pg.Pool;
   readonly #writer: GroupWriter<PgTx>;
-  readonly #quota: boolean;
   readonly #where: string;
+  /** Bytes this process's batches have committed (a running total: the quota base's correction). */
+  #committed = 0;
 
-  private constructor(pool: pg.Pool, where: string, quota: boolean) {
+  private constructor(pool: pg.Pool, where: string, maxBytes: number) {
     this.pool = pool;
     this.#where = where;
-    this.#quota = quota;
-    this.#writer = new GroupWriter<PgTx>({
-      begin: async () => {
-        const client = await pool.connect();
-        try {
-          // With a quota, batches of all processes take the usage row in turn: the check is exact.
-          // BEGIN and the lock in one round trip (the simple query protocol takes both).
-          let used = 0;
-          if (this.#quota) {
-            const r = (await client.query(
-              'BEGIN; SELECT bytes FROM emoface_usage WHERE id = 1 FOR UPDATE',
-            )) as unknown as pg.QueryResult[];
-            used = Number(r[1]!.rows[0].bytes);
-          } else await client.query('BEGIN');
-          return tx(client, used);
-        } catch (err) {
-          client.release(true);
-          throw err;
-        }
+    const quota = maxBytes !== Infinity;
+    /** This process's open batches: each counts the others' reservations in its quota base. */
+    const open = new Set<PgTx>();
+    this.#writer = new GroupWriter<PgTx>(
+      {
+        begin: async () => {
+          const client = await pool.connect();
+          try {
+            // The quota's base: the stored bytes at BEGIN (read, not locked: the commit checks again),
+            // plus what this process commits after this point, plus its other batches' reservations.
+            // Taken before the read, `since` may count a batch twice (never not at all): only ever
+            // refusing a write early, never letting one pass. BEGIN and the read share a round trip.
+            const since = this.#committed;
+            let base = 0;
+            if (quota) {
+              const r = (await client.query(
+                'BEGIN; SELECT bytes FROM emoface_usage WHERE id = 1',
+              )) as unknown as pg.QueryResult[];
+              base = Number(r[1]!.rows[0].bytes);
+            } else await client.query('BEGIN');
+            const t: PgTx = tx(client, () => {
+              let n = base + this.#committed - since;
+              for (const o of open) if (o !== t) n += o.reservedBytes;
+              return n;
+            });
+            open.add(t);
+            return t;
+          } catch (err) {
+            client.release(true);
+            throw err;
+          }
+        },
+        exec: (t, sql) => t.client.query(sql),
+        alive: () => true,
+        // A database error (it carries a SQLSTATE) aborts the transaction; a refusal thrown in
+        // JavaScript (HttpError) leaves it as it was.
+        poisoned: (t) => t.aborted,
+        // A batch's trials go to the database together (tx().storeTrial gathers them into one statement).
+        concurrent: true,
+        commit: async (t) => {
+          // (PostgreSQL would answer COMMIT of an aborted transaction with a silent ROLLBACK.)
+          if (t.aborted) throw new Error('the batch transaction was aborted by a database error');
+          const add = t.reservedBytes;
+          try {
+            await t.client.query(bookAndCommit(add, maxBytes));
+          } catch (err) {
+            if ((err as { code?: string }).code === QUOTA_SQLSTATE)
+              throw new QuotaExceededError(add, maxBytes);
+            throw err;
+          }
+          // in one step: the other batches' bases move these bytes from reserved to committed
+          open.delete(t);
+          this.#committed += add;
+        },
+        abort: async (t, err) => {
+          open.delete(t);
+          await t.client.query('ROLLBACK').catch(() => undefined);
+          // a connection that failed mid-batch is not reused; one the quota refused is fine
+          t.client.release(!(err instanceof QuotaExceededError));
+        },
+        done: (t) => t.client.release(),
       },
-      exec: (t, sql) => t.client.query(sql),
-      alive: () => true,
-      // A database error (it carries a SQLSTATE) aborts the transaction; a refusal thrown in
-      // JavaScript (HttpError) leaves it as it was.
-      poisoned: (t) => t.aborted,
-      // A batch's trials go to the database together (tx().storeTrial gathers them into one statement).
-      concurrent: true,
-      commit: async (t) => {
-        // (PostgreSQL would answer COMMIT of an aborted transaction with a silent ROLLBACK.)
-        if (t.aborted) throw new Error('the batch transaction was aborted by a database error');
-        const add = t.reservedBytes;
-        if (!Number.isSafeInteger(add)) throw new Error(`reserved bytes ${add} is not an integer`);
-        // The usage row and the commit in one round trip; were the UPDATE to fail, COMMIT is not run.
-        await t.client.query(
-          add === 0 ? 'COMMIT' : `UPDATE emoface_usage SET bytes = bytes + ${add} WHERE id = 1; COMMIT`,
-        );
-      },
-      abort: async (t) => {
-        await t.client.query('ROLLBACK').catch(() => undefined);
-        t.client.release(true); // a connection that failed mid-batch is not reused
-      },
-      done: (t) => t.client.release(),
-    });
+      { maxInFlight: PG_IN_FLIGHT },
+    );
   }
 
   /**
    * Connects to `url` (postgres://user:password@host:port/db), checks the schema — refusing a
    * database that holds other tables but no emoface schema, another application's, or a newer
    * schema, before writing anything — and migrates it to the current version.
-   * @param quota whether a data quota is in force (then batches lock the usage row).
+   * @param maxBytes the data quota in bytes, the same as the results store's (store.ts; default Infinity:
+   *   none), checked at each batch's commit against the bytes every process stored
    */
-  static async open(url: string, quota = false): Promise<PgBackend> {
+  static async open(url: string, maxBytes = Infinity): Promise<PgBackend> {
+    if (maxBytes !== Infinity && !(Number.isSafeInteger(maxBytes) && maxBytes >= 0))
+      throw new Error(
+        `PgBackend.open maxBytes: ${maxBytes} is not allowed; it must be a whole number of bytes ≥ 0, or Infinity for no quota`,
+      );
     const where = redactUrl(url);
     const pool = new pg.Pool({ connectionString: url, max: PG_POOL_SIZE, connectionTimeoutMillis: 10_000 });
     pool.on('error', () => undefined); // an idle connection that dies is dropped; the next query reconnects
@@ -182,7 +249,7 @@ export class PgBackend implements StoreBackend {
       await pool.end().catch(() => undefined);
       throw err;
     }
-    return new PgBackend(pool, where, quota);
+    return new PgBackend(pool, where, maxBytes);
   }
 
   write<T>(fn: (tx: WriteTx) => T | Promise<T>, savepoint = true): Promise<T> {

@@ -3,7 +3,7 @@ import type { ResultsDocument, SessionCreateBody, TrialRecord } from '../generat
 import { canonicalJson } from '../study/canonical.js';
 import { checkSessionUpdate, checkTrial, plannedTrials, type SessionDoc } from './consistency.js';
 import { HttpError } from './http.js';
-import type { SessionRow, StoreBackend, WriteTx } from './store-backend.js';
+import { QuotaExceededError, type SessionRow, type StoreBackend, type WriteTx } from './store-backend.js';
 
 /**
  * A session-create body: a results document (schemas/results.schema.json) without trials; its
@@ -94,7 +94,9 @@ export class ResultsStore {
   /**
    * Runs a write in a group transaction; a refused write takes its quota reservation back. `fn`
    * reserves through the {@link Reservation} it is given (jobs without a savepoint may run at once
-   * in one batch, so each takes back only its own).
+   * in one batch, so each takes back only its own). The check here refuses the one write that does
+   * not fit; where the backend checks the quota again at commit (PostgreSQL, against what every
+   * process stored), a batch it refuses answers each of its writes 507, nothing of it stored.
    */
   #write<T>(fn: (tx: WriteTx, reserve: Reservation) => Promise<T>, savepoint = true): Promise<T> {
     return this.#b
@@ -124,6 +126,8 @@ export class ResultsStore {
         }
       }, savepoint)
       .catch((err: unknown) => {
+        // The database's own count refused the batch at commit: nothing of it is stored.
+        if (err instanceof QuotaExceededError) throw this.#full();
         if (!(err instanceof HttpError)) {
           // e.g. the commit failed (disk full): nothing of the batch is stored
           this.#b.afterFailure();

@@ -36,6 +36,17 @@ export interface TxDriver<Tx> {
   readonly concurrent?: boolean;
 }
 
+/** How a {@link GroupWriter} schedules its batches. */
+export interface GroupWriterOptions {
+  /**
+   * Batches open at once (default 1: the next batch starts when the previous one has committed).
+   * More than one needs a driver whose {@link TxDriver.begin} opens a transaction of its own each
+   * time (a pooled connection per batch, PostgreSQL), and jobs that hold across concurrent
+   * transactions, as they must between processes anyway: the database decides between batches.
+   */
+  readonly maxInFlight?: number;
+}
+
 interface Job<Tx> {
   readonly run: (tx: Tx) => unknown;
   readonly savepoint: boolean;
@@ -50,18 +61,25 @@ interface Job<Tx> {
  * without one: see {@link GroupWriter.run}), and their promises settle only after that transaction has committed — on
  * SQLite with synchronous=FULL, on PostgreSQL with synchronous_commit on: after the data is on disk.
  * Under load this turns hundreds of fsyncs into one without weakening the guarantee that an
- * acknowledged write is durable. One batch is in flight at a time per writer.
+ * acknowledged write is durable. Up to {@link GroupWriterOptions.maxInFlight} batches are in flight
+ * at a time per writer (default one); with more, a batch starts as soon as one is free, on a
+ * transaction of its own, and the batches commit in whatever order the database finishes them.
  */
 export class GroupWriter<Tx> {
   readonly #driver: TxDriver<Tx>;
+  readonly #maxInFlight: number;
   #queue: Job<Tx>[] = [];
   #scheduled = false;
-  #running = false;
+  #inFlight = 0;
   /** Largest batch committed so far (diagnostics). */
   maxBatch = 0;
 
-  constructor(driver: TxDriver<Tx>) {
+  constructor(driver: TxDriver<Tx>, options: GroupWriterOptions = {}) {
+    const max = options.maxInFlight ?? 1;
+    if (!Number.isInteger(max) || max < 1)
+      throw new Error(`GroupWriter maxInFlight: ${max} is not allowed; it must be an integer ≥ 1`);
     this.#driver = driver;
+    this.#maxInFlight = max;
   }
 
   /**
@@ -82,18 +100,18 @@ export class GroupWriter<Tx> {
 
   /** Resolves once every queued write has settled (for a clean close). */
   async idle(): Promise<void> {
-    while (this.#running || this.#scheduled || this.#queue.length > 0)
+    while (this.#inFlight > 0 || this.#scheduled || this.#queue.length > 0)
       await new Promise((r) => setTimeout(r, 5));
   }
 
   #schedule(): void {
-    if (this.#scheduled || this.#running || this.#queue.length === 0) return;
+    if (this.#scheduled || this.#inFlight >= this.#maxInFlight || this.#queue.length === 0) return;
     this.#scheduled = true;
     setImmediate(() => {
       this.#scheduled = false;
-      this.#running = true;
+      this.#inFlight++;
       void this.#flush().finally(() => {
-        this.#running = false;
+        this.#inFlight--;
         this.#schedule();
       });
     });

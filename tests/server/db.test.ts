@@ -66,3 +66,82 @@ describe('GroupWriter', () => {
     db.close();
   });
 });
+
+describe('GroupWriter with several batches in flight', () => {
+  /** A driver without a database: it logs each batch's begin and commit, and commits when told to. */
+  function gated() {
+    const log: string[] = [];
+    const commits: (() => void)[] = [];
+    let open = 0;
+    let n = 0;
+    let most = 0;
+    const w = new GroupWriter<number>(
+      {
+        begin: () => {
+          const id = ++n;
+          most = Math.max(most, ++open);
+          log.push(`begin ${id}`);
+          return id;
+        },
+        exec: () => undefined,
+        alive: () => true,
+        poisoned: () => false,
+        commit: (id) =>
+          new Promise<void>((resolve) =>
+            commits.push(() => {
+              open--;
+              log.push(`commit ${id}`);
+              resolve();
+            }),
+          ),
+        abort: () => void open--,
+      },
+      { maxInFlight: 2 },
+    );
+    const turn = () => new Promise((r) => setImmediate(r));
+    return { w, log, commits, turn, most: () => most };
+  }
+
+  it('opens the next batch while one commits, never more than maxInFlight, and answers each after its own commit', async () => {
+    const { w, log, commits, turn, most } = gated();
+    const answered: string[] = [];
+    const put = (name: string) => w.run((id) => `${name}@${id}`).then((v) => void answered.push(v));
+    const a = [put('a1'), put('a2')];
+    await turn();
+    await turn();
+    const b = [put('b1')];
+    await turn();
+    await turn();
+    const c = [put('c1'), put('c2')]; // both batches open: these wait for one to commit
+    await turn();
+    await turn();
+    expect(log).toEqual(['begin 1', 'begin 2']);
+    expect(answered).toEqual([]);
+    commits.shift()!(); // batch 1 commits: its writes are answered, and batch 3 takes c1 and c2
+    await Promise.all(a);
+    expect(answered).toEqual(['a1@1', 'a2@1']);
+    await turn();
+    await turn();
+    expect(log).toEqual(['begin 1', 'begin 2', 'commit 1', 'begin 3']);
+    commits.shift()!();
+    commits.shift()!();
+    await Promise.all([...b, ...c]);
+    expect(answered).toEqual(['a1@1', 'a2@1', 'b1@2', 'c1@3', 'c2@3']);
+    expect(most()).toBe(2);
+    await w.idle();
+  });
+
+  it('refuses a maxInFlight that is not a whole number ≥ 1', () => {
+    const driver = {
+      begin: () => 0,
+      exec: () => undefined,
+      alive: () => true,
+      poisoned: () => false,
+      abort: () => undefined,
+    };
+    expect(() => new GroupWriter(driver, { maxInFlight: 0 })).toThrow(
+      /maxInFlight: 0 is not allowed; it must be an integer ≥ 1/,
+    );
+    expect(() => new GroupWriter(driver, { maxInFlight: 1.5 })).toThrow(/maxInFlight: 1.5 is not allowed/);
+  });
+});

@@ -26,8 +26,46 @@ async function sql(url: string, text: string, values: unknown[] = []) {
   }
 }
 
-async function open(url: string, quota = false): Promise<PgBackend> {
-  const b = await PgBackend.open(url, quota);
+/** Bytes of JSON stored, counted from the tables themselves. */
+async function countedBytes(url: string): Promise<number> {
+  const [row] = await sql(
+    url,
+    `SELECT (SELECT coalesce(sum(octet_length(create_body) + octet_length(doc)), 0) FROM sessions)
+          + (SELECT coalesce(sum(octet_length(body)), 0) FROM trials) AS n`,
+  );
+  return Number(row!.n);
+}
+
+/**
+ * Holds the quota's usage row locked from a connection of its own, as a batch of another process
+ * does while it commits: batches that reach their commit meanwhile wait there. `release` lets them go.
+ */
+async function holdUsageRow(url: string): Promise<{ release: () => Promise<void> }> {
+  const c = new pg.Client({ connectionString: url });
+  await c.connect();
+  await c.query('BEGIN; SELECT bytes FROM emoface_usage WHERE id = 1 FOR UPDATE');
+  return {
+    release: async () => {
+      await c.query('COMMIT');
+      await c.end();
+    },
+  };
+}
+
+/** Waits until `n` connections of the database wait for a lock (the batches at their commit). */
+async function waitersOnLock(url: string, n: number): Promise<void> {
+  for (const t0 = Date.now(); Date.now() - t0 < 20_000; await new Promise((r) => setTimeout(r, 20))) {
+    const [row] = await sql(
+      url,
+      "SELECT count(*)::integer AS n FROM pg_stat_activity WHERE datname = current_database() AND wait_event_type = 'Lock'",
+    );
+    if (Number(row!.n) >= n) return;
+  }
+  throw new Error(`fewer than ${n} connections came to wait for the usage row in 20 s`);
+}
+
+async function open(url: string, maxBytes = Infinity): Promise<PgBackend> {
+  const b = await PgBackend.open(url, maxBytes);
   cleanups.push(() => b.close());
   return b;
 }
@@ -194,7 +232,7 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
   it('trials sent together never pass the data quota', async () => {
     const url = await freshDatabase();
     const p = participant('pg-batch-quota');
-    const probe = new ResultsStore(await open(url, true));
+    const probe = new ResultsStore(await open(url));
     const { sessionId } = await probe.createSession(p.body);
     await probe.putTrial(sessionId, 0, p.trials[0]!);
     const base = await probe.storedBytes();
@@ -202,7 +240,7 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
     const sizes = next.map((t) => Buffer.byteLength(JSON.stringify(t)));
     // room for the first three of the six, not for the fourth
     const quota = base + sizes[0]! + sizes[1]! + sizes[2]! + Math.floor(sizes[3]! / 2);
-    const store = new ResultsStore(await open(url, true), undefined, quota);
+    const store = new ResultsStore(await open(url, quota), undefined, quota);
     await store.putTrial(sessionId, 0, p.trials[0]!); // caches the document: the six go in one statement
     const settled = await Promise.allSettled(next.map((t) => store.putTrial(sessionId, t.index, t)));
     const created = settled.filter((r) => r.status === 'fulfilled').length;
@@ -223,8 +261,8 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
     const url = await freshDatabase();
     const quota = 64 * 1024;
     const stores = [
-      new ResultsStore(await open(url, true), undefined, quota),
-      new ResultsStore(await open(url, true), undefined, quota),
+      new ResultsStore(await open(url, quota), undefined, quota),
+      new ResultsStore(await open(url, quota), undefined, quota),
     ];
     let refused = 0;
     for (let i = 0; i < 20; i++) {
@@ -245,5 +283,81 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
     );
     expect(await stores[0]!.storedBytes()).toBe(Number(row!.n));
     expect(Number(row!.n)).toBeLessThanOrEqual(quota);
+  });
+
+  it('two processes racing at the quota: the commit-time check refuses the batch that would pass it, 507, nothing of it stored', async () => {
+    const url = await freshDatabase();
+    const p = participant('pg-quota-race');
+    const setup = new ResultsStore(await open(url));
+    const { sessionId } = await setup.createSession(p.body);
+    await setup.putTrial(sessionId, 0, p.trials[0]!);
+    const [a, b] = [p.trials[1]!, p.trials[2]!];
+    const size = (t: typeof a) => Buffer.byteLength(JSON.stringify(t));
+    // room for a or b, not both
+    const quota =
+      (await countedBytes(url)) + Math.max(size(a), size(b)) + Math.floor(Math.min(size(a), size(b)) / 2);
+    const [s1, s2] = [
+      new ResultsStore(await open(url, quota), undefined, quota),
+      new ResultsStore(await open(url, quota), undefined, quota),
+    ];
+    await s1.putTrial(sessionId, 0, p.trials[0]!); // both cache the session: a trial is one statement
+    await s2.putTrial(sessionId, 0, p.trials[0]!);
+    // Both batches begin, check against the same stored bytes, insert their trial, and wait at commit.
+    const lock = await holdUsageRow(url);
+    const racing = Promise.allSettled([
+      s1.putTrial(sessionId, a.index, a),
+      s2.putTrial(sessionId, b.index, b),
+    ]);
+    await waitersOnLock(url, 2);
+    await lock.release();
+    const settled = await racing;
+    expect(settled.filter((r) => r.status === 'fulfilled')).toHaveLength(1);
+    const lost = settled.find((r) => r.status === 'rejected') as PromiseRejectedResult;
+    expect(lost.reason).toMatchObject({ status: 507, code: 'quota_exceeded' });
+    expect(String(lost.reason.message)).toContain('nothing of this request was stored');
+    const won = settled[0]!.status === 'fulfilled' ? a : b;
+    const rows = await sql(url, 'SELECT idx FROM trials ORDER BY idx');
+    expect(rows.map((r) => r.idx)).toEqual([0, won.index]);
+    const stored = await countedBytes(url);
+    expect(stored).toBeLessThanOrEqual(quota);
+    expect(await s1.storedBytes()).toBe(stored);
+    // acknowledged data is kept and replays still answer; the loser's resend is refused by the check in the process
+    expect(await s2.putTrial(sessionId, won.index, won)).toEqual({ created: false });
+    const again = won === a ? b : a;
+    await expect(s1.putTrial(sessionId, again.index, again)).rejects.toMatchObject({ status: 507 });
+    expect(await countedBytes(url)).toBe(stored);
+  });
+
+  it('two batches in flight in one process: each counts the other’s reservation, so only the write that does not fit is refused', async () => {
+    const url = await freshDatabase();
+    const p = participant('pg-quota-flight');
+    const setup = new ResultsStore(await open(url));
+    const { sessionId } = await setup.createSession(p.body);
+    await setup.putTrial(sessionId, 0, p.trials[0]!);
+    const [a, b] = [p.trials[1]!, p.trials[2]!];
+    const size = (t: typeof a) => Buffer.byteLength(JSON.stringify(t));
+    const quota = (await countedBytes(url)) + size(a) + Math.floor(size(b) / 2);
+    const store = new ResultsStore(await open(url, quota), undefined, quota);
+    await store.putTrial(sessionId, 0, p.trials[0]!);
+    const lock = await holdUsageRow(url);
+    const first = store.putTrial(sessionId, a.index, a); // batch 1: reserves a, waits at its commit
+    await waitersOnLock(url, 1);
+    // batch 2, beside it: b does not fit beside a's reservation; the replay of trial 0 is answered
+    const second = Promise.allSettled([
+      store.putTrial(sessionId, b.index, b),
+      store.putTrial(sessionId, 0, p.trials[0]!),
+    ]);
+    const settledEarly = await Promise.race([
+      second,
+      new Promise((r) => setTimeout(() => r('waiting'), 500)),
+    ]);
+    await lock.release();
+    expect(await first).toEqual({ created: true });
+    const [refused, replay] = await second;
+    expect(settledEarly).not.toBe('waiting'); // batch 2 did not need batch 1's commit to decide
+    expect(refused).toMatchObject({ status: 'rejected', reason: { status: 507, code: 'quota_exceeded' } });
+    expect(replay).toEqual({ status: 'fulfilled', value: { created: false } });
+    expect((await sql(url, 'SELECT idx FROM trials ORDER BY idx')).map((r) => r.idx)).toEqual([0, a.index]);
+    expect(await store.storedBytes()).toBe(await countedBytes(url));
   });
 });
