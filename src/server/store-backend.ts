@@ -33,7 +33,7 @@ export interface WriteTx {
   /**
    * In one step (one statement on PostgreSQL, holding the session row against a concurrent
    * completion): reads the session's completion and the trial stored at `index`, and inserts `body`
-   * there when the session exists, is not completed, has no trial at `index`, and `mayInsert`.
+   * (the trial's JSON text, stored as given) there when the session exists, is not completed, has no trial at `index`, and `mayInsert`.
    * `inserted` false with nothing `stored` and `mayInsert`: another transaction stored that index
    * meanwhile (the unique key decided).
    */

@@ -49,9 +49,12 @@ interface GatheredTrial {
  * completion waits for this commit), the trials already stored from the statement's snapshot, and
  * the insert only where all allow it (the unique key decides between concurrent transactions). No two
  * of `trials` have the same session and index. One row per trial, in the order given.
+ *
+ * The bodies come as one text parameter, joined by U+001E ({@link BODY_SEPARATOR}) and split by
+ * the database, so they travel as they are, not escaped element by element into a `text[]` literal.
  */
 const STORE_TRIALS = `
-WITH i AS (SELECT * FROM unnest($1::text[], $2::integer[], $3::text[], $4::text[], $5::boolean[])
+WITH i AS (SELECT * FROM unnest($1::text[], $2::integer[], string_to_array($3::text, chr(30)), $4::text[], $5::boolean[])
              WITH ORDINALITY AS i(session_id, idx, body, received_at, may, n)),
      s AS (SELECT id, completed_at FROM sessions WHERE id IN (SELECT session_id FROM i) ORDER BY id FOR SHARE),
      old AS (SELECT t.session_id, t.idx, t.body FROM trials t JOIN i ON t.session_id = i.session_id AND t.idx = i.idx),
@@ -66,6 +69,22 @@ FROM i LEFT JOIN s ON s.id = i.session_id
        LEFT JOIN ins ON ins.session_id = i.session_id AND ins.idx = i.idx
 ORDER BY i.n`;
 
+/**
+ * What joins the bodies in {@link STORE_TRIALS}' third parameter (chr(30) there): a control character,
+ * which JSON text never holds unescaped, so no trial's JSON can contain it.
+ */
+export const BODY_SEPARATOR = '\u001e';
+
+/** {@link STORE_TRIALS}' bodies parameter; refuses a body that is not JSON text (it holds the separator). */
+export function joinBodies(bodies: readonly string[]): string {
+  for (const b of bodies)
+    if (b.includes(BODY_SEPARATOR))
+      throw new Error(
+        `a trial body holds U+001E unescaped, so it is not JSON text: ${JSON.stringify(b.slice(0, 80))}`,
+      );
+  return bodies.join(BODY_SEPARATOR);
+}
+
 async function storeTrials(
   client: pg.PoolClient,
   trials: readonly GatheredTrial[],
@@ -73,7 +92,7 @@ async function storeTrials(
   const r = await q(client, 'store_trials', STORE_TRIALS, [
     trials.map((t) => t.sessionId),
     trials.map((t) => t.index),
-    trials.map((t) => t.body),
+    joinBodies(trials.map((t) => t.body)),
     trials.map((t) => t.receivedAt),
     trials.map((t) => t.mayInsert),
   ]);
