@@ -56,6 +56,9 @@ export async function loadAdminToken(source: SecretSource, fromEnv: string | und
   return { token: value, source: created ? 'generated' : 'file', path: where };
 }
 
+/** Sessions whose verified tokens {@link SessionTokens} keeps (about 100 bytes each: a study's active sessions). */
+const VERIFIED_CACHE = 4096;
+
 /**
  * Session write tokens: HMAC-SHA256 of the session id under a server secret (EMOFACE_SECRET, or kept
  * by the store). A token is bound to exactly one session and needs no storage, so any process that
@@ -64,6 +67,12 @@ export async function loadAdminToken(source: SecretSource, fromEnv: string | und
  */
 export class SessionTokens {
   readonly #secret: Buffer;
+  /**
+   * The tokens of sessions verified lately (UTF-8 bytes), so that a participant's next requests are
+   * checked without computing the HMAC again; only tokens that verified are kept, up to
+   * {@link VERIFIED_CACHE} sessions (the oldest dropped first).
+   */
+  readonly #verified = new Map<string, Buffer>();
 
   constructor(secret: string) {
     this.#secret = Buffer.from(secret, 'utf8');
@@ -84,9 +93,21 @@ export class SessionTokens {
     return createHmac('sha256', this.#secret).update(`session:${sessionId}`).digest('base64url');
   }
 
-  /** Whether `token` is the write token of `sessionId` (constant time). */
+  /**
+   * Whether `token` is the write token of `sessionId`, compared in constant time: byte for byte
+   * against the issued token, after a length check (every token is 43 characters, so its length
+   * tells nothing).
+   */
   verify(sessionId: string, token: string): boolean {
-    return safeEqual(this.issue(sessionId), token);
+    const got = Buffer.from(token, 'utf8');
+    const known = this.#verified.get(sessionId);
+    const expected = known ?? Buffer.from(this.issue(sessionId), 'utf8');
+    const ok = got.length === expected.length && timingSafeEqual(got, expected);
+    if (ok && known === undefined) {
+      if (this.#verified.size >= VERIFIED_CACHE) this.#verified.delete(this.#verified.keys().next().value!);
+      this.#verified.set(sessionId, expected);
+    }
+    return ok;
   }
 }
 

@@ -204,4 +204,22 @@ describe('tokens', { timeout: 30_000 }, () => {
     expect(a.verify('session-2', t)).toBe(false);
     expect(b.verify('session-1', t)).toBe(false);
   });
+
+  it('accepts only the issued token, byte for byte, before and after it verified once', () => {
+    const a = new SessionTokens('s'.repeat(32));
+    const t = a.issue('session-1');
+    const last = t.at(-1)!;
+    const near = [
+      t.slice(0, -1), // shorter
+      `${t}A`, // longer
+      `${t.slice(0, -1)}${last === 'A' ? 'B' : 'A'}`, // one character changed (base64url decodes alike for some)
+      `${t.slice(0, -1)}\u0100`, // a non-ASCII last character (as latin1 it would be 0x00)
+      '',
+    ];
+    for (const bad of near) expect(a.verify('session-1', bad)).toBe(false); // before: computed
+    expect(a.verify('session-1', t)).toBe(true);
+    for (const bad of near) expect(a.verify('session-1', bad)).toBe(false); // after: kept
+    expect(a.verify('session-1', t)).toBe(true);
+    expect(a.verify('session-2', t)).toBe(false);
+  });
 });
