@@ -48,7 +48,7 @@ INSERT INTO emoface_meta VALUES ('application', 'emoface');`,
 /** Key of the advisory lock under which a process checks and migrates the schema ("EMOF"). */
 const MIGRATION_LOCK = 0x454d4f46;
 
-/** Connections per process: one for the group writer, the rest for reads and exports. */
+/** Connections per process: one for each of the group writer's batches in flight ({@link PG_IN_FLIGHT}), the rest for reads and exports. */
 export const PG_POOL_SIZE = 8;
 
 /** The URL without its password, for messages. */
