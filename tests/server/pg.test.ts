@@ -6,10 +6,10 @@
 import pg from 'pg';
 import { afterEach, describe, expect, it } from 'vitest';
 import { SCHEMA_VERSION } from '../../src/server/db.js';
-import { participant } from '../../src/server/harness.js';
+import { call, createSession, participant } from '../../src/server/harness.js';
 import { PgBackend } from '../../src/server/store-pg.js';
 import { ResultsStore } from '../../src/server/store.js';
-import { freshDatabase } from './helpers.js';
+import { freshDatabase, startTest } from './helpers.js';
 
 const cleanups: (() => Promise<unknown>)[] = [];
 afterEach(async () => {
@@ -40,12 +40,15 @@ async function countedBytes(url: string): Promise<number> {
  * Holds the quota's usage row locked from a connection of its own, as a batch of another process
  * does while it commits: batches that reach their commit meanwhile wait there. `release` lets them go.
  */
-async function holdUsageRow(url: string): Promise<{ release: () => Promise<void> }> {
+async function holdUsageRow(url: string): Promise<{ release: (setBytes?: number) => Promise<void> }> {
   const c = new pg.Client({ connectionString: url });
   await c.connect();
   await c.query('BEGIN; SELECT bytes FROM emoface_usage WHERE id = 1 FOR UPDATE');
   return {
-    release: async () => {
+    /** Commits, after setting the count to `setBytes` if given (as another process's batch would). */
+    release: async (setBytes?: number) => {
+      if (setBytes !== undefined)
+        await c.query('UPDATE emoface_usage SET bytes = $1 WHERE id = 1', [setBytes]);
       await c.query('COMMIT');
       await c.end();
     },
@@ -326,6 +329,33 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
     const again = won === a ? b : a;
     await expect(s1.putTrial(sessionId, again.index, again)).rejects.toMatchObject({ status: 507 });
     expect(await countedBytes(url)).toBe(stored);
+  });
+
+  it('over HTTP: a trial whose batch the commit-time check refuses is answered 507 quota_exceeded, and is not stored', async () => {
+    const url = await freshDatabase();
+    const server = await startTest({ databaseUrl: url, maxDataMb: 1 });
+    cleanups.push(() => server.cleanup());
+    const p = participant('pg-quota-http');
+    const { sessionId, token } = await createSession(server.url, p.body);
+    const put = (i: number) =>
+      call(server.url, 'PUT', `/api/sessions/${sessionId}/trials/${i}`, { token, body: p.trials[i] });
+    expect((await put(0)).status).toBe(201);
+    // The batch of trial 1 fits the count it read at BEGIN; meanwhile "another process" fills the
+    // quota to 10 bytes short, and commits just before this batch books its bytes.
+    const lock = await holdUsageRow(url);
+    const refused = put(1);
+    await waitersOnLock(url, 1);
+    await lock.release(1048576 - 10);
+    const r = await refused;
+    expect(r.status).toBe(507);
+    expect(r.json.error).toBe('quota_exceeded');
+    expect(String(r.json.message)).toContain('EMOFACE_MAX_DATA_MB');
+    expect(String(r.json.message)).toContain('nothing of this request was stored');
+    expect((await sql(url, 'SELECT idx FROM trials ORDER BY idx')).map((row) => row.idx)).toEqual([0]);
+    // the resend is refused by the server's own check now; a replay of what is stored still answers
+    expect((await put(1)).status).toBe(507);
+    expect((await put(0)).status).toBe(200);
+    expect((await call(server.url, 'GET', '/api/health')).status).toBe(200);
   });
 
   it('two batches in flight in one process: each counts the other’s reservation, so only the write that does not fit is refused', async () => {
