@@ -56,6 +56,9 @@ export async function loadAdminToken(source: SecretSource, fromEnv: string | und
   return { token: value, source: created ? 'generated' : 'file', path: where };
 }
 
+/** Sessions whose verified tokens {@link SessionTokens} keeps (about 100 bytes each: a study's active sessions). */
+const VERIFIED_CACHE = 4096;
+
 /**
  * Session write tokens: HMAC-SHA256 of the session id under a server secret (EMOFACE_SECRET, or kept
  * by the store). A token is bound to exactly one session and needs no storage, so any process that
@@ -64,8 +67,12 @@ export async function loadAdminToken(source: SecretSource, fromEnv: string | und
  */
 export class SessionTokens {
   readonly #secret: Buffer;
-  /** Recently verified sessions' tokens (bytes), oldest first: at most {@link TOKEN_CACHE}. */
-  readonly #recent = new Map<string, Buffer>();
+  /**
+   * The tokens of sessions verified lately (UTF-8 bytes), so that a participant's next requests are
+   * checked without computing the HMAC again; only tokens that verified are kept, up to
+   * {@link VERIFIED_CACHE} sessions (the oldest dropped first).
+   */
+  readonly #verified = new Map<string, Buffer>();
 
   constructor(secret: string) {
     this.#secret = Buffer.from(secret, 'utf8');
@@ -87,26 +94,22 @@ export class SessionTokens {
   }
 
   /**
-   * Whether `token` is the write token of `sessionId`, in time independent of where they differ. Every
-   * token has the same public length (43 characters), so one of another length is refused at once;
-   * equal lengths are compared with `timingSafeEqual`. The HMAC of the {@link TOKEN_CACHE} sessions
-   * verified last is kept, so a participant's trials cost one comparison each.
+   * Whether `token` is the write token of `sessionId`, compared in constant time: byte for byte
+   * against the issued token, after a length check (every token is 43 characters, so its length
+   * tells nothing).
    */
   verify(sessionId: string, token: string): boolean {
-    let expected = this.#recent.get(sessionId);
-    if (expected) this.#recent.delete(sessionId);
-    else {
-      expected = Buffer.from(this.issue(sessionId), 'utf8');
-      if (this.#recent.size >= TOKEN_CACHE) this.#recent.delete(this.#recent.keys().next().value!);
+    const got = Buffer.from(token, 'utf8');
+    const known = this.#verified.get(sessionId);
+    const expected = known ?? Buffer.from(this.issue(sessionId), 'utf8');
+    const ok = got.length === expected.length && timingSafeEqual(got, expected);
+    if (ok && known === undefined) {
+      if (this.#verified.size >= VERIFIED_CACHE) this.#verified.delete(this.#verified.keys().next().value!);
+      this.#verified.set(sessionId, expected);
     }
-    this.#recent.set(sessionId, expected);
-    const given = Buffer.from(token, 'utf8');
-    return given.length === expected.length && timingSafeEqual(expected, given);
+    return ok;
   }
 }
-
-/** Sessions whose expected write token {@link SessionTokens.verify} keeps (≈ 100 B each). */
-export const TOKEN_CACHE = 4096;
 
 /** The bearer token of an Authorization header, or undefined. */
 export function bearer(header: string | undefined): string | undefined {

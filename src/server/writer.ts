@@ -42,6 +42,17 @@ export interface TxDriver<Tx> {
   readonly concurrent?: boolean;
 }
 
+/** How a {@link GroupWriter} schedules its batches. */
+export interface GroupWriterOptions {
+  /**
+   * Batches open at once (default 1: the next batch starts when the previous one has committed).
+   * More than one needs a driver whose {@link TxDriver.begin} opens a transaction of its own each
+   * time (a pooled connection per batch, PostgreSQL), and jobs that hold across concurrent
+   * transactions, as they must between processes anyway: the database decides between batches.
+   */
+  readonly maxInFlight?: number;
+}
+
 interface Job<Tx> {
   readonly run: (tx: Tx) => unknown;
   readonly savepoint: boolean;
@@ -54,23 +65,31 @@ interface Job<Tx> {
  * event loop) run in a single transaction, each inside its own savepoint so one failing operation
  * rolls back only itself (or, for a job that writes in one statement only when all its checks pass,
  * without one: see {@link GroupWriter.run}), and their promises settle only after that transaction has committed — on
- * SQLite with synchronous=FULL, on PostgreSQL with synchronous_commit on: after the data is on disk.
+ * SQLite once its WAL is flushed (TxDriver.durable), on PostgreSQL with synchronous_commit on: after the data is on disk.
  * Under load this turns hundreds of fsyncs into one without weakening the guarantee that an
- * acknowledged write is durable. One batch runs its statements at a time per writer; with
- * {@link TxDriver.durable}, the next batch may begin while the last one is made durable.
+ * acknowledged write is durable. Up to {@link GroupWriterOptions.maxInFlight} batches are in flight
+ * at a time per writer (default one); with more, a batch starts as soon as one is free, on a
+ * transaction of its own, and the batches commit in whatever order the database finishes them. With
+ * {@link TxDriver.durable}, a batch leaves the flight at its COMMIT and is answered once durable, so
+ * the next batch may run its statements meanwhile (the SQLite store, one connection).
  */
 export class GroupWriter<Tx> {
   readonly #driver: TxDriver<Tx>;
+  readonly #maxInFlight: number;
   #queue: Job<Tx>[] = [];
   #scheduled = false;
-  #running = false;
+  #inFlight = 0;
   /** Committed batches whose {@link TxDriver.durable} has not returned yet. */
   #settling = 0;
   /** Largest batch committed so far (diagnostics). */
   maxBatch = 0;
 
-  constructor(driver: TxDriver<Tx>) {
+  constructor(driver: TxDriver<Tx>, options: GroupWriterOptions = {}) {
+    const max = options.maxInFlight ?? 1;
+    if (!Number.isInteger(max) || max < 1)
+      throw new Error(`GroupWriter maxInFlight: ${max} is not allowed; it must be an integer ≥ 1`);
     this.#driver = driver;
+    this.#maxInFlight = max;
   }
 
   /**
@@ -91,18 +110,18 @@ export class GroupWriter<Tx> {
 
   /** Resolves once every queued write has settled (for a clean close). */
   async idle(): Promise<void> {
-    while (this.#running || this.#scheduled || this.#settling > 0 || this.#queue.length > 0)
+    while (this.#inFlight > 0 || this.#scheduled || this.#settling > 0 || this.#queue.length > 0)
       await new Promise((r) => setTimeout(r, 5));
   }
 
   #schedule(): void {
-    if (this.#scheduled || this.#running || this.#queue.length === 0) return;
+    if (this.#scheduled || this.#inFlight >= this.#maxInFlight || this.#queue.length === 0) return;
     this.#scheduled = true;
     setImmediate(() => {
       this.#scheduled = false;
-      this.#running = true;
+      this.#inFlight++;
       void this.#flush().finally(() => {
-        this.#running = false;
+        this.#inFlight--;
         this.#schedule();
       });
     });
