@@ -7,7 +7,10 @@
  *   arrivals fixed in advance whatever the answers (no coordinated omission: latency counts from the
  *   scheduled send time), for `OPEN_LOOP_S` seconds — p50/p99 trial PUT latency (goal p99 ≤ 20 ms);
  * - saturation: 200 participants each writing its 61 trials back to back (a stress figure, far
- *   beyond any real study: its latencies are queueing), PUT/s, and that as a ratio to the raw commit
+ *   beyond any real study: its latencies are queueing, measured over node:http's client), then three
+ *   more such runs over the lean client of src/server/raw-client.ts (≈ 0.03 ms of CPU per PUT against
+ *   node:http's ≈ 0.15: the client shares the two cores with the server and the database, and
+ *   should not be what is measured); the median lean run's PUT/s, and that as a ratio to the raw commit
  *   rate of the same database measured in the same run (goal ≥ 50 %): single-row durable INSERT
  *   transactions of a trial's size, autocommit, as fast as the database takes them (SQLite: its one
  *   writer; PostgreSQL: as many connections as a server process's pool).
@@ -33,6 +36,7 @@ import {
 } from '../src/server/harness.js';
 import type { MetricsWindow } from '../src/server/metrics.js';
 import { pgBinDir, startPgCluster, type PgCluster } from '../src/server/pg-cluster.js';
+import { RawConnection, rawRequest } from '../src/server/raw-client.js';
 import { PgBackend, PG_POOL_SIZE } from '../src/server/store-pg.js';
 import { SqliteBackend } from '../src/server/store-sqlite.js';
 import { ResultsStore } from '../src/server/store.js';
@@ -46,6 +50,8 @@ import { benchServerExport } from './server-export.js';
 const OPEN_LOOP = { participants: 1000, minS: 5, maxS: 10 };
 /** Concurrent participants of the saturation (stress) run. */
 const STRESS = 200;
+/** Saturation runs over the lean client (their median is the figure; one with --quick). */
+const LEAN_RUNS = 3;
 
 type Store = 'sqlite' | 'postgres';
 
@@ -82,6 +88,38 @@ export async function backToBack(
       }
       const failed = await finish?.(s);
       if (failed !== undefined) failures.push(failed);
+    }),
+  );
+  return { latencies, failures };
+}
+
+/** User + system CPU of a `process.cpuUsage()` difference, ms. */
+const cpuOf = (u: NodeJS.CpuUsage) => (u.user + u.system) / 1000;
+
+/**
+ * The saturation scenario over the lean client: each participant's prepared trial PUTs
+ * ({@link rawRequest}) one after another on a connection of its own, every participant at once.
+ * @returns each PUT's latency (ms) and every answer other than 201
+ */
+export async function backToBackRaw(
+  url: URL,
+  participants: readonly (readonly Buffer[])[],
+): Promise<{ latencies: number[]; failures: string[] }> {
+  const latencies: number[] = [];
+  const failures: string[] = [];
+  await Promise.all(
+    participants.map(async (requests, i) => {
+      const conn = await RawConnection.open(url);
+      try {
+        for (const [k, r] of requests.entries()) {
+          const start = performance.now();
+          const status = await conn.request(r);
+          latencies.push(performance.now() - start);
+          if (status !== 201) failures.push(`participant ${i} trial ${k}: ${status}`);
+        }
+      } finally {
+        conn.close();
+      }
     }),
   );
   return { latencies, failures };
@@ -391,19 +429,58 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
       for (const t of warm.trials.slice(0, 10))
         await send(agent, url, 'PUT', `/api/sessions/${w.sessionId}/trials/${t.index}`, w.token, t);
       const sessions = await Promise.all(people.map((p) => createSession(child.url, p.body)));
+      // the node:http client: its latencies are the STRESS figures
       const cpu0 = cpuMs(child.proc.pid);
+      const me0 = process.cpuUsage();
       const t0 = performance.now();
       const { latencies, failures } = await backToBack(url, agent, people, sessions);
       const seconds = (performance.now() - t0) / 1000;
       const cpu = (cpuMs(child.proc.pid) - cpu0) / latencies.length;
+      const clientCpu = cpuOf(process.cpuUsage(me0)) / latencies.length;
       agent.destroy();
       if (failures.length)
         throw new Error(
           `${store}: ${failures.length} of ${latencies.length} trial PUTs failed: ${failures[0]}`,
         );
+      // the lean client (src/server/raw-client.ts), other participants of the same server, LEAN_RUNS
+      // times: saturation is the median run
+      const leanRuns: { rate: number; seconds: number; n: number; server: number; client: number }[] = [];
+      for (let run = 0; run < (o.quick ? 1 : LEAN_RUNS); run++) {
+        const lean = Array.from({ length: STRESS }, (_, i) => participant(`bench-lean-${run}-${i}`));
+        const keys = await Promise.all(lean.map((p) => createSession(child.url, p.body)));
+        const prepared = lean.map((p, i) =>
+          p.trials.map((t) =>
+            rawRequest(
+              'PUT',
+              url,
+              `/api/sessions/${keys[i]!.sessionId}/trials/${t.index}`,
+              keys[i]!.token,
+              t,
+            ),
+          ),
+        );
+        const server0 = cpuMs(child.proc.pid);
+        const client0 = process.cpuUsage();
+        const start = performance.now();
+        const r = await backToBackRaw(url, prepared);
+        const secs = (performance.now() - start) / 1000;
+        const k = r.latencies.length;
+        if (r.failures.length)
+          throw new Error(`${store}: ${r.failures.length} of ${k} lean-client PUTs failed: ${r.failures[0]}`);
+        leanRuns.push({
+          rate: k / secs,
+          seconds: secs,
+          n: k,
+          server: (cpuMs(child.proc.pid) - server0) / k,
+          client: cpuOf(process.cpuUsage(client0)) / k,
+        });
+      }
+      const median = [...leanRuns].sort((x, y) => x.rate - y.rate)[Math.floor(leanRuns.length / 2)]!;
       const n = latencies.length;
-      const throughput = n / seconds;
-      const what = `${name}, STRESS (not a study's load): ${STRESS} concurrent participants × ${people[0]!.trials.length} trials back to back = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine; 2 cores, 1-minute load average ${load0} → ${load()} during the run`;
+      const nodeThroughput = n / seconds;
+      const throughput = median.rate;
+      const what = `${name}, STRESS (not a study's load): ${STRESS} concurrent participants × ${people[0]!.trials.length} trials back to back = ${n} PUTs in ${seconds.toFixed(1)} s, keep-alive node:http client in the same machine (client CPU ${clientCpu.toFixed(2)} ms per PUT, server ${cpu.toFixed(2)}; ${nodeThroughput.toFixed(0)} PUT/s); 2 cores, 1-minute load average ${load0} → ${load()} during the run`;
+      const leanWhat = `the median of ${leanRuns.length} runs (${leanRuns.map((r) => r.rate.toFixed(0)).join(', ')} PUT/s), each ${STRESS} other participants × ${people[0]!.trials.length} trials back to back = ${median.n} PUTs (median run ${median.seconds.toFixed(1)} s) on the same server right after the STRESS run, over the lean client (src/server/raw-client.ts: one keep-alive socket per participant, requests prepared before the run, only the status and Content-Length read); client CPU ${median.client.toFixed(2)} ms per PUT, server ${median.server.toFixed(2)} ms (/proc, 10 ms ticks); with node:http as the client (the STRESS run) ${nodeThroughput.toFixed(0)} PUT/s, its client ${clientCpu.toFixed(2)} ms per PUT`;
       const rawWhat =
         store === 'postgres'
           ? `raw: ${raw.toFixed(0)} single-row durable INSERT commits/s over ${PG_POOL_SIZE} connections (${rawOne.toFixed(0)}/s over one), ${trialBytes} B rows, ${rawS} s, same cluster, same run`
@@ -432,11 +509,11 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
         {
           id: id('throughput'),
           section,
-          label: `${name}: saturation throughput (trial PUTs, ${STRESS} back to back)`,
+          label: `${name}: saturation throughput (trial PUTs, ${STRESS} back to back, lean client)`,
           value: throughput,
           unit: 'PUT/s',
           better: 'higher',
-          detail: `server CPU ${cpu.toFixed(2)} ms per PUT (/proc, 10 ms ticks); ${what}`,
+          detail: `${leanWhat}; 2 cores, 1-minute load average ${load()} at the end`,
           digits: 0,
         },
         {
@@ -466,7 +543,7 @@ async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): P
           value: (100 * throughput) / raw,
           unit: '%',
           goal: { op: '>=', value: 50 },
-          detail: `${throughput.toFixed(0)} PUT/s ÷ ${raw.toFixed(0)} commit/s: group commit puts many trials in one transaction, so this can pass 100 %; ${rawWhat}`,
+          detail: `${throughput.toFixed(0)} PUT/s (lean client) ÷ ${raw.toFixed(0)} commit/s: group commit puts many trials in one transaction, so this can pass 100 %; with node:http as the client ${nodeThroughput.toFixed(0)} PUT/s, ${((100 * nodeThroughput) / raw).toFixed(0)} %; ${rawWhat}`,
           digits: 0,
         },
       );
