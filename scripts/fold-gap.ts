@@ -20,12 +20,9 @@ import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { EXPRESSION_IDS } from '../src/engine/index.js';
 import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
 import { foldPicture } from './fold-picture.js';
-import { buildHeadBase } from './heads/base.js';
-import { mouthInterior } from './heads/colors.js';
-import { buildHair } from './heads/hair.js';
-import { eyeOpeningOf } from './heads/head.js';
+import { rigHead } from './heads/head.js';
 import { splitSkin } from './heads/primitives.js';
-import { buildRig, openEyes } from './heads/rig.js';
+import { nearestAnchor } from './heads/rig.js';
 import { HEAD_SET, SET_TARGET_FILES } from './heads/set.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 import { ENGINE_EXPRESSIONS, basisTargets, expressionTargets } from './heads/targets.js';
@@ -44,17 +41,7 @@ for (const name of names) {
   const spec = HEAD_SET.find((s) => s.name === name);
   if (!spec) throw new Error(`no head "${name}"; known: ${HEAD_SET.map((s) => s.name).join(', ')}`);
   // In memory, as scripts/heads/head.ts `buildHead` builds it.
-  const head = buildHeadBase(files, spec.macroTargets);
-  openEyes(head, eyeOpeningOf(files, spec));
-  const rig = buildRig(head);
-  const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
-    browHairs: spec.browHairs,
-    lashes: 70,
-    lowerLashes: 22,
-    seed: spec.hairSeed,
-    browLength: spec.browLength,
-  });
-  const mouth = mouthInterior(head, rig);
+  const { head, rig, hair, mouth } = rigHead(files, spec);
   const expr = expressionTargets(basisTargets(head, rig, hair), ENGINE_EXPRESSIONS);
   const { outer } = splitSkin(head, mouth.interior);
   const P = head.skin.positions;
@@ -94,17 +81,8 @@ for (const name of names) {
   );
 
   const near = (v: number) => {
-    let best = '',
-      bd = Infinity;
-    for (const a of rig.anchors) {
-      const d = Math.hypot(
-        P[3 * v]! - a.position[0],
-        P[3 * v + 1]! - a.position[1],
-        P[3 * v + 2]! - a.position[2],
-      );
-      if (d < bd) [best, bd] = [a.feature, d];
-    }
-    return `${best} ${(1000 * bd).toFixed(1)} mm`;
+    const a = nearestAnchor(P, rig.anchors, v);
+    return `${a.feature} ${(1000 * a.distance).toFixed(1)} mm`;
   };
   const pct = (x: number) => (100 * x).toFixed(2);
   for (const id of ids) {

@@ -24,12 +24,9 @@ import { BASIS_AXES } from '../src/render/names.js';
 import { foldPicture } from './fold-picture.js';
 import { EXPRESSION_IDS, FEATURES, type FeatureName } from '../src/engine/index.js';
 import { BUNDLED_REGIONS, type RegionSettings } from '../src/rig/params.js';
-import { buildHeadBase } from './heads/base.js';
-import { HEADS, eyeOpeningOf } from './heads/head.js';
-import { buildRig, openEyes } from './heads/rig.js';
-import { mouthInterior } from './heads/colors.js';
+import { HEADS, rigHead } from './heads/head.js';
+import { nearestAnchor } from './heads/rig.js';
 import { ENGINE_EXPRESSIONS, basisTargets, expressionTargets } from './heads/targets.js';
-import { buildHair } from './heads/hair.js';
 import { loadWheel, readSourceFiles } from './heads/source.js';
 import { countFolds, foldedTriangles, glabellaZone } from '../src/rig/folds.js';
 
@@ -42,17 +39,12 @@ const expressions = ENGINE_EXPRESSIONS;
 const headName = process.argv[2];
 for (const spec of HEADS) {
   if (headName && spec.name !== headName) continue;
-  const head = buildHeadBase(files, spec.macroTargets);
-  openEyes(head, eyeOpeningOf(files, spec));
-  const rig = buildRig(head, regions);
-  const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
+  // few hairs: the skin's targets do not depend on them
+  const { head, rig, hair, mouth } = rigHead(files, spec, regions, {
     browHairs: 10,
     lashes: 4,
     lowerLashes: 2,
-    seed: 1,
-    browLength: 1,
   });
-  const mouth = mouthInterior(head, rig);
   const basis = basisTargets(head, rig, hair);
   const expr = expressionTargets(basis, expressions);
   const P = head.skin.positions;
@@ -68,22 +60,7 @@ for (const spec of HEADS) {
     indices: tris,
     anchors: [anchor('BrowInnerLeft').position, anchor('BrowInnerRight').position],
   });
-  const near = (v: number) => {
-    let best = '',
-      bd = Infinity;
-    for (const a of rig.anchors) {
-      const d = Math.hypot(
-        P[3 * v]! - a.position[0],
-        P[3 * v + 1]! - a.position[1],
-        P[3 * v + 2]! - a.position[2],
-      );
-      if (d < bd) {
-        bd = d;
-        best = a.feature.replace(/Left|Right/, '');
-      }
-    }
-    return best;
-  };
+  const near = (v: number) => nearestAnchor(P, rig.anchors, v).feature.replace(/Left|Right/, '');
   const pct = (x: number) => (100 * x).toFixed(2);
   const gains = (process.env.GAIN ?? '1.2,2.4').split(',').map(Number);
   const worst = gains.map(() => ({ total: 0, outside: 0 }));

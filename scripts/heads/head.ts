@@ -6,14 +6,16 @@
  */
 import { REQUIRED_TARGETS } from '../../src/render/names.js';
 import { buildHeadBase, type HeadBase, type MacroTarget } from './base.js';
-import { mouthInterior, skinColors } from './colors.js';
+import { mouthInterior, skinColors, type MouthInterior } from './colors.js';
 import { buildEye, srgbToLinear, type Rgb } from './eyes.js';
 import { writeHeadGlb } from './gltf.js';
-import { buildHair } from './hair.js';
+import { buildHair, type HairOptions, type HairPart } from './hair.js';
 import { normalTargets } from './normals.js';
 import type { LidOpening } from '../../src/rig/lids.js';
 import { facePrimitives, splitSkin } from './primitives.js';
-import { buildRig, openEyes } from './rig.js';
+import { buildRig, openEyes, type Rig } from './rig.js';
+import { BUNDLED_REGIONS, type RegionSettings } from '../../src/rig/params.js';
+import type { FeatureName } from '../../src/engine/index.js';
 import { skinTextures, type SkinAge } from './skin-maps.js';
 import { fitEyeOpening, lidMargins, type LidMargins } from './aperture.js';
 import { headPivots, rigJson } from './rig-json.js';
@@ -145,24 +147,49 @@ export function eyeOpeningOf(files: SourceFiles, spec: HeadSpec): LidOpening {
   return fitEyeOpening(files, spec.macroTargets, bundledMargins(files, spec.identity.sex));
 }
 
+/** A head built in memory up to its rig: what {@link buildHead} and the fold tools start from. */
+export interface RiggedHead {
+  readonly eyeOpening: LidOpening;
+  readonly head: HeadBase;
+  readonly rig: Rig;
+  readonly hair: HairPart;
+  readonly mouth: MouthInterior;
+}
+
+/**
+ * The neutral head of `spec` with its eyes opened, its rig, hair and mouth interior, as the build makes
+ * them.
+ * @param regions the region parameters (default the bundled heads'; the fold probe tries others)
+ * @param hair overrides of the hair counts (the fold probe uses few hairs: the skin does not depend on them)
+ */
+export function rigHead(
+  files: SourceFiles,
+  spec: HeadSpec,
+  regions: Readonly<Record<FeatureName, RegionSettings>> = BUNDLED_REGIONS,
+  hair: Partial<HairOptions> = {},
+): RiggedHead {
+  const eyeOpening = eyeOpeningOf(files, spec);
+  const head = buildHeadBase(files, spec.macroTargets);
+  openEyes(head, eyeOpening);
+  const rig = buildRig(head, regions);
+  const hairs = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
+    browHairs: spec.browHairs,
+    lashes: 70,
+    lowerLashes: 22,
+    seed: spec.hairSeed,
+    browLength: spec.browLength,
+    ...hair,
+  });
+  return { eyeOpening, head, rig, hair: hairs, mouth: mouthInterior(head, rig) };
+}
+
 /** Builds the glb bytes and the rig JSON object of one head. */
 export async function buildHead(
   files: SourceFiles,
   spec: HeadSpec,
   expressions: ExpressionSource,
 ): Promise<BuiltHead> {
-  const eyeOpening = eyeOpeningOf(files, spec);
-  const head = buildHeadBase(files, spec.macroTargets);
-  openEyes(head, eyeOpening);
-  const rig = buildRig(head);
-  const hair = buildHair(head.skin, head.eyeCentres, head.corneaRadius, {
-    browHairs: spec.browHairs,
-    lashes: 70,
-    lowerLashes: 22,
-    seed: spec.hairSeed,
-    browLength: spec.browLength,
-  });
-  const mouth = mouthInterior(head, rig);
+  const { eyeOpening, head, rig, hair, mouth } = rigHead(files, spec);
   const colors = skinColors(head, rig, hair, spec, mouth);
 
   const basis = basisTargets(head, rig, hair);

@@ -395,3 +395,22 @@ export function buildRig(
   );
   return { anchors: fitted, lids, adjacency: adj };
 }
+
+/** The anchor nearest to skin vertex `v` of `positions` (m), and its distance (m): fold diagnostics. */
+export function nearestAnchor(
+  positions: ArrayLike<number>,
+  anchors: readonly Anchor[],
+  v: number,
+): { feature: FeatureName; distance: number } {
+  let best = anchors[0]!,
+    bd = Infinity;
+  for (const a of anchors) {
+    const d = Math.hypot(
+      positions[3 * v]! - a.position[0],
+      positions[3 * v + 1]! - a.position[1],
+      positions[3 * v + 2]! - a.position[2],
+    );
+    if (d < bd) [best, bd] = [a, d];
+  }
+  return { feature: best.feature, distance: bd };
+}
