@@ -34,6 +34,16 @@ function heldSync(dir: string) {
   return { calls, sync };
 }
 
+/** A store whose flushes the test releases ({@link heldSync}); closed after the test, flushes let through. */
+function openHeld() {
+  const t = tempDir('emoface-durable-');
+  cleanups.push(t.cleanup);
+  const held = heldSync(t.dir);
+  const store = new ResultsStore(new SqliteBackend(t.dir, held.sync));
+  cleanups.push(() => releaseAll(held.calls, store.close()));
+  return { dir: t.dir, held, store };
+}
+
 function open(sync?: (f: FileHandle) => Promise<void>) {
   const t = tempDir('emoface-durable-');
   cleanups.push(t.cleanup);
@@ -68,17 +78,13 @@ describe('SQLite: durable before answered, without blocking the event loop', () 
   });
 
   it('a write is committed, then answered only after its WAL flush; the next batch runs meanwhile', async () => {
-    const t = tempDir('emoface-durable-');
-    cleanups.push(t.cleanup);
-    const held = heldSync(t.dir);
-    const store = new ResultsStore(new SqliteBackend(t.dir, held.sync));
-    cleanups.push(() => releaseAll(held.calls, store.close()));
+    const { dir, held, store } = openHeld();
     const p = participant('durable-1');
     let answered = false;
     const created = store.createSession(p.body).then((r) => ((answered = true), r));
     while (held.calls.length === 0) await turns(1);
     // committed (another connection sees the session) but not answered while the flush is held
-    const reader = new Database(join(t.dir, DB_FILE), { readonly: true });
+    const reader = new Database(join(dir, DB_FILE), { readonly: true });
     cleanups.push(() => reader.close());
     const count = () => (reader.prepare('SELECT count(*) AS n FROM sessions').get() as { n: number }).n;
     expect(count()).toBe(1);
@@ -98,11 +104,7 @@ describe('SQLite: durable before answered, without blocking the event loop', () 
   });
 
   it('a failed flush fails its batch (nothing of it acknowledged), and the store writes again after', async () => {
-    const t = tempDir('emoface-durable-');
-    cleanups.push(t.cleanup);
-    const held = heldSync(t.dir);
-    const store = new ResultsStore(new SqliteBackend(t.dir, held.sync));
-    cleanups.push(() => releaseAll(held.calls, store.close()));
+    const { held, store } = openHeld();
     const failing = store.createSession(participant('durable-3').body);
     while (held.calls.length === 0) await turns(1);
     held.calls.shift()!.release(Object.assign(new Error('EIO: i/o error, fdatasync'), { code: 'EIO' }));
