@@ -18,11 +18,8 @@
  * The machine may be shared (two cores): the 1-minute load average at start and end, and
  * the latency of /api/health meanwhile (the machine's floor), go in the figures' details.
  */
-import Database from 'better-sqlite3';
 import { Agent } from 'node:http';
 import { loadavg } from 'node:os';
-import { join } from 'node:path';
-import pg from 'pg';
 import { createRng } from '../src/engine/index.js';
 import {
   ADMIN,
@@ -36,11 +33,10 @@ import {
 } from '../src/server/harness.js';
 import type { MetricsWindow } from '../src/server/metrics.js';
 import { pgBinDir, startPgCluster, type PgCluster } from '../src/server/pg-cluster.js';
-import { RawConnection, rawRequest } from '../src/server/raw-client.js';
+import { rawRequest } from '../src/server/raw-client.js';
 import { PgBackend, PG_POOL_SIZE } from '../src/server/store-pg.js';
 import { SqliteBackend } from '../src/server/store-sqlite.js';
 import { ResultsStore } from '../src/server/store.js';
-import type { TrialRecord } from '../src/study/session.js';
 import type { Figure } from './lib/figures.js';
 import type { BenchOptions } from './lib/context.js';
 import { percentile } from './lib/stats.js';
@@ -53,77 +49,8 @@ const STRESS = 200;
 /** Saturation runs over the lean client (their median is the figure; one with --quick). */
 const LEAN_RUNS = 3;
 
-type Store = 'sqlite' | 'postgres';
-
-/** A session on the server: its id and write token. */
-export interface SessionKey {
-  readonly sessionId: string;
-  readonly token: string;
-}
-
-/**
- * The stress scenario's client (here and in tests/server/load.test.ts): every participant at once,
- * each PUTting its trials one after another over `agent`, then `finish` (e.g. completing the
- * session), which returns a failure's description or undefined.
- * @returns each PUT's latency (ms, from its start to the end of its answer) and every failure
- */
-export async function backToBack(
-  url: URL,
-  agent: Agent,
-  people: readonly { readonly trials: readonly TrialRecord[] }[],
-  sessions: readonly SessionKey[],
-  finish?: (s: SessionKey) => Promise<string | undefined>,
-): Promise<{ latencies: number[]; failures: string[] }> {
-  const latencies: number[] = [];
-  const failures: string[] = [];
-  await Promise.all(
-    people.map(async (p, i) => {
-      const s = sessions[i]!;
-      for (const t of p.trials) {
-        const start = performance.now();
-        const path = `/api/sessions/${s.sessionId}/trials/${t.index}`;
-        const status = await send(agent, url, 'PUT', path, s.token, t);
-        latencies.push(performance.now() - start);
-        if (status !== 201) failures.push(`${s.sessionId}/${t.index}: ${status}`);
-      }
-      const failed = await finish?.(s);
-      if (failed !== undefined) failures.push(failed);
-    }),
-  );
-  return { latencies, failures };
-}
-
-/** User + system CPU of a `process.cpuUsage()` difference, ms. */
-const cpuOf = (u: NodeJS.CpuUsage) => (u.user + u.system) / 1000;
-
-/**
- * The saturation scenario over the lean client: each participant's prepared trial PUTs
- * ({@link rawRequest}) one after another on a connection of its own, every participant at once.
- * @returns each PUT's latency (ms) and every answer other than 201
- */
-export async function backToBackRaw(
-  url: URL,
-  participants: readonly (readonly Buffer[])[],
-): Promise<{ latencies: number[]; failures: string[] }> {
-  const latencies: number[] = [];
-  const failures: string[] = [];
-  await Promise.all(
-    participants.map(async (requests, i) => {
-      const conn = await RawConnection.open(url);
-      try {
-        for (const [k, r] of requests.entries()) {
-          const start = performance.now();
-          const status = await conn.request(r);
-          latencies.push(performance.now() - start);
-          if (status !== 201) failures.push(`participant ${i} trial ${k}: ${status}`);
-        }
-      } finally {
-        conn.close();
-      }
-    }),
-  );
-  return { latencies, failures };
-}
+import { backToBack, backToBackRaw, cpuOf } from './lib/back-to-back.js';
+import { rawCommitRate, type Store } from './lib/raw-commits.js';
 
 /** The server's own view of a window (GET /api/admin/metrics; a read starts the next window). */
 async function serverMetrics(base: string): Promise<MetricsWindow> {
@@ -195,67 +122,6 @@ async function freshStore(
   const tmp = tempDir(`emoface-bench-${store}-`);
   const env = store === 'postgres' ? { EMOFACE_DATABASE_URL: await cluster!.createDatabase() } : {};
   return { dir: tmp.dir, env, cleanup: tmp.cleanup };
-}
-
-/**
- * Durable single-row commits per second of the store's database, `seconds` long: trial-sized rows
- * (`bytes`), each INSERT its own transaction. SQLite with the server's settings (WAL,
- * synchronous=FULL); PostgreSQL over `connections` concurrent connections with synchronous_commit on.
- */
-async function rawCommitRate(
-  store: Store,
-  seconds: number,
-  bytes: number,
-  connections: number,
-  cluster?: PgCluster,
-): Promise<number> {
-  const body = 'x'.repeat(bytes);
-  if (store === 'sqlite') {
-    const tmp = tempDir('emoface-bench-raw-');
-    const db = new Database(join(tmp.dir, 'raw.sqlite'));
-    try {
-      db.pragma('journal_mode = WAL');
-      db.pragma('synchronous = FULL');
-      db.exec('CREATE TABLE t (k INTEGER PRIMARY KEY, body TEXT NOT NULL) STRICT');
-      const ins = db.prepare('INSERT INTO t (body) VALUES (?)');
-      let n = 0;
-      const end = performance.now() + seconds * 1000;
-      const t0 = performance.now();
-      while (performance.now() < end) {
-        ins.run(body);
-        n++;
-      }
-      return n / ((performance.now() - t0) / 1000);
-    } finally {
-      db.close();
-      tmp.cleanup();
-    }
-  }
-  const url = await cluster!.createDatabase();
-  const clients = await Promise.all(
-    Array.from({ length: connections }, async () => {
-      const c = new pg.Client({ connectionString: url });
-      await c.connect();
-      return c;
-    }),
-  );
-  try {
-    await clients[0]!.query('CREATE TABLE t (k bigserial PRIMARY KEY, body text NOT NULL)');
-    let n = 0;
-    const t0 = performance.now();
-    const end = t0 + seconds * 1000;
-    await Promise.all(
-      clients.map(async (c) => {
-        while (performance.now() < end) {
-          await c.query({ name: 'ins', text: 'INSERT INTO t (body) VALUES ($1)', values: [body] });
-          n++;
-        }
-      }),
-    );
-    return n / ((performance.now() - t0) / 1000);
-  } finally {
-    await Promise.all(clients.map((c) => c.end()));
-  }
 }
 
 async function benchStore(store: Store, o: BenchOptions, cluster?: PgCluster): Promise<Figure[]> {

@@ -1,7 +1,7 @@
 import { Agent } from 'node:http';
 import { afterAll, describe, expect, it } from 'vitest';
 import { percentile } from '../../bench/lib/stats.js';
-import { backToBack } from '../../bench/server.js';
+import { backToBack } from '../../bench/lib/back-to-back.js';
 import {
   cpuMs,
   createSession,
