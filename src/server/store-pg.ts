@@ -62,6 +62,18 @@ export function redactUrl(url: string): string {
   }
 }
 
+/**
+ * Each pooled connection's settings, sent before its first statement:
+ * - `synchronous_commit on`: a COMMIT returns once the batch is on disk (whatever the database's default);
+ * - `plan_cache_mode force_custom_plan`: the store's prepared statements are planned at each run for
+ *   the tables as they are then. By default PostgreSQL settles, after five runs, on a generic plan
+ *   and keeps it until the tables are next analyzed; one settled on while `trials` was small read
+ *   the whole table in every batch (a sequential scan where the primary key finds each trial), so a
+ *   fresh server's throughput fell run by run as its tables grew (4,449 → 3,814 → 2,667 PUT/s in
+ *   the benchmark). Planning a batch's statement anew costs about 0.3 ms against its tens of trials.
+ */
+const CONNECTION_SETTINGS = 'SET synchronous_commit TO on; SET plan_cache_mode TO force_custom_plan';
+
 /** Errors after which a write may simply be sent again (deadlock, serialization failure). */
 const RETRYABLE = new Set(['40P01', '40001']);
 
@@ -198,7 +210,7 @@ export class PgBackend implements StoreBackend {
     const where = redactUrl(url);
     const pool = new pg.Pool({ connectionString: url, max: PG_POOL_SIZE, connectionTimeoutMillis: 10_000 });
     pool.on('error', () => undefined); // an idle connection that dies is dropped; the next query reconnects
-    pool.on('connect', (c) => void c.query('SET synchronous_commit TO on').catch(() => undefined));
+    pool.on('connect', (c) => void c.query(CONNECTION_SETTINGS).catch(() => undefined));
     let client: pg.PoolClient;
     try {
       client = await pool.connect();

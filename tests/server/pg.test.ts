@@ -391,3 +391,44 @@ describe('rules that hold across processes', { timeout: 60_000 }, () => {
     expect(await store.storedBytes()).toBe(await countedBytes(url));
   });
 });
+
+describe('query plans as the tables grow', { timeout: 60_000 }, () => {
+  it('a batch finds stored trials by their key, not by reading the whole table, however it grew after the server started', async () => {
+    const url = await freshDatabase();
+    const store = new ResultsStore(await open(url));
+    const people = Array.from({ length: 20 }, (_, i) => participant(`pg-plan-${i}`));
+    const ids: string[] = [];
+    for (const p of people) ids.push((await store.createSession(p.body)).sessionId);
+    // one batch per trial index: the 20 sessions' trials sent together
+    const batch = (k: number) =>
+      Promise.all(people.map((p, i) => store.putTrial(ids[i]!, p.trials[k]!.index, p.trials[k]!)));
+    // while the table is small: more executions than PostgreSQL's plan cache needs to settle on a
+    // generic plan (five), which it would keep reusing however the table grows
+    for (let k = 0; k < 12; k++) await batch(k);
+    // the table grows by far more than the server wrote (another process, a restore), not analyzed
+    const rows = 20_000;
+    await sql(
+      url,
+      `INSERT INTO sessions (id, create_body, doc, protocol_id, participant_id, planned_trials, created_at)
+       VALUES ('bulk', '{}', '{}', 'p', 'bulk', ${rows}, '2026-01-01T00:00:00.000Z')`,
+    );
+    await sql(
+      url,
+      `INSERT INTO trials SELECT 'bulk', g, repeat('x', 200), '2026-01-01T00:00:00.000Z' FROM generate_series(0, ${rows - 1}) g`,
+    );
+    for (let k = 12; k < 24; k++) await batch(k);
+    await store.close(); // the pooled connections end, and report what they read
+    const inserted = rows + 24 * people.length;
+    let stat: Record<string, unknown> | undefined;
+    for (const t0 = Date.now(); Date.now() - t0 < 20_000; await new Promise((r) => setTimeout(r, 100))) {
+      [stat] = await sql(
+        url,
+        "SELECT n_tup_ins::integer AS ins, seq_tup_read::integer AS read FROM pg_stat_user_tables WHERE relname = 'trials'",
+      );
+      if (stat!.ins === inserted) break;
+    }
+    expect(stat!.ins).toBe(inserted);
+    // a generic plan's sequential scan would read all 20,000 rows in each of the last 12 batches
+    expect(stat!.read).toBeLessThan(rows);
+  });
+});
