@@ -221,6 +221,55 @@ export function plannedTrials(doc: SessionDoc): number {
   return doc.protocol.practice.length + doc.session.trialOrder.length;
 }
 
+/** What {@link checkTrial} compares a session's trials with: derived from its document once. */
+interface Expected {
+  readonly protocol: Protocol;
+  /** {@link plannedTrials}. */
+  readonly planned: number;
+  /** The session's plan, by trial index. */
+  readonly plans: readonly TrialPlan[];
+  /** The session's label order as a set. */
+  readonly labels: ReadonlySet<string>;
+  /** A condition's recorded fields and the identity the session's head samples give it (memoised). */
+  condition(conditionId: number): {
+    readonly condition: ReturnType<typeof trialCondition>;
+    readonly identity: ReturnType<typeof conditionIdentity>;
+    /** canonicalJson of the identity, or of null when the condition has none. */
+    readonly identityJson: string;
+  };
+}
+
+/**
+ * Per stored session document (a document is never changed in place: an update stores a new one), so
+ * that a session's trials are not each checked by planning its whole session again.
+ */
+const EXPECTED = new WeakMap<SessionDoc, Expected>();
+
+function expected(doc: SessionDoc): Expected {
+  let e = EXPECTED.get(doc);
+  if (e !== undefined) return e;
+  const protocol = doc.protocol as Protocol;
+  const bare = { ...doc, trials: [] };
+  const conditions = new Map<number, ReturnType<Expected['condition']>>();
+  e = {
+    protocol,
+    planned: plannedTrials(doc),
+    plans: planTrials(bare),
+    labels: new Set(doc.session.labelOrder),
+    condition: (id) => {
+      let c = conditions.get(id);
+      if (c === undefined) {
+        const identity = conditionIdentity(protocol, doc.session.headSamples, id);
+        c = { condition: trialCondition(bare, id), identity, identityJson: canonicalJson(identity ?? null) };
+        conditions.set(id, c);
+      }
+      return c;
+    },
+  };
+  EXPECTED.set(doc, e);
+  return e;
+}
+
 /**
  * Checks a schema-valid trial against its session: the index within the plan; practice, condition
  * id and expression equal to the plan at that index; the recorded condition (head, distance, view,
@@ -232,11 +281,14 @@ export function plannedTrials(doc: SessionDoc): number {
  */
 export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
   const what = 'trial';
-  const p: Protocol = doc.protocol as Protocol;
-  const n = plannedTrials(doc);
-  if (trial.index >= n)
-    invalid(what, '/index', `${trial.index} is out of range: this session plans ${n} trials (0 … ${n - 1})`);
-  const plan: TrialPlan = planTrials({ ...doc, trials: [] })[trial.index]!;
+  const e = expected(doc);
+  if (trial.index >= e.planned)
+    invalid(
+      what,
+      '/index',
+      `${trial.index} is out of range: this session plans ${e.planned} trials (0 … ${e.planned - 1})`,
+    );
+  const plan = e.plans[trial.index]!;
   if (trial.practice !== plan.practice)
     invalid(
       what,
@@ -255,7 +307,7 @@ export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
       '/expression',
       `must be ${JSON.stringify(plan.expression)}, the session's expression at index ${trial.index}`,
     );
-  const c = trialCondition({ ...doc, trials: [] }, plan.conditionId);
+  const { condition: c, identity, identityJson } = e.condition(plan.conditionId);
   for (const k of ['head', 'distance', 'view', 'intensity'] as const)
     if (trial.condition[k] !== c[k])
       invalid(
@@ -263,8 +315,7 @@ export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
         `/condition/${k}`,
         `must be ${JSON.stringify(c[k])}, condition ${plan.conditionId}'s in the protocol`,
       );
-  const identity = conditionIdentity(p, doc.session.headSamples, plan.conditionId);
-  if (canonicalJson(trial.identity ?? null) !== canonicalJson(identity ?? null))
+  if (canonicalJson(trial.identity ?? null) !== identityJson)
     invalid(
       what,
       '/identity',
@@ -272,8 +323,9 @@ export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
         ? `must be ${JSON.stringify(identity)}, the head this session shows in condition ${plan.conditionId} (session.headSamples.${c.head})`
         : `must be absent: condition ${plan.conditionId}'s head "${c.head}" does not sample the catalogue`,
     );
+  const p = e.protocol;
   const labels = doc.session.labelOrder;
-  const want = new Set(labels);
+  const want = e.labels;
   const keys = Object.keys(trial.ratings);
   for (const k of keys)
     if (!want.has(k))

@@ -12,6 +12,7 @@ import { join } from 'node:path';
 import { DEFAULT_PROTOCOL } from '../study/protocol.js';
 import type { ResultsDocument, TrialRecord } from '../study/session.js';
 import { simulateParticipant } from '../study/simulate.js';
+import { SERVER_NODE_FLAGS } from './node-flags.js';
 
 const ROOT = new URL('../..', import.meta.url).pathname;
 
@@ -134,7 +135,7 @@ export interface SpawnOptions {
   /** Working directory, i.e. the install whose dist/ and data it uses. Default: this repository. */
   readonly cwd?: string;
   /**
-   * Arguments of `node`. Default `['--import', 'tsx', 'src/server/main.ts']`: the source, as `npm start`
+   * Arguments of `node`. Default {@link SERVER_NODE_FLAGS} then `['--import', 'tsx', 'src/server/main.ts']`: the source, as `npm start`
    * runs it in a development install; `['dist-server/server/main.js']` is the compiled server.
    */
   readonly args?: readonly string[];
@@ -151,22 +152,26 @@ export function spawnServer(
   env: Record<string, string> = {},
   options: SpawnOptions = {},
 ): Promise<ChildServer> {
-  const proc = spawn(process.execPath, options.args ?? ['--import', 'tsx', 'src/server/main.ts'], {
-    cwd: options.cwd ?? ROOT,
-    env: {
-      ...process.env,
-      PORT: '0',
-      HOST: '127.0.0.1',
-      EMOFACE_DATA: dataDir,
-      EMOFACE_ADMIN_TOKEN: ADMIN,
-      EMOFACE_NO_BUILD: '1',
-      EMOFACE_RATE_LIMIT: '0',
-      EMOFACE_SESSIONS_PER_HOUR: '0',
-      EMOFACE_MAX_CONNECTIONS: '0',
-      ...env,
+  const proc = spawn(
+    process.execPath,
+    options.args ?? [...SERVER_NODE_FLAGS, '--import', 'tsx', 'src/server/main.ts'],
+    {
+      cwd: options.cwd ?? ROOT,
+      env: {
+        ...process.env,
+        PORT: '0',
+        HOST: '127.0.0.1',
+        EMOFACE_DATA: dataDir,
+        EMOFACE_ADMIN_TOKEN: ADMIN,
+        EMOFACE_NO_BUILD: '1',
+        EMOFACE_RATE_LIMIT: '0',
+        EMOFACE_SESSIONS_PER_HOUR: '0',
+        EMOFACE_MAX_CONNECTIONS: '0',
+        ...env,
+      },
+      stdio: ['ignore', 'pipe', 'pipe'],
     },
-    stdio: ['ignore', 'pipe', 'pipe'],
-  });
+  );
   let out = '';
   const exited = new Promise<void>((r) => proc.once('exit', () => r()));
   return new Promise((resolve, reject) => {

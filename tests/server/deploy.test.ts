@@ -11,6 +11,7 @@ import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
 import { LIMITS } from '../../src/server/api.js';
 import { loadConfig } from '../../src/server/config.js';
+import { SERVER_NODE_FLAGS } from '../../src/server/node-flags.js';
 import { ROOT, startTest } from './helpers.js';
 
 const read = (f: string) => readFileSync(join(ROOT, f), 'utf8');
@@ -114,7 +115,9 @@ describe('the deployment examples', () => {
     expect(config).toMatchObject({ host: '127.0.0.1', port: 8080, trustProxy: true });
     expect(config.dataDir).toBe(`/var/lib/${directives('StateDirectory')[0]}`);
     expect(directives('WorkingDirectory')).toEqual(['/opt/emoface']);
-    expect(directives('ExecStart')).toEqual(['/usr/bin/node dist-server/server/main.js']);
+    expect(directives('ExecStart')).toEqual([
+      `/usr/bin/node ${SERVER_NODE_FLAGS.join(' ')} dist-server/server/main.js`,
+    ]);
     expect(read('scripts/start.js')).toContain("'dist-server/server/main.js'"); // what npm start runs in a release
     // Every variable the unit or its comments name is one the server reads.
     const source = read('src/server/config.ts');
