@@ -46,9 +46,11 @@ interface GatheredTrial {
 /**
  * Stores trials in one statement, each as {@link WriteTx.storeTrial} says: the sessions' rows locked
  * FOR SHARE (in id order, so that concurrent batches of other processes cannot deadlock on them; a
- * completion waits for this commit), the trials already stored from the statement's snapshot, and
- * the insert only where all allow it (the unique key decides between concurrent transactions). No two
- * of `trials` have the same session and index. One row per trial, in the order given.
+ * completion waits for this commit), the insert where the session and the quota allow it (a trial
+ * already stored conflicts on the unique key and stays as it is; the key also decides between
+ * concurrent transactions), and the stored body of each trial not inserted, from the statement's
+ * snapshot: only those are looked up (a batch of new trials probes the key once per trial, in its
+ * insert). No two of `trials` have the same session and index. One row per trial, in the order given.
  *
  * The bodies come as one text parameter, joined by U+001E ({@link BODY_SEPARATOR}) and split by
  * the database, so they travel as they are, not escaped element by element into a `text[]` literal.
@@ -57,12 +59,12 @@ const STORE_TRIALS = `
 WITH i AS (SELECT * FROM unnest($1::text[], $2::integer[], string_to_array($3::text, chr(30)), $4::text[], $5::boolean[])
              WITH ORDINALITY AS i(session_id, idx, body, received_at, may, n)),
      s AS (SELECT id, completed_at FROM sessions WHERE id IN (SELECT session_id FROM i) ORDER BY id FOR SHARE),
-     old AS (SELECT t.session_id, t.idx, t.body FROM trials t JOIN i ON t.session_id = i.session_id AND t.idx = i.idx),
      ins AS (INSERT INTO trials (session_id, idx, body, received_at)
              SELECT i.session_id, i.idx, i.body, i.received_at FROM i JOIN s ON s.id = i.session_id
              WHERE s.completed_at IS NULL AND i.may
-               AND NOT EXISTS (SELECT 1 FROM old WHERE old.session_id = i.session_id AND old.idx = i.idx)
-             ON CONFLICT DO NOTHING RETURNING session_id, idx)
+             ON CONFLICT DO NOTHING RETURNING session_id, idx),
+     old AS (SELECT t.session_id, t.idx, t.body FROM i JOIN trials t ON t.session_id = i.session_id AND t.idx = i.idx
+             WHERE NOT EXISTS (SELECT 1 FROM ins WHERE ins.session_id = i.session_id AND ins.idx = i.idx))
 SELECT s.id IS NOT NULL AS found, s.completed_at, old.body AS stored, ins.idx IS NOT NULL AS inserted
 FROM i LEFT JOIN s ON s.id = i.session_id
        LEFT JOIN old ON old.session_id = i.session_id AND old.idx = i.idx
