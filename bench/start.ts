@@ -8,23 +8,14 @@
 import { execFileSync } from 'node:child_process';
 import { loadavg } from 'node:os';
 import { spawnServer, tempDir } from '../src/server/harness.js';
-import { SERVER_NODE_FLAGS } from '../src/server/node-flags.js';
 import type { BenchOptions } from './lib/context.js';
 import { ROOT } from './lib/context.js';
 import type { Figure } from './lib/figures.js';
 import { median } from './lib/stats.js';
 
 const VARIANTS = [
-  {
-    key: 'compiled',
-    label: 'compiled, plain node',
-    args: [...SERVER_NODE_FLAGS, 'dist-server/server/main.js'],
-  },
-  {
-    key: 'tsx',
-    label: 'from source under tsx',
-    args: [...SERVER_NODE_FLAGS, '--import', 'tsx', 'src/server/main.ts'],
-  },
+  { key: 'compiled', label: 'compiled, plain node', args: ['dist-server/server/main.js'] },
+  { key: 'tsx', label: 'from source under tsx', args: ['--import', 'tsx', 'src/server/main.ts'] },
 ] as const;
 
 /** Start-up time of the server, compiled and under tsx. */

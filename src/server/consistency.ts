@@ -223,7 +223,6 @@ export function plannedTrials(doc: SessionDoc): number {
 
 /** What {@link checkTrial} compares a session's trials with: derived from its document once. */
 interface Expected {
-  readonly protocol: Protocol;
   /** {@link plannedTrials}. */
   readonly planned: number;
   /** The session's plan, by trial index. */
@@ -252,7 +251,6 @@ function expected(doc: SessionDoc): Expected {
   const bare = { ...doc, trials: [] };
   const conditions = new Map<number, ReturnType<Expected['condition']>>();
   e = {
-    protocol,
     planned: plannedTrials(doc),
     plans: planTrials(bare),
     labels: new Set(doc.session.labelOrder),
@@ -323,7 +321,7 @@ export function checkTrial(doc: SessionDoc, trial: TrialRecord): void {
         ? `must be ${JSON.stringify(identity)}, the head this session shows in condition ${plan.conditionId} (session.headSamples.${c.head})`
         : `must be absent: condition ${plan.conditionId}'s head "${c.head}" does not sample the catalogue`,
     );
-  const p = e.protocol;
+  const p = doc.protocol as Protocol;
   const labels = doc.session.labelOrder;
   const want = e.labels;
   const keys = Object.keys(trial.ratings);

@@ -135,8 +135,9 @@ export interface SpawnOptions {
   /** Working directory, i.e. the install whose dist/ and data it uses. Default: this repository. */
   readonly cwd?: string;
   /**
-   * Arguments of `node`. Default {@link SERVER_NODE_FLAGS} then `['--import', 'tsx', 'src/server/main.ts']`: the source, as `npm start`
-   * runs it in a development install; `['dist-server/server/main.js']` is the compiled server.
+   * Arguments of `node` after {@link SERVER_NODE_FLAGS}, which every server started here runs with.
+   * Default `['--import', 'tsx', 'src/server/main.ts']`: the source, as `npm start` runs it in a
+   * development install; `['dist-server/server/main.js']` is the compiled server.
    */
   readonly args?: readonly string[];
 }
@@ -154,7 +155,7 @@ export function spawnServer(
 ): Promise<ChildServer> {
   const proc = spawn(
     process.execPath,
-    options.args ?? [...SERVER_NODE_FLAGS, '--import', 'tsx', 'src/server/main.ts'],
+    [...SERVER_NODE_FLAGS, ...(options.args ?? ['--import', 'tsx', 'src/server/main.ts'])],
     {
       cwd: options.cwd ?? ROOT,
       env: {

@@ -70,7 +70,7 @@ export function redactUrl(url: string): string {
  *   and keeps it until the tables are next analyzed; one settled on while `trials` was small read
  *   the whole table in every batch (a sequential scan where the primary key finds each trial), so a
  *   fresh server's throughput fell run by run as its tables grew (4,449 → 3,814 → 2,667 PUT/s in
- *   the benchmark). Planning a batch's statement anew costs about 0.3 ms against its tens of trials.
+ *   the benchmark). Planning a batch's statement anew costs about 0.3–0.75 ms, against a batch of tens of trials.
  */
 const CONNECTION_SETTINGS = 'SET synchronous_commit TO on; SET plan_cache_mode TO force_custom_plan';
 

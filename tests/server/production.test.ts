@@ -40,7 +40,7 @@ let head = '';
 
 /** A clean plain-node environment: nothing of this test run's module resolution leaks in. */
 const PLAIN = { NODE_OPTIONS: '', NODE_PATH: '', EMOFACE_NO_BUILD: '' };
-const COMPILED = [...SERVER_NODE_FLAGS, 'dist-server/server/main.js'];
+const COMPILED = ['dist-server/server/main.js'];
 
 const run = (cmd: string, args: string[], cwd: string) =>
   execFileSync(cmd, args, {
@@ -97,7 +97,7 @@ afterAll(() => {
 
 describe('the production install (npm run release → npm ci --omit=dev → node)', () => {
   it('holds the builds and the run-time dependencies, and no development tool', () => {
-    for (const f of ['dist/index.html', 'dist/study.html', COMPILED.at(-1)!, 'schemas/results.schema.json'])
+    for (const f of ['dist/index.html', 'dist/study.html', COMPILED[0]!, 'schemas/results.schema.json'])
       expect(existsSync(join(prod, f)), f).toBe(true);
     expect(existsSync(join(prod, 'src')), 'no TypeScript sources in a release').toBe(false);
     const release = JSON.parse(readFileSync(join(prod, 'release.json'), 'utf8')) as Record<string, unknown>;
@@ -193,7 +193,7 @@ describe('the production install (npm run release → npm ci --omit=dev → node
       scripts: { start: string };
     };
     expect(pkg.scripts.start).toBe(`node ${SERVER_NODE_FLAGS.join(' ')} scripts/start.js`);
-    const start = [...SERVER_NODE_FLAGS, 'scripts/start.js'];
+    const start = ['scripts/start.js']; // spawnServer puts SERVER_NODE_FLAGS before it, as npm start does
     const server = await spawnServer(data.dir, PLAIN, { cwd: prod, args: start });
     const list = await call(server.url, 'GET', '/api/admin/sessions', { token: ADMIN });
     expect(list.json.sessions).toHaveLength(1); // the same data directory as the test above
